@@ -1,0 +1,15 @@
+# Benchmarks: programs that print their figures. romopt_add_bench(NAME <n> SOURCES ... [LIBS ...])
+function(romopt_add_bench)
+  cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${B_NAME} ${B_SOURCES})
+  target_link_libraries(${B_NAME} PRIVATE romopt::core romopt_warnings ${B_LIBS})
+  target_compile_definitions(${B_NAME} PRIVATE ROMOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ROMOPT_BUILD_PLUGIN_DIR="${ROMOPT_BUILD_PLUGIN_DIR}")
+endfunction()
+
+file(GLOB bench_lists ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+list(SORT bench_lists)
+foreach(lst IN LISTS bench_lists)
+  get_filename_component(dir ${lst} DIRECTORY)
+  add_subdirectory(${dir})
+endforeach()

@@ -1,0 +1,15 @@
+# install: the CLI (cli/), romopt_core, public headers, the plugins and a CMake package config.
+include(CMakePackageConfigHelpers)
+install(TARGETS romopt_core EXPORT romoptTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/romopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")
+install(EXPORT romoptTargets NAMESPACE romopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/romopt)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/romoptConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/romoptConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/romopt)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/romoptConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/romoptConfig.cmake ${PROJECT_BINARY_DIR}/romoptConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/RomoptPlugin.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/romopt)
