@@ -28,7 +28,8 @@ include(RomoptPlugin)
 
 # Where plugins land: the build tree's plugin folder and the install prefix's.
 set(ROMOPT_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/romopt/plugins)
-set(ROMOPT_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins-out)
+# Plugins sit in <dir of libromopt_core.so>/romopt/plugins, in the build tree as when installed.
+set(ROMOPT_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/romopt/plugins)
 file(MAKE_DIRECTORY ${ROMOPT_BUILD_PLUGIN_DIR})
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

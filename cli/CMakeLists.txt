@@ -2,5 +2,6 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(romopt ${cli_sources})
 target_link_libraries(romopt PRIVATE romopt::core romopt_warnings)
+target_compile_definitions(romopt PRIVATE ROMOPT_VERSION="${PROJECT_VERSION}")
 set_target_properties(romopt PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS romopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

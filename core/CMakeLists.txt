@@ -20,7 +20,8 @@ target_link_libraries(romopt_core
 target_compile_definitions(romopt_core PRIVATE
   ROMOPT_BUILD_PLUGIN_DIR="${ROMOPT_BUILD_PLUGIN_DIR}"
   ROMOPT_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${ROMOPT_PLUGIN_INSTALL_DIR}"
-  ROMOPT_VERSION="${PROJECT_VERSION}")
+  ROMOPT_VERSION="${PROJECT_VERSION}"
+  ROMOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Areas, in dependency order. An area's folder may be absent while it is being written.
 set(ROMOPT_CORE_AREAS common plugin experiment io multibody optim rom robot sim control exec trajopt modelopt study)

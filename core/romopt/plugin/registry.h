@@ -59,6 +59,15 @@ class Registry {
 
   /// Creates an object. Options are validated first (InputError on any problem). The returned
   /// pointer keeps the plugin library loaded and deletes the object with the plugin's code.
+  /// Creates an object of any kind without naming its interface (for generic tools such as the
+  /// `describe` study). The pointer keeps the library loaded and deletes with the plugin's code.
+  std::shared_ptr<void> create_untyped(const std::string& kind, const std::string& name_or_path,
+                                       const nlohmann::json& options = nlohmann::json::object(),
+                                       const std::string& where = "") {
+    auto [p, deleter] = create_erased(kind, name_or_path, options, where);
+    return std::shared_ptr<void>(p, deleter);
+  }
+
   template <class Interface>
   std::shared_ptr<Interface> create(const std::string& name_or_path,
                                     const nlohmann::json& options = nlohmann::json::object(),

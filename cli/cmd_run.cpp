@@ -1,0 +1,72 @@
+// romopt run FILE [--out DIR] [--resume DIR] [--quiet]: runs an experiment's study.
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#include "command.h"
+#include "romopt/common/error.h"
+#include "romopt/experiment/experiment.h"
+#include "romopt/io/json_file.h"
+#include "romopt/study/study.h"
+
+namespace {
+
+std::string utc_now() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+int run_run(int argc, char** argv) {
+  romopt::cli::Args args(argc, argv, {"out", "resume"}, {"quiet"});
+  const std::string& file = args.require(0, "FILE (an experiment JSON file)");
+  const std::string text = romopt::io::read_text_file(file);
+  auto exp = romopt::experiment::parse_experiment(text, file);
+  const auto* spec = romopt::study::find_study(exp.study);
+  std::string out = args.value("out").value_or("");
+  if (out.empty()) out = args.value("resume").value_or("");
+  if (out.empty()) out = "results/" + std::filesystem::path(file).stem().string();
+
+  romopt::study::RunContext ctx;
+  ctx.quiet = args.flag("quiet");
+  ctx.resume_dir = args.value("resume").value_or("");
+  if (!ctx.resume_dir.empty() && !std::filesystem::is_directory(ctx.resume_dir))
+    throw romopt::InputError("--resume " + ctx.resume_dir, "no such result folder to resume from");
+
+  romopt::io::ResultDir result(out);
+  result.write_text("experiment.json", text);
+  const auto start = std::chrono::steady_clock::now();
+  const std::string started = utc_now();
+  if (!ctx.quiet) std::cerr << "romopt: running study '" << exp.study << "' from " << file << "\n";
+  try {
+    spec->run(exp, result, ctx);
+  } catch (const romopt::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw romopt::StudyError("study '" + exp.study + "' failed: " + e.what());
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.write_json("run.json", {{"romopt_version", ROMOPT_VERSION},
+                                 {"study", exp.study},
+                                 {"experiment", file},
+                                 {"started_utc", started},
+                                 {"wall_time_s", seconds}});
+  result.commit();
+  if (!ctx.quiet) std::cerr << "romopt: wrote " << out << " (" << seconds << " s)\n";
+  std::cout << out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+ROMOPT_CLI_COMMAND("run", "run an experiment's study and write its result folder",
+                   "usage: romopt run FILE [--out DIR] [--resume DIR] [--quiet]\n\n"
+                   "Validates FILE, runs its study and writes the result folder DIR\n"
+                   "(default results/<FILE stem>): result.json, tables, plots and a copy of the\n"
+                   "experiment. The folder appears atomically when the study ends. --resume DIR\n"
+                   "continues a checkpointed run (studies that checkpoint). Exit 0 on success,\n"
+                   "1 if the study failed, 2 on bad input.\n",
+                   run_run)

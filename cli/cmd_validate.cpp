@@ -1,0 +1,25 @@
+// romopt validate FILE: checks an experiment without running it.
+#include <iostream>
+
+#include "command.h"
+#include "romopt/experiment/experiment.h"
+
+namespace {
+int run_validate(int argc, char** argv) {
+  romopt::cli::Args args(argc, argv, {}, {"quiet"});
+  const std::string& file = args.require(0, "FILE (an experiment JSON file)");
+  auto exp = romopt::experiment::load_experiment(file);
+  if (!args.flag("quiet")) {
+    std::cout << file << ": valid (study " << exp.study;
+    for (const auto& [key, ref] : exp.sections) std::cout << ", " << key << " = " << ref.plugin;
+    std::cout << ")\n";
+  }
+  return 0;
+}
+}  // namespace
+
+ROMOPT_CLI_COMMAND("validate", "check an experiment file without running it",
+                   "usage: romopt validate FILE [--quiet]\n\n"
+                   "Parses FILE, checks its study, plugin sections, options and settings, and\n"
+                   "reports every problem with its JSON pointer. Exit 0 if valid, 2 if not.\n",
+                   run_validate)

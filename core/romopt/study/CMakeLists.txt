@@ -1,0 +1,1 @@
+target_sources(romopt_core PRIVATE studies.cpp describe_study.cpp)

@@ -1,0 +1,20 @@
+#include "romopt/study/study.h"
+
+#include "romopt/study/describe_study.h"
+
+namespace romopt::study {
+
+const std::vector<StudySpec>& studies() {
+  static const std::vector<StudySpec> all = {
+      describe_study(),
+  };
+  return all;
+}
+
+const StudySpec* find_study(const std::string& name) {
+  for (const auto& s : studies())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+}  // namespace romopt::study
