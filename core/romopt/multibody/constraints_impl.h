@@ -1,0 +1,2 @@
+#pragma once
+// Implementation of constraints.h (included by it).

@@ -1,0 +1,2 @@
+#pragma once
+// Implementation of derivatives.h (included by it).
