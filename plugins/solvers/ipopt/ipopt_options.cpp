@@ -1,0 +1,120 @@
+#include "ipopt_options.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+
+namespace romopt::plugins::ipopt {
+
+using romopt::plugin::OptionType;
+
+romopt::plugin::OptionSpecs declared_options() {
+  return {
+      {"print_level", OptionType::kInt, 0, "Ipopt output verbosity 0..12 (default quiet)", {}},
+      {"time_limit", OptionType::kNumber, 0.0,
+       "wall-clock limit in seconds, checked every iteration (0: none); see also max_cpu_time",
+       {}},
+  };
+}
+
+std::mutex& solve_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+namespace {
+std::string type_name(Ipopt::RegisteredOptionType t) {
+  switch (t) {
+    case Ipopt::OT_Number: return "number";
+    case Ipopt::OT_Integer: return "integer";
+    case Ipopt::OT_String: return "string";
+    default: return "unknown";
+  }
+}
+bool is_romopt_key(const std::string& k) {
+  return std::find(kRomoptKeys.begin(), kRomoptKeys.end(), k) != kRomoptKeys.end();
+}
+}  // namespace
+
+void check_options(const nlohmann::json& options, std::vector<Issue>& issues,
+                   const std::string& solver) {
+  if (options.is_null()) return;
+  if (!options.is_object()) {
+    issues.push_back({"", "options of solver '" + solver + "' must be a JSON object"});
+    return;
+  }
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::SmartPtr<Ipopt::RegisteredOptions> reg = app->RegOptions();
+  for (auto it = options.begin(); it != options.end(); ++it) {
+    const std::string& key = it.key();
+    const nlohmann::json& v = it.value();
+    const std::string where = "/" + key;
+    if (is_romopt_key(key)) {
+      if (!v.is_number() || v.get<double>() < 0)
+        issues.push_back({where, "'" + key + "' must be a number >= 0"});
+      continue;
+    }
+    Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt = reg->GetOption(key);
+    if (!Ipopt::IsValid(opt)) {
+      issues.push_back({where, "unknown option '" + key + "' for solver '" + solver +
+                                   "': not an Ipopt 3.11 option (see the Ipopt options "
+                                   "reference or `romopt plugins`)"});
+      continue;
+    }
+    const auto t = opt->Type();
+    std::string bad;
+    if (t == Ipopt::OT_Number) {
+      if (!v.is_number()) bad = "expected a number";
+      else if (!opt->IsValidNumberSetting(v.get<double>())) bad = "out of range";
+    } else if (t == Ipopt::OT_Integer) {
+      if (!v.is_number_integer()) bad = "expected an integer";
+      else if (!opt->IsValidIntegerSetting(v.get<int>())) bad = "out of range";
+    } else if (t == Ipopt::OT_String) {
+      if (v.is_boolean()) {
+        if (!opt->IsValidStringSetting(v.get<bool>() ? "yes" : "no")) bad = "expected a string";
+      } else if (!v.is_string()) {
+        bad = "expected a string";
+      } else if (!opt->IsValidStringSetting(v.get<std::string>())) {
+        bad = "not an allowed value";
+      }
+    }
+    if (!bad.empty()) {
+      std::ostringstream os;
+      os << "option '" << key << "' of solver '" << solver << "' (Ipopt " << type_name(t)
+         << "): " << bad << ", got " << v.dump();
+      issues.push_back({where, os.str()});
+    }
+  }
+}
+
+bool apply_options(Ipopt::IpoptApplication& app, const nlohmann::json& options,
+                   std::string& error) {
+  Ipopt::SmartPtr<Ipopt::OptionsList> ol = app.Options();
+  Ipopt::SmartPtr<Ipopt::RegisteredOptions> reg = app.RegOptions();
+  for (auto it = options.begin(); it != options.end(); ++it) {
+    const std::string& key = it.key();
+    if (is_romopt_key(key)) continue;
+    const nlohmann::json& v = it.value();
+    Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt = reg->GetOption(key);
+    bool ok = false;
+    if (!Ipopt::IsValid(opt)) {
+      ok = false;
+    } else if (opt->Type() == Ipopt::OT_Number && v.is_number()) {
+      ok = ol->SetNumericValue(key, v.get<double>());
+    } else if (opt->Type() == Ipopt::OT_Integer && v.is_number_integer()) {
+      ok = ol->SetIntegerValue(key, v.get<int>());
+    } else if (opt->Type() == Ipopt::OT_String && v.is_boolean()) {
+      ok = ol->SetStringValue(key, v.get<bool>() ? "yes" : "no");
+    } else if (opt->Type() == Ipopt::OT_String && v.is_string()) {
+      ok = ol->SetStringValue(key, v.get<std::string>());
+    }
+    if (!ok) {
+      error = "Ipopt rejected option '" + key + "' = " + v.dump();
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace romopt::plugins::ipopt
