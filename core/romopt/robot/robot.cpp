@@ -1,0 +1,146 @@
+#include "romopt/robot/robot.h"
+
+#include <Eigen/Geometry>
+
+#include "romopt/common/error.h"
+#include "romopt/multibody/kinematics.h"
+#include "romopt/robot/inverse_kinematics.h"
+
+namespace romopt::robot {
+
+namespace mb = romopt::multibody;
+
+Robot::~Robot() = default;
+
+Eigen::VectorXd Robot::pose(const std::string& name) const {
+  const auto& s = spec();
+  auto it = s.poses.find(name);
+  if (it == s.poses.end()) {
+    std::string names;
+    for (const auto& [k, v] : s.poses) names += (names.empty() ? "" : ", ") + k;
+    throw InputError(s.spec_file + ":/poses", "robot '" + s.name + "' has no pose '" + name + "' (poses: " + names + ")");
+  }
+  return it->second;
+}
+
+std::vector<int> Robot::contact_frame_ids() const {
+  std::vector<int> ids;
+  for (const auto& c : spec().contact_points()) ids.push_back(model().frameId(c.frame, spec().spec_file));
+  return ids;
+}
+
+mb::ConstraintSet Robot::loop_closure_constraints() const {
+  mb::ConstraintSet set;
+  const auto& s = spec();
+  for (const auto& l : s.loop_closures) {
+    mb::DistanceConstraint d;
+    d.frame_a = model().frameId(l.frame_a, s.spec_file);
+    d.point_a = l.point_a;
+    d.frame_b = model().frameId(l.frame_b, s.spec_file);
+    d.point_b = l.point_b;
+    d.distance = l.distance;
+    set.distances.push_back(d);
+  }
+  return set;
+}
+
+mb::ConstraintSet Robot::contact_constraints(const std::vector<int>& feet, bool with_loops,
+                                             const Eigen::VectorXd& q_anchor) const {
+  const auto& s = spec();
+  mb::ConstraintSet set = with_loops ? loop_closure_constraints() : mb::ConstraintSet{};
+  std::unique_ptr<mb::Data<double>> data;
+  if (q_anchor.size() == model().nq) {
+    data = std::make_unique<mb::Data<double>>(model());
+    mb::forwardKinematics<double>(model(), *data, q_anchor);
+  }
+  const bool planar = s.base_type == BaseType::kPlanar;
+  for (int f : feet) {
+    if (f < 0 || f >= static_cast<int>(s.feet.size()))
+      throw InputError(s.spec_file, "foot index " + std::to_string(f) + " out of range");
+    for (const auto& p : s.feet[f].points) {
+      const int fid = model().frameId(p.frame, s.spec_file);
+      mb::PointContact c = planar ? mb::PointContact::planar(fid, p.point)
+                                  : mb::PointContact{fid, p.point, {true, true, true}, Eigen::Vector3d::Zero()};
+      if (data) c.anchor = mb::pointPosition<double>(model(), *data, fid, p.point);
+      set.contacts.push_back(c);
+    }
+  }
+  return set;
+}
+
+Eigen::VectorXd Robot::standing_pose() const {
+  if (!standing_cache_) standing_cache_ = std::make_shared<const Eigen::VectorXd>(standing_pose(spec().standing.pelvis_height));
+  return *standing_cache_;
+}
+
+Eigen::VectorXd Robot::standing_pose(double pelvis_height) const {
+  const auto& s = spec();
+  const auto& m = model();
+  if (!(pelvis_height > 0))
+    throw InputError(s.spec_file + ":/standing/pelvis_height", "the pelvis height must be > 0");
+  InverseKinematics ik(*this);
+  Eigen::VectorXd q0 = s.standing.guess.empty() ? s.neutral_q() : pose(s.standing.guess);
+  const bool planar = s.base_type == BaseType::kPlanar;
+  const bool floating = s.base_type == BaseType::kFloating;
+  const int base = m.frameId(s.base_link, s.spec_file);
+  if (floating) {
+    q0.head<3>() << 0, 0, pelvis_height;
+    ik.add_point_position(base, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, pelvis_height), kXYZ, kHard);
+    ik.add_frame_orientation(base, Eigen::Matrix3d::Identity(), kXYZ, kHard);
+  } else if (planar) {
+    q0.head<3>() << 0, pelvis_height, 0;
+    ik.add_point_position(base, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, pelvis_height), {true, false, true}, kHard);
+    ik.add_frame_orientation(base, Eigen::Matrix3d::Identity(), {false, true, false}, kHard);
+  }
+  // Each stance foot on the ground and flat, its centre (mean of its points) under the CoM
+  // along x (feet side by side), and the CoM over the middle of the support along y.
+  std::vector<std::pair<int, Eigen::Vector3d>> support;
+  for (int f : s.standing.stance_feet) {
+    const auto& foot = s.feet[f];
+    const int fid = m.frameId(foot.frame, s.spec_file);
+    std::vector<std::pair<int, Eigen::Vector3d>> pts;
+    for (const auto& p : foot.points) {
+      ik.add_point_position(fid, p.point, Eigen::Vector3d::Zero(), {false, false, true}, kHard);
+      pts.emplace_back(fid, p.point);
+      support.emplace_back(fid, p.point);
+    }
+    if (foot.flat_axis && !planar) ik.add_frame_axis(fid, *foot.flat_axis, Eigen::Vector3d::UnitZ(), 0.0, kHard);
+    if (s.base_type != BaseType::kFixed) ik.add_com_over_points(pts, {true, false, false}, kHard);
+  }
+  if (floating && !support.empty()) ik.add_com_over_points(support, {false, true, false}, kHard);
+  for (const auto& l : s.loop_closures)
+    ik.add_distance(m.frameId(l.frame_a, s.spec_file), l.point_a, m.frameId(l.frame_b, s.spec_file), l.point_b,
+                    l.distance, kHard);
+  // Stay near the guess (this picks the free directions: foot placement, hip yaw, ...).
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(m.nv);
+  w.tail(m.nv - s.base_nv).setConstant(0.1);
+  ik.add_posture(q0, w);
+  const IkResult r = ik.solve(q0);
+  if (!r.success)
+    throw StudyError("standing pose of robot '" + s.name + "' at pelvis height " + std::to_string(pelvis_height) +
+                     " m not found: " + r.message);
+  return r.q;
+}
+
+mb::Model build_model(const RobotSpec& spec) {
+  mb::ModelOptions opt;
+  opt.base = spec.base_type;
+  opt.read_damping = true;
+  mb::Model model = mb::Model::fromUrdfString(spec.urdf_text, opt, spec.urdf_file);
+  for (const auto& j : spec.joints) {
+    const int id = model.jointId(j.name, spec.spec_file);
+    if (model.joints[id].idx_q != j.q_index || model.joints[id].idx_v != j.v_index)
+      throw InputError(spec.spec_file, "joint '" + j.name + "' has a different coordinate in the model");
+    model.setDamping(j.name, j.damping);
+    model.setArmature(j.name, j.armature);
+  }
+  if (model.nq != spec.nq || model.nv != spec.nv)
+    throw InputError(spec.spec_file, "the model's dimensions differ from the spec's");
+  for (const auto& l : spec.links())
+    if (!model.hasFrame(l)) throw InputError(spec.spec_file, "link '" + l + "' is not a frame of the model");
+  return model;
+}
+
+SpecRobot::SpecRobot(RobotSpec spec) : spec_(std::move(spec)), model_(build_model(spec_)) {}
+
+}  // namespace romopt::robot

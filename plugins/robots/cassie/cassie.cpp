@@ -1,0 +1,44 @@
+// Robot plugin `cassie`: Agility Robotics' Cassie with fixed leaf springs (19 q / 18 v,
+// 10 actuators, two achilles loop closures, line feet). Everything generic is in
+// core/romopt/robot; this file supplies the embedded URDF + spec and the options.
+#include <memory>
+
+#include "cassie_data.h"
+#include "romopt/plugin/abi.h"
+#include "romopt/plugin/registrar.h"
+#include "romopt/robot/robot.h"
+
+namespace {
+
+using romopt::plugin::OptionType;
+
+std::unique_ptr<romopt::robot::Robot> make_cassie(const romopt::plugin::Options& o) {
+  romopt::robot::RobotSpec spec = romopt::robot::parse_robot_spec_text(
+      romopt_embedded::kCassieSpec, "cassie.spec.json (embedded in the cassie plugin)", romopt_embedded::kCassieUrdf,
+      "cassie.urdf (embedded in the cassie plugin)");
+  spec.select_torque_limits(o.get<std::string>("torque_limits"));
+  spec.standing.pelvis_height = o.get<double>("pelvis_height");
+  return std::make_unique<romopt::robot::SpecRobot>(std::move(spec));
+}
+
+void register_cassie(romopt::plugin::Registrar& r) {
+  r.add<romopt::robot::Robot>(
+      {.description = "Cassie with fixed springs: floating base, 10 actuators, achilles loop closures, line feet",
+       .options = {{"torque_limits", OptionType::kString, "urdf",
+                    "joint torque limits: \"urdf\" (300 N·m) or \"motor\" (Agility's motor limits × gear: "
+                    "112.5 / 195.2 / 45 N·m)",
+                    {"urdf", "motor"}},
+                   {"pelvis_height", OptionType::kNumber, 1.0,
+                    "pelvis height of the nominal standing pose (m), 0.75 to 1.05"}},
+       .check_options =
+           [](const nlohmann::json& o, std::vector<romopt::Issue>& issues) {
+             const double h = o.at("pelvis_height").get<double>();
+             if (!(h >= 0.75 && h <= 1.05))
+               issues.push_back({"/pelvis_height", "must be within [0.75, 1.05] m (Cassie's legs reach about 1.05 m)"});
+           },
+       .create = make_cassie});
+}
+
+}  // namespace
+
+ROMOPT_PLUGIN("cassie", "robot", "1.0.0", register_cassie)

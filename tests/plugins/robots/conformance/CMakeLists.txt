@@ -1,0 +1,3 @@
+romopt_add_test(NAME test_robot_conformance SOURCES robot_conformance_test.cpp LABELS robots)
+target_include_directories(test_robot_conformance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(test_robot_conformance romopt_plugin_cassie romopt_plugin_five_link)
