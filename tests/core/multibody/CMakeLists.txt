@@ -1,0 +1,1 @@
+romopt_add_test(NAME test_multibody SOURCES model_test.cpp dynamics_test.cpp LABELS multibody)
