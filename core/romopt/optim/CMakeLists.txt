@@ -1,7 +1,7 @@
 # Optimization layer. NLP files (nlp_*) and QP files (qp_*) are added in separate calls.
 
 # QP (dense): problem, solver interface, Goldfarb–Idnani dual active-set solver.
-target_sources(romopt_core PRIVATE qp_problem.cpp qp_solver.cpp)
+target_sources(romopt_core PRIVATE qp_problem.cpp qp_solver.cpp qp_kkt.cpp qp_goldfarb_idnani.cpp)
 
 # NLP (sparse): problem/solver interfaces, guarded evaluation, KKT multiplier recovery
 # (SuiteSparseQR from Debian's libsuitesparse-dev; headers in /usr/include/suitesparse).

@@ -28,6 +28,8 @@ std::string size_msg(const char* what, Eigen::Index got, const char* dim, Eigen:
 // First non-finite entry (or NaN only when allow_inf) of a matrix, as "NAME(i,j) is NaN".
 template <class M>
 std::string bad_entry(const char* name, const M& m, bool allow_inf, bool is_vector) {
+  // Fast vectorized path (this runs on every solve); the loop below only locates the entry.
+  if (allow_inf ? !m.hasNaN() : m.allFinite()) return {};
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i) {
       const double v = m(i, j);
@@ -58,6 +60,7 @@ std::string QpProblem::check() const {
   if (u_in.size() != C.rows()) return size_msg("u_in: entries", u_in.size(), "C.rows()", C.rows());
   if (lx.size() != 0 && lx.size() != n) return size_msg("lx: entries", lx.size(), "n (or 0)", n);
   if (ux.size() != 0 && ux.size() != n) return size_msg("ux: entries", ux.size(), "n (or 0)", n);
+  if (lx.size() != ux.size()) return "lx and ux must both have n entries or both be empty";
   std::string s;
   if (!(s = bad_entry("H", H, false, false)).empty()) return s;
   if (!(s = bad_entry("g", g, false, true)).empty()) return s;

@@ -1,0 +1,1 @@
+romopt_add_plugin(NAME active_set_qp KIND qp_solver SOURCES active_set_qp.cpp)

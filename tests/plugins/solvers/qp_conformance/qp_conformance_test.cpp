@@ -1,0 +1,191 @@
+// Conformance suite for every plugin of kind `qp_solver` found by the plugin registry: random
+// strictly convex QPs (equalities, two-sided rows, bounds; up to 60 variables) checked by their
+// KKT conditions to 1e-8 and against independent references (the core Goldfarb–Idnani class and,
+// for active-set solvers, a KKT solve of the reported active set); warm start; infeasible and
+// invalid problems. To run it against a new solver, put its .so on ROMOPT_PLUGIN_PATH (or in the
+// build tree's plugin folder) and run test_qp_conformance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "qp_test_problems.h"
+#include "romopt/common/error.h"
+#include "romopt/optim/qp_goldfarb_idnani.h"
+#include "romopt/optim/qp_kkt.h"
+#include "romopt/plugin/registry.h"
+
+namespace romopt::optim {
+namespace {
+
+using testing::RandomQpSpec;
+using testing::random_qp;
+
+constexpr double kTol = 1e-8;
+
+// The registry the suite uses: the global one, or, when some unrelated plugin in the folder fails
+// to load (it is being written by someone else), a private one with every loadable file.
+plugin::Registry& registry() {
+  static plugin::Registry* reg = [] {
+    try {
+      return &plugin::Registry::global();
+    } catch (const InputError& e) {
+      std::cerr << "[qp_conformance] Registry::global() failed (" << e.what()
+                << "); loading plugin files one by one\n";
+      auto* r = new plugin::Registry();
+      for (const auto& folder : plugin::Registry::default_search_path()) {
+        std::error_code ec;
+        for (const auto& f : std::filesystem::directory_iterator(folder, ec)) {
+          const std::string name = f.path().filename().string();
+          if (name.rfind("romopt_", 0) != 0 || f.path().extension() != ".so") continue;
+          try {
+            r->load_file(f.path().string());
+          } catch (const InputError& e2) {
+            std::cerr << "[qp_conformance] skipping " << name << ": " << e2.what() << "\n";
+          }
+        }
+      }
+      return r;
+    }
+  }();
+  return *reg;
+}
+
+std::vector<std::string> qp_plugins() { return registry().names(QpSolver::kKind); }
+
+class QpConformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override { solver_ = registry().create<QpSolver>(GetParam()); }
+  std::shared_ptr<QpSolver> solver_;
+};
+
+void expect_kkt(const QpProblem& p, const QpResult& r) {
+  ASSERT_EQ(r.status, QpStatus::kSolved) << to_string(r.status) << ": " << r.message;
+  const QpKktErrors e = qp_kkt_errors(p, r);
+  EXPECT_LE(e.stationarity, kTol);
+  EXPECT_LE(e.primal, kTol);
+  EXPECT_LE(e.dual_sign, kTol);
+  EXPECT_LE(e.complementarity, kTol);
+  EXPECT_NEAR(r.objective, p.objective(r.x), 1e-8 * (1 + std::abs(r.objective)));
+}
+
+TEST(QpConformanceSetup, ActiveSetQpIsRegistered) {
+  const auto names = qp_plugins();
+  EXPECT_NE(std::find(names.begin(), names.end(), "active_set_qp"), names.end());
+}
+
+TEST_P(QpConformance, RandomQpsSatisfyKktAndAgreeWithReferences) {
+  GoldfarbIdnaniQp reference;
+  const bool active_set = solver_->traits().warm_start_reduces_iterations;
+  struct Size { int n, m_eq, m_in; bool bounds; };
+  for (const Size s : {Size{2, 0, 2, true}, Size{5, 1, 5, true}, Size{12, 4, 10, false},
+                       Size{25, 8, 20, true}, Size{40, 10, 30, true}, Size{60, 20, 40, true}}) {
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      RandomQpSpec spec{s.n, s.m_eq, s.m_in, s.bounds, 100 + seed};
+      spec.equal_rows = seed == 4 ? 0.15 : 0.0;
+      const QpProblem p = random_qp(spec);
+      SCOPED_TRACE("n " + std::to_string(s.n) + " seed " + std::to_string(seed));
+      const QpResult r = solver_->solve(p);
+      expect_kkt(p, r);
+      const QpResult ref = reference.solve(p);
+      ASSERT_TRUE(ref.ok());
+      EXPECT_LE((r.x - ref.x).lpNorm<Eigen::Infinity>(), kTol);
+      if (s.m_eq) {
+        EXPECT_LE((r.lambda_eq - ref.lambda_eq).lpNorm<Eigen::Infinity>(), kTol);
+      }
+      if (s.m_in) {
+        EXPECT_LE((r.lambda_in - ref.lambda_in).lpNorm<Eigen::Infinity>(), kTol);
+      }
+      EXPECT_LE((r.lambda_x - ref.lambda_x).lpNorm<Eigen::Infinity>(), kTol);
+      if (active_set) {
+        const testing::Reference kkt = testing::solve_with_active_set(p, r.active_set);
+        ASSERT_TRUE(kkt.ok);
+        EXPECT_LE((r.x - kkt.x).lpNorm<Eigen::Infinity>(), kTol);
+        if (kkt.unique_multipliers) {
+          EXPECT_LE((r.lambda_x - kkt.lambda_x).lpNorm<Eigen::Infinity>(), kTol);
+        }
+      }
+    }
+  }
+}
+
+TEST_P(QpConformance, SolveIntoMatchesSolveAndIsRepeatable) {
+  const QpProblem p = random_qp({15, 3, 12, true, 42});
+  const QpResult a = solver_->solve(p);
+  QpResult b;
+  solver_->solve_into(p, nullptr, b);
+  solver_->solve_into(p, nullptr, b);
+  ASSERT_EQ(a.status, QpStatus::kSolved);
+  EXPECT_EQ(b.status, QpStatus::kSolved);
+  EXPECT_LE((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_EQ(a.active_set.in, b.active_set.in);
+  EXPECT_EQ(a.active_set.x, b.active_set.x);
+}
+
+TEST_P(QpConformance, WarmStartAfterSmallChange) {
+  int cold_total = 0, warm_total = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    QpProblem p = random_qp({30, 8, 25, true, 200 + seed});
+    const QpResult r0 = solver_->solve(p);
+    ASSERT_EQ(r0.status, QpStatus::kSolved) << r0.message;
+    p.g *= 1.01;
+    p.b_eq.array() += 1e-3;
+    const QpResult cold = solver_->solve(p);
+    const QpWarmStart ws = QpWarmStart::from(r0);
+    const QpResult warm = solver_->solve(p, &ws);
+    expect_kkt(p, warm);
+    EXPECT_LE((warm.x - cold.x).lpNorm<Eigen::Infinity>(), kTol);
+    cold_total += cold.iterations;
+    warm_total += warm.iterations;
+    if (solver_->traits().warm_start_reduces_iterations) {
+      EXPECT_LT(warm.iterations, cold.iterations) << "seed " << seed;
+    }
+  }
+  if (solver_->traits().warm_start_reduces_iterations) {
+    EXPECT_LT(warm_total, cold_total);
+  }
+}
+
+TEST_P(QpConformance, InfeasibleQpIsReported) {
+  QpProblem p(3, 1, 1);
+  p.H.setIdentity();
+  p.A_eq << 1, 1, 1;
+  p.b_eq << 3;  // needs sum 3 ...
+  p.C << 1, 1, 0;
+  p.u_in << 0;  // ... with x0 + x1 ≤ 0 and x2 ≤ 1
+  p.ux << kQpInfinity, kQpInfinity, 1.0;
+  const QpResult r = solver_->solve(p);
+  EXPECT_EQ(r.status, QpStatus::kInfeasible) << to_string(r.status) << ": " << r.message;
+  QpProblem q = random_qp({20, 5, 15, true, 9});
+  q.lx[3] = q.ux[3] + 1.0;
+  EXPECT_EQ(solver_->solve(q).status, QpStatus::kInfeasible);
+}
+
+TEST_P(QpConformance, NanInputIsInvalidProblem) {
+  QpProblem p = random_qp({6, 1, 4, true, 3});
+  QpProblem bad = p;
+  bad.H(0, 1) = bad.H(1, 0) = std::nan("");
+  QpResult r = solver_->solve(bad);
+  EXPECT_EQ(r.status, QpStatus::kInvalidProblem) << to_string(r.status);
+  EXPECT_FALSE(r.message.empty());
+  bad = p;
+  bad.g[2] = std::nan("");
+  EXPECT_EQ(solver_->solve(bad).status, QpStatus::kInvalidProblem);
+  bad = p;
+  bad.C.resize(4, 5);
+  EXPECT_EQ(solver_->solve(bad).status, QpStatus::kInvalidProblem);
+  if (solver_->traits().requires_positive_definite) {
+    bad = p;
+    bad.H = -bad.H;
+    EXPECT_EQ(solver_->solve(bad).status, QpStatus::kInvalidProblem);
+  }
+  expect_kkt(p, solver_->solve(p));  // still works afterwards
+}
+
+INSTANTIATE_TEST_SUITE_P(Plugins, QpConformance, ::testing::ValuesIn(qp_plugins()),
+                         [](const auto& info) { return info.param; });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(QpConformance);
+
+}  // namespace
+}  // namespace romopt::optim
