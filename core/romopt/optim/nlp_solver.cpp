@@ -43,6 +43,7 @@ const char* to_string(ProblemClass c) {
     case ProblemClass::kEvaluationErrors: return "evaluation_errors";
     case ProblemClass::kWarmStart: return "warm_start";
     case ProblemClass::kLarge: return "large";
+    case ProblemClass::kExactHessian: return "exact_hessian";
   }
   return "?";
 }

@@ -50,6 +50,7 @@ enum class ProblemClass {
   kEvaluationErrors,    ///< reports kEvaluationError (naming the evaluation) on NaN / throw
   kWarmStart,           ///< uses NlpStart's multipliers: fewer iterations from a good start
   kLarge,               ///< thousands of sparse variables in reasonable time
+  kExactHessian,        ///< uses NlpProblem::hessian when provided (so its failures show)
 };
 const char* to_string(ProblemClass c);
 

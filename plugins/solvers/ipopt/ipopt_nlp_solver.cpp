@@ -203,7 +203,8 @@ IpoptNlpSolver::IpoptNlpSolver(nlohmann::json options) : options_(std::move(opti
 std::vector<ProblemClass> IpoptNlpSolver::supported_classes() const {
   return {ProblemClass::kUnconstrained, ProblemClass::kBounds,     ProblemClass::kEqualities,
           ProblemClass::kInequalities,  ProblemClass::kDegenerate, ProblemClass::kInfeasible,
-          ProblemClass::kEvaluationErrors, ProblemClass::kWarmStart, ProblemClass::kLarge};
+          ProblemClass::kEvaluationErrors, ProblemClass::kWarmStart, ProblemClass::kLarge,
+          ProblemClass::kExactHessian};
 }
 
 NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start) {

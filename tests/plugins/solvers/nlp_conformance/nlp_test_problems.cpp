@@ -458,8 +458,10 @@ TestProblem infeasible() {
 TestProblem failing(const TestProblem& base, NlpEvaluation e) {
   TestProblem p = base;
   p.name = base.name + "_fails_" + to_string(e);
-  p.source = "HS071 whose " + std::string(to_string(e)) + " always fails";
-  p.classes = {PC::kEvaluationErrors};
+  p.source = base.name + " whose " + std::string(to_string(e)) + " always fails";
+  p.classes = base.classes;
+  p.classes.push_back(PC::kEvaluationErrors);
+  if (e == NlpEvaluation::kHessian) p.classes.push_back(PC::kExactHessian);
   p.expect = Expect::kEvaluationError;
   p.failing = e;
   return p;
@@ -476,9 +478,9 @@ const std::vector<TestProblem>& optimal_problems() {
 
 const std::vector<TestProblem>& failure_problems() {
   static const std::vector<TestProblem> v = {
-      infeasible(), failing(hs071(), NlpEvaluation::kObjective),
-      failing(hs071(), NlpEvaluation::kGradient), failing(hs071(), NlpEvaluation::kConstraints),
-      failing(hs071(), NlpEvaluation::kJacobian)};
+      infeasible(), failing(hs035(), NlpEvaluation::kObjective),
+      failing(hs035(), NlpEvaluation::kGradient), failing(hs035(), NlpEvaluation::kConstraints),
+      failing(hs035(), NlpEvaluation::kJacobian), failing(hs071(), NlpEvaluation::kHessian)};
   return v;
 }
 

@@ -139,9 +139,9 @@ TEST(TestProblems, FailureProblemsDerivatives) {
 
 TEST(TestProblems, FailureModesAreDetectedByTheEvaluator) {
   for (int mode : {0, 1, 2}) {
-    TestNlp nlp(problem("hs071_fails_gradient"), true, mode);
+    TestNlp nlp(problem("hs035_fails_gradient"), true, mode);
     NlpEvaluator ev(nlp);
-    VectorXd x = problem("hs071").x0, grad(4);
+    VectorXd x = problem("hs035").x0, grad(3);
     double f;
     EXPECT_TRUE(ev.objective(x.data(), f));
     EXPECT_FALSE(ev.gradient(x.data(), grad.data()));
