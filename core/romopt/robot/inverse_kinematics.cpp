@@ -325,18 +325,54 @@ IkResult InverseKinematics::solve(const Eigen::VectorXd& q_start) const {
   };
   Eigen::MatrixXd Js, Jc;
   Eigen::VectorXd rs, c;
-  // (a) Gauss–Newton on min ½‖r_soft‖² s.t. c = 0 (KKT of the linearization)
+  // A linearized step: min ½‖Js dx + rs‖² (when with_targets) or ½‖dx‖² subject to
+  // Jc dx = −c and, for joints the step would push past a bound, dx_i = bound_i − q_i (active
+  // set grown until the step is feasible).
+  auto step = [&](const Eigen::VectorXd& qq, bool with_targets) {
+    std::vector<std::pair<int, double>> active;  // (v index, required dx)
+    Eigen::VectorXd dx = Eigen::VectorXd::Zero(nv);
+    for (int pass = 0; pass <= static_cast<int>(qv.size()); ++pass) {
+      const int na = static_cast<int>(active.size());
+      const int mm = mc + na;
+      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nv + mm, nv + mm);
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nv + mm);
+      if (with_targets) {
+        K.topLeftCorner(nv, nv) = Js.transpose() * Js + 1e-12 * Eigen::MatrixXd::Identity(nv, nv);
+        rhs.head(nv) = -Js.transpose() * rs;
+      } else {
+        K.topLeftCorner(nv, nv).setIdentity();
+      }
+      Eigen::MatrixXd A(mm, nv);
+      Eigen::VectorXd b(mm);
+      A.topRows(mc) = Jc;
+      b.head(mc) = -c;
+      for (int k = 0; k < na; ++k) {
+        A.row(mc + k).setZero();
+        A(mc + k, active[k].first) = 1.0;
+        b[mc + k] = active[k].second;
+      }
+      K.topRightCorner(nv, mm) = A.transpose();
+      K.bottomLeftCorner(mm, nv) = A;
+      rhs.tail(mm) = b;
+      dx = K.completeOrthogonalDecomposition().solve(rhs).head(nv);
+      bool added = false;
+      for (auto [iq, iv] : qv) {
+        bool is_active = false;
+        for (const auto& a : active) is_active |= a.first == iv;
+        if (is_active) continue;
+        const double x = qq[iq] + dx[iv];
+        if (x < lower_[iq] - 1e-13) active.emplace_back(iv, lower_[iq] - qq[iq]), added = true;
+        else if (x > upper_[iq] + 1e-13) active.emplace_back(iv, upper_[iq] - qq[iq]), added = true;
+      }
+      if (!added) break;
+    }
+    return dx;
+  };
+  // (a) Gauss–Newton on min ½‖r_soft‖² s.t. c = 0 within the bounds
   for (int it = 0; it < options_.max_refine_iterations; ++it) {
     evaluate(q, true);
     split(Js, rs, Jc, c);
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nv + mc, nv + mc);
-    K.topLeftCorner(nv, nv) = Js.transpose() * Js + 1e-12 * Eigen::MatrixXd::Identity(nv, nv);
-    K.topRightCorner(nv, mc) = Jc.transpose();
-    K.bottomLeftCorner(mc, nv) = Jc;
-    Eigen::VectorXd rhs(nv + mc);
-    rhs.head(nv) = -Js.transpose() * rs;
-    rhs.tail(mc) = -c;
-    const Eigen::VectorXd dx = K.completeOrthogonalDecomposition().solve(rhs).head(nv);
+    const Eigen::VectorXd dx = step(q, true);
     const bool done = violation() < options_.constraint_tolerance && dx.lpNorm<Eigen::Infinity>() < 1e-9;
     q = mb::integrate<double>(model, q, dx, 1.0);
     mb::normalize<double>(model, q);
@@ -348,7 +384,7 @@ IkResult InverseKinematics::solve(const Eigen::VectorXd& q_start) const {
     evaluate(q, true);
     if (violation() < 0.1 * options_.constraint_tolerance) break;
     split(Js, rs, Jc, c);
-    const Eigen::VectorXd dx = Jc.completeOrthogonalDecomposition().solve(-c);
+    const Eigen::VectorXd dx = step(q, false);
     q = mb::integrate<double>(model, q, dx, 1.0);
     mb::normalize<double>(model, q);
     ++res.refine_iterations;

@@ -1,0 +1,2 @@
+romopt_add_test(NAME test_robot_inspect_cli SOURCES inspect_cli_test.cpp LABELS robots cli)
+add_dependencies(test_robot_inspect_cli romopt romopt_plugin_cassie romopt_plugin_five_link)
