@@ -13,3 +13,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/romoptConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/romoptConfig.cmake ${PROJECT_BINARY_DIR}/romoptConfigVersion.cmake
   ${PROJECT_SOURCE_DIR}/cmake/RomoptPlugin.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/romopt)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/romopt/plots
+  FILES_MATCHING PATTERN "*.py")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/experiments/ DESTINATION ${CMAKE_INSTALL_DATADIR}/romopt/experiments
+  FILES_MATCHING PATTERN "*.json")

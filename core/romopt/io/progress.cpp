@@ -27,12 +27,12 @@ void Progress::update(long done, const std::string& detail) {
   // (appends rather than "lit" + str: gcc 12 gives a bogus -Wrestrict on the latter, PR105329)
   std::string line;
   line.append("[").append(label_).append(" ").append(std::to_string(done));
-  if (total_ > 0) line += "/" + std::to_string(total_);
-  line += "]";
-  if (!detail.empty()) line += " " + detail;
-  line += " | elapsed " + format_duration(elapsed);
+  if (total_ > 0) line.append("/").append(std::to_string(total_));
+  line.append("]");
+  if (!detail.empty()) line.append(" ").append(detail);
+  line.append(" | elapsed ").append(format_duration(elapsed));
   if (total_ > 0 && done > 0)
-    line += " | ETA " + format_duration(elapsed / double(done) * double(total_ - done));
+    line.append(" | ETA ").append(format_duration(elapsed / double(done) * double(total_ - done)));
   if (tty_) std::fprintf(stderr, "\r\033[K%s", line.c_str());
   else std::fprintf(stderr, "%s\n", line.c_str());
   std::fflush(stderr);

@@ -18,6 +18,12 @@ enum class OptionType { kBool, kInt, kNumber, kString, kArray, kObject, kAny };
 const char* to_string(OptionType t);
 
 struct OptionSpec {
+  // A constructor rather than an aggregate, so `{"tol", OptionType::kNumber, 1e-8, "help"}`
+  // compiles -Wextra clean without naming `choices`.
+  OptionSpec(std::string name_, OptionType type_, nlohmann::json default_value_, std::string help_,
+             std::vector<std::string> choices_ = {})
+      : name(std::move(name_)), type(type_), default_value(std::move(default_value_)),
+        help(std::move(help_)), choices(std::move(choices_)) {}
   std::string name;
   OptionType type = OptionType::kAny;
   nlohmann::json default_value;     ///< null: the option is required

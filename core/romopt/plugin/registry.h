@@ -79,9 +79,11 @@ class Registry {
 
  private:
   struct Entry {
+    // Declared first so it is destroyed last: `record` holds std::functions whose code lives in
+    // the library.
+    std::shared_ptr<Library> library;
     PluginDescriptor desc;
     FactoryRecord record;
-    std::shared_ptr<Library> library;
   };
   class HostRegistrar;
   using Deleter = std::function<void(void*)>;
