@@ -23,7 +23,12 @@ struct GoldfarbIdnaniQp::Impl {
   Eigen::MatrixXd H_cached;
   bool have_factor = false;
   Eigen::LLT<Eigen::MatrixXd> llt;
-  Eigen::MatrixXd J0;  // L⁻ᵀ (upper triangular)
+  Eigen::MatrixXd J0;  // L⁻ᵀ (upper triangular), computed only when the dual iterations need it
+  bool j0_valid = false;
+  // Warm-start fast path: L⁻¹ N_W, overwritten by its Householder QR (R above the diagonal,
+  // reflectors below), and the reflectors' coefficients.
+  Eigen::MatrixXd NW;
+  Eigen::VectorXd hcoef;
 
   // Active-set factorization: J = L⁻ᵀ Q (n × n), R upper triangular (top-left q × q used).
   Eigen::MatrixXd J, R;
@@ -52,6 +57,9 @@ struct GoldfarbIdnaniQp::Impl {
     have_factor = false;
     llt = Eigen::LLT<Eigen::MatrixXd>(n);
     J0.resize(n, n);
+    j0_valid = false;
+    NW.resize(n, n);
+    hcoef.resize(n);
     J.resize(n, n);
     R.setZero(n, n);
     act.assign(n + 1, -1);
@@ -184,6 +192,90 @@ struct GoldfarbIdnaniQp::Impl {
     } else {
       x = x0;
     }
+  }
+
+  void ensure_J0() {
+    if (j0_valid) return;
+    J0.setIdentity();
+    llt.matrixU().solveInPlace(J0);  // Lᵀ J0 = I
+    j0_valid = true;
+  }
+
+  // Warm-start fast path, without the dual iterations' factorization J: takes the equalities and
+  // the warm set as active, computes x and u from the QR of L⁻¹N_W, and returns true when that
+  // is optimal (u ≥ 0 for inequalities, every other constraint satisfied). Then x, u, act, sgn, q
+  // hold the solution. False (dependent rows, a negative multiplier, a violated constraint):
+  // the caller resets and runs the general warm start.
+  bool warm_fast_path(const QpWarmStart& warm) {
+    q = 0;
+    for (int c = 0; c < nc; ++c) {
+      if (!eqlike[c] || skip[c]) continue;
+      if (q >= n) return false;
+      act[q++] = c;
+      sgn[c] = 1;
+    }
+    auto push_warm = [&](int c, QpBound b) {
+      if (b != QpBound::kLower && b != QpBound::kUpper) return true;
+      if (eqlike[c] || skip[c] || sgn[c] != 0) return true;
+      const int sigma = b == QpBound::kLower ? 1 : -1;
+      if (!std::isfinite(sigma > 0 ? lower(c) : upper(c))) return true;
+      if (q >= n) return false;
+      act[q++] = c;
+      sgn[c] = static_cast<signed char>(sigma);
+      return true;
+    };
+    for (size_t i = 0; i < warm.active_set.in.size(); ++i)
+      if (!push_warm(m_eq + static_cast<int>(i), warm.active_set.in[i])) return false;
+    for (size_t j = 0; j < warm.active_set.x.size(); ++j)
+      if (!push_warm(m_eq + m_in + static_cast<int>(j), warm.active_set.x[j])) return false;
+    if (q == 0) {
+      x = x0;
+    } else {
+      auto N = NW.leftCols(q);
+      for (int j = 0; j < q; ++j) {
+        const int c = act[j];
+        auto col = N.col(j);
+        if (c < m_eq) {
+          col = P->A_eq.row(c).transpose();
+        } else if (c < m_eq + m_in) {
+          col = P->C.row(c - m_eq).transpose();
+        } else {
+          col.setZero();
+          col[c - m_eq - m_in] = 1.0;
+        }
+        if (sgn[c] < 0) col = -col;
+      }
+      llt.matrixL().solveInPlace(N);  // L⁻¹ N_W
+      for (int k = 0; k < q; ++k) {
+        const double norm = N.col(k).tail(n - k).norm();  // = ‖L⁻¹n_k‖ minus the part in span
+        const double full = N.col(k).norm();
+        double beta = 0.0;
+        N.col(k).tail(n - k).makeHouseholderInPlace(hcoef[k], beta);
+        if (!(std::abs(beta) > opt.dependency_tolerance * full) || norm == 0.0) return false;
+        if (k + 1 < q)
+          N.bottomRightCorner(n - k, q - k - 1)
+              .applyHouseholderOnTheLeft(N.col(k).tail(n - k - 1), hcoef[k], work.data());
+        N(k, k) = beta;
+      }
+      // y = R⁻ᵀ w, u = R⁻¹ y, x = x0 + L⁻ᵀ Q [y; 0].
+      for (int j = 0; j < q; ++j) w[j] = -slack(act[j], sgn[act[j]], x0);
+      auto wq = w.head(q);
+      N.topRows(q).triangularView<Eigen::Upper>().transpose().solveInPlace(wq);
+      u.head(q) = wq;
+      auto uq = u.head(q);
+      N.topRows(q).triangularView<Eigen::Upper>().solveInPlace(uq);
+      for (int j = 0; j < q; ++j)
+        if (!eqlike[act[j]] && u[j] < 0.0) return false;
+      tmp.head(q) = wq;
+      tmp.tail(n - q).setZero();
+      for (int k = q - 1; k >= 0; --k)
+        tmp.tail(n - k).applyHouseholderOnTheLeft(N.col(k).tail(n - k - 1), hcoef[k], work.data());
+      llt.matrixU().solveInPlace(tmp);
+      x = x0 + tmp;
+    }
+    int sigma = 0;
+    if (most_violated(&sigma) >= 0) return false;
+    return true;
   }
 
   enum class Outcome { kAdded, kSkipped, kInfeasible, kIterationLimit };
@@ -405,8 +497,7 @@ void GoldfarbIdnaniQp::solve_into(const QpProblem& P, const QpWarmStart* warm, Q
       finish(QpStatus::kInvalidProblem);
       return;
     }
-    S.J0.setIdentity();
-    S.llt.matrixU().solveInPlace(S.J0);  // Lᵀ J0 = I
+    S.j0_valid = false;
     if (options_.reuse_factorization) {
       S.H_cached = P.H;
       S.have_factor = true;
@@ -438,11 +529,9 @@ void GoldfarbIdnaniQp::solve_into(const QpProblem& P, const QpWarmStart* warm, Q
     return;
   }
 
-  // Unconstrained minimum x0 = −H⁻¹g = −J0 J0ᵀ g.
-  S.tmp.noalias() = S.J0.transpose().triangularView<Eigen::Lower>() * P.g;
-  S.x0.noalias() = S.J0.triangularView<Eigen::Upper>() * S.tmp;
-  S.x0 = -S.x0;
-  S.J = S.J0;
+  // Unconstrained minimum x0 = −H⁻¹g.
+  S.x0 = -P.g;
+  S.llt.solveInPlace(S.x0);
   S.q = 0;
 
   using Outcome = Impl::Outcome;
@@ -454,8 +543,23 @@ void GoldfarbIdnaniQp::solve_into(const QpProblem& P, const QpWarmStart* warm, Q
                    warm->active_set.x.empty()) &&
                   warm->active_set.size() > 0;
   stats_.warm_started = use_warm;
+  bool fast_done = false;
+  if (use_warm && options_.warm_fast_path) {
+    fast_done = S.warm_fast_path(*warm);
+    stats_.warm_fast_path = fast_done;
+    if (!fast_done) {
+      std::fill(S.sgn.begin(), S.sgn.end(), 0);
+      S.q = 0;
+    }
+  }
+  if (!fast_done) {
+    S.ensure_J0();
+    S.J = S.J0;
+  }
 
-  if (use_warm) {
+  if (fast_done) {
+    stats_.warm_factorized = S.q;
+  } else if (use_warm) {
     // Factorize equalities, then the warm set, skipping dependent rows.
     for (int c = 0; c < S.nc; ++c) {
       if (!S.eqlike[c] || S.skip[c]) continue;
@@ -529,7 +633,7 @@ void GoldfarbIdnaniQp::solve_into(const QpProblem& P, const QpWarmStart* warm, Q
   }
 
   // Clean x and u from the final factorization (removes drift of the updates).
-  if (status == QpStatus::kSolved) S.primal_dual_from_active_set();
+  if (status == QpStatus::kSolved && !fast_done) S.primal_dual_from_active_set();
 
   // ---- results ----
   res.x = S.x;

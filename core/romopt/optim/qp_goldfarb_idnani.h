@@ -7,10 +7,12 @@
 // constraint applies one Householder reflection to J; dropping one restores R with Givens
 // rotations. The Cholesky factor (and L⁻ᵀ) is reused while H is unchanged (compared entrywise).
 //
-// Warm start: the given active set (plus all equalities) is factorized directly, x and the
-// multipliers are computed for it, constraints with negative multipliers are dropped until the set
-// is dual feasible, and the dual iterations continue from there. After a small change of the
-// problem the warm set is usually optimal or nearly so: few or no iterations.
+// Warm start: the given active set (plus all equalities) is first tried as it is: x and the
+// multipliers are computed from a Householder QR of L⁻¹N_W; when they are optimal that is the
+// answer (0 iterations, no J formed). Otherwise the set is factorized into J and R directly,
+// constraints with negative multipliers are dropped until the set is dual feasible, and the dual
+// iterations continue from there. After a small change of the problem the warm set is usually
+// optimal or nearly so: few or no iterations.
 //
 // `iterations` counts active-set changes (adds and drops) relative to the starting set (the
 // equalities, plus the warm set when given). All workspace is allocated on the first solve of a
@@ -38,6 +40,9 @@ struct GoldfarbIdnaniOptions {
   double min_pivot = 1e-14;
   /// Reuse the factorization of H when H is entrywise equal to the previous solve's.
   bool reuse_factorization = true;
+  /// With a warm start, first try the warm set directly (QR of L⁻¹N_W, no dual iterations); when
+  /// it is optimal, that is the answer. Faster when warm sets are usually right (control loops).
+  bool warm_fast_path = true;
 };
 
 /// Counters of the last solve, for tests and benchmarks.
@@ -47,6 +52,7 @@ struct GoldfarbIdnaniStats {
   int warm_factorized = 0;    ///< warm-start constraints factorized directly (not counted as iterations)
   bool factorization_reused = false;
   bool warm_started = false;  ///< a warm start of the right size was given and used
+  bool warm_fast_path = false;  ///< the warm set was optimal as given (see GoldfarbIdnaniOptions)
 };
 
 class GoldfarbIdnaniQp final : public QpSolver {

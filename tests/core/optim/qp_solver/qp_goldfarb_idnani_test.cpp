@@ -208,8 +208,14 @@ TEST(GoldfarbIdnani, UnconstrainedAndEmptyProblems) {
   EXPECT_EQ(r.x.size(), 0);
 }
 
-TEST(GoldfarbIdnani, WarmStartAfterSmallChangeNeedsFewerIterations) {
-  GoldfarbIdnaniQp solver;
+// Param: whether the warm fast path (warm set tried as given) is enabled; without it every warm
+// start goes through the general path (factorize the set into J, R; repair; dual iterations).
+class WarmStart : public ::testing::TestWithParam<bool> {};
+
+TEST_P(WarmStart, AfterSmallChangeNeedsFewerIterations) {
+  GoldfarbIdnaniOptions o;
+  o.warm_fast_path = GetParam();
+  GoldfarbIdnaniQp solver(o);
   int cold_total = 0, warm_total = 0;
   for (unsigned seed = 1; seed <= 15; ++seed) {
     RandomQpSpec spec{30, 8, 25, true, seed};
@@ -225,6 +231,9 @@ TEST(GoldfarbIdnani, WarmStartAfterSmallChangeNeedsFewerIterations) {
     const QpResult warm = solver.solve(p, &ws);
     SCOPED_TRACE("seed " + std::to_string(seed));
     EXPECT_TRUE(solver.last_stats().warm_started);
+    if (!GetParam()) {
+      EXPECT_FALSE(solver.last_stats().warm_fast_path);
+    }
     expect_kkt(p, warm);
     EXPECT_LE((warm.x - cold.x).lpNorm<Eigen::Infinity>(), kTol);
     EXPECT_LE((warm.lambda_in - cold.lambda_in).lpNorm<Eigen::Infinity>(), kTol);
@@ -234,6 +243,48 @@ TEST(GoldfarbIdnani, WarmStartAfterSmallChangeNeedsFewerIterations) {
   }
   EXPECT_LT(warm_total * 3, cold_total) << "warm " << warm_total << " cold " << cold_total;
 }
+
+TEST_P(WarmStart, LargerChangesStillSolveAndAgreeWithCold) {
+  GoldfarbIdnaniOptions o;
+  o.warm_fast_path = GetParam();
+  GoldfarbIdnaniQp solver(o);
+  GoldfarbIdnaniQp cold_solver;
+  int fast = 0, general = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    QpProblem p = random_qp({25, 6, 20, true, 300 + seed});
+    QpResult r = solver.solve(p);
+    ASSERT_EQ(r.status, QpStatus::kSolved);
+    QpWarmStart ws = QpWarmStart::from(r);
+    // A sequence of growing changes: some keep the active set, some do not.
+    for (int step = 1; step <= 6; ++step) {
+      p.g += 0.05 * step * Eigen::VectorXd::Ones(p.g.size());
+      p.b_eq *= 1.0 + 0.01 * step;
+      p.u_in.array() -= 0.01 * step;
+      const QpResult warm = solver.solve(p, &ws);
+      fast += solver.last_stats().warm_fast_path;
+      general += !solver.last_stats().warm_fast_path;
+      const QpResult cold = cold_solver.solve(p);
+      SCOPED_TRACE("seed " + std::to_string(seed) + " step " + std::to_string(step));
+      ASSERT_EQ(cold.status, warm.status);
+      if (!cold.ok()) break;
+      expect_kkt(p, warm);
+      EXPECT_LE((warm.x - cold.x).lpNorm<Eigen::Infinity>(), kTol);
+      EXPECT_LE((warm.lambda_in - cold.lambda_in).lpNorm<Eigen::Infinity>(), kTol);
+      EXPECT_LE((warm.lambda_eq - cold.lambda_eq).lpNorm<Eigen::Infinity>(), kTol);
+      EXPECT_LE((warm.lambda_x - cold.lambda_x).lpNorm<Eigen::Infinity>(), kTol);
+      ws.assign(warm);
+    }
+  }
+  EXPECT_GT(general, 0);  // some changes alter the active set: the general path runs
+  if (GetParam()) {
+    EXPECT_GT(fast, 0);
+  } else {
+    EXPECT_EQ(fast, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(FastPath, WarmStart, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "fast_path" : "general"; });
 
 TEST(GoldfarbIdnani, WarmStartFromWrongOrStaleSetStillSolves) {
   GoldfarbIdnaniQp solver;
@@ -255,6 +306,7 @@ TEST(GoldfarbIdnani, WarmStartFromWrongOrStaleSetStillSolves) {
   const QpResult r2 = solver.solve(p, &exact);
   expect_kkt(p, r2);
   EXPECT_EQ(r2.iterations, 0);
+  EXPECT_TRUE(solver.last_stats().warm_fast_path);
 }
 
 TEST(GoldfarbIdnani, InfeasibleProblemsAreReported) {
