@@ -45,7 +45,7 @@ DartRobot load_dart(const std::string& robot, const mb::Model& model) {
   d.skel->setGravity(model.gravity);
   if (model.base == mb::BaseType::kPlanar) {
     auto* j = d.skel->getRootBodyNode()->changeParentJointType<dart::dynamics::PlanarJoint>();
-    j->setXZPlane();
+    j->setArbitraryPlane(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ());  // turns about x × z = −y
   }
   const int nv = model.nv;
   d.P = Eigen::MatrixXd::Zero(nv, nv);
@@ -123,8 +123,8 @@ void cross_check(const std::string& robot, mb::BaseType base) {
     const Eigen::VectorXd gd = d.P * d.skel->getGravityForces();
     EXPECT_LT(rel(mb::gravity<double>(model, data, q), gd), 1e-8) << robot << " seed " << seed;
   }
-  RecordProperty("worst_rel_M", std::to_string(worst_M));
-  RecordProperty("worst_rel_h", std::to_string(worst_h));
+  ::testing::Test::RecordProperty("worst_rel_M", std::to_string(worst_M));
+  ::testing::Test::RecordProperty("worst_rel_h", std::to_string(worst_h));
   std::printf("%s vs DART over 20 random states: max rel. error M %.2e, h %.2e\n", robot.c_str(), worst_M, worst_h);
 }
 

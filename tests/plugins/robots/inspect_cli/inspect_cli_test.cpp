@@ -18,12 +18,12 @@ using nlohmann::json;
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code;
   std::string out;  // stdout and stderr
 };
 
-Run run(const std::string& args) {
+CliRun run(const std::string& args) {
   const std::string cmd = std::string(ROMOPT_CLI) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
@@ -41,7 +41,7 @@ std::string write_state(const std::string& name, const json& j) {
 }
 
 TEST(InspectCli, RobotJsonSummary) {
-  const Run r = run("inspect robot cassie --json");
+  const CliRun r = run("inspect robot cassie --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["nq"], 19);
@@ -53,10 +53,10 @@ TEST(InspectCli, RobotJsonSummary) {
   EXPECT_DOUBLE_EQ(j["joints"][3]["lower"].get<double>(), -2.862);
   EXPECT_EQ(j["loop_closures"].size(), 2u);
   EXPECT_EQ(j["feet"][0]["points"].size(), 2u);
-  const Run m = run("inspect robot cassie --json --options '{\"torque_limits\":\"motor\"}'");
+  const CliRun m = run("inspect robot cassie --json --options '{\"torque_limits\":\"motor\"}'");
   ASSERT_EQ(m.code, 0) << m.out;
   EXPECT_NEAR(json::parse(m.out)["actuators"][0]["torque_limit"].get<double>(), 112.5, 1e-12);
-  const Run t = run("inspect robot five_link");
+  const CliRun t = run("inspect robot five_link");
   ASSERT_EQ(t.code, 0) << t.out;
   EXPECT_NE(t.out.find("nq 7"), std::string::npos) << t.out;
 }
@@ -67,7 +67,7 @@ TEST(InspectCli, DynamicsMatchesTheLibrary) {
   const Eigen::VectorXd q = robot->standing_pose();
   Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(18, -1, 1);
   json st{{"q", std::vector<double>(q.data(), q.data() + q.size())}, {"v", std::vector<double>(v.data(), v.data() + v.size())}};
-  const Run r = run("inspect dynamics --robot cassie --json --state " + write_state("ok.json", st));
+  const CliRun r = run("inspect dynamics --robot cassie --json --state " + write_state("ok.json", st));
   ASSERT_EQ(r.code, 0) << r.out;
   const json j = json::parse(r.out);
   mb::Data<double> d(m);
@@ -90,7 +90,7 @@ TEST(InspectCli, DynamicsMatchesTheLibrary) {
   EXPECT_FALSE(j.contains("vdot"));
   // with u: vdot = M⁻¹ (B u − h)
   st["u"] = std::vector<double>(10, 1.0);
-  const Run ru = run("inspect dynamics --robot cassie --json --state " + write_state("u.json", st));
+  const CliRun ru = run("inspect dynamics --robot cassie --json --state " + write_state("u.json", st));
   ASSERT_EQ(ru.code, 0) << ru.out;
   const json ju = json::parse(ru.out);
   const Eigen::VectorXd vdot = M.llt().solve(robot->B() * Eigen::VectorXd::Ones(10) - h);
@@ -113,7 +113,7 @@ TEST(InspectCli, BadStateFilesNameTheField) {
       {{{"q", q7}, {"v", v7}, {"qdot", v7}}, "/qdot: unknown field"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
-    const Run r = run("inspect dynamics --robot five_link --state " + write_state("bad" + std::to_string(i) + ".json", cases[i].state));
+    const CliRun r = run("inspect dynamics --robot five_link --state " + write_state("bad" + std::to_string(i) + ".json", cases[i].state));
     EXPECT_EQ(r.code, 2) << r.out;
     EXPECT_NE(r.out.find(cases[i].needle), std::string::npos) << "case " << i << ": " << r.out;
   }
@@ -121,7 +121,7 @@ TEST(InspectCli, BadStateFilesNameTheField) {
   std::vector<double> q(19, 0.0);
   q[2] = 1.0;
   q[6] = 2.0;
-  Run r = run("inspect dynamics --robot cassie --state " + write_state("quat.json", {{"q", q}, {"v", std::vector<double>(18, 0.0)}}));
+  CliRun r = run("inspect dynamics --robot cassie --state " + write_state("quat.json", {{"q", q}, {"v", std::vector<double>(18, 0.0)}}));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("quaternion"), std::string::npos) << r.out;
   r = run("inspect dynamics --robot cassie --state /nonexistent/state.json");
