@@ -5,7 +5,8 @@
 namespace romopt::multibody {
 
 template <class S>
-ConstraintData<S>::ConstraintData(const Model& model, const ConstraintSet& set) {
+ConstraintData<S>::ConstraintData(const Model& model, const ConstraintSet& set)
+    : ldlt(set.dim()) {
   m = set.dim();
   const int nv = model.nv;
   phi = VectorX<S>::Zero(m);
@@ -15,7 +16,6 @@ ConstraintData<S>::ConstraintData(const Model& model, const ConstraintSet& set) 
   ddq = VectorX<S>::Zero(nv);
   MinvJt = MatrixX<S>::Zero(nv, m);
   A = MatrixX<S>::Zero(m, m);
-  ldlt = Eigen::LDLT<MatrixX<S>>(m);
   rhs = VectorX<S>::Zero(m);
   tmp = VectorX<S>::Zero(m);
   Jp = Matrix3X<S>::Zero(3, nv);

@@ -4,7 +4,7 @@
 namespace romopt::multibody {
 
 template <class S>
-Data<S>::Data(const Model& model) {
+Data<S>::Data(const Model& model) : llt(model.nv) {
   const int nb = model.nbodies(), nv = model.nv;
   oR.assign(nb, Matrix3<S>::Identity());
   op.assign(nb, Vector3<S>::Zero());
@@ -15,7 +15,6 @@ Data<S>::Data(const Model& model) {
   tau = VectorX<S>::Zero(nv);
   nle = VectorX<S>::Zero(nv);
   ddq = VectorX<S>::Zero(nv);
-  llt = Eigen::LLT<MatrixX<S>>(nv);
   mc.assign(nb, S(0));
   hc.assign(nb, Vector3<S>::Zero());
   Ic.assign(nb, Matrix3<S>::Zero());
