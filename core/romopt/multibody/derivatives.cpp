@@ -27,8 +27,9 @@ AD seeded(double value, int dir, int d0) {
 
 struct DerivativeWorkspace::Impl {
   explicit Impl(const Model& m)
-      : data(m), q(m.nq), v(m.nv), a(m.nv), Jp(3, m.nv), Jq(3, m.nv), Jtl(m.nv) {}
+      : data(m), ddata(m), q(m.nq), v(m.nv), a(m.nv), Jp(3, m.nv), Jq(3, m.nv), Jtl(m.nv) {}
   Data<AD> data;
+  Data<double> ddata;
   VectorX<AD> q, v, a;
   Matrix3X<AD> Jp, Jq;
   VectorX<AD> phi, vel, acc, Jtl;
@@ -122,12 +123,108 @@ void pointLike(const Model& model, DerivativeWorkspace& ws, const Eigen::VectorX
   }
 }
 
+
+/// Analytical derivatives of a point fixed in `frame` after forwardKinematics(q, v, a) in
+/// double: position (Dp = J), velocity (Dvq, Dvv = J), acceleration J a + J̇ v (Daq, Dav).
+/// Perturbing joint column s of an ancestor body k (parent p): dp = s_lin + s_ang × p,
+/// dV = s × (V − V_p), dA = s × (A − A_p) − (s × V_p) × (V − V_p) (q); dV = s,
+/// dA = s × V + (V_p + V_k) × s (v).
+void pointKinematicsDerivatives(const Model& model, const Data<double>& d, int frame,
+                                const Eigen::Vector3d& point, Eigen::Ref<Eigen::Matrix3Xd> Dp,
+                                Eigen::Ref<Eigen::Matrix3Xd> Dvq, Eigen::Ref<Eigen::Matrix3Xd> Dvv,
+                                Eigen::Ref<Eigen::Matrix3Xd> Daq,
+                                Eigen::Ref<Eigen::Matrix3Xd> Dav) {
+  using internal::crossMotion;
+  using V3 = Eigen::Vector3d;
+  using V6 = Vector6<double>;
+  Dp.setZero();
+  Dvq.setZero();
+  Dvv.setZero();
+  Daq.setZero();
+  Dav.setZero();
+  const int b = model.frames[frame].body;
+  if (b < 0) return;
+  const V3 p = pointPosition<double>(model, d, frame, point);
+  const V6& V = d.ov[b];
+  const V6& A = d.oa[b];
+  const V3 w = V.tail<3>(), al = A.tail<3>();
+  const V3 vp = V.head<3>() + w.cross(p);
+  for (int k = b; k >= 0; k = model.bodies[k].parent) {
+    const Body& bk = model.bodies[k];
+    const int pk = bk.parent;
+    const V6 Vp = pk >= 0 ? d.ov[pk] : V6::Zero();
+    const V6 Ap = pk >= 0 ? d.oa[pk] : V6::Zero();
+    const V6 Vrel = V - Vp, Arel = A - Ap;
+    const V6 Vpk = Vp + d.ov[k];
+    for (int c = bk.idx_v; c < bk.idx_v + bk.nv; ++c) {
+      const V6 s = d.J.col(c);
+      const V3 sl = s.head<3>(), sa = s.tail<3>();
+      const V3 dp = sl + sa.cross(p);
+      Dp.col(c) = dp;
+      Dvv.col(c) = dp;
+      // q
+      const V6 dV = crossMotion<double>(s, Vrel);
+      const V6 dA = crossMotion<double>(s, Arel) - crossMotion<double>(crossMotion<double>(s, Vp), Vrel);
+      const V3 dvp = dV.head<3>() + dV.tail<3>().cross(p) + w.cross(dp);
+      Dvq.col(c) = dvp;
+      Daq.col(c) = dA.head<3>() + dA.tail<3>().cross(p) + al.cross(dp) +
+                   dV.tail<3>().cross(vp) + w.cross(dvp);
+      // v
+      const V6 dAv = crossMotion<double>(s, V) + crossMotion<double>(Vpk, s);
+      Dav.col(c) = dAv.head<3>() + dAv.tail<3>().cross(p) + sa.cross(vp) + w.cross(dp);
+    }
+  }
+}
+
+/// G += ∂(J_pᵀ f)/∂q for a constant world force f at a point fixed in `frame` (nv × nv).
+void addJtForceDerivative(const Model& model, const Data<double>& d, int frame,
+                          const Eigen::Vector3d& point, const Eigen::Vector3d& f,
+                          Eigen::MatrixXd& G) {
+  using V3 = Eigen::Vector3d;
+  using V6 = Vector6<double>;
+  const int b = model.frames[frame].body;
+  if (b < 0) return;
+  const V3 p = pointPosition<double>(model, d, frame, point);
+  V6 F;
+  F << f, p.cross(f);
+  // columns j (perturbation) and rows c, both on the ancestor chain of b
+  for (int kj = b; kj >= 0; kj = model.bodies[kj].parent) {
+    const Body& bj = model.bodies[kj];
+    for (int j = bj.idx_v; j < bj.idx_v + bj.nv; ++j) {
+      const V6 s = d.J.col(j);
+      const V3 dp = s.head<3>() + s.tail<3>().cross(p);
+      V6 dF;
+      dF << V3::Zero(), dp.cross(f);
+      const V6 dFsub = dF - internal::crossForce<double>(s, F);
+      bool below = true;  // rows of bodies between kj and b (kc ⪰ kj)
+      for (int kc = b; kc >= 0; kc = model.bodies[kc].parent) {
+        const Body& bc = model.bodies[kc];
+        for (int c = bc.idx_v; c < bc.idx_v + bc.nv; ++c)
+          G(c, j) += d.J.col(c).dot(below ? dFsub : dF);
+        if (kc == kj) below = false;
+      }
+    }
+  }
+}
 }  // namespace
 
 void pointDerivatives(const Model& model, DerivativeWorkspace& ws, int frame,
                       const Eigen::Vector3d& point, const Eigen::VectorXd& q,
                       const Eigen::VectorXd& v, const Eigen::VectorXd& a, PointDerivatives& out) {
-  pointLike(model, ws, q, v, a, out, frame, &point);
+  (void)ws;
+  Data<double>& d = ws.impl().ddata;
+  forwardKinematics<double>(model, d, q, v, a);
+  const int nv = model.nv;
+  out.dp_dq.resize(3, nv);
+  out.dpdot_dq.resize(3, nv);
+  out.dpdot_dv.resize(3, nv);
+  out.dpddot_dq.resize(3, nv);
+  out.dpddot_dv.resize(3, nv);
+  out.p = pointPosition<double>(model, d, frame, point);
+  out.pdot = pointVelocity<double>(model, d, frame, point);
+  out.pddot = pointAcceleration<double>(model, d, frame, point);
+  pointKinematicsDerivatives(model, d, frame, point, out.dp_dq, out.dpdot_dq, out.dpdot_dv,
+                             out.dpddot_dq, out.dpddot_dv);
 }
 
 void comDerivatives(const Model& model, DerivativeWorkspace& ws, const Eigen::VectorXd& q,
@@ -139,44 +236,82 @@ void constraintDerivatives(const Model& model, DerivativeWorkspace& ws, const Co
                            const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                            const Eigen::VectorXd& a, const Eigen::VectorXd& lambda,
                            ConstraintDerivatives& out) {
+  // Analytical: point derivatives (pointKinematicsDerivatives), the distance rows by the chain
+  // rule, ∂(Jᵀλ)/∂q by addJtForceDerivative.
   auto& w = ws.impl();
+  Data<double>& d = w.ddata;
   const int nv = model.nv, m = set.dim();
-  if (w.phi.size() != m) {
-    w.phi.resize(m);
-    w.vel.resize(m);
-    w.acc.resize(m);
-    w.J.resize(m, nv);
-  }
+  forwardKinematics<double>(model, d, q, v, a);
   out.phi.resize(m);
   out.Jv.resize(m);
   out.acc.resize(m);
   out.J.resize(m, nv);
-  out.dJv_dq.setZero(m, nv);
-  out.dacc_dq.setZero(m, nv);
-  out.dacc_dv.setZero(m, nv);
+  out.dJv_dq.resize(m, nv);
+  out.dacc_dq.resize(m, nv);
+  out.dacc_dv.resize(m, nv);
   out.dJtlambda_dq.setZero(nv, nv);
-  Eigen::MatrixXd scratch_m(m, nv), scratch_n(nv, nv), scratch_J(m, nv);
-  const VectorX<AD> lam = lambda.cast<AD>();
-  for (int d0 = 0; d0 < 2 * nv; d0 += kChunk) {
-    w.seed(model, q, v, a, d0);
-    forwardKinematics<AD>(model, w.data, w.q, w.v, w.a);
-    const bool has_q = d0 < nv;
-    internal::constraintRows<AD>(model, w.data, set, &w.phi, has_q ? &w.J : nullptr, &w.vel,
-                                 &w.acc, w.Jp, w.Jq);
-    if (d0 == 0) {
-      for (int r = 0; r < m; ++r) {
-        out.phi(r) = w.phi(r).value();
-        out.Jv(r) = w.vel(r).value();
-        out.acc(r) = w.acc(r).value();
-        for (int c = 0; c < nv; ++c) out.J(r, c) = w.J(r, c).value();
-      }
+  Eigen::Matrix3Xd P[2], Vq[2], Vv[2], Aq[2], Av[2];
+  for (int i = 0; i < 2; ++i) {
+    P[i].resize(3, nv);
+    Vq[i].resize(3, nv);
+    Vv[i].resize(3, nv);
+    Aq[i].resize(3, nv);
+    Av[i].resize(3, nv);
+  }
+  int row = 0;
+  for (const PointContact& c : set.contacts) {
+    pointKinematicsDerivatives(model, d, c.frame, c.point, P[0], Vq[0], Vv[0], Aq[0], Av[0]);
+    const Eigen::Vector3d p = pointPosition<double>(model, d, c.frame, c.point);
+    const Eigen::Vector3d vp = pointVelocity<double>(model, d, c.frame, c.point);
+    const Eigen::Vector3d ap = pointAcceleration<double>(model, d, c.frame, c.point);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      if (!c.axes[k]) continue;
+      out.phi(row) = p(k) - c.anchor(k);
+      out.Jv(row) = vp(k);
+      out.acc(row) = ap(k);
+      out.J.row(row) = P[0].row(k);
+      out.dJv_dq.row(row) = Vq[0].row(k);
+      out.dacc_dq.row(row) = Aq[0].row(k);
+      out.dacc_dv.row(row) = Av[0].row(k);
+      f(k) = lambda(row);
+      ++row;
     }
-    extract(w.vel, d0, nv, out.dJv_dq, scratch_m);
-    extract(w.acc, d0, nv, out.dacc_dq, out.dacc_dv);
-    if (has_q && m > 0) {
-      w.Jtl.noalias() = w.J.transpose() * lam;
-      extract(w.Jtl, d0, nv, out.dJtlambda_dq, scratch_n);
-    }
+    addJtForceDerivative(model, d, c.frame, c.point, f, out.dJtlambda_dq);
+  }
+  for (const DistanceConstraint& dc : set.distances) {
+    pointKinematicsDerivatives(model, d, dc.frame_a, dc.point_a, P[0], Vq[0], Vv[0], Aq[0], Av[0]);
+    pointKinematicsDerivatives(model, d, dc.frame_b, dc.point_b, P[1], Vq[1], Vv[1], Aq[1], Av[1]);
+    const Eigen::Vector3d r = pointPosition<double>(model, d, dc.frame_a, dc.point_a) -
+                              pointPosition<double>(model, d, dc.frame_b, dc.point_b);
+    const Eigen::Vector3d rd = pointVelocity<double>(model, d, dc.frame_a, dc.point_a) -
+                               pointVelocity<double>(model, d, dc.frame_b, dc.point_b);
+    const Eigen::Vector3d rdd = pointAcceleration<double>(model, d, dc.frame_a, dc.point_a) -
+                                pointAcceleration<double>(model, d, dc.frame_b, dc.point_b);
+    const double n = r.norm();
+    const Eigen::Vector3d e = r / n;
+    const double erd = e.dot(rd), kin = rd.squaredNorm() - erd * erd;
+    out.phi(row) = n - dc.distance;
+    out.Jv(row) = erd;
+    out.acc(row) = e.dot(rdd) + kin / n;
+    const Eigen::Matrix3Xd Dr = P[0] - P[1], Drd = Vq[0] - Vq[1], Drdd = Aq[0] - Aq[1];
+    const Eigen::Matrix3Xd Drd_v = Vv[0] - Vv[1], Drdd_v = Av[0] - Av[1];
+    const Eigen::Matrix3d Pe = (Eigen::Matrix3d::Identity() - e * e.transpose()) / n;
+    const Eigen::Matrix3Xd De = Pe * Dr;
+    out.J.row(row) = e.transpose() * Dr;
+    const Eigen::RowVectorXd dvel = rd.transpose() * De + e.transpose() * Drd;
+    out.dJv_dq.row(row) = dvel;
+    out.dacc_dq.row(row) = rdd.transpose() * De + e.transpose() * Drdd +
+                           (2.0 * rd.transpose() * Drd - 2.0 * erd * dvel) / n -
+                           (kin / (n * n)) * (e.transpose() * Dr);
+    const Eigen::RowVectorXd dvel_v = e.transpose() * Drd_v;
+    out.dacc_dv.row(row) =
+        e.transpose() * Drdd_v + (2.0 * rd.transpose() * Drd_v - 2.0 * erd * dvel_v) / n;
+    const double l = lambda(row);
+    addJtForceDerivative(model, d, dc.frame_a, dc.point_a, l * e, out.dJtlambda_dq);
+    addJtForceDerivative(model, d, dc.frame_b, dc.point_b, -l * e, out.dJtlambda_dq);
+    out.dJtlambda_dq.noalias() += l * Dr.transpose() * De;
+    ++row;
   }
 }
 
