@@ -9,7 +9,8 @@
 //
 // Ticks: the data drift slowly (ÿ_des and the right-hand sides follow sines; in the "H varies"
 // cases M, J_t and the rows drift too), as in closed-loop control. Warm cases start from the
-// previous tick's active set. Counters: median_us and p99_us of the per-solve time,
+// previous tick's active set. Counters: median_us and p99_us of the per-solve wall time,
+// cpu_median_us of the per-solve thread CPU time,
 // iters (mean active-set changes), active (mean active-set size).
 #include <benchmark/benchmark.h>
 
@@ -19,6 +20,8 @@
 #include <cmath>
 #include <random>
 #include <vector>
+
+#include <time.h>
 
 #include "romopt/optim/qp_goldfarb_idnani.h"
 #include "romopt/plugin/registry.h"
@@ -115,16 +118,26 @@ OscSequence make_sequence(bool h_varies, unsigned seed = 7) {
   return seq;
 }
 
+// Thread CPU time in µs: unlike wall time, not inflated when other processes preempt this one
+// (the development machine is shared).
+double thread_cpu_us() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
 const OscSequence& sequence(bool h_varies) {
   static const OscSequence fixed = make_sequence(false);
   static const OscSequence varying = make_sequence(true);
   return h_varies ? varying : fixed;
 }
 
-void report(benchmark::State& state, std::vector<double>& us, double iters, double active,
-            long solves, long failures) {
+void report(benchmark::State& state, std::vector<double>& us, std::vector<double>& cpu,
+            double iters, double active, long solves, long failures) {
   std::sort(us.begin(), us.end());
+  std::sort(cpu.begin(), cpu.end());
   if (us.empty()) return;
+  state.counters["cpu_median_us"] = cpu[cpu.size() / 2];
   state.counters["median_us"] = us[us.size() / 2];
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
   state.counters["iters"] = iters / solves;
@@ -142,16 +155,19 @@ void BM_OscQp(benchmark::State& state) {
   QpWarmStart ws;
   solver.solve_into(seq.ticks[0], nullptr, r);
   ws.assign(r);
-  std::vector<double> us;
+  std::vector<double> us, cpu;
   us.reserve(1 << 20);
+  cpu.reserve(1 << 20);
   double iters = 0, active = 0;
   long solves = 0, failures = 0;
   size_t t = 1;
   for (auto _ : state) {
     const QpProblem& p = seq.ticks[t];
+    const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     solver.solve_into(p, warm ? &ws : nullptr, r);
     const auto t1 = std::chrono::steady_clock::now();
+    cpu.push_back(thread_cpu_us() - c0);
     benchmark::DoNotOptimize(r.x.data());
     if (warm) ws.assign(r);
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
@@ -169,7 +185,7 @@ void BM_OscQp(benchmark::State& state) {
       state.ResumeTiming();
     }
   }
-  report(state, us, iters, active, solves, failures);
+  report(state, us, cpu, iters, active, solves, failures);
 }
 BENCHMARK(BM_OscQp)
     ->ArgNames({"warm", "H_varies"})
@@ -190,14 +206,16 @@ void BM_OscQpPlugin(benchmark::State& state, const char* name) {
   }
   const OscSequence& seq = sequence(true);
   QpResult r;
-  std::vector<double> us;
+  std::vector<double> us, cpu;
   double iters = 0, active = 0;
   long solves = 0, failures = 0;
   size_t t = 0;
   for (auto _ : state) {
+    const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     solver->solve_into(seq.ticks[t], nullptr, r);
     const auto t1 = std::chrono::steady_clock::now();
+    cpu.push_back(thread_cpu_us() - c0);
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     iters += r.iterations;
     active += r.active_set.size();
@@ -205,7 +223,7 @@ void BM_OscQpPlugin(benchmark::State& state, const char* name) {
     ++solves;
     t = (t + 1) % seq.ticks.size();
   }
-  report(state, us, iters, active, solves, failures);
+  report(state, us, cpu, iters, active, solves, failures);
 }
 BENCHMARK_CAPTURE(BM_OscQpPlugin, active_set_qp, "active_set_qp")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_OscQpPlugin, ipopt, "ipopt")

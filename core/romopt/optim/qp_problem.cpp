@@ -29,7 +29,9 @@ std::string size_msg(const char* what, Eigen::Index got, const char* dim, Eigen:
 template <class M>
 std::string bad_entry(const char* name, const M& m, bool allow_inf, bool is_vector) {
   // Fast vectorized path (this runs on every solve); the loop below only locates the entry.
-  if (allow_inf ? !m.hasNaN() : m.allFinite()) return {};
+  // A finite sum proves every entry finite (inf − inf and NaN propagate); an overflowing sum of
+  // finite entries just falls through to the exact loop.
+  if (allow_inf ? !m.hasNaN() : std::isfinite(m.sum())) return {};
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i) {
       const double v = m(i, j);
