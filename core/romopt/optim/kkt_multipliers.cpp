@@ -31,12 +31,28 @@ double wrong_sign(State s, double lambda) {
   return 0.0;
 }
 
-/// min ‖M y − b‖ (min-norm when rank deficient) with M given as triplets (rows × cols).
-bool sparse_lsq(int rows, int cols, const std::vector<SuiteSparse_long>& ti,
-                const std::vector<SuiteSparse_long>& tj, const std::vector<double>& tx,
-                const Eigen::VectorXd& b, Eigen::VectorXd& y, std::string& message) {
+/// min ‖M y − b‖² + ε‖y‖² with M given as triplets (rows × cols) and √ε = 1e-9 · max|M|: the
+/// regularization makes the problem full rank, so a rank-deficient M (linearly dependent
+/// active constraints) gets the minimum-norm multipliers; for full-rank M the bias is
+/// O(1e-18 / σ_min²). Solved by SuiteSparseQR on the stacked matrix [M; √ε I].
+bool sparse_lsq(int rows, int cols, const std::vector<SuiteSparse_long>& ti_in,
+                const std::vector<SuiteSparse_long>& tj_in, const std::vector<double>& tx_in,
+                const Eigen::VectorXd& b_in, Eigen::VectorXd& y, std::string& message) {
   y = Eigen::VectorXd::Zero(cols);
-  if (rows == 0 || cols == 0 || tx.empty()) return true;
+  if (rows == 0 || cols == 0 || tx_in.empty()) return true;
+  double mmax = 0;
+  for (double v : tx_in) mmax = std::max(mmax, std::abs(v));
+  const double reg = 1e-9 * mmax;
+  std::vector<SuiteSparse_long> ti = ti_in, tj = tj_in;
+  std::vector<double> tx = tx_in;
+  for (int j = 0; j < cols; ++j) {
+    ti.push_back(rows + j);
+    tj.push_back(j);
+    tx.push_back(reg);
+  }
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(rows + cols);
+  b.head(rows) = b_in;
+  rows += cols;
   cholmod_common cc;
   cholmod_l_start(&cc);
   cc.print = 0;

@@ -8,7 +8,8 @@
 // side, free for equalities. Method: rows/bounds within `active_tol` of a side are active;
 // bound multipliers are eliminated (λ_x,j = −(∇f + Jᵀλ_g)_j on active bounds); the remaining
 // sparse linear least-squares problem min ‖(∇f + J_Aᵀ λ_A)_free‖ over the free variables is
-// solved with SuiteSparseQR (minimum-norm solution when rank deficient); an active row or bound
+// solved with SuiteSparseQR, with a tiny Tikhonov term (1e-9 relative) so that linearly
+// dependent active rows get the minimum-norm multipliers; an active row or bound
 // whose multiplier has the wrong sign is dropped from the active set and the problem re-solved
 // (at most max_drops times).
 #include <Eigen/Core>

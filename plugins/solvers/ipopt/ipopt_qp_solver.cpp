@@ -87,9 +87,10 @@ QpBound side(double v, double lo, double hi, double lambda) {
 }  // namespace
 
 IpoptQpSolver::IpoptQpSolver(nlohmann::json options) : options_(std::move(options)) {
-  // Tight defaults: the QP cross-check compares to 1e-8.
+  // Tight defaults (the QP cross-check compares to 1e-8) and no bound relaxation.
   for (auto [k, v] : {std::pair<const char*, double>{"tol", 1e-12}, {"constr_viol_tol", 1e-12},
-                      {"dual_inf_tol", 1e-12}, {"compl_inf_tol", 1e-12}})
+                      {"dual_inf_tol", 1e-12}, {"compl_inf_tol", 1e-12},
+                      {"bound_relax_factor", 0.0}})
     if (!options_.contains(k)) options_[k] = v;
   for (auto k : {"hessian_constant", "jac_c_constant", "jac_d_constant"})
     if (!options_.contains(k)) options_[k] = "yes";

@@ -1,0 +1,5 @@
+romopt_add_test(NAME test_ipopt_plugin SOURCES ipopt_plugin_test.cpp
+  LIBS romopt_nlp_test_problems LABELS optim nlp ipopt)
+if(TARGET romopt_plugin_ipopt)
+  add_dependencies(test_ipopt_plugin romopt_plugin_ipopt)
+endif()

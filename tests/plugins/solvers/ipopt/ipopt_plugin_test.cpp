@@ -1,0 +1,164 @@
+// ipopt plugin specifics: option pass-through and validation against Ipopt's registered options,
+// time limit, fixed-variable multipliers, and the qp_solver factory.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nlp_test_problems.h"
+#include "romopt/optim/nlp_solver.h"
+#include "romopt/optim/qp_solver.h"
+#include "romopt/plugin/registry.h"
+
+namespace romopt::optim::testing {
+namespace {
+
+plugin::Registry& reg() {
+  static plugin::Registry* r = [] {
+    auto* x = new plugin::Registry();
+    x->load_file(std::string(ROMOPT_BUILD_PLUGIN_DIR) + "/romopt_nlp_solver_ipopt.so");
+    return x;
+  }();
+  return *r;
+}
+
+std::string error_of(const nlohmann::json& options) {
+  try {
+    reg().create<NlpSolver>("ipopt", options, "exp.json:/solver");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(IpoptOptions, UnknownKeyIsAnErrorNamingKeyAndSolver) {
+  const std::string e = error_of({{"tol", 1e-9}, {"max_itre", 10}});
+  EXPECT_NE(e.find("max_itre"), std::string::npos) << e;
+  EXPECT_NE(e.find("ipopt"), std::string::npos) << e;
+  EXPECT_NE(e.find("exp.json:/solver/options/max_itre"), std::string::npos) << e;
+}
+
+TEST(IpoptOptions, TypesAndRangesAreChecked) {
+  EXPECT_NE(error_of({{"max_iter", "many"}}).find("max_iter"), std::string::npos);
+  EXPECT_NE(error_of({{"max_iter", 2.5}}).find("integer"), std::string::npos);
+  EXPECT_NE(error_of({{"tol", "small"}}).find("number"), std::string::npos);
+  EXPECT_NE(error_of({{"tol", -1.0}}).find("range"), std::string::npos);
+  EXPECT_NE(error_of({{"mu_strategy", "sometimes"}}).find("allowed"), std::string::npos);
+  EXPECT_NE(error_of({{"time_limit", -1}}).find("time_limit"), std::string::npos);
+}
+
+TEST(IpoptOptions, ValidOptionsPassThrough) {
+  EXPECT_EQ(error_of({{"tol", 1e-9},
+                      {"max_iter", 100},
+                      {"mu_strategy", "adaptive"},
+                      {"print_level", 0},
+                      {"check_derivatives_for_naninf", true},
+                      {"time_limit", 10}}),
+            "");
+  // max_iter really reaches Ipopt.
+  auto s = reg().create<NlpSolver>("ipopt", {{"max_iter", 2}});
+  TestNlp nlp(problem("hs071"));
+  const NlpResult r = s->solve(nlp, NlpStart(problem("hs071").x0));
+  EXPECT_EQ(r.status, NlpStatus::kIterationLimit) << r.message;
+  EXPECT_EQ(r.iterations, 2);
+}
+
+TEST(IpoptOptions, DeclaredOptionsAreListed) {
+  const auto& d = reg().descriptor("nlp_solver", "ipopt");
+  EXPECT_TRUE(d.open_options);
+  bool has_time_limit = false;
+  for (const auto& o : d.options) has_time_limit |= o.name == "time_limit";
+  EXPECT_TRUE(has_time_limit);
+}
+
+/// A problem slow per iteration, to trigger the wall-clock limit.
+struct SlowHs071 : TestNlp {
+  using TestNlp::TestNlp;
+  bool on_iteration(const NlpIteration&) const override {
+    const auto t = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t < std::chrono::milliseconds(20)) {
+    }
+    return true;
+  }
+};
+
+TEST(IpoptSolver, WallClockTimeLimit) {
+  auto s = reg().create<NlpSolver>("ipopt", {{"time_limit", 0.05}});
+  SlowHs071 nlp(problem("hs071"));
+  const NlpResult r = s->solve(nlp, NlpStart(problem("hs071").x0));
+  EXPECT_EQ(r.status, NlpStatus::kTimeLimit) << r.message;
+  EXPECT_LT(r.wall_time, 1.0);
+}
+
+TEST(IpoptSolver, FixedVariableMultiplierIsRecovered) {
+  // HS071 with x1 fixed at 1 (its active bound): λ_x,1 must equal the free problem's −1.0879.
+  TestProblem p = problem("hs071");
+  p.x_ub[0] = 1.0;
+  TestNlp nlp(p);
+  auto s = reg().create<NlpSolver>("ipopt", {{"tol", 1e-12}});
+  const NlpResult r = s->solve(nlp, NlpStart(p.x0));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.x[1], p.x_star[1], 1e-6);
+  EXPECT_NEAR(r.lambda_x[0], p.lambda_x_star[0], 1e-6);
+  EXPECT_NEAR(r.lambda_g[0], p.lambda_g_star[0], 1e-6);
+}
+
+TEST(IpoptSolver, DetailsAndJson) {
+  auto s = reg().create<NlpSolver>("ipopt");
+  TestNlp nlp(problem("hs035"));
+  const NlpResult r = s->solve(nlp, NlpStart(problem("hs035").x0));
+  ASSERT_TRUE(r.ok());
+  const auto j = to_json(r);
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_EQ(j["details"]["native_status"], "Solve_Succeeded");
+  EXPECT_EQ(j["details"]["multipliers"], "solver");
+  EXPECT_EQ(j["lambda_g"].size(), 1u);
+}
+
+TEST(IpoptQp, SolvesEqualityInequalityBoundQp) {
+  // min ½(x1² + 2x2² + 3x3²) + x1 + x2 + x3, x1+x2+x3 = 1, x1 − x2 = 0 (the eq_qp problem), plus
+  // a non-binding inequality and bounds: same solution and multipliers.
+  QpProblem q(3, 2, 1);
+  q.H.diagonal() << 1, 2, 3;
+  q.g << 1, 1, 1;
+  q.A_eq << 1, 1, 1, 1, -1, 0;
+  q.b_eq << 1, 0;
+  q.C << 1, 0, -1;
+  q.l_in << -10;
+  q.u_in << 10;
+  q.lx = Eigen::VectorXd::Constant(3, -5);
+  q.ux = Eigen::VectorXd::Constant(3, 5);
+  auto s = reg().create<QpSolver>("ipopt");
+  const QpResult r = s->solve(q);
+  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
+  EXPECT_LE((r.x - Eigen::Vector3d(0.4, 0.4, 0.2)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE((r.lambda_eq - Eigen::Vector2d(-1.6, 0.2)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NEAR(r.lambda_in[0], 0.0, 1e-9);
+  EXPECT_NEAR(r.objective, 1.3, 1e-9);
+  // An active inequality: x3 ≥ 0.3 (as −x3 ≤ −0.3 through C) moves the solution.
+  q.C << 0, 0, 1;
+  q.l_in << 0.3;
+  q.u_in << kQpInfinity;
+  const QpResult r2 = s->solve(q);
+  ASSERT_EQ(r2.status, QpStatus::kSolved) << r2.message;
+  EXPECT_NEAR(r2.x[2], 0.3, 1e-9);
+  EXPECT_LT(r2.lambda_in[0], 0.0);  // lower side active
+  ASSERT_EQ(r2.active_set.in.size(), 1u);
+  EXPECT_EQ(r2.active_set.in[0], QpBound::kLower);
+  // Stationarity H x + g + A_eqᵀλ_eq + Cᵀλ_in + λ_x = 0.
+  const Eigen::VectorXd st = q.H * r2.x + q.g + q.A_eq.transpose() * r2.lambda_eq +
+                             q.C.transpose() * r2.lambda_in + r2.lambda_x;
+  EXPECT_LE(st.cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(IpoptQp, InfeasibleQp) {
+  QpProblem q(2, 0, 2);
+  q.H.setIdentity();
+  q.C << 1, 1, 1, 1;
+  q.l_in << 2, -kQpInfinity;
+  q.u_in << kQpInfinity, 1;
+  auto s = reg().create<QpSolver>("ipopt");
+  EXPECT_EQ(s->solve(q).status, QpStatus::kInfeasible);
+}
+
+}  // namespace
+}  // namespace romopt::optim::testing
