@@ -22,7 +22,8 @@ namespace romopt::optim {
 
 enum class QpStatus {
   kSolved,          ///< KKT point found to the solver's tolerance
-  kInfeasible,      ///< the constraints admit no point (or l > u somewhere)
+  kInfeasible,      ///< the constraints admit no point. Crossed sides (l > u somewhere) are
+                    ///< kInfeasible in active_set_qp; other solvers may say kInvalidProblem
   kIterationLimit,  ///< max_iterations reached; x is the last iterate (not necessarily feasible)
   kInvalidProblem,  ///< sizes disagree, NaN input, or H not positive definite for a solver that
                     ///< needs it; `message` says which

@@ -157,9 +157,22 @@ TEST_P(QpConformance, InfeasibleQpIsReported) {
   p.ux << kQpInfinity, kQpInfinity, 1.0;
   const QpResult r = solver_->solve(p);
   EXPECT_EQ(r.status, QpStatus::kInfeasible) << to_string(r.status) << ": " << r.message;
+  // Infeasible after a change of rows: a feasible random QP plus a contradicting copy of a row.
+  QpProblem c = random_qp({20, 5, 15, true, 9});
+  c.C.row(1) = c.C.row(0);
+  c.l_in[0] = std::isfinite(c.l_in[0]) ? c.l_in[0] : 0.0;
+  c.u_in[0] = kQpInfinity;
+  c.l_in[1] = -kQpInfinity;
+  c.u_in[1] = c.l_in[0] - 0.1;
+  const QpResult rc = solver_->solve(c);
+  EXPECT_EQ(rc.status, QpStatus::kInfeasible) << to_string(rc.status) << ": " << rc.message;
+  // Crossed bounds (lx > ux): infeasible, or refused as invalid (qp_solver.h allows both).
   QpProblem q = random_qp({20, 5, 15, true, 9});
   q.lx[3] = q.ux[3] + 1.0;
-  EXPECT_EQ(solver_->solve(q).status, QpStatus::kInfeasible);
+  const QpResult rq = solver_->solve(q);
+  EXPECT_TRUE(rq.status == QpStatus::kInfeasible || rq.status == QpStatus::kInvalidProblem)
+      << to_string(rq.status);
+  EXPECT_FALSE(rq.message.empty());
 }
 
 TEST_P(QpConformance, NanInputIsInvalidProblem) {
