@@ -1,0 +1,156 @@
+#pragma once
+// The standard bases, implemented in core so that plugins (plugins/bases/*), tests and other
+// areas share one implementation. The plugins `monomial`, `trigonometric`, `composite` and
+// `lip_dynamics` are thin wrappers around these classes. See docs/rom.md for the exact feature
+// families and their order.
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "romopt/rom/basis.h"
+
+namespace romopt::rom {
+
+namespace internal {
+/// Monomials u^e of n variables, given as a list of exponent vectors, with exact value, gradient
+/// and second-order term.
+class MonomialSet {
+ public:
+  MonomialSet() = default;
+  /// Every exponent vector of `nvars` variables with total degree ≤ order, degree ascending and,
+  /// within a degree, in descending lexicographic order of the exponent vector (for (a, b):
+  /// 1, a, b, a², ab, b², a³, ...). `keep`, if given, filters the vectors.
+  static std::vector<std::vector<int>> graded(int nvars, int order,
+                                              bool (*keep)(const std::vector<int>&) = nullptr);
+  MonomialSet(int nvars, std::vector<std::vector<int>> exponents);
+  int nvars() const { return nvars_; }
+  int size() const { return static_cast<int>(exponents_.size()); }
+  const std::vector<std::vector<int>>& exponents() const { return exponents_; }
+  void eval(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> phi) const;
+  /// size() × nvars().
+  void gradient(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::MatrixXd> g) const;
+  /// Entry k: u̇ᵀ ∇²m_k(u) u̇.
+  void second_order(const Eigen::Ref<const Eigen::VectorXd>& u,
+                    const Eigen::Ref<const Eigen::VectorXd>& udot, Eigen::Ref<Eigen::VectorXd> out) const;
+  /// "a^2*b" from variable names; "1" for the constant.
+  std::string name(int k, const std::vector<std::string>& var_names) const;
+
+ private:
+  void powers(const Eigen::Ref<const Eigen::VectorXd>& u, std::vector<double>& p) const;
+  int nvars_ = 0;
+  int max_exp_ = 0;
+  std::vector<std::vector<int>> exponents_;
+  std::vector<std::vector<std::pair<int, int>>> terms_;  // (variable, exponent>0) per monomial
+};
+}  // namespace internal
+
+/// Which inputs a basis uses: x[indices[k]] for k = 0..n-1 (all of x, in order, when empty).
+/// Throws InputError (naming `where`) for indices out of [0, input_size) or repeated.
+std::vector<int> checked_indices(int input_size, const std::vector<int>& indices, const std::string& where);
+
+/// All monomials of total degree ≤ order in the chosen variables v = x[indices], the constant
+/// included, in MonomialSet::graded order. Count: C(n + order, order).
+class MonomialBasis final : public Basis {
+ public:
+  /// `names`: a name per chosen variable for the feature names (default "x<index>").
+  MonomialBasis(int input_size, int order, std::vector<int> indices = {},
+                std::vector<std::string> names = {});
+  int input_size() const override { return input_size_; }
+  int size() const override { return set_.size(); }
+  void eval(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> phi) const override;
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
+  void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                    Eigen::Ref<Eigen::VectorXd> out) const override;
+  nlohmann::json description() const override;
+  int order() const { return order_; }
+  const std::vector<int>& indices() const { return indices_; }
+  const std::vector<std::vector<int>>& exponents() const { return set_.exponents(); }
+
+ private:
+  Eigen::VectorXd select(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  int input_size_, order_;
+  std::vector<int> indices_;
+  std::vector<std::string> names_;
+  internal::MonomialSet set_;
+};
+
+/// Trigonometric monomials of the chosen variables v = x[indices]:
+///   Π_k sin^{a_k}(v_k) cos^{b_k}(v_k),  Σ_k (a_k + b_k) ≤ order,
+/// with b_k ∈ {0, 1} when `independent` (the default: sin² + cos² = 1 makes higher powers of cos
+/// linearly dependent on the others, and these features span all trigonometric polynomials of
+/// degree ≤ order), any b_k ≥ 0 otherwise. The constant is included. Order: MonomialSet::graded
+/// over the variables (sin v_0, cos v_0, sin v_1, cos v_1, ...), filtered.
+class TrigonometricBasis final : public Basis {
+ public:
+  TrigonometricBasis(int input_size, int order, std::vector<int> indices = {}, bool independent = true,
+                     std::vector<std::string> names = {});
+  int input_size() const override { return input_size_; }
+  int size() const override { return set_.size(); }
+  void eval(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> phi) const override;
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
+  void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                    Eigen::Ref<Eigen::VectorXd> out) const override;
+  nlohmann::json description() const override;
+
+ private:
+  Eigen::VectorXd trig(const Eigen::Ref<const Eigen::VectorXd>& x) const;  // (s0, c0, s1, c1, ...)
+  int input_size_, order_;
+  bool independent_;
+  std::vector<int> indices_;
+  std::vector<std::string> names_;
+  internal::MonomialSet set_;
+};
+
+/// The features of the LIP dynamics, input z = (y, ẏ):
+///   3D (input size 6): [g·y1/y3, g·y2/y3];   2D (input size 4, y = (x, z)): [g·y1/y2].
+/// Singular where the height (y3, resp. y2) is 0.
+class LipDynamicsBasis final : public Basis {
+ public:
+  explicit LipDynamicsBasis(int dimension = 3, double gravity = 9.80665);
+  int input_size() const override { return 2 * dim_; }
+  int size() const override { return dim_ - 1; }
+  void eval(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> phi) const override;
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
+  void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                    Eigen::Ref<Eigen::VectorXd> out) const override;
+  nlohmann::json description() const override;
+  int dimension() const { return dim_; }
+  double gravity() const { return g_; }
+
+ private:
+  int dim_;
+  double g_;
+};
+
+/// The concatenation [φ_1; φ_2; ...] of bases with the same input size.
+class CompositeBasis final : public Basis {
+ public:
+  struct Part {
+    std::shared_ptr<const Basis> basis;
+    std::string plugin;                                   ///< for the description; may be ""
+    nlohmann::json options = nlohmann::json::object();    ///< for the description
+  };
+  /// Throws InputError if `parts` is empty or the input sizes differ.
+  explicit CompositeBasis(std::vector<Part> parts);
+  int input_size() const override { return input_size_; }
+  int size() const override { return size_; }
+  void eval(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> phi) const override;
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
+  void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                    Eigen::Ref<Eigen::VectorXd> out) const override;
+  /// {"type": "composite", "parts": [{"plugin", "options", "offset", "size", "description"}...],
+  ///  "features": [...]} where each part's features are prefixed "<type>:" (its description's
+  ///  "type", e.g. "lip_dynamics:g*y1/y3"), or "<type>#<part index>:" when that type occurs twice.
+  nlohmann::json description() const override;
+  const std::vector<Part>& parts() const { return parts_; }
+  /// First feature index of part i.
+  int offset(int i) const { return offsets_[i]; }
+
+ private:
+  std::vector<Part> parts_;
+  std::vector<int> offsets_;
+  int input_size_ = 0, size_ = 0;
+};
+
+}  // namespace romopt::rom
