@@ -9,7 +9,9 @@
 
 #include <Eigen/QR>
 #include <cmath>
+#include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include "romopt/common/error.h"
 #include "romopt/multibody/kinematics.h"
@@ -144,10 +146,25 @@ namespace {
 
 /// Residuals at q = q0 ⊕ δ, row by row in term order; soft rows scaled by √weight, hard rows by
 /// hard_scale.
+using Jet = ceres::Jet<double, 8>;  // the stride of CostFn below
+
 struct Residuals {
   const InverseKinematics* ik;
   Eigen::VectorXd q0;
   double hard_scale;
+  // Workspaces owned by solve(), made once (a Data<Jet> costs ~2 ms to allocate).
+  mb::Data<double>* data_d;
+  mb::Data<Jet>* data_j;
+
+  template <class T>
+  mb::Data<T>& workspace() const {
+    if constexpr (std::is_same_v<T, double>) {
+      return *data_d;
+    } else {
+      static_assert(std::is_same_v<T, Jet>, "Residuals is evaluated with double or Jet<double, 8>");
+      return *data_j;
+    }
+  }
 
   template <class T>
   bool operator()(T const* const* params, T* out) const {
@@ -156,7 +173,7 @@ struct Residuals {
     const mb::VectorX<T> q0T = q0.template cast<T>();
     const mb::VectorX<T> dT = delta;
     const mb::VectorX<T> q = mb::integrate<T>(model, q0T, dT, T(1));
-    mb::Data<T> data(model);
+    mb::Data<T>& data = workspace<T>();
     mb::forwardKinematics<T>(model, data, q);
     bool com_done = false;
     mb::Vector3<T> com;
@@ -222,8 +239,8 @@ struct Residuals {
 using CostFn = ceres::DynamicAutoDiffCostFunction<Residuals, 8>;
 
 std::unique_ptr<CostFn> make_cost(const InverseKinematics* ik, const Eigen::VectorXd& q0, double hard_scale,
-                                  int m) {
-  auto cost = std::make_unique<CostFn>(new Residuals{ik, q0, hard_scale});
+                                  int m, mb::Data<double>* dd, mb::Data<Jet>* dj) {
+  auto cost = std::make_unique<CostFn>(new Residuals{ik, q0, hard_scale, dd, dj});
   cost->AddParameterBlock(ik->model().nv);
   cost->SetNumResiduals(m);
   return cost;
@@ -262,13 +279,16 @@ IkResult InverseKinematics::solve(const Eigen::VectorXd& q_start) const {
     q0[iq] = std::min(std::max(q0[iq], lower_[iq]), upper_[iq]);
   }
 
+  mb::Data<double> work_d(model);
+  mb::Data<Jet> work_j(model);
+
   // ---- phase 1: bounded least squares (Ceres), constraints as heavy residuals
   {
     Eigen::VectorXd delta = Eigen::VectorXd::Zero(nv);
     ceres::Problem::Options popt;
     popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(popt);
-    auto cost = make_cost(this, q0, std::sqrt(options_.penalty_weight), m);
+    auto cost = make_cost(this, q0, std::sqrt(options_.penalty_weight), m, &work_d, &work_j);
     problem.AddResidualBlock(cost.release(), nullptr, delta.data());
     for (auto [iq, iv] : qv) {
       if (std::isfinite(lower_[iq])) problem.SetParameterLowerBound(delta.data(), iv, lower_[iq] - q0[iq]);
@@ -296,7 +316,7 @@ IkResult InverseKinematics::solve(const Eigen::VectorXd& q_start) const {
   const int mc = static_cast<int>(std::count(hard_row.begin(), hard_row.end(), true));
   const int ms = m - mc;
   auto evaluate = [&](const Eigen::VectorXd& qq, bool jac) {
-    auto cost = make_cost(this, qq, 1.0, m);
+    auto cost = make_cost(this, qq, 1.0, m, &work_d, &work_j);
     Eigen::VectorXd zero = Eigen::VectorXd::Zero(nv);
     const double* params[1] = {zero.data()};
     double* jacs[1] = {Jac.data()};

@@ -74,12 +74,20 @@ Eigen::VectorXd Robot::standing_pose() const {
 }
 
 Eigen::VectorXd Robot::standing_pose(double pelvis_height) const {
-  const auto& s = spec();
-  const auto& m = model();
+  const IkResult r = solve_standing_pose(*this, pelvis_height);
+  if (!r.success)
+    throw StudyError("standing pose of robot '" + spec().name + "' at pelvis height " + std::to_string(pelvis_height) +
+                     " m not found: " + r.message);
+  return r.q;
+}
+
+IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkOptions& options) {
+  const auto& s = robot.spec();
+  const auto& m = robot.model();
   if (!(pelvis_height > 0))
     throw InputError(s.spec_file + ":/standing/pelvis_height", "the pelvis height must be > 0");
-  InverseKinematics ik(*this);
-  Eigen::VectorXd q0 = s.standing.guess.empty() ? s.neutral_q() : pose(s.standing.guess);
+  InverseKinematics ik(robot, options);
+  Eigen::VectorXd q0 = s.standing.guess.empty() ? s.neutral_q() : robot.pose(s.standing.guess);
   const bool planar = s.base_type == BaseType::kPlanar;
   const bool floating = s.base_type == BaseType::kFloating;
   const int base = m.frameId(s.base_link, s.spec_file);
@@ -115,11 +123,7 @@ Eigen::VectorXd Robot::standing_pose(double pelvis_height) const {
   Eigen::VectorXd w = Eigen::VectorXd::Zero(m.nv);
   w.tail(m.nv - s.base_nv).setConstant(0.1);
   ik.add_posture(q0, w);
-  const IkResult r = ik.solve(q0);
-  if (!r.success)
-    throw StudyError("standing pose of robot '" + s.name + "' at pelvis height " + std::to_string(pelvis_height) +
-                     " m not found: " + r.message);
-  return r.q;
+  return ik.solve(q0);
 }
 
 mb::Model build_model(const RobotSpec& spec) {

@@ -16,6 +16,7 @@
 
 #include "romopt/multibody/constraints.h"
 #include "romopt/multibody/model.h"
+#include "romopt/robot/inverse_kinematics.h"
 #include "romopt/robot/robot_spec.h"
 
 namespace romopt::robot {
@@ -61,6 +62,9 @@ class Robot {
  private:
   mutable std::shared_ptr<const Eigen::VectorXd> standing_cache_;
 };
+
+/// The IK behind Robot::standing_pose, with its diagnostics (does not throw when it fails).
+IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkOptions& options = {});
 
 /// Builds the multibody model a spec describes (base type, armature, damping).
 multibody::Model build_model(const RobotSpec& spec);
