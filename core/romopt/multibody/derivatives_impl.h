@@ -35,14 +35,20 @@ void rneaDerivatives(const Model& model, Data<S>& data, VecIn<S> q, VecIn<S> v, 
     data.hm[i] = applyInertia<S>(m, h, I, vi);
     data.f[i] = applyInertia<S>(m, h, I, Vector6<S>(data.oa[i] - g6)) +
                 crossForce<S>(vi, data.hm[i]);
-    // inertia variation B x = v ×* (Y x) − Y (v × x), column by column
+    // inertia variation B x = v ×* (Y x) − Y (v × x) in closed form (symmetric):
+    // B = [0, [g]×; −[g]×, X + Xᵀ − (h vᵀ + v hᵀ) + 2 (v·h) 1], g = h × ω − m v, X = [ω]× I.
     Matrix6<S>& B = data.Bc[i];
-    for (int k = 0; k < 6; ++k) {
-      Vector6<S> e = Vector6<S>::Zero();
-      e(k) = S(1);
-      B.col(k) = crossForce<S>(vi, applyInertia<S>(m, h, I, e)) -
-                 applyInertia<S>(m, h, I, crossMotion<S>(vi, e));
-    }
+    const Vector3<S> vl = vi.template head<3>(), wi = vi.template tail<3>();
+    const Vector3<S> g = h.cross(wi) - m * vl;
+    const Matrix3<S> Sg = internal::skew<S>(g);
+    const Matrix3<S> X = internal::skew<S>(wi) * I;
+    B.template topLeftCorner<3, 3>().setZero();
+    B.template topRightCorner<3, 3>() = Sg;
+    B.template bottomLeftCorner<3, 3>() = -Sg;
+    Matrix3<S> Baa = X + X.transpose();
+    Baa.noalias() -= h * vl.transpose() + vl * h.transpose();
+    Baa.diagonal().array() += S(2) * vl.dot(h);
+    B.template bottomRightCorner<3, 3>() = Baa;
   }
   data.dtau_dq.setZero();
   data.dtau_dv.setZero();
