@@ -5,8 +5,9 @@
 // it about its own axes). For fixed and planar bases this is the plain ∂f/∂q.
 //
 // Inverse/forward dynamics derivatives are analytical (world-frame recursion in the style of
-// Carpentier & Mansard 2018); the kinematic and constraint derivatives use forward-mode
-// automatic differentiation through the templated kinematics (no finite differences).
+// Carpentier & Mansard 2018); point and constraint derivatives are analytical too (the same
+// rigid-subtree perturbation); comDerivatives uses forward-mode automatic differentiation
+// through the templated kinematics. No finite differences.
 #include <memory>
 
 #include "romopt/multibody/constraints.h"
@@ -24,8 +25,9 @@ template <class S>
 void forwardDynamicsDerivatives(const Model& model, Data<S>& data, VecIn<S> q, VecIn<S> v,
                                 VecIn<S> tau);
 
-// ---- kinematics and constraints (AD, double) ----------------------------------------------
-/// AD workspace (one per thread, like Data). Allocates on construction only.
+// ---- kinematics and constraints (double) -------------------------------------------------
+/// Workspace (one per thread, like Data): a Data<double> and an AD Data. Allocates on
+/// construction only.
 class DerivativeWorkspace {
  public:
   explicit DerivativeWorkspace(const Model& model);
