@@ -1,0 +1,1 @@
+romopt_add_plugin(NAME composite KIND basis SOURCES composite.cpp)

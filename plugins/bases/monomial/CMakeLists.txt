@@ -1,0 +1,1 @@
+romopt_add_plugin(NAME monomial KIND basis SOURCES monomial.cpp)

@@ -1,0 +1,1 @@
+romopt_add_plugin(NAME trigonometric KIND basis SOURCES trigonometric.cpp)
