@@ -6,10 +6,13 @@
 // stopping when the projected-gradient step ‖P(x − ∇f) − x‖∞ < tol. At the solution the bound
 // multipliers follow from stationarity ∇f + λ_x = 0 on the active bounds (λ_x > 0 at an upper,
 // < 0 at a lower bound — the toolkit's convention). It claims only what it can do: problems
-// without constraint rows (unconstrained or bounds).
+// without constraint rows (unconstrained or bounds), and failing evaluations reported as
+// evaluation_error naming the evaluation. It passes the conformance problems it claims:
+//   ROMOPT_CONFORMANCE_PLUGIN=$PWD/build/romopt_nlp_solver_projected_gradient.so test_nlp_conformance
 #include <chrono>
 #include <cmath>
 
+#include "romopt/common/error.h"
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/plugin/registrar.h"
 
@@ -26,7 +29,7 @@ class ProjectedGradient : public romopt::optim::NlpSolver {
 
   std::string name() const override { return "projected_gradient"; }
   std::vector<ProblemClass> supported_classes() const override {
-    return {ProblemClass::kUnconstrained, ProblemClass::kBounds};
+    return {ProblemClass::kUnconstrained, ProblemClass::kBounds, ProblemClass::kEvaluationErrors};
   }
 
   NlpResult solve(const romopt::optim::NlpProblem& p, const romopt::optim::NlpStart& start) override {
@@ -34,22 +37,45 @@ class ProjectedGradient : public romopt::optim::NlpSolver {
     NlpResult r;
     r.details = {{"solver", name()}};
     const int n = p.num_variables();
-    romopt::optim::NlpBounds b(p);
-    if (p.num_constraints() != 0) {
+    if (start.x0.size() != n)
+      throw romopt::InputError("projected_gradient: start.x0 has " + std::to_string(start.x0.size()) +
+                               " entries, the problem has n = " + std::to_string(n));
+    r.x = start.x0;
+    const auto issues = romopt::optim::check_problem(p);
+    if (!issues.empty() || p.num_constraints() != 0) {
       r.status = NlpStatus::kInvalidProblem;
-      r.message = "projected_gradient handles bounds only; the problem has constraint rows";
+      r.message = !issues.empty() ? "invalid problem: " + issues.front()
+                                  : "projected_gradient handles bounds only; the problem has constraint rows";
       return r;
     }
+    romopt::optim::NlpBounds b(p);
     auto project = [&](Eigen::VectorXd x) { return x.cwiseMax(b.x_lb).cwiseMin(b.x_ub); };
     Eigen::VectorXd x = project(start.x0), grad(n);
     double f = 0;
-    auto eval = [&](const Eigen::VectorXd& z, double& fz) { return p.objective(z, fz) && std::isfinite(fz); };
-    if (!eval(x, f) || !p.gradient(x, grad) || !grad.allFinite()) {
+    // Evaluations may return false, throw or give NaN: all are failures.
+    auto eval = [&](const Eigen::VectorXd& z, double& fz) {
+      try {
+        return p.objective(z, fz) && std::isfinite(fz);
+      } catch (...) {
+        return false;
+      }
+    };
+    auto eval_grad = [&](const Eigen::VectorXd& z, Eigen::VectorXd& gz) {
+      try {
+        return p.gradient(z, gz) && gz.allFinite();
+      } catch (...) {
+        return false;
+      }
+    };
+    auto failed = [&](romopt::optim::NlpEvaluation e) {
       r.status = NlpStatus::kEvaluationError;
-      r.failed_evaluation = romopt::optim::NlpEvaluation::kObjective;
-      r.message = "objective or gradient failed at the start";
+      r.failed_evaluation = e;
+      r.message = std::string("evaluation error: ") + romopt::optim::to_string(e) + " failed";
+      r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return r;
-    }
+    };
+    if (!eval(x, f)) return failed(romopt::optim::NlpEvaluation::kObjective);
+    if (!eval_grad(x, grad)) return failed(romopt::optim::NlpEvaluation::kGradient);
     double alpha = 1.0;
     int it = 0;
     r.status = NlpStatus::kIterationLimit;
@@ -74,7 +100,7 @@ class ProjectedGradient : public romopt::optim::NlpSolver {
       }
       x = xn;
       f = fn;
-      if (!p.gradient(x, grad) || !grad.allFinite()) {
+      if (!eval_grad(x, grad)) {
         r.status = NlpStatus::kEvaluationError;
         r.failed_evaluation = romopt::optim::NlpEvaluation::kGradient;
         r.message = "gradient failed";
@@ -112,6 +138,8 @@ void register_projected_gradient(romopt::plugin::Registrar& r) {
       {.description = "projected gradient with Armijo backtracking (bound-constrained problems)",
        .options = {{"tol", OptionType::kNumber, 1e-9, "stop when the projected-gradient step is below this"},
                    {"max_iter", OptionType::kInt, 100000, "iteration limit"}},
+       .open_options = false,
+       .check_options = {},
        .create = [](const romopt::plugin::Options& o) { return std::make_unique<ProjectedGradient>(o); }});
 }
 

@@ -480,7 +480,9 @@ const std::vector<TestProblem>& failure_problems() {
   static const std::vector<TestProblem> v = {
       infeasible(), failing(hs035(), NlpEvaluation::kObjective),
       failing(hs035(), NlpEvaluation::kGradient), failing(hs035(), NlpEvaluation::kConstraints),
-      failing(hs035(), NlpEvaluation::kJacobian), failing(hs071(), NlpEvaluation::kHessian)};
+      failing(hs035(), NlpEvaluation::kJacobian), failing(hs071(), NlpEvaluation::kHessian),
+      failing(rosenbrock_bound(), NlpEvaluation::kObjective),
+      failing(rosenbrock_bound(), NlpEvaluation::kGradient)};
   return v;
 }
 
