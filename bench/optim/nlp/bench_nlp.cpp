@@ -1,5 +1,8 @@
-// NLP solver timings: median wall time of solve() (includes Ipopt's setup per call).
+// NLP solver timings: median wall time and thread CPU time of solve() (includes Ipopt's setup
+// per call). On a loaded machine the CPU-time column is the meaningful one.
 //   bench_nlp [reps_small=200] [reps_large=5] [n_large=5000]
+#include <time.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -15,26 +18,35 @@ using namespace romopt::optim::testing;
 
 namespace {
 
+double thread_cpu_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 struct Stat {
-  double median_ms = 0, min_ms = 0;
+  double median_ms = 0, min_ms = 0, cpu_median_ms = 0;
   int iterations = 0;
   std::string status;
 };
 
 Stat run(NlpSolver& s, const NlpProblem& p, const NlpStart& start, int reps) {
-  std::vector<double> t;
+  std::vector<double> t, c;
   NlpResult r;
   for (int i = 0; i < reps; ++i) {
+    const double c0 = thread_cpu_ms();
     r = s.solve(p, start);
+    c.push_back(thread_cpu_ms() - c0);
     t.push_back(r.wall_time * 1e3);
   }
   std::sort(t.begin(), t.end());
-  return {t[t.size() / 2], t.front(), r.iterations, to_string(r.status)};
+  std::sort(c.begin(), c.end());
+  return {t[t.size() / 2], t.front(), c[c.size() / 2], r.iterations, to_string(r.status)};
 }
 
 void print(const char* what, const Stat& s) {
-  std::printf("%-46s median %9.3f ms  min %9.3f ms  iterations %4d  %s\n", what, s.median_ms,
-              s.min_ms, s.iterations, s.status.c_str());
+  std::printf("%-50s wall median %9.3f ms  min %9.3f ms  cpu median %9.3f ms  it %3d  %s\n",
+              what, s.median_ms, s.min_ms, s.cpu_median_ms, s.iterations, s.status.c_str());
 }
 
 }  // namespace
