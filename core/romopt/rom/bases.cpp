@@ -411,4 +411,63 @@ nlohmann::json CompositeBasis::description() const {
           {"features", feats}};
 }
 
+// ---------------------------------------------------------------------------------------------
+// SignedPermutation / MirroredBasis
+Eigen::VectorXd SignedPermutation::apply(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  assert(x.size() == size());
+  Eigen::VectorXd y(size());
+  for (int i = 0; i < size(); ++i) y[i] = sign[i] * x[source[i]];
+  return y;
+}
+
+Eigen::MatrixXd SignedPermutation::matrix() const {
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(size(), size());
+  for (int i = 0; i < size(); ++i) m(i, source[i]) = sign[i];
+  return m;
+}
+
+void SignedPermutation::check(const std::string& where) const {
+  if (sign.size() != source.size())
+    throw InputError(where, "mirror map has " + std::to_string(source.size()) + " sources but " +
+                                std::to_string(sign.size()) + " signs");
+  std::vector<char> seen(source.size(), 0);
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    if (source[i] < 0 || source[i] >= size() || seen[source[i]])
+      throw InputError(where + "/source/" + std::to_string(i), "is not a permutation of 0..n-1");
+    seen[source[i]] = 1;
+    if (sign[i] != 1.0 && sign[i] != -1.0) throw InputError(where + "/sign/" + std::to_string(i), "must be +1 or -1");
+  }
+}
+
+MirroredBasis::MirroredBasis(std::shared_ptr<const Basis> basis, SignedPermutation mirror)
+    : basis_(std::move(basis)), mirror_(std::move(mirror)) {
+  assert(basis_);
+  mirror_.check("mirror");
+  if (mirror_.size() != basis_->input_size())
+    throw InputError("mirror", "maps " + std::to_string(mirror_.size()) + " coordinates but the basis takes " +
+                                   std::to_string(basis_->input_size()));
+}
+
+void MirroredBasis::eval(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> phi) const {
+  basis_->eval(mirror_.apply(x), phi);
+}
+
+void MirroredBasis::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const {
+  const Eigen::MatrixXd j = basis_->jacobian_matrix(mirror_.apply(x));
+  // (J M)[:, source[i]] = sign[i] J[:, i].
+  for (int i = 0; i < mirror_.size(); ++i) dphi.col(mirror_.source[i]) = mirror_.sign[i] * j.col(i);
+}
+
+void MirroredBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                 Eigen::Ref<Eigen::VectorXd> out) const {
+  basis_->second_order(mirror_.apply(x), mirror_.apply(xdot), out);
+}
+
+nlohmann::json MirroredBasis::description() const {
+  const auto d = basis_->description();
+  return {{"type", "mirrored"}, {"input_size", input_size()}, {"size", size()}, {"source", mirror_.source},
+          {"sign", mirror_.sign}, {"basis", d}, {"features", d.at("features")}};
+}
+
 }  // namespace romopt::rom

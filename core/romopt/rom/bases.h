@@ -153,4 +153,38 @@ class CompositeBasis final : public Basis {
   int input_size_ = 0, size_ = 0;
 };
 
+/// A signed permutation M of ℝⁿ: (M x)[i] = sign[i] · x[source[i]] (the robot's mirror map about
+/// its sagittal plane, paper Appendix B; ∂M/∂q has only 0, ±1 entries).
+struct SignedPermutation {
+  std::vector<int> source;
+  std::vector<double> sign;  ///< each +1 or −1
+  int size() const { return static_cast<int>(source.size()); }
+  Eigen::VectorXd apply(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// The dense matrix ∂(M x)/∂x.
+  Eigen::MatrixXd matrix() const;
+  /// Throws InputError unless `source` is a permutation of 0..n-1 and every sign is ±1.
+  void check(const std::string& where) const;
+};
+
+/// φ_m(x) = φ(M x): J_m = J(M x) M, and the second-order term is (∂²φ)(M x)[M ẋ, M ẋ]. With φ the
+/// embedding basis of a left-support ROM, this is the mirrored ROM's embedding (same Θ, same g).
+class MirroredBasis final : public Basis {
+ public:
+  /// Throws InputError if M is not a signed permutation of the basis' input.
+  MirroredBasis(std::shared_ptr<const Basis> basis, SignedPermutation mirror);
+  int input_size() const override { return basis_->input_size(); }
+  int size() const override { return basis_->size(); }
+  void eval(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> phi) const override;
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
+  void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                    Eigen::Ref<Eigen::VectorXd> out) const override;
+  /// {"type": "mirrored", "source", "sign", "basis": <the original's description>, "features"}.
+  nlohmann::json description() const override;
+  const SignedPermutation& mirror() const { return mirror_; }
+
+ private:
+  std::shared_ptr<const Basis> basis_;
+  SignedPermutation mirror_;
+};
+
 }  // namespace romopt::rom

@@ -142,6 +142,13 @@ RomDynamicsDerivatives Rom::ydd_derivatives(const Eigen::Ref<const Eigen::Vector
   return d;
 }
 
+Rom Rom::mirrored(const SignedPermutation& mirror) const {
+  Rom m = *this;
+  m.embedding_.basis = std::make_shared<MirroredBasis>(embedding_.basis, mirror);
+  m.metadata["mirrored"] = true;
+  return m;
+}
+
 // ---------------------------------------------------------------------------------------------
 // JSON
 namespace {

@@ -17,6 +17,7 @@
 #include <memory>
 #include <string>
 
+#include "romopt/rom/bases.h"
 #include "romopt/rom/basis.h"
 
 namespace romopt::rom {
@@ -111,6 +112,12 @@ class Rom {
   RomDynamicsDerivatives ydd_derivatives(const Eigen::Ref<const Eigen::VectorXd>& y,
                                          const Eigen::Ref<const Eigen::VectorXd>& ydot,
                                          const Eigen::Ref<const Eigen::VectorXd>& tau) const;
+
+  /// The mirrored ROM for the other support side (paper Appendix B): embedding φe(M q) (a
+  /// MirroredBasis), the same Θe, Θd and B, so y_m = r(M q), J_m = J(M q) ∂M/∂q and the same g.
+  /// Evaluation only: save the original, not the mirror (its description would not match the
+  /// plugin on load).
+  Rom mirrored(const SignedPermutation& mirror) const;
 
   // Files.
   /// Free-text metadata saved with the model.

@@ -235,3 +235,26 @@ TEST(RomFile, BadFilesNameFileAndPointer) {
   EXPECT_THROW(Rom::load(path, test_factory), romopt::InputError);
   EXPECT_THROW(Rom::load(temp_path("missing.json"), test_factory), romopt::InputError);
 }
+
+TEST(Rom, MirroredRomUsesMirroredConfiguration) {
+  Rom rom = make_lip_rom();
+  std::mt19937 rng(9);
+  rom.set_theta_e(Eigen::MatrixXd::Random(3, rom.n_phi_e()));
+  // Swap coordinates 1 <-> 2, flip 0 and 5.
+  SignedPermutation M{{0, 2, 1, 3, 4, 5, 6}, {-1, 1, 1, 1, 1, -1, 1}};
+  const Rom mr = rom.mirrored(M);
+  const Eigen::VectorXd q = random_vector(7, rng), qd = random_vector(7, rng);
+  const Eigen::VectorXd qm = M.apply(q), qdm = M.apply(qd);
+  EXPECT_EQ(qm[0], -q[0]);
+  EXPECT_EQ(qm[1], q[2]);
+  const RomEmbedding e = mr.embed(q, qd), eo = rom.embed(qm, qdm);
+  EXPECT_LT(rel_err(e.y, eo.y), 1e-15);
+  EXPECT_LT(rel_err(e.J, eo.J * M.matrix()), 1e-15);  // J_m = J(q_m) ∂M/∂q
+  EXPECT_LT(rel_err(e.ydot, eo.ydot), 1e-14);
+  EXPECT_LT(rel_err(e.jdot_qdot, eo.jdot_qdot), 1e-14);
+  romopt::rom::testing::check_basis_at(*mr.embedding_basis().basis, q, qd);
+  EXPECT_EQ(mr.theta(), rom.theta());
+  EXPECT_THROW(rom.mirrored(SignedPermutation{{0, 0, 1, 3, 4, 5, 6}, {1, 1, 1, 1, 1, 1, 1}}), romopt::InputError);
+  EXPECT_THROW(rom.mirrored(SignedPermutation{{0, 1}, {1, 1}}), romopt::InputError);
+  EXPECT_THROW(rom.mirrored(SignedPermutation{{1, 0, 2, 3, 4, 5, 6}, {1, 2, 1, 1, 1, 1, 1}}), romopt::InputError);
+}

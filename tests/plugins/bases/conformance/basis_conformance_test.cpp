@@ -1,0 +1,144 @@
+// Conformance suite over every basis plugin the registry finds: sizes, exact Jacobian and
+// second-order term vs central differences, description, JSON round trip (basis and ROM file),
+// bad options.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+#include <unistd.h>
+
+#include "basis_check.h"
+#include "romopt/common/error.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/rom/rom.h"
+
+using romopt::plugin::Registry;
+using romopt::rom::Basis;
+using romopt::rom::testing::check_basis_at;
+using romopt::rom::testing::random_vector;
+
+namespace {
+
+struct Config {
+  std::string plugin;
+  nlohmann::json options;
+  bool positive_inputs = false;  // singular at 0 (LIP heights): sample inputs in [0.5, 1.5]
+};
+
+// Every basis plugin needs at least one configuration here (checked below).
+const std::vector<Config>& configs() {
+  static const std::vector<Config> c = {
+      {"monomial", {{"input_size", 5}, {"order", 3}, {"indices", {0, 2, 4}}}},
+      {"monomial", {{"input_size", 6}, {"order", 2}}},
+      {"monomial", {{"input_size", 3}, {"order", 0}}},
+      {"trigonometric", {{"input_size", 4}, {"order", 2}}},
+      {"trigonometric", {{"input_size", 3}, {"order", 3}, {"independent", false}, {"indices", {2, 0}}}},
+      {"lip_dynamics", nlohmann::json::object(), true},
+      {"lip_dynamics", {{"dimension", 2}, {"gravity", 9.81}}, true},
+      {"composite",
+       {{"parts", {{{"plugin", "lip_dynamics"}}, {{"plugin", "monomial"}, {"options", {{"input_size", 6}, {"order", 2}}}}}}},
+       true},
+      {"composite",
+       {{"parts", {{{"plugin", "trigonometric"}, {"options", {{"input_size", 4}, {"order", 1}}}},
+                   {{"plugin", "monomial"}, {"options", {{"input_size", 4}, {"order", 2}, {"indices", {1, 3}}}}}}}}},
+  };
+  return c;
+}
+
+std::string config_name(const ::testing::TestParamInfo<int>& info) {
+  return configs()[info.param].plugin + "_" + std::to_string(info.param);
+}
+
+class BasisConformance : public ::testing::TestWithParam<int> {
+ protected:
+  void SetUp() override {
+    cfg = configs()[GetParam()];
+    basis = Registry::global().create<Basis>(cfg.plugin, cfg.options);
+  }
+  Eigen::VectorXd sample(std::mt19937& rng) const {
+    return cfg.positive_inputs ? random_vector(basis->input_size(), rng, 0.5, 1.5)
+                               : random_vector(basis->input_size(), rng, -1.5, 1.5);
+  }
+  Config cfg;
+  std::shared_ptr<Basis> basis;
+};
+
+}  // namespace
+
+TEST(BasisRegistry, EveryBasisPluginIsCovered) {
+  const auto names = Registry::global().names(Basis::kKind);
+  std::set<std::string> covered;
+  for (const auto& c : configs()) covered.insert(c.plugin);
+  for (const auto& n : names) EXPECT_TRUE(covered.count(n)) << "basis plugin '" << n << "' has no configuration in this suite";
+  for (const auto& n : covered) EXPECT_TRUE(Registry::global().has(Basis::kKind, n)) << n << " not found";
+}
+
+TEST_P(BasisConformance, DerivativesMatchCentralDifferences) {
+  std::mt19937 rng(100 + GetParam());
+  for (int t = 0; t < 6; ++t) check_basis_at(*basis, sample(rng), random_vector(basis->input_size(), rng, -2, 2));
+}
+
+TEST_P(BasisConformance, ZeroVelocityGivesZeroSecondOrderTerm) {
+  std::mt19937 rng(200 + GetParam());
+  const Eigen::VectorXd s = basis->second_order_term(sample(rng), Eigen::VectorXd::Zero(basis->input_size()));
+  EXPECT_EQ(s.norm(), 0.0);
+}
+
+TEST_P(BasisConformance, SecondOrderTermIsQuadraticInVelocity) {
+  std::mt19937 rng(300 + GetParam());
+  const Eigen::VectorXd x = sample(rng), xd = random_vector(basis->input_size(), rng);
+  const Eigen::VectorXd s1 = basis->second_order_term(x, xd), s3 = basis->second_order_term(x, -3.0 * xd);
+  EXPECT_LT(romopt::rom::testing::rel_err(s3, 9.0 * s1), 1e-12);
+}
+
+TEST_P(BasisConformance, DescriptionRoundTripsThroughJson) {
+  const auto d = basis->description();
+  EXPECT_EQ(nlohmann::json::parse(d.dump()), d);
+  // Recreating from the same options gives the same basis.
+  const auto again = Registry::global().create<Basis>(cfg.plugin, cfg.options);
+  EXPECT_EQ(again->description(), d);
+  std::mt19937 rng(400 + GetParam());
+  const Eigen::VectorXd x = sample(rng);
+  EXPECT_EQ(again->values(x), basis->values(x));
+}
+
+TEST_P(BasisConformance, RomFileRoundTrip) {
+  // Use the basis as embedding (any input), and as dynamics when its input is (y, ẏ).
+  const int n_in = basis->input_size();
+  romopt::rom::BasisRef emb = romopt::rom::make_basis(cfg.plugin, cfg.options);
+  romopt::rom::BasisRef dyn = (n_in % 2 == 0) ? romopt::rom::make_basis(cfg.plugin, cfg.options)
+                                              : romopt::rom::make_basis("monomial", {{"input_size", 4}, {"order", 1}});
+  const int n_y = (n_in % 2 == 0) ? n_in / 2 : 2;
+  romopt::rom::Rom rom(n_y, 1, emb, dyn);
+  std::mt19937 rng(500 + GetParam());
+  rom.set_theta(random_vector(rom.n_theta(), rng));
+  rom.set_B(Eigen::MatrixXd::Ones(n_y, 1));
+  rom.robot = "none";
+  const auto dir = std::filesystem::temp_directory_path() / ("romopt_basis_conf_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / (cfg.plugin + std::to_string(GetParam()) + ".json")).string();
+  rom.save(path);
+  const auto back = romopt::rom::Rom::load(path);
+  EXPECT_EQ(back.to_json(), rom.to_json());
+  const Eigen::VectorXd q = sample(rng);
+  EXPECT_EQ(back.y(q), rom.y(q));
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, BasisConformance, ::testing::Range(0, static_cast<int>(configs().size())), config_name);
+
+TEST(BasisOptions, BadOptionsAreInputErrors) {
+  auto& reg = Registry::global();
+  EXPECT_THROW(reg.create<Basis>("monomial", nlohmann::json::object()), romopt::InputError);  // input_size required
+  EXPECT_THROW(reg.create<Basis>("monomial", {{"input_size", 3}, {"order", "2"}}), romopt::InputError);
+  EXPECT_THROW(reg.create<Basis>("monomial", {{"input_size", 3}, {"indices", {0, 7}}}), romopt::InputError);
+  EXPECT_THROW(reg.create<Basis>("monomial", {{"input_size", 3}, {"degree", 2}}), romopt::InputError);
+  EXPECT_THROW(reg.create<Basis>("trigonometric", {{"input_size", 2}, {"order", -1}}), romopt::InputError);
+  EXPECT_THROW(reg.create<Basis>("lip_dynamics", {{"dimension", 1}}), romopt::InputError);
+  EXPECT_THROW(reg.create<Basis>("composite", {{"parts", nlohmann::json::array()}}), romopt::InputError);
+  EXPECT_THROW(reg.create<Basis>("composite", {{"parts", {{{"plugin", "no_such_basis"}}}}}), romopt::InputError);
+  EXPECT_THROW(reg.create<Basis>("composite", {{"parts", {{{"plugin", "lip_dynamics"}, {"opts", 1}}}}}), romopt::InputError);
+  EXPECT_THROW(reg.create<Basis>("composite", {{"parts", {{{"plugin", "lip_dynamics"}},
+                                                          {{"plugin", "monomial"}, {"options", {{"input_size", 5}}}}}}}),
+               romopt::InputError);
+}
