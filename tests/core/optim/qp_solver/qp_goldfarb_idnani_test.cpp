@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <sstream>
 
 #include "qp_test_problems.h"
 #include "romopt/optim/qp_goldfarb_idnani.h"
@@ -93,8 +94,10 @@ INSTANTIATE_TEST_SUITE_P(Sizes, RandomQp,
                                            SizeCase{60, 20, 40, true}, SizeCase{60, 59, 10, true}),
                          [](const auto& info) {
                            const SizeCase& s = info.param;
-                           return "n" + std::to_string(s.n) + "_eq" + std::to_string(s.m_eq) +
-                                  "_in" + std::to_string(s.m_in) + (s.bounds ? "_b" : "");
+                           std::ostringstream os;  // (operator+ trips GCC 12's -Wrestrict)
+                           os << "n" << s.n << "_eq" << s.m_eq << "_in" << s.m_in
+                              << (s.bounds ? "_b" : "");
+                           return os.str();
                          });
 
 // Brute force: every combination of active sides; the unique KKT point of a strictly convex QP.
