@@ -12,14 +12,12 @@ function(romopt_add_test)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
+# Every folder below tests/ with a CMakeLists.txt is added (so such a file must not add its
+# own subfolders).
 file(GLOB_RECURSE test_lists LIST_DIRECTORIES false ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
 list(SORT test_lists)
 foreach(lst IN LISTS test_lists)
   get_filename_component(dir ${lst} DIRECTORY)
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${dir})
-  # Only folders whose parent is not itself a test folder with a CMakeLists.txt (added by it).
-  get_filename_component(parent ${dir} DIRECTORY)
-  if(NOT EXISTS ${parent}/CMakeLists.txt OR parent STREQUAL CMAKE_CURRENT_SOURCE_DIR)
-    add_subdirectory(${dir} ${CMAKE_CURRENT_BINARY_DIR}/${rel})
-  endif()
+  add_subdirectory(${dir} ${CMAKE_CURRENT_BINARY_DIR}/${rel})
 endforeach()

@@ -1,12 +1,14 @@
 #include "romopt/study/study.h"
 
 #include "romopt/study/describe_study.h"
+#include "romopt/study/standing_study.h"
 
 namespace romopt::study {
 
 const std::vector<StudySpec>& studies() {
   static const std::vector<StudySpec> all = {
       describe_study(),
+      standing_study(),
   };
   return all;
 }
