@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct SolverConfig {
   double tol_x = 1e-5;   ///< x* within
   double tol_lambda = 1e-4;
 };
+
+// gtest prints parameters with this (instead of a byte dump).
+void PrintTo(const SolverConfig& c, std::ostream* os) { *os << c.label << " " << c.options.dump(); }
 
 plugin::Registry& registry() {
   static plugin::Registry* r = [] {
