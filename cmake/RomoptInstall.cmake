@@ -7,7 +7,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/romopt DESTINATION ${CMAKE_INSTALL_
   FILES_MATCHING PATTERN "*.h")
 install(EXPORT romoptTargets NAMESPACE romopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/romopt)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/romoptConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/romoptConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/romopt)
+  ${PROJECT_BINARY_DIR}/romoptConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/romopt
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/romoptConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/romoptConfig.cmake ${PROJECT_BINARY_DIR}/romoptConfigVersion.cmake

@@ -5,6 +5,7 @@ add_library(romopt_core SHARED)
 add_library(romopt::core ALIAS romopt_core)
 set_target_properties(romopt_core PROPERTIES
   OUTPUT_NAME romopt_core
+  EXPORT_NAME core
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   CXX_VISIBILITY_PRESET default

@@ -162,7 +162,10 @@ bool Registry::has(const std::string& kind, const std::string& name) const {
 }
 
 const PluginDescriptor& Registry::descriptor(const std::string& kind,
-                                             const std::string& name) const {
+                                             const std::string& name_or_path) const {
+  std::string name = name_or_path;
+  if (auto f = loaded_files_.find(canonical_or_same(name_or_path)); f != loaded_files_.end())
+    name = f->second;  // a plugin named by the path of its (already loaded) file
   auto it = entries_.find({kind, name});
   if (it == entries_.end()) throw InputError(unknown_message(kind, name));
   return it->second.desc;

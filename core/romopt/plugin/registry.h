@@ -48,7 +48,8 @@ class Registry {
   /// Names known for a kind.
   std::vector<std::string> names(const std::string& kind) const;
   bool has(const std::string& kind, const std::string& name) const;
-  const PluginDescriptor& descriptor(const std::string& kind, const std::string& name) const;
+  /// By name, or by the path of an already loaded plugin file.
+  const PluginDescriptor& descriptor(const std::string& kind, const std::string& name_or_path) const;
 
   /// Validates `options` for plugin `name_or_path` of `kind` and appends problems to `issues`,
   /// each located at `where` (e.g. "exp.json:/solver") + "/options/<key>" or "/plugin".
