@@ -124,13 +124,7 @@ void computeConstraints(const Model& model, Data<S>& data, const ConstraintSet& 
 template <class S>
 void constrainedForwardDynamics(const Model& model, Data<S>& data, const ConstraintSet& set,
                                 ConstraintData<S>& cdata, VecIn<S> q, VecIn<S> v, VecIn<S> tau) {
-  internal::fkPlacements<S>(model, data, q);
-  internal::fkVelocities<S>(model, data, v, nullptr);
-  internal::rneaNoFk<S>(model, data, v, nullptr, data.nle);
-  internal::crbaNoFk(model, data);
-  data.llt.compute(data.M);
-  data.ddq = tau - data.nle;
-  data.llt.solveInPlace(data.ddq);  // unconstrained v̇
+  forwardDynamics<S>(model, data, q, v, tau);  // unconstrained v̇ (and M, its LLT, h, FK)
   internal::constraintRows<S>(model, data, set, &cdata.phi, &cdata.J, nullptr, &cdata.Jdotv,
                               cdata.Jp, cdata.Jq);
   if (cdata.m == 0) {
