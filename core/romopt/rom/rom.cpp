@@ -255,6 +255,7 @@ nlohmann::json Rom::to_json() const {
           {"theta_e", matrix_json(theta_e_)},
           {"theta_d", matrix_json(theta_d_)},
           {"B", matrix_json(B_)},
+          {"embedding_signals", embedding_signals},
           {"metadata", metadata}};
 }
 
@@ -284,6 +285,14 @@ Rom Rom::from_json(const nlohmann::json& j, const std::string& source, const Bas
   if (n_tau > 0 || j.contains("B")) rom.B_ = r.matrix(j, "B", n_y, n_tau);
   rom.robot = r.get_string(j, "", "robot", false);
   rom.origin = r.get_string(j, "", "origin", false);
+  if (j.contains("embedding_signals")) {
+    const auto& es = j["embedding_signals"];
+    if (!es.is_array()) r.fail("/embedding_signals", "must be an array of signal names");
+    for (size_t i = 0; i < es.size(); ++i) {
+      if (!es[i].is_string()) r.fail("/embedding_signals/" + std::to_string(i), "must be a string");
+      rom.embedding_signals.push_back(es[i].get<std::string>());
+    }
+  }
   if (j.contains("metadata")) {
     if (!j["metadata"].is_object()) r.fail("/metadata", "must be an object");
     rom.metadata = j["metadata"];

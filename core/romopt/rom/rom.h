@@ -12,10 +12,12 @@
 //    "embedding": {"plugin": ..., "options": {...}, "input_size": .., "size": .., "description": {...}},
 //    "dynamics":  {... same ...},
 //    "theta_e": [[...n_φe...] × n_y], "theta_d": [[...n_φd...] × n_y], "B": [[...n_τ...] × n_y],
+//    "embedding_signals": ["com_rel_stance_foot", "base_height", "joints"]   (optional),
 //    "metadata": {...optional, free...}}
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "romopt/rom/bases.h"
 #include "romopt/rom/basis.h"
@@ -123,6 +125,10 @@ class Rom {
   /// Free-text metadata saved with the model.
   std::string robot;
   std::string origin;
+  /// What the embedding basis' input s is on a robot: named robot signals in order
+  /// (trajopt/embedding_signals.h: "com_rel_stance_foot", "base_position", "base_height",
+  /// "joints", "q"); empty = q itself. Saved as "embedding_signals".
+  std::vector<std::string> embedding_signals;
   nlohmann::json metadata = nlohmann::json::object();
 
   nlohmann::json to_json() const;

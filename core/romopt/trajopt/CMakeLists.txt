@@ -1,0 +1,5 @@
+# trajopt: the walking trajectory optimization (DIRCON with the ROM embedded), tasks, the
+# nominal-gait initial guess and the solution checks.
+target_sources(romopt_core PRIVATE
+  configuration_map.cpp embedding_signals.cpp task.cpp walking_options.cpp
+  walking_problem.cpp walking_blocks.cpp nominal_gait.cpp)

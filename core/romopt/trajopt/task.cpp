@@ -1,0 +1,186 @@
+#include "romopt/trajopt/task.h"
+
+#include <cmath>
+
+#include "romopt/common/error.h"
+
+namespace romopt::trajopt {
+
+const std::array<const char*, Task::kNumParameters>& Task::parameter_names() {
+  static const std::array<const char*, kNumParameters> n = {"stride_length", "pelvis_height", "ground_incline",
+                                                            "turning_rate", "duration"};
+  return n;
+}
+
+double Task::parameter(int i) const {
+  switch (i) {
+    case 0: return stride_length;
+    case 1: return pelvis_height;
+    case 2: return ground_incline;
+    case 3: return turning_rate;
+    default: return duration;
+  }
+}
+
+void Task::set_parameter(int i, double value) {
+  switch (i) {
+    case 0: stride_length = value; break;
+    case 1: pelvis_height = value; break;
+    case 2: ground_incline = value; break;
+    case 3: turning_rate = value; break;
+    default: duration = value; break;
+  }
+}
+
+nlohmann::json Task::to_json() const {
+  nlohmann::json j;
+  for (int i = 0; i < kNumParameters; ++i) {
+    const double v = parameter(i);
+    j[parameter_names()[i]] = std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+  }
+  return j;
+}
+
+namespace {
+
+void check_task(const Task& t, const std::string& where) {
+  std::vector<Issue> issues;
+  if (!(t.duration > 0 && std::isfinite(t.duration))) issues.push_back({where + "/duration", "must be > 0 (s)"});
+  if (!std::isfinite(t.stride_length)) issues.push_back({where + "/stride_length", "must be a finite number (m)"});
+  if (t.has_pelvis_height() && !(t.pelvis_height > 0))
+    issues.push_back({where + "/pelvis_height", "must be > 0 (m), or null for free"});
+  if (!(std::abs(t.ground_incline) < 1.2)) issues.push_back({where + "/ground_incline", "must be within ±1.2 rad"});
+  if (!std::isfinite(t.turning_rate)) issues.push_back({where + "/turning_rate", "must be a finite number (rad/s)"});
+  if (!issues.empty()) throw InputError(issues);
+}
+
+int parameter_index(const std::string& key) {
+  const auto& n = Task::parameter_names();
+  for (int i = 0; i < Task::kNumParameters; ++i)
+    if (key == n[i]) return i;
+  return -1;
+}
+
+std::string known_parameters() {
+  std::string s;
+  for (const char* n : Task::parameter_names()) {
+    if (!s.empty()) s += ", ";
+    s += n;
+  }
+  return s;
+}
+
+}  // namespace
+
+Task Task::from_json(const nlohmann::json& j, const std::string& where, const Task& defaults) {
+  if (!j.is_object()) throw InputError(where, "a task must be an object with keys " + known_parameters());
+  Task t = defaults;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const int i = parameter_index(it.key());
+    if (i < 0) throw InputError(where + "/" + it.key(), "unknown task parameter (known: " + known_parameters() + ")");
+    if (it->is_null() && i == 1) {
+      t.pelvis_height = std::numeric_limits<double>::quiet_NaN();
+    } else if (it->is_number()) {
+      t.set_parameter(i, it->get<double>());
+    } else {
+      throw InputError(where + "/" + it.key(), "must be a number");
+    }
+  }
+  check_task(t, where);
+  return t;
+}
+
+TaskDistribution TaskDistribution::from_json(const nlohmann::json& j, const std::string& where,
+                                             const Task& defaults) {
+  if (!j.is_object()) throw InputError(where, "a task distribution must be an object with keys " + known_parameters());
+  TaskDistribution d;
+  for (int i = 0; i < Task::kNumParameters; ++i) d.params_[i].value = defaults.parameter(i);
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string at = where + "/" + it.key();
+    const int i = parameter_index(it.key());
+    if (i < 0) throw InputError(at, "unknown task parameter (known: " + known_parameters() + ")");
+    Parameter& p = d.params_[i];
+    const auto& v = *it;
+    if (v.is_number() || (v.is_null() && i == 1)) {
+      p.kind = Kind::kFixed;
+      p.value = v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
+    } else if (v.is_object() && v.size() == 1 && v.contains("uniform")) {
+      const auto& u = v["uniform"];
+      if (!u.is_array() || u.size() != 2 || !u[0].is_number() || !u[1].is_number() || u[0].get<double>() > u[1].get<double>())
+        throw InputError(at + "/uniform", "must be [lo, hi] with lo ≤ hi");
+      p.kind = Kind::kUniform;
+      p.lo = u[0].get<double>();
+      p.hi = u[1].get<double>();
+      p.value = 0.5 * (p.lo + p.hi);
+    } else if (v.is_object() && v.size() == 1 && v.contains("grid")) {
+      const auto& g = v["grid"];
+      if (!g.is_array() || g.empty()) throw InputError(at + "/grid", "must be a non-empty array of numbers");
+      for (size_t k = 0; k < g.size(); ++k) {
+        if (!g[k].is_number()) throw InputError(at + "/grid/" + std::to_string(k), "must be a number");
+        p.grid.push_back(g[k].get<double>());
+      }
+      p.kind = Kind::kGrid;
+      p.value = p.grid[p.grid.size() / 2];
+    } else {
+      throw InputError(at, "must be a number, {\"uniform\": [lo, hi]} or {\"grid\": [values...]}");
+    }
+  }
+  check_task(d.center(), where);
+  return d;
+}
+
+Task TaskDistribution::sample(std::mt19937_64& rng) const {
+  Task t;
+  for (int i = 0; i < Task::kNumParameters; ++i) {
+    const Parameter& p = params_[i];
+    switch (p.kind) {
+      case Kind::kFixed: t.set_parameter(i, p.value); break;
+      case Kind::kUniform: {
+        // Portable (not std::uniform_real_distribution, whose algorithm is implementation-defined).
+        const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+        t.set_parameter(i, p.lo + u * (p.hi - p.lo));
+        break;
+      }
+      case Kind::kGrid: t.set_parameter(i, p.grid[rng() % p.grid.size()]); break;
+    }
+  }
+  return t;
+}
+
+Task TaskDistribution::center() const {
+  Task t;
+  for (int i = 0; i < Task::kNumParameters; ++i) t.set_parameter(i, params_[i].value);
+  return t;
+}
+
+std::vector<Task> TaskDistribution::grid() const {
+  std::vector<Task> out = {center()};
+  for (int i = 0; i < Task::kNumParameters; ++i) {
+    if (params_[i].kind != Kind::kGrid) continue;
+    std::vector<Task> next;
+    for (const Task& t : out)
+      for (double g : params_[i].grid) {
+        Task c = t;
+        c.set_parameter(i, g);
+        next.push_back(c);
+      }
+    out = std::move(next);
+  }
+  return out;
+}
+
+nlohmann::json TaskDistribution::to_json() const {
+  nlohmann::json j;
+  for (int i = 0; i < Task::kNumParameters; ++i) {
+    const Parameter& p = params_[i];
+    const char* n = Task::parameter_names()[i];
+    switch (p.kind) {
+      case Kind::kFixed: j[n] = std::isnan(p.value) ? nlohmann::json(nullptr) : nlohmann::json(p.value); break;
+      case Kind::kUniform: j[n] = {{"uniform", {p.lo, p.hi}}}; break;
+      case Kind::kGrid: j[n] = {{"grid", p.grid}}; break;
+    }
+  }
+  return j;
+}
+
+}  // namespace romopt::trajopt

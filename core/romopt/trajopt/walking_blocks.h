@@ -1,0 +1,59 @@
+#pragma once
+// Internals of WalkingProblem: its constraint blocks and evaluation workspace.
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "romopt/multibody/multibody.h"
+#include "romopt/rom/basis.h"
+#include "romopt/trajopt/walking_problem.h"
+
+namespace romopt::trajopt {
+
+enum class BlockKind {
+  kLinear,      ///< g = A x_in + b (friction, CoP, v-defect, height, planar periodicity)
+  kDynamics,    ///< knot: M v̇ + h − B u − Jᵀλ                       [q v v̇ u λ]
+  kKinematics,  ///< knot: φ, J v, J v̇ + J̇ v                         [q v v̇]
+  kQuatNorm,    ///< knot: ‖quat‖² − 1                                [q]
+  kRom,         ///< knot: J_r v̇ + J̇_r v − Θd φd − B τ               [q v v̇ τ]
+  kColQ,        ///< interval: V(q_c, q̇_c) − v_c − J(q_c)ᵀγ          [q v v̇ q' v' v̇' γ]
+  kColDynamics, ///< interval: dynamics at the collocation point     [q v v̇ q' v' v̇' u u' v̇_c λ_c]
+  kImpact,      ///< M(v⁺ − v⁻) − J_impᵀΛ ; J_imp v⁺                 [q v v⁺ Λ]
+  kLanding,     ///< swing foot points − landing anchors             [q]
+  kPeriodicQ,   ///< floating base: q₀ ⊖ mirror(T⁻¹ q_{N−1})         [q₀ q_{N−1}]
+  kClearance,   ///< n · swing foot reference point                  [q]
+};
+
+struct WalkingProblem::Block {
+  BlockKind kind = BlockKind::kLinear;
+  std::string name;
+  int index = 0;  ///< knot or interval
+  int row = 0, rows = 0;
+  std::vector<Range> inputs;
+  int cols = 0;
+  std::vector<std::pair<int, int>> pattern;  ///< local (row, col) entries of the Jacobian
+  int nnz_offset = 0;
+  Eigen::MatrixXd A;  ///< kLinear
+  Eigen::VectorXd b;  ///< kLinear
+  Eigen::VectorXd lb, ub;
+};
+
+struct WalkingProblem::Workspace {
+  explicit Workspace(const multibody::Model& model, const multibody::ConstraintSet& stance,
+                     const multibody::ConstraintSet& impact, const multibody::ConstraintSet& landing);
+  multibody::Data<double> data;
+  multibody::DerivativeWorkspace dws;
+  multibody::ConstraintData<double> cstance, cimpact, clanding;
+  multibody::ConstraintDerivatives cd;
+  multibody::PointDerivatives pd;
+  SignalMotion sm;
+  rom::BasisMotion bm;
+  Eigen::MatrixXd T, T2, Jloc, Dq, Dv, Dq2, Dv2, dV_dq, dV_dqd;
+  Eigen::VectorXd xin, vals, qhat, qdot, qdot2, tmp;
+  // caches of the last evaluation
+  Eigen::VectorXd x_g, x_j, g, jac;
+  bool g_valid = false, j_valid = false, ok = false;
+};
+
+}  // namespace romopt::trajopt

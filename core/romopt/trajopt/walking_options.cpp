@@ -1,0 +1,95 @@
+#include "romopt/trajopt/walking_options.h"
+
+#include <cmath>
+
+#include "romopt/common/error.h"
+
+namespace romopt::trajopt {
+
+WalkingOptions WalkingOptions::defaults_for(const robot::Robot& robot) {
+  WalkingOptions o;
+  const auto& s = robot.spec();
+  o.friction = s.friction_coefficient;
+  if (s.base_type == robot::BaseType::kFloating) {
+    o.weights = {2e-4, 0.1, 1e-5, 1e-8, 1e-6, 1e-3};
+    o.swing_clearance = 0.05;
+  } else {
+    o.weights = {0.1, 1.0, 0.0, 0.0, 0.0, 0.0};
+    o.swing_clearance = 0.02;
+  }
+  return o;
+}
+
+namespace {
+
+double number(const nlohmann::json& v, const std::string& at, double lo, double hi) {
+  if (!v.is_number()) throw InputError(at, "must be a number");
+  const double x = v.get<double>();
+  if (!(x >= lo && x <= hi))
+    throw InputError(at, "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                             std::to_string(x));
+  return x;
+}
+
+}  // namespace
+
+void WalkingOptions::apply_json(const nlohmann::json& j, const robot::Robot& robot, const std::string& where) {
+  if (!j.is_object()) throw InputError(where, "must be an object");
+  const double inf = INFINITY;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& k = it.key();
+    const std::string at = where + "/" + k;
+    const auto& v = *it;
+    if (k == "knots") {
+      if (!v.is_number_integer() || v.get<int>() < 3 || v.get<int>() > 200)
+        throw InputError(at, "must be an integer in [3, 200]");
+      knots = v.get<int>();
+    } else if (k == "weights") {
+      if (!v.is_object()) throw InputError(at, "must be an object");
+      for (auto w = v.begin(); w != v.end(); ++w) {
+        const std::string wat = at + "/" + w.key();
+        const double x = number(*w, wat, 0, inf);
+        if (w.key() == "u") weights.u = x;
+        else if (w.key() == "v") weights.v = x;
+        else if (w.key() == "vdot") weights.vdot = x;
+        else if (w.key() == "lambda") weights.lambda = x;
+        else if (w.key() == "input_rate") weights.input_rate = x;
+        else if (w.key() == "hip_roll_yaw") weights.hip_roll_yaw = x;
+        else throw InputError(wat, "unknown weight (known: u, v, vdot, lambda, input_rate, hip_roll_yaw)");
+      }
+    } else if (k == "friction") {
+      friction = number(v, at, 0, 10);
+    } else if (k == "swing_clearance") {
+      swing_clearance = number(v, at, -inf, 1.0);
+    } else if (k == "cop_margin") {
+      cop_margin = number(v, at, -inf, 0.5);
+    } else if (k == "periodic_q_tolerance") {
+      periodic_q_tolerance = number(v, at, 0, 1);
+    } else if (k == "periodic_v_tolerance") {
+      periodic_v_tolerance = number(v, at, 0, 10);
+    } else if (k == "stance_foot") {
+      if (!v.is_string()) throw InputError(at, "must be a foot name of the robot");
+      const int f = robot.spec().foot_index(v.get<std::string>());
+      if (f < 0) throw InputError(at, "robot '" + robot.spec().name + "' has no foot '" + v.get<std::string>() + "'");
+      stance_foot = f;
+    } else {
+      throw InputError(at, "unknown trajopt option (known: knots, weights, friction, swing_clearance, cop_margin, "
+                           "periodic_q_tolerance, periodic_v_tolerance, stance_foot)");
+    }
+  }
+}
+
+nlohmann::json WalkingOptions::to_json() const {
+  return {{"knots", knots},
+          {"weights",
+           {{"u", weights.u}, {"v", weights.v}, {"vdot", weights.vdot}, {"lambda", weights.lambda},
+            {"input_rate", weights.input_rate}, {"hip_roll_yaw", weights.hip_roll_yaw}}},
+          {"friction", friction},
+          {"swing_clearance", swing_clearance},
+          {"cop_margin", cop_margin},
+          {"periodic_q_tolerance", periodic_q_tolerance},
+          {"periodic_v_tolerance", periodic_v_tolerance},
+          {"stance_foot", stance_foot}};
+}
+
+}  // namespace romopt::trajopt

@@ -1,0 +1,149 @@
+#pragma once
+// One stride of walking as a DIRCON trajectory optimization (Posa, Kuindersma, Tedrake 2016),
+// with the reduced-order model embedded as a constraint (paper Eq. 10-11). See docs/trajopt.md.
+//
+// Decision variables
+//   per knot k = 0..N−1:   q_k, v_k, v̇_k, u_k, λ_k (stance contacts, then loop closures), τ_k (ROM input)
+//   per interval k:         v̇_c, λ_c (forces at the collocation point), γ_k (DIRCON velocity slack)
+//   impact:                 v⁺, Λ (impulse at the swing foot and the loop closures)
+// Constraints
+//   knot:      M v̇ + h − B u − Jᵀλ = 0; φ(q) = 0, J v = 0, J v̇ + J̇ v = 0 (stance contacts anchored
+//              on the ground, loop closures); ‖quat‖ = 1; friction pyramid (μ) and λ_n ≥ 0;
+//              optional centre-of-pressure margin; ROM: J_r v̇ + J̇_r v − Θd φd(y, ẏ) − B_r τ = 0
+//   interval:  Hermite–Simpson on q (through q̇ = N(q)v; the defect in velocity coordinates with
+//              DIRCON's slack: V(q_c, q̇_c) = v_c + J(q_c)ᵀγ) and on v (v̇_c), dynamics at the
+//              collocation point with λ_c, friction on λ_c
+//   impact:    swing foot on its landing spot at q_{N−1}; M(v⁺ − v⁻) = J_impᵀΛ, J_imp v⁺ = 0
+//   task:      half-gait periodicity x₀ = mirror(T⁻¹ x⁺) (T: the stride's rigid motion), pelvis
+//              height at knot 0, swing-foot clearance at the middle knot
+// Model quantities are evaluated at the normalized quaternion (configuration_map.h), with exact
+// analytical Jacobians (multibody/derivatives.h); the Hessian is left to the solver's
+// limited-memory approximation.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "romopt/multibody/constraints.h"
+#include "romopt/multibody/derivatives.h"
+#include "romopt/optim/nlp_problem.h"
+#include "romopt/rom/rom.h"
+#include "romopt/robot/robot.h"
+#include "romopt/trajopt/configuration_map.h"
+#include "romopt/trajopt/embedding_signals.h"
+#include "romopt/trajopt/task.h"
+#include "romopt/trajopt/walking_options.h"
+
+namespace romopt::trajopt {
+
+/// A slice of the decision vector.
+struct Range {
+  int offset = 0, size = 0;
+  Eigen::Map<const Eigen::VectorXd> of(const Eigen::VectorXd& x) const { return {x.data() + offset, size}; }
+};
+
+struct WalkingLayout {
+  struct Knot {
+    Range q, v, vd, u, lambda, tau;
+  };
+  struct Interval {
+    Range vd, lambda, gamma;
+  };
+  std::vector<Knot> knots;
+  std::vector<Interval> intervals;
+  Range vplus, impulse;
+  int n = 0;
+};
+
+/// Where things are on the ground for a task: the stance foot's anchors and the stride's rigid
+/// motion T (landing = T applied to the mirror image of the stance foot).
+struct StrideGeometry {
+  Eigen::Matrix3d R_plane = Eigen::Matrix3d::Identity();  ///< ground frame (z = normal)
+  Eigen::Matrix3d R_task = Eigen::Matrix3d::Identity();   ///< T's rotation (about the normal)
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();            ///< T's translation
+  std::vector<Eigen::Vector3d> stance_anchors, landing_anchors;  ///< per stance/swing point
+  Eigen::Vector3d normal() const { return R_plane.col(2); }
+};
+
+class WalkingProblem final : public optim::NlpProblem {
+ public:
+  /// `rom` = nullptr: the full model alone (R1). Otherwise the ROM's embedding is evaluated on
+  /// rom->embedding_signals for the stance foot. Throws InputError for inconsistent inputs.
+  WalkingProblem(std::shared_ptr<const robot::Robot> robot, const Task& task, const WalkingOptions& options,
+                 std::shared_ptr<const rom::Rom> rom = nullptr);
+  ~WalkingProblem() override;
+
+  // NlpProblem
+  int num_variables() const override { return layout_.n; }
+  int num_constraints() const override { return m_; }
+  void bounds(optim::VectorRef x_lb, optim::VectorRef x_ub, optim::VectorRef g_lb,
+              optim::VectorRef g_ub) const override;
+  bool objective(const optim::ConstVectorRef& x, double& f) const override;
+  bool gradient(const optim::ConstVectorRef& x, optim::VectorRef grad) const override;
+  bool constraints(const optim::ConstVectorRef& x, optim::VectorRef g) const override;
+  optim::SparsityPattern jacobian_structure() const override { return pattern_; }
+  bool jacobian(const optim::ConstVectorRef& x, optim::VectorRef values) const override;
+  std::string name() const override;
+
+  // Introspection
+  const robot::Robot& robot() const { return *robot_; }
+  const Task& task() const { return task_; }
+  const WalkingOptions& options() const { return options_; }
+  const rom::Rom* rom() const { return rom_.get(); }
+  const WalkingLayout& layout() const { return layout_; }
+  const StrideGeometry& geometry() const { return geometry_; }
+  int knots() const { return N_; }
+  double time_step() const { return h_; }
+  int swing_foot() const { return swing_foot_; }
+  /// Stance constraint set (contacts anchored, then loop closures), impact and landing sets.
+  const multibody::ConstraintSet& stance_set() const { return stance_set_; }
+  const multibody::ConstraintSet& impact_set() const { return impact_set_; }
+  const EmbeddingSignals* signals() const { return signals_.get(); }
+
+  /// Cost parts at x: "u", "v", "vdot", "regularization" (sum = objective).
+  std::vector<std::pair<std::string, double>> cost_parts(const Eigen::VectorXd& x) const;
+  /// Name of each constraint block with its first row and row count (for violation reports).
+  struct BlockInfo {
+    std::string name;
+    int row, rows;
+  };
+  std::vector<BlockInfo> blocks() const;
+  /// ROM rows: (first row, rows) per knot (empty without a ROM).
+  std::vector<std::pair<int, int>> rom_rows() const;
+
+  /// ∂g/∂θ of the ROM rows (the only rows that depend on θ), as triplets (row, θ index, value),
+  /// for the Envelope-Theorem gradient λᵀ ∂g/∂θ.
+  std::vector<Eigen::Triplet<double>> rom_parameter_jacobian(const Eigen::VectorXd& x) const;
+
+  struct Block;
+  struct Workspace;
+
+ private:
+  void build_geometry();
+  void build_layout();
+  void build_blocks();
+  void evaluate(const Eigen::VectorXd& x, bool with_jacobian) const;
+
+  std::shared_ptr<const robot::Robot> robot_;
+  Task task_;
+  WalkingOptions options_;
+  std::shared_ptr<const rom::Rom> rom_;
+  std::unique_ptr<EmbeddingSignals> signals_;
+  ConfigurationMap cmap_;
+  int N_ = 0, swing_foot_ = 1;
+  double h_ = 0;
+  StrideGeometry geometry_;
+  multibody::ConstraintSet stance_set_, impact_set_, landing_set_;
+  int m_stance_ = 0, m_impact_ = 0, n_stance_contact_rows_ = 0;
+  WalkingLayout layout_;
+  std::vector<Block> blocks_;
+  int m_ = 0;
+  optim::SparsityPattern pattern_;
+  Eigen::VectorXd g_lb_, g_ub_;
+  Eigen::MatrixXd friction_stance_, friction_impact_;  // linear rows on λ (A λ ≥ 0)
+  std::vector<int> hip_q_;  // q indices regularized by hip_roll_yaw
+  std::unique_ptr<Workspace> ws_;
+};
+
+}  // namespace romopt::trajopt

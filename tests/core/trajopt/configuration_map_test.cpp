@@ -1,0 +1,77 @@
+// ConfigurationMap: rate, velocity_from_rate and the tangent map against central differences.
+#include <gtest/gtest.h>
+
+#include "romopt/multibody/multibody.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/robot/robot.h"
+#include "romopt/trajopt/configuration_map.h"
+
+namespace {
+
+using romopt::trajopt::ConfigurationMap;
+namespace mb = romopt::multibody;
+
+std::shared_ptr<romopt::robot::Robot> cassie() {
+  return romopt::plugin::Registry::global().create<romopt::robot::Robot>("cassie");
+}
+
+Eigen::MatrixXd fd(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x) {
+  const double e = 1e-6;
+  const Eigen::VectorXd f0 = f(x);
+  Eigen::MatrixXd J(f0.size(), x.size());
+  for (int i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd a = x, b = x;
+    a(i) += e;
+    b(i) -= e;
+    J.col(i) = (f(a) - f(b)) / (2 * e);
+  }
+  return J;
+}
+
+double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / std::max(1.0, b.norm()); }
+
+TEST(ConfigurationMap, RateAndInverseMatchFiniteDifferences) {
+  auto robot = cassie();
+  const auto& model = robot->model();
+  ConfigurationMap cm(model);
+  for (unsigned seed = 1; seed < 4; ++seed) {
+    Eigen::VectorXd q = mb::randomConfiguration(model, seed);
+    q.segment<4>(3) *= 1.1;  // off the unit sphere: the maps must still be exact
+    Eigen::VectorXd v = Eigen::VectorXd::Random(model.nv);
+    Eigen::VectorXd qd, vv;
+    Eigen::MatrixXd dq, dv, dq2, dqd;
+    cm.rate(q, v, qd, &dq, &dv);
+    EXPECT_LT(rel(dq, fd([&](const Eigen::VectorXd& a) { Eigen::VectorXd r; cm.rate(a, v, r); return r; }, q)), 1e-7);
+    EXPECT_LT(rel(dv, fd([&](const Eigen::VectorXd& a) { Eigen::VectorXd r; cm.rate(q, a, r); return r; }, v)), 1e-7);
+    // velocity_from_rate is the left inverse of rate
+    cm.velocity_from_rate(q, qd, vv, &dq2, &dqd);
+    EXPECT_LT((vv - v).norm(), 1e-12);
+    EXPECT_LT(rel(dq2, fd([&](const Eigen::VectorXd& a) { Eigen::VectorXd r; cm.velocity_from_rate(a, qd, r); return r; }, q)), 1e-7);
+    EXPECT_LT(rel(dqd, fd([&](const Eigen::VectorXd& a) { Eigen::VectorXd r; cm.velocity_from_rate(q, a, r); return r; }, qd)), 1e-7);
+  }
+}
+
+TEST(ConfigurationMap, TangentMapChainsModelJacobians) {
+  auto robot = cassie();
+  const auto& model = robot->model();
+  ConfigurationMap cm(model);
+  const int toe = model.frameId("toe_left");
+  const Eigen::Vector3d pt(0.03, 0.05, 0.0);
+  mb::Data<double> d(model);
+  auto pos = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
+    mb::forwardKinematics<double>(model, d, cm.normalized(q));
+    return mb::pointPosition<double>(model, d, toe, pt);
+  };
+  for (unsigned seed = 1; seed < 4; ++seed) {
+    Eigen::VectorXd q = mb::randomConfiguration(model, seed);
+    q.segment<4>(3) *= 0.9;
+    mb::forwardKinematics<double>(model, d, cm.normalized(q));
+    Eigen::Matrix3Xd Jt(3, model.nv);
+    mb::pointJacobian<double>(model, d, toe, pt, Jt);
+    Eigen::MatrixXd T;
+    cm.tangent_map(q, T);
+    EXPECT_LT(rel(Jt * T, fd(pos, q)), 1e-7) << "seed " << seed;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,113 @@
+// WalkingProblem: structure, exact Jacobians against central differences, and the nominal gait.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "romopt/optim/nlp_problem.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/trajopt/nominal_gait.h"
+#include "romopt/trajopt/walking_problem.h"
+
+namespace {
+
+using namespace romopt::trajopt;
+
+std::shared_ptr<const romopt::robot::Robot> make_robot(const std::string& name) {
+  return romopt::plugin::Registry::global().create<romopt::robot::Robot>(name);
+}
+
+Task task_for(const std::string& robot) {
+  Task t;
+  if (robot == "cassie") {
+    t.stride_length = 0.2;
+    t.pelvis_height = 0.95;
+    t.duration = 0.35;
+  } else {
+    t.stride_length = 0.25;
+    t.duration = 0.4;
+  }
+  return t;
+}
+
+/// Max over entries of |J − J_fd| / max(1, |J_fd|), with the worst block's name.
+std::pair<double, std::string> jacobian_error(const WalkingProblem& p, const Eigen::VectorXd& x) {
+  const int n = p.num_variables(), m = p.num_constraints();
+  const auto pat = p.jacobian_structure();
+  Eigen::VectorXd vals(pat.nnz());
+  EXPECT_TRUE(p.jacobian(x, vals));
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
+  for (int k = 0; k < pat.nnz(); ++k) J(pat.rows[k], pat.cols[k]) = vals(k);
+  Eigen::MatrixXd Jfd(m, n);
+  Eigen::VectorXd ga(m), gb(m);
+  for (int i = 0; i < n; ++i) {
+    const double e = 1e-6 * std::max(1.0, std::abs(x(i)));
+    Eigen::VectorXd a = x, b = x;
+    a(i) += e;
+    b(i) -= e;
+    EXPECT_TRUE(p.constraints(a, ga));
+    EXPECT_TRUE(p.constraints(b, gb));
+    Jfd.col(i) = (ga - gb) / (2 * e);
+  }
+  double worst = 0;
+  int worst_row = 0;
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < n; ++c) {
+      const double err = std::abs(J(r, c) - Jfd(r, c)) / std::max(1.0, std::abs(Jfd(r, c)));
+      if (err > worst) {
+        worst = err;
+        worst_row = r;
+      }
+    }
+  std::string name;
+  for (const auto& b : p.blocks())
+    if (worst_row >= b.row && worst_row < b.row + b.rows) name = b.name;
+  return {worst, name};
+}
+
+class WalkingProblemTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(WalkingProblemTest, StructureIsWellFormed) {
+  auto robot = make_robot(GetParam());
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.knots = 5;
+  WalkingProblem p(robot, task_for(GetParam()), o);
+  EXPECT_TRUE(romopt::optim::check_problem(p).empty());
+  EXPECT_GT(p.num_constraints(), 0);
+}
+
+TEST_P(WalkingProblemTest, JacobianMatchesCentralDifferences) {
+  auto robot = make_robot(GetParam());
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.knots = 4;
+  o.cop_margin = 0.1;
+  Task t = task_for(GetParam());
+  t.ground_incline = 0.1;
+  t.turning_rate = GetParam() == "cassie" ? 0.5 : 0.0;
+  WalkingProblem p(robot, t, o);
+  Eigen::VectorXd x = nominal_gait(p);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (int i = 0; i < x.size(); ++i) x(i) += u(rng);
+  const auto [err, block] = jacobian_error(p, x);
+  EXPECT_LT(err, 1e-6) << "worst block: " << block;
+}
+
+TEST_P(WalkingProblemTest, NominalGaitHoldsTheStanceFoot) {
+  auto robot = make_robot(GetParam());
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  WalkingProblem p(robot, task_for(GetParam()), o);
+  NominalGaitReport rep;
+  const Eigen::VectorXd x = nominal_gait(p, &rep);
+  EXPECT_LT(rep.max_constraint_violation, 1e-9);
+  Eigen::VectorXd g(p.num_constraints());
+  ASSERT_TRUE(p.constraints(x, g));
+  for (const auto& b : p.blocks())
+    if (b.name.rfind("stance kinematics", 0) == 0) {
+      const int m = p.stance_set().dim();
+      EXPECT_LT(g.segment(b.row, m).lpNorm<Eigen::Infinity>(), 1e-9) << b.name;  // position level
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, WalkingProblemTest, ::testing::Values("five_link", "cassie"));
+
+}  // namespace
