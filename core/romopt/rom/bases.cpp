@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <set>
 
@@ -50,6 +51,7 @@ MonomialSet::MonomialSet(int nvars, std::vector<std::vector<int>> exponents)
       if (exponents_[k][i] > 0) terms_[k].emplace_back(i, exponents_[k][i]);
       max_exp_ = std::max(max_exp_, exponents_[k][i]);
     }
+    max_terms_ = std::max(max_terms_, static_cast<int>(terms_[k].size()));
   }
 }
 
@@ -125,6 +127,85 @@ void MonomialSet::second_order(const Eigen::Ref<const Eigen::VectorXd>& u,
     }
     out[k] = total;
   }
+}
+
+namespace {
+// A quantity along the path x(t) and its first two time derivatives.
+struct Jet {
+  double v0, v1, v2;
+};
+inline Jet mul(const Jet& a, const Jet& b) {
+  return {a.v0 * b.v0, a.v1 * b.v0 + a.v0 * b.v1, a.v2 * b.v0 + 2.0 * a.v1 * b.v1 + a.v0 * b.v2};
+}
+// One factor h(x_c) of a monomial along the path: F = (h, ḣ, ḧ) and the partials of F with
+// respect to x_c: d0 = ∂h/∂x_c (= ∂ḣ/∂ẋ_c = ∂ḧ/∂ẍ_c), d1 = ∂ḣ/∂x_c, d2 = ∂ḧ/∂x_c.
+struct FactorMotion {
+  Jet F;
+  double d0, d1, d2;
+};
+}  // namespace
+
+// φ_k = Π_a h_a is multilinear in its factors' jets: with Q_a = Π_{b≠a} (jet of h_b),
+//   φ = F0 Q0,  φ̇ = F1 Q0 + F0 Q1,  φ̈ = F2 Q0 + 2 F1 Q1 + F0 Q2   (F = factor a's jet),
+// so ∂/∂x_c sums, over the factors a of input c, d0 Q0 (J), d1 Q0 + d0 Q1 (∂φ̇/∂x) and
+// d2 Q0 + 2 d1 Q1 + d0 Q2 (∂φ̈/∂x). Q_a comes from prefix and suffix products of the jets.
+void MonomialSet::motion(std::span<const std::array<double, 4>> w, std::span<const int> col,
+                         const Eigen::Ref<const Eigen::VectorXd>& xdot, const Eigen::Ref<const Eigen::VectorXd>& xddot,
+                         BasisMotion& out) const {
+  assert(static_cast<int>(w.size()) == nvars_ && static_cast<int>(col.size()) == nvars_);
+  assert(xddot.size() == xdot.size());
+  const int n_in = static_cast<int>(xdot.size());
+  out.resize(size(), n_in);
+  out.J.setZero();
+  out.dphidot_dx.setZero();
+  out.dphiddot_dx.setZero();
+
+  // Factor table: entry i * max_exp_ + e - 1 is h = w_i(x_c)^e, e = 1..max_exp_.
+  thread_local std::vector<FactorMotion> table;
+  thread_local std::vector<double> pw;
+  thread_local std::vector<Jet> pre, suf;
+  table.resize(static_cast<std::size_t>(nvars_) * max_exp_);
+  pw.resize(max_exp_ + 1);
+  pre.resize(max_terms_ + 1);
+  suf.resize(max_terms_ + 1);
+  for (int i = 0; i < nvars_; ++i) {
+    const auto& [w0, w1, w2, w3] = w[i];
+    assert(col[i] >= 0 && col[i] < n_in);
+    const double vd = xdot[col[i]], vdd = xddot[col[i]];
+    pw[0] = 1.0;
+    for (int e = 1; e <= max_exp_; ++e) pw[e] = pw[e - 1] * w0;
+    for (int e = 1; e <= max_exp_; ++e) {
+      // u^e and its derivatives in u, then in x_c (Faà di Bruno through u = w(x_c)).
+      const double f1 = e * pw[e - 1];
+      const double f2 = e >= 2 ? e * (e - 1) * pw[e - 2] : 0.0;
+      const double f3 = e >= 3 ? e * (e - 1) * (e - 2) * pw[e - 3] : 0.0;
+      const double g1 = f1 * w1;
+      const double g2 = f2 * w1 * w1 + f1 * w2;
+      const double g3 = f3 * w1 * w1 * w1 + 3.0 * f2 * w1 * w2 + f1 * w3;
+      table[i * max_exp_ + e - 1] = {{pw[e], g1 * vd, g2 * vd * vd + g1 * vdd}, g1, g2 * vd, g3 * vd * vd + g2 * vdd};
+    }
+  }
+
+  for (int k = 0; k < size(); ++k) {
+    const auto& t = terms_[k];
+    const std::size_t r = t.size();
+    pre[0] = {1.0, 0.0, 0.0};
+    for (std::size_t a = 0; a < r; ++a) pre[a + 1] = mul(pre[a], table[t[a].first * max_exp_ + t[a].second - 1].F);
+    suf[r] = {1.0, 0.0, 0.0};
+    for (std::size_t a = r; a-- > 0;) suf[a] = mul(table[t[a].first * max_exp_ + t[a].second - 1].F, suf[a + 1]);
+    out.phi[k] = pre[r].v0;
+    out.phidot[k] = pre[r].v1;
+    out.phiddot[k] = pre[r].v2;
+    for (std::size_t a = 0; a < r; ++a) {
+      const FactorMotion& f = table[t[a].first * max_exp_ + t[a].second - 1];
+      const Jet q = mul(pre[a], suf[a + 1]);
+      const int c = col[t[a].first];
+      out.J(k, c) += f.d0 * q.v0;
+      out.dphidot_dx(k, c) += f.d1 * q.v0 + f.d0 * q.v1;
+      out.dphiddot_dx(k, c) += f.d2 * q.v0 + 2.0 * f.d1 * q.v1 + f.d0 * q.v2;
+    }
+  }
+  out.dphiddot_dxdot = 2.0 * out.dphidot_dx;
 }
 
 std::string MonomialSet::name(int k, const std::vector<std::string>& var_names) const {
@@ -221,6 +302,15 @@ void MonomialBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x,
   set_.second_order(select(x), select(xdot), out);
 }
 
+void MonomialBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                           const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const {
+  assert(x.size() == input_size_ && xdot.size() == input_size_ && xddot.size() == input_size_);
+  thread_local std::vector<std::array<double, 4>> w;
+  w.resize(indices_.size());
+  for (std::size_t k = 0; k < indices_.size(); ++k) w[k] = {x[indices_[k]], 1.0, 0.0, 0.0};
+  set_.motion(w, indices_, xdot, xddot, out);
+}
+
 nlohmann::json MonomialBasis::description() const {
   nlohmann::json feats = nlohmann::json::array();
   for (int k = 0; k < size(); ++k) feats.push_back(set_.name(k, names_));
@@ -245,6 +335,7 @@ TrigonometricBasis::TrigonometricBasis(int input_size, int order, std::vector<in
   check_order(order, "trigonometric");
   indices_ = checked_indices(input_size, indices, "trigonometric");
   names_ = default_names(indices_, std::move(names), "trigonometric");
+  for (int i : indices_) cols_.insert(cols_.end(), {i, i});
   const int n = 2 * static_cast<int>(indices_.size());
   set_ = internal::MonomialSet(n, internal::MonomialSet::graded(n, order, independent ? &cos_at_most_one : nullptr));
 }
@@ -291,6 +382,21 @@ void TrigonometricBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x
   Eigen::MatrixXd g(size(), u.size());
   set_.gradient(u, g);
   out += g * udd;
+}
+
+void TrigonometricBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const {
+  assert(x.size() == input_size_ && xdot.size() == input_size_ && xddot.size() == input_size_);
+  // Variables sin v and cos v with their derivatives in v up to the third.
+  thread_local std::vector<std::array<double, 4>> w;
+  w.resize(cols_.size());
+  for (std::size_t k = 0; k < indices_.size(); ++k) {
+    const double s = std::sin(x[indices_[k]]), c = std::cos(x[indices_[k]]);
+    w[2 * k] = {s, c, -s, -c};
+    w[2 * k + 1] = {c, -s, -c, s};
+  }
+  set_.motion(w, cols_, xdot, xddot, out);
 }
 
 nlohmann::json TrigonometricBasis::description() const {
@@ -349,6 +455,32 @@ void LipDynamicsBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x,
     out[j] = -2.0 * g_ / (h * h) * xdot[j] * hd + 2.0 * g_ * x[j] / (h * h * h) * hd * hd;
 }
 
+void LipDynamicsBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                              const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const {
+  assert(x.size() == 2 * dim_ && xdot.size() == 2 * dim_ && xddot.size() == 2 * dim_);
+  out.resize(dim_ - 1, 2 * dim_);
+  out.J.setZero();
+  out.dphidot_dx.setZero();
+  out.dphiddot_dx.setZero();
+  const int ih = dim_ - 1;
+  const double h = x[ih], hd = xdot[ih], hdd = xddot[ih];
+  const double g = g_, h2 = h * h, h3 = h2 * h, h4 = h3 * h;
+  for (int j = 0; j < dim_ - 1; ++j) {
+    const double a = x[j], ad = xdot[j], add = xddot[j];
+    // f = g a/h along the path.
+    out.phi[j] = g * a / h;
+    out.phidot[j] = g * (ad / h - a * hd / h2);
+    out.phiddot[j] = g * (add / h - a * hdd / h2 - 2.0 * ad * hd / h2 + 2.0 * a * hd * hd / h3);
+    out.J(j, j) = g / h;
+    out.J(j, ih) = -g * a / h2;
+    out.dphidot_dx(j, j) = -g * hd / h2;
+    out.dphidot_dx(j, ih) = g * (-ad / h2 + 2.0 * a * hd / h3);
+    out.dphiddot_dx(j, j) = g * (-hdd / h2 + 2.0 * hd * hd / h3);
+    out.dphiddot_dx(j, ih) = g * (-add / h2 + 2.0 * a * hdd / h3 + 4.0 * ad * hd / h3 - 6.0 * a * hd * hd / h4);
+  }
+  out.dphiddot_dxdot = 2.0 * out.dphidot_dx;
+}
+
 nlohmann::json LipDynamicsBasis::description() const {
   const nlohmann::json feats =
       dim_ == 3 ? nlohmann::json::array({"g*y1/y3", "g*y2/y3"}) : nlohmann::json::array({"g*y1/y2"});
@@ -357,6 +489,39 @@ nlohmann::json LipDynamicsBasis::description() const {
   return {{"type", "lip_dynamics"}, {"input_size", input_size()}, {"size", size()}, {"dimension", dim_},
           {"gravity", g_}, {"variables", inputs}, {"features", feats}};
 }
+
+// ---------------------------------------------------------------------------------------------
+// Scratch for bases that evaluate other bases' motion (composite, mirrored): per thread, one
+// level per nesting depth, kept between calls so that steady-state evaluation does not allocate.
+namespace {
+struct MotionScratch {
+  std::vector<BasisMotion> parts;
+  Eigen::VectorXd x, xdot, xddot;
+};
+class ScratchLevel {
+ public:
+  ScratchLevel() {
+    auto& p = pool();
+    if (p.size() <= depth()) p.emplace_back();  // a deque: references to other levels stay valid
+    s_ = &p[depth()++];
+  }
+  ~ScratchLevel() { --depth(); }
+  ScratchLevel(const ScratchLevel&) = delete;
+  ScratchLevel& operator=(const ScratchLevel&) = delete;
+  MotionScratch& get() { return *s_; }
+
+ private:
+  static std::deque<MotionScratch>& pool() {
+    thread_local std::deque<MotionScratch> p;
+    return p;
+  }
+  static std::size_t& depth() {
+    thread_local std::size_t d = 0;
+    return d;
+  }
+  MotionScratch* s_;
+};
+}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // CompositeBasis
@@ -389,6 +554,26 @@ void CompositeBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x,
                                   Eigen::Ref<Eigen::VectorXd> out) const {
   for (std::size_t i = 0; i < parts_.size(); ++i)
     parts_[i].basis->second_order(x, xdot, out.segment(offsets_[i], parts_[i].basis->size()));
+}
+
+void CompositeBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                            const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const {
+  ScratchLevel level;
+  auto& parts = level.get().parts;
+  if (parts.size() < parts_.size()) parts.resize(parts_.size());
+  out.resize(size_, input_size_);
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    BasisMotion& m = parts[i];
+    parts_[i].basis->motion(x, xdot, xddot, m);
+    const int o = offsets_[i], n = parts_[i].basis->size();
+    out.phi.segment(o, n) = m.phi;
+    out.phidot.segment(o, n) = m.phidot;
+    out.phiddot.segment(o, n) = m.phiddot;
+    out.J.middleRows(o, n) = m.J;
+    out.dphidot_dx.middleRows(o, n) = m.dphidot_dx;
+    out.dphiddot_dx.middleRows(o, n) = m.dphiddot_dx;
+    out.dphiddot_dxdot.middleRows(o, n) = m.dphiddot_dxdot;
+  }
 }
 
 nlohmann::json CompositeBasis::description() const {
@@ -462,6 +647,38 @@ void MirroredBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  const Eigen::Ref<const Eigen::VectorXd>& xdot,
                                  Eigen::Ref<Eigen::VectorXd> out) const {
   basis_->second_order(mirror_.apply(x), mirror_.apply(xdot), out);
+}
+
+void MirroredBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                           const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const {
+  const int n = mirror_.size();
+  assert(x.size() == n && xdot.size() == n && xddot.size() == n);
+  ScratchLevel level;
+  MotionScratch& s = level.get();
+  if (s.parts.empty()) s.parts.resize(1);
+  s.x.resize(n);
+  s.xdot.resize(n);
+  s.xddot.resize(n);
+  for (int i = 0; i < n; ++i) {
+    s.x[i] = mirror_.sign[i] * x[mirror_.source[i]];
+    s.xdot[i] = mirror_.sign[i] * xdot[mirror_.source[i]];
+    s.xddot[i] = mirror_.sign[i] * xddot[mirror_.source[i]];
+  }
+  const BasisMotion& m = s.parts[0];
+  basis_->motion(s.x, s.xdot, s.xddot, s.parts[0]);
+  out.resize(size(), n);
+  out.phi = m.phi;
+  out.phidot = m.phidot;
+  out.phiddot = m.phiddot;
+  // (A M)[:, source[i]] = sign[i] A[:, i] for each derivative matrix A.
+  for (int i = 0; i < n; ++i) {
+    const int c = mirror_.source[i];
+    const double sg = mirror_.sign[i];
+    out.J.col(c) = sg * m.J.col(i);
+    out.dphidot_dx.col(c) = sg * m.dphidot_dx.col(i);
+    out.dphiddot_dx.col(c) = sg * m.dphiddot_dx.col(i);
+    out.dphiddot_dxdot.col(c) = sg * m.dphiddot_dxdot.col(i);
+  }
 }
 
 nlohmann::json MirroredBasis::description() const {

@@ -3,7 +3,9 @@
 // areas share one implementation. The plugins `monomial`, `trigonometric`, `composite` and
 // `lip_dynamics` are thin wrappers around these classes. See docs/rom.md for the exact feature
 // families and their order.
+#include <array>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,8 +15,8 @@
 namespace romopt::rom {
 
 namespace internal {
-/// Monomials u^e of n variables, given as a list of exponent vectors, with exact value, gradient
-/// and second-order term.
+/// Monomials u^e of n variables, given as a list of exponent vectors, with exact value, gradient,
+/// second-order term and motion derivatives.
 class MonomialSet {
  public:
   MonomialSet() = default;
@@ -33,6 +35,14 @@ class MonomialSet {
   /// Entry k: u̇ᵀ ∇²m_k(u) u̇.
   void second_order(const Eigen::Ref<const Eigen::VectorXd>& u,
                     const Eigen::Ref<const Eigen::VectorXd>& udot, Eigen::Ref<Eigen::VectorXd> out) const;
+  /// The motion (see BasisMotion) of m_k(u(x)) along (x, ẋ, ẍ), where each variable is a smooth
+  /// function of one input, u_i = w_i(x[col[i]]), given by w[i] = (w_i, w_i', w_i'', w_i''') at
+  /// x[col[i]] (a plain monomial of x[col[i]]: (x[col[i]], 1, 0, 0)). Several variables may share
+  /// an input (sin and cos of one angle). Sizes out to size() × xdot.size(); ẋ, ẍ are the full
+  /// input's. Powers are computed once per call; no heap allocation after a thread's first call.
+  void motion(std::span<const std::array<double, 4>> w, std::span<const int> col,
+              const Eigen::Ref<const Eigen::VectorXd>& xdot, const Eigen::Ref<const Eigen::VectorXd>& xddot,
+              BasisMotion& out) const;
   /// "a^2*b" from variable names; "1" for the constant.
   std::string name(int k, const std::vector<std::string>& var_names) const;
 
@@ -40,6 +50,7 @@ class MonomialSet {
   void powers(const Eigen::Ref<const Eigen::VectorXd>& u, std::vector<double>& p) const;
   int nvars_ = 0;
   int max_exp_ = 0;
+  int max_terms_ = 0;  // most variables in one monomial
   std::vector<std::vector<int>> exponents_;
   std::vector<std::vector<std::pair<int, int>>> terms_;  // (variable, exponent>0) per monomial
 };
@@ -62,6 +73,8 @@ class MonomialBasis final : public Basis {
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
   void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
                     Eigen::Ref<Eigen::VectorXd> out) const override;
+  void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+              const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
   nlohmann::json description() const override;
   int order() const { return order_; }
   const std::vector<int>& indices() const { return indices_; }
@@ -91,6 +104,8 @@ class TrigonometricBasis final : public Basis {
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
   void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
                     Eigen::Ref<Eigen::VectorXd> out) const override;
+  void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+              const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
   nlohmann::json description() const override;
 
  private:
@@ -98,6 +113,7 @@ class TrigonometricBasis final : public Basis {
   int input_size_, order_;
   bool independent_;
   std::vector<int> indices_;
+  std::vector<int> cols_;  // the input of each set variable (sin v_k, cos v_k): indices_[k] twice
   std::vector<std::string> names_;
   internal::MonomialSet set_;
 };
@@ -114,6 +130,8 @@ class LipDynamicsBasis final : public Basis {
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
   void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
                     Eigen::Ref<Eigen::VectorXd> out) const override;
+  void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+              const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
   nlohmann::json description() const override;
   int dimension() const { return dim_; }
   double gravity() const { return g_; }
@@ -139,6 +157,9 @@ class CompositeBasis final : public Basis {
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
   void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
                     Eigen::Ref<Eigen::VectorXd> out) const override;
+  /// The parts' motions stacked.
+  void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+              const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
   /// {"type": "composite", "parts": [{"plugin", "options", "offset", "size", "description"}...],
   ///  "features": [...]} where each part's features are prefixed "<type>:" (its description's
   ///  "type", e.g. "lip_dynamics:g*y1/y3"), or "<type>#<part index>:" when that type occurs twice.
@@ -178,6 +199,9 @@ class MirroredBasis final : public Basis {
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const override;
   void second_order(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
                     Eigen::Ref<Eigen::VectorXd> out) const override;
+  /// The original's motion at (M x, M ẋ, M ẍ), each derivative matrix times M on the right.
+  void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+              const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
   /// {"type": "mirrored", "source", "sign", "basis": <the original's description>, "features"}.
   nlohmann::json description() const override;
   const SignedPermutation& mirror() const { return mirror_; }

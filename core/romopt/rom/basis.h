@@ -8,6 +8,8 @@
 //   J(x) = ∂φ/∂x   (size() × input_size())   jacobian()
 //   J̇·ẋ = (∂²φ/∂x²)[ẋ, ẋ]                   second_order()
 //         i.e. entry k is ẋᵀ ∇²φ_k(x) ẋ, so that φ̈ = J ẍ + J̇ ẋ.
+// A basis used as an embedding inside a trajectory optimization also gives motion(): φ, φ̇, φ̈
+// and their exact derivatives with respect to x, ẋ and ẍ (third derivatives of φ).
 // Evaluation never throws; a feature that is singular at x (e.g. g·y1/y3 at y3 = 0) returns
 // inf/NaN, which solvers treat as an evaluation failure.
 #include <Eigen/Core>
@@ -16,6 +18,27 @@
 #include <vector>
 
 namespace romopt::rom {
+
+/// φ, φ̇ = J ẋ, φ̈ = J ẍ + (∂²φ)[ẋ, ẋ] and their exact derivatives (a ROM embedding inside a
+/// trajectory optimization needs them). Sizes: vectors size(); matrices size() × input_size().
+/// The remaining derivatives follow: ∂φ̇/∂ẋ = ∂φ̈/∂ẍ = J, ∂φ/∂ẋ = ∂φ/∂ẍ = ∂φ̇/∂ẍ = 0.
+struct BasisMotion {
+  Eigen::VectorXd phi, phidot, phiddot;
+  Eigen::MatrixXd J;              ///< ∂φ/∂x = ∂φ̇/∂ẋ = ∂φ̈/∂ẍ
+  Eigen::MatrixXd dphidot_dx;     ///< ∂(J ẋ)/∂x  (= ∇²φ[ẋ, ·])
+  Eigen::MatrixXd dphiddot_dx;    ///< ∂φ̈/∂x     (third derivatives of φ)
+  Eigen::MatrixXd dphiddot_dxdot; ///< ∂φ̈/∂ẋ  (= 2 ∇²φ[ẋ, ·])
+  /// Sets every member's size (no allocation when the sizes already match); contents unspecified.
+  void resize(int size, int input_size) {
+    phi.resize(size);
+    phidot.resize(size);
+    phiddot.resize(size);
+    J.resize(size, input_size);
+    dphidot_dx.resize(size, input_size);
+    dphiddot_dx.resize(size, input_size);
+    dphiddot_dxdot.resize(size, input_size);
+  }
+};
 
 class Basis {
  public:
@@ -49,6 +72,14 @@ class Basis {
     if (jdot_xdot) { jdot_xdot->resize(size()); second_order(x, xdot, *jdot_xdot); }
   }
 
+  /// φ, φ̇, φ̈ and their exact derivatives at (x, ẋ, ẍ) (see BasisMotion); resizes `out`, reusing
+  /// its storage when the sizes match. Called at every knot of every NLP iteration: the standard
+  /// bases implement it without per-call heap allocation (after the first call on a thread).
+  /// Default: throws romopt::InputError saying this basis (description()["type"]) cannot be used
+  /// as an embedding in trajectory optimization because it does not provide motion derivatives.
+  virtual void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                      const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const;
+
   // Allocating conveniences.
   Eigen::VectorXd values(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     Eigen::VectorXd p(size());
@@ -65,6 +96,13 @@ class Basis {
     Eigen::VectorXd s(size());
     second_order(x, xdot, s);
     return s;
+  }
+  /// motion() into a new BasisMotion.
+  BasisMotion motion_at(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                        const Eigen::Ref<const Eigen::VectorXd>& xddot) const {
+    BasisMotion m;
+    motion(x, xdot, xddot, m);
+    return m;
   }
   /// description()["features"] as strings.
   std::vector<std::string> feature_names() const {

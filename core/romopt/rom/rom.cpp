@@ -111,6 +111,35 @@ RomEmbedding Rom::embed(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
   return e;
 }
 
+void Rom::embed_motion(const Eigen::Ref<const Eigen::VectorXd>& s, const Eigen::Ref<const Eigen::VectorXd>& sdot,
+                       const Eigen::Ref<const Eigen::VectorXd>& sddot, RomEmbeddingMotion& out) const {
+  assert(s.size() == n_q() && sdot.size() == n_q() && sddot.size() == n_q());
+  embedding_.basis->motion(s, sdot, sddot, out.phi);
+  const BasisMotion& m = out.phi;
+  out.y.resize(n_y_);
+  out.ydot.resize(n_y_);
+  out.yddot.resize(n_y_);
+  out.J.resize(n_y_, n_q());
+  out.dydot_ds.resize(n_y_, n_q());
+  out.dyddot_ds.resize(n_y_, n_q());
+  out.dyddot_dsdot.resize(n_y_, n_q());
+  out.y.noalias() = theta_e_ * m.phi;
+  out.ydot.noalias() = theta_e_ * m.phidot;
+  out.yddot.noalias() = theta_e_ * m.phiddot;
+  out.J.noalias() = theta_e_ * m.J;
+  out.dydot_ds.noalias() = theta_e_ * m.dphidot_dx;
+  out.dyddot_ds.noalias() = theta_e_ * m.dphiddot_dx;
+  out.dyddot_dsdot.noalias() = theta_e_ * m.dphiddot_dxdot;
+}
+
+RomEmbeddingMotion Rom::embed_motion(const Eigen::Ref<const Eigen::VectorXd>& s,
+                                     const Eigen::Ref<const Eigen::VectorXd>& sdot,
+                                     const Eigen::Ref<const Eigen::VectorXd>& sddot) const {
+  RomEmbeddingMotion m;
+  embed_motion(s, sdot, sddot, m);
+  return m;
+}
+
 Eigen::VectorXd Rom::ydd(const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::Ref<const Eigen::VectorXd>& ydot,
                          const Eigen::Ref<const Eigen::VectorXd>& tau) const {
   assert(y.size() == n_y_ && ydot.size() == n_y_ && tau.size() == n_tau_);

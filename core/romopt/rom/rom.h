@@ -62,6 +62,19 @@ struct RomEmbedding {
   Eigen::MatrixXd J;
 };
 
+/// The embedding y = Θe φe(s) along a trajectory of the basis input s, for the constraint
+/// J s̈ + J̇ ṡ − g(y, ẏ) = 0 of a trajectory optimization: y, ẏ = J ṡ, ÿ_kin = Θe φ̈e = J s̈ + J̇ ṡ
+/// and their exact derivatives (each Θe times the basis' BasisMotion matrix). Not listed:
+/// ∂ẏ/∂ṡ = ∂ÿ_kin/∂s̈ = J, and ∂y/∂ṡ = ∂y/∂s̈ = ∂ẏ/∂s̈ = 0.
+struct RomEmbeddingMotion {
+  BasisMotion phi;               ///< φe's motion at (s, ṡ, s̈)
+  Eigen::VectorXd y, ydot, yddot;  ///< Θe φe, Θe φ̇e, Θe φ̈e (ÿ_kin: ÿ from the kinematics)
+  Eigen::MatrixXd J;             ///< ∂y/∂s = ∂ẏ/∂ṡ = ∂ÿ_kin/∂s̈ = Θe ∂φe/∂s   (n_y × n_s)
+  Eigen::MatrixXd dydot_ds;      ///< ∂ẏ/∂s = Θe phi.dphidot_dx
+  Eigen::MatrixXd dyddot_ds;     ///< ∂ÿ_kin/∂s = Θe phi.dphiddot_dx
+  Eigen::MatrixXd dyddot_dsdot;  ///< ∂ÿ_kin/∂ṡ = Θe phi.dphiddot_dxdot
+};
+
 class Rom {
  public:
   /// Θe, Θd and B start at zero. Throws InputError if the dynamics basis' input size is not 2 n_y.
@@ -106,6 +119,14 @@ class Rom {
   /// y, ẏ, J, J̇q̇ at (q, q̇); q̇ is the derivative of the basis input (map a floating base's v
   /// to q̇ before calling).
   RomEmbedding embed(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qdot) const;
+  /// y, ẏ, ÿ_kin = Θe φ̈e(s, ṡ, s̈) and their derivatives (RomEmbeddingMotion) through the
+  /// embedding basis' motion(); throws InputError if that basis provides none. The first form
+  /// reuses `out`'s storage (for use at every knot of every NLP iteration).
+  void embed_motion(const Eigen::Ref<const Eigen::VectorXd>& s, const Eigen::Ref<const Eigen::VectorXd>& sdot,
+                    const Eigen::Ref<const Eigen::VectorXd>& sddot, RomEmbeddingMotion& out) const;
+  RomEmbeddingMotion embed_motion(const Eigen::Ref<const Eigen::VectorXd>& s,
+                                  const Eigen::Ref<const Eigen::VectorXd>& sdot,
+                                  const Eigen::Ref<const Eigen::VectorXd>& sddot) const;
   /// ÿ = Θd φd(y, ẏ) + B τ.
   Eigen::VectorXd ydd(const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::Ref<const Eigen::VectorXd>& ydot,
                       const Eigen::Ref<const Eigen::VectorXd>& tau) const;
