@@ -188,3 +188,149 @@ TEST(CompositeBasis, ConcatenatesParts) {
   EXPECT_THROW(CompositeBasis({{lip, "", {}}, {std::make_shared<MonomialBasis>(5, 1), "", {}}}), romopt::InputError);
   EXPECT_THROW(CompositeBasis(std::vector<CompositeBasis::Part>{}), romopt::InputError);
 }
+
+// ---------------------------------------------------------------------------------------------
+// motion(): φ̇, φ̈ and their exact derivatives (third derivatives of φ).
+using romopt::rom::testing::check_motion_at;
+using romopt::rom::testing::rel_err;
+
+namespace {
+void check_motion_random(const Basis& b, std::mt19937& rng, int trials, double lo = -1.5, double hi = 1.5) {
+  for (int t = 0; t < trials; ++t) {
+    SCOPED_TRACE("trial " + std::to_string(t));
+    check_motion_at(b, random_vector(b.input_size(), rng, lo, hi), random_vector(b.input_size(), rng, -2, 2),
+                    random_vector(b.input_size(), rng, -2, 2));
+  }
+}
+}  // namespace
+
+TEST(BasisMotion, Monomial) {
+  std::mt19937 rng(11);
+  for (int order : {0, 1, 2, 3, 4}) {
+    SCOPED_TRACE("order " + std::to_string(order));
+    check_motion_random(MonomialBasis(6, order, {4, 0, 2, 5}), rng, 3);
+  }
+  check_motion_random(MonomialBasis(5, 2), rng, 3);
+  check_motion_random(MonomialBasis(3, 5), rng, 2);
+  // Exact zeros in x (0^0, 0^1, ...) and in the velocities.
+  MonomialBasis b(3, 4);
+  check_motion_at(b, Eigen::Vector3d(0, 0.5, 0), Eigen::Vector3d(1, -1, 2), Eigen::Vector3d(0.5, 0, -1));
+  check_motion_at(b, Eigen::Vector3d(0.3, 0, -0.7), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  // Zero velocity and acceleration: φ̇ = φ̈ = 0 and no second derivatives.
+  const BasisMotion m = b.motion_at(Eigen::Vector3d(0.3, 0.2, -0.7), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_EQ(m.phidot.norm(), 0.0);
+  EXPECT_EQ(m.phiddot.norm(), 0.0);
+  EXPECT_EQ(m.dphidot_dx.norm(), 0.0);
+  EXPECT_EQ(m.dphiddot_dx.norm(), 0.0);
+}
+
+TEST(BasisMotion, MonomialClosedForm) {
+  // φ = a² b along the path: φ̈ = 2ȧ²b + 2aäb + 4aȧḃ + a²b̈.
+  MonomialBasis b(2, 3);
+  const auto& ex = b.exponents();
+  int k = 0;
+  while (ex[k] != std::vector<int>{2, 1}) ++k;
+  const double a = 0.7, bb = -1.3, ad = 0.4, bd = 0.9, add = -0.6, bdd = 1.1;
+  const BasisMotion m = b.motion_at(Eigen::Vector2d(a, bb), Eigen::Vector2d(ad, bd), Eigen::Vector2d(add, bdd));
+  EXPECT_NEAR(m.phi[k], a * a * bb, 1e-15);
+  EXPECT_NEAR(m.phidot[k], 2 * a * ad * bb + a * a * bd, 1e-15);
+  EXPECT_NEAR(m.phiddot[k], 2 * ad * ad * bb + 2 * a * add * bb + 4 * a * ad * bd + a * a * bdd, 1e-14);
+  // ∂φ̈/∂a = 2äb + 4ȧḃ + 2ab̈,  ∂φ̈/∂b = 2ȧ² + 2aä.
+  EXPECT_NEAR(m.dphiddot_dx(k, 0), 2 * add * bb + 4 * ad * bd + 2 * a * bdd, 1e-14);
+  EXPECT_NEAR(m.dphiddot_dx(k, 1), 2 * ad * ad + 2 * a * add, 1e-14);
+}
+
+TEST(BasisMotion, Trigonometric) {
+  std::mt19937 rng(12);
+  for (bool ind : {true, false})
+    for (int order : {1, 2, 3, 4}) {
+      SCOPED_TRACE("order " + std::to_string(order) + (ind ? " independent" : " full"));
+      check_motion_random(TrigonometricBasis(4, order, {1, 3, 0}, ind), rng, 2, -3, 3);
+    }
+}
+
+TEST(BasisMotion, LipDynamics) {
+  std::mt19937 rng(13);
+  for (int dim : {2, 3}) {
+    LipDynamicsBasis b(dim, 9.81);
+    for (int t = 0; t < 4; ++t) {
+      Eigen::VectorXd x = random_vector(2 * dim, rng);
+      x[dim - 1] = 0.6 + 0.5 * std::abs(x[dim - 1]);
+      check_motion_at(b, x, random_vector(2 * dim, rng), random_vector(2 * dim, rng));
+    }
+  }
+}
+
+TEST(BasisMotion, CompositeOfLipAndMonomialStacksParts) {
+  auto lip = std::make_shared<LipDynamicsBasis>(3);
+  auto mono = std::make_shared<MonomialBasis>(6, 2, std::vector<int>{2, 0, 4});
+  auto c = std::make_shared<CompositeBasis>(
+      std::vector<CompositeBasis::Part>{{lip, "lip_dynamics", {}}, {mono, "monomial", {}}});
+  std::mt19937 rng(14);
+  check_motion_random(*c, rng, 4, 0.5, 1.5);
+  const Eigen::VectorXd x = random_vector(6, rng, 0.5, 1.5), xd = random_vector(6, rng), xdd = random_vector(6, rng);
+  const BasisMotion mc = c->motion_at(x, xd, xdd), ml = lip->motion_at(x, xd, xdd), mm = mono->motion_at(x, xd, xdd);
+  EXPECT_EQ(mc.phiddot.head(2), ml.phiddot);
+  EXPECT_EQ(mc.phiddot.tail(mono->size()), mm.phiddot);
+  EXPECT_EQ(mc.dphiddot_dx.topRows(2), ml.dphiddot_dx);
+  EXPECT_EQ(mc.dphiddot_dx.bottomRows(mono->size()), mm.dphiddot_dx);
+  // Nested: a composite of composites (per-depth scratch).
+  CompositeBasis cc({{c, "composite", {}}, {std::make_shared<TrigonometricBasis>(6, 2, std::vector<int>{1}), "", {}}, {c, "", {}}});
+  check_motion_random(cc, rng, 2, 0.5, 1.5);
+}
+
+TEST(BasisMotion, MirroredUsesTheSignedPermutation) {
+  SignedPermutation M{{2, 0, 1, 4, 3, 5}, {1, -1, 1, -1, 1, -1}};
+  auto mono = std::make_shared<MonomialBasis>(6, 4, std::vector<int>{0, 1, 3});
+  MirroredBasis mb(mono, M);
+  std::mt19937 rng(15);
+  check_motion_random(mb, rng, 3);
+  const Eigen::VectorXd x = random_vector(6, rng), xd = random_vector(6, rng), xdd = random_vector(6, rng);
+  const BasisMotion mm = mb.motion_at(x, xd, xdd), mo = mono->motion_at(M.apply(x), M.apply(xd), M.apply(xdd));
+  EXPECT_EQ(mm.phiddot, mo.phiddot);
+  EXPECT_LT(rel_err(mm.dphiddot_dx, mo.dphiddot_dx * M.matrix()), 1e-15);
+  EXPECT_LT(rel_err(mm.dphiddot_dxdot, mo.dphiddot_dxdot * M.matrix()), 1e-15);
+  // A mirrored composite (LIP heights must stay positive: M keeps index 2's sign).
+  auto c = std::make_shared<CompositeBasis>(std::vector<CompositeBasis::Part>{
+      {std::make_shared<LipDynamicsBasis>(3), "", {}}, {std::make_shared<MonomialBasis>(6, 2), "", {}}});
+  MirroredBasis mc(c, SignedPermutation{{1, 0, 2, 4, 3, 5}, {-1, 1, 1, 1, -1, 1}});
+  check_motion_random(mc, rng, 3, 0.5, 1.5);
+}
+
+namespace {
+// A basis that does not implement motion().
+class NoMotionBasis final : public Basis {
+ public:
+  int input_size() const override { return 1; }
+  int size() const override { return 1; }
+  void eval(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> phi) const override { phi = x; }
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> d) const override { d.setOnes(); }
+  void second_order(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+                    Eigen::Ref<Eigen::VectorXd> o) const override {
+    o.setZero();
+  }
+  nlohmann::json description() const override {
+    return {{"type", "no_motion"}, {"input_size", 1}, {"size", 1}, {"features", {"x0"}}};
+  }
+};
+}  // namespace
+
+TEST(BasisMotion, DefaultThrowsInputErrorNamingTheBasis) {
+  NoMotionBasis b;
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
+  BasisMotion m;
+  try {
+    b.motion(x, x, x, m);
+    FAIL() << "no exception";
+  } catch (const romopt::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("no_motion"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("trajectory optimization"), std::string::npos) << msg;
+  }
+  // Also through a composite (the scratch depth recovers after the throw).
+  auto nm = std::make_shared<NoMotionBasis>();
+  CompositeBasis c({{std::make_shared<MonomialBasis>(1, 2), "", {}}, {nm, "", {}}});
+  EXPECT_THROW(c.motion(x, x, x, m), romopt::InputError);
+  check_motion_at(MonomialBasis(1, 3), Eigen::VectorXd::Constant(1, 0.3), Eigen::VectorXd::Constant(1, -0.5),
+                  Eigen::VectorXd::Constant(1, 0.8));
+}

@@ -1,6 +1,7 @@
 #pragma once
 // Checks any Basis against central finite differences (shared by the core ROM tests and the basis
-// plugin conformance suite).
+// plugin conformance suite): check_basis_at (eval, jacobian, second_order) and check_motion_at
+// (motion: φ̇, φ̈ and their derivatives).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -68,6 +69,87 @@ inline void check_basis_at(const Basis& b, const Eigen::VectorXd& x, const Eigen
   EXPECT_EQ(d.at("input_size"), b.input_size());
   EXPECT_EQ(d.at("size"), b.size());
   EXPECT_EQ(b.feature_names().size(), static_cast<std::size_t>(b.size()));
+}
+
+/// ∂f/∂v by central differences of a vector function f(v).
+template <class F>
+Eigen::MatrixXd fd_matrix(const F& f, const Eigen::VectorXd& v, double h = 1e-6) {
+  Eigen::MatrixXd D;
+  for (int i = 0; i < v.size(); ++i) {
+    Eigen::VectorXd vp = v, vm = v;
+    vp[i] += h;
+    vm[i] -= h;
+    const Eigen::VectorXd c = (f(vp) - f(vm)) / (2 * h);
+    if (i == 0) D.resize(c.size(), v.size());
+    D.col(i) = c;
+  }
+  return D;
+}
+
+/// Basis::motion at one (x, ẋ, ẍ): sizes; consistency with eval/jacobian/second_order (φ̇ = J ẋ,
+/// φ̈ = J ẍ + (∂²φ)[ẋ, ẋ]); every derivative matrix vs central differences of the lower-order
+/// quantities (∂φ̇/∂x of J ẋ, ∂φ̈/∂x and ∂φ̈/∂ẋ of φ̈, J of φ, φ̇ and φ̈); φ̇, φ̈ vs differences of
+/// φ along the path x + t ẋ + t²/2 ẍ; reuse of the output's storage.
+inline void check_motion_at(const Basis& b, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                            const Eigen::VectorXd& xdd, double tol = 1e-6) {
+  const int n = b.input_size(), m = b.size();
+  BasisMotion mo;
+  b.motion(x, xd, xdd, mo);
+  ASSERT_EQ(mo.phi.size(), m);
+  ASSERT_EQ(mo.phidot.size(), m);
+  ASSERT_EQ(mo.phiddot.size(), m);
+  for (const Eigen::MatrixXd* a : {&mo.J, &mo.dphidot_dx, &mo.dphiddot_dx, &mo.dphiddot_dxdot}) {
+    ASSERT_EQ(a->rows(), m);
+    ASSERT_EQ(a->cols(), n);
+    ASSERT_TRUE(a->allFinite());
+  }
+  // Consistency with the other methods.
+  const Eigen::MatrixXd J = b.jacobian_matrix(x);
+  EXPECT_LT(rel_err(mo.phi, b.values(x)), 1e-13) << "phi vs eval";
+  EXPECT_LT(rel_err(mo.J, J), 1e-13) << "J vs jacobian";
+  EXPECT_LT(rel_err(mo.phidot, J * xd), 1e-12) << "phidot vs J xdot";
+  EXPECT_LT(rel_err(mo.phiddot, J * xdd + b.second_order_term(x, xd)), 1e-12)
+      << "phiddot vs J xddot + second_order";
+  auto at = [&](const Eigen::VectorXd& x1, const Eigen::VectorXd& xd1, const Eigen::VectorXd& xdd1) {
+    return b.motion_at(x1, xd1, xdd1);
+  };
+  // Derivative matrices vs central differences of the lower-order quantities.
+  EXPECT_LT(rel_err(mo.J, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return at(v, xd, xdd).phi; }, x)), tol)
+      << "J vs d phi/dx";
+  EXPECT_LT(rel_err(mo.J, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return at(x, v, xdd).phidot; }, xd)), tol)
+      << "J vs d phidot/dxdot";
+  EXPECT_LT(rel_err(mo.J, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return at(x, xd, v).phiddot; }, xdd)), tol)
+      << "J vs d phiddot/dxddot";
+  EXPECT_LT(rel_err(mo.dphidot_dx, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return b.jacobian_matrix(v) * xd; }, x)),
+            tol)
+      << "dphidot_dx vs d(J xdot)/dx";
+  EXPECT_LT(rel_err(mo.dphiddot_dx, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return at(v, xd, xdd).phiddot; }, x)),
+            tol)
+      << "dphiddot_dx vs d phiddot/dx";
+  EXPECT_LT(rel_err(mo.dphiddot_dx,
+                    fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+                      return Eigen::VectorXd(b.jacobian_matrix(v) * xdd + b.second_order_term(v, xd));
+                    }, x)),
+            tol)
+      << "dphiddot_dx vs d(J xddot + second_order)/dx";
+  EXPECT_LT(rel_err(mo.dphiddot_dxdot, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return at(x, v, xdd).phiddot; }, xd)),
+            tol)
+      << "dphiddot_dxdot vs d phiddot/dxdot";
+  // Along the path p(t) = x + t ẋ + t²/2 ẍ: φ̇ = dφ/dt, φ̈ = d²φ/dt² = d/dt φ̇(p(t), ṗ(t)).
+  auto p = [&](double t) { return Eigen::VectorXd(x + t * xd + 0.5 * t * t * xdd); };
+  auto pd = [&](double t) { return Eigen::VectorXd(xd + t * xdd); };
+  const double h1 = 1e-6, h2 = 1e-4;
+  EXPECT_LT(rel_err(mo.phidot, (b.values(p(h1)) - b.values(p(-h1))) / (2 * h1)), tol) << "phidot vs d phi/dt";
+  EXPECT_LT(rel_err(mo.phiddot, (at(p(h1), pd(h1), xdd).phidot - at(p(-h1), pd(-h1), xdd).phidot) / (2 * h1)), tol)
+      << "phiddot vs d phidot/dt";
+  EXPECT_LT(rel_err(mo.phiddot, (b.values(p(h2)) - 2 * b.values(x) + b.values(p(-h2))) / (h2 * h2)), 10 * tol)
+      << "phiddot vs second differences of phi along the path";
+  // A second call with outputs of the right size reuses their storage.
+  const double* before[] = {mo.phi.data(), mo.phiddot.data(), mo.J.data(), mo.dphiddot_dx.data()};
+  b.motion(p(0.1), pd(0.1), xdd, mo);
+  const double* after[] = {mo.phi.data(), mo.phiddot.data(), mo.J.data(), mo.dphiddot_dx.data()};
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(before[i], after[i]) << "output " << i << " was reallocated";
+  EXPECT_LT(rel_err(mo.phi, b.values(p(0.1))), 1e-13);
 }
 
 }  // namespace romopt::rom::testing

@@ -43,7 +43,11 @@ const nlohmann::json kDynOptions = {
 Rom make_lip_rom(int n_tau = 0) {
   Rom rom(3, n_tau, ref("monomial", {{"input_size", 7}, {"order", 2}}), ref("composite", kDynOptions));
   Eigen::MatrixXd te = Eigen::MatrixXd::Zero(3, rom.n_phi_e());
-  for (int i = 0; i < 3; ++i) te(i, rom.embedding_feature("x" + std::to_string(i))) = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    std::string name = "x";
+    name += std::to_string(i);  // (not "x" + ...: gcc 12 -Wrestrict false positive)
+    te(i, rom.embedding_feature(name)) = 1.0;
+  }
   rom.set_theta_e(te);
   Eigen::MatrixXd td = Eigen::MatrixXd::Zero(3, rom.n_phi_d());
   td(0, rom.dynamics_feature("lip_dynamics:g*y1/y3")) = 1.0;
@@ -257,4 +261,45 @@ TEST(Rom, MirroredRomUsesMirroredConfiguration) {
   EXPECT_THROW(rom.mirrored(SignedPermutation{{0, 0, 1, 3, 4, 5, 6}, {1, 1, 1, 1, 1, 1, 1}}), romopt::InputError);
   EXPECT_THROW(rom.mirrored(SignedPermutation{{0, 1}, {1, 1}}), romopt::InputError);
   EXPECT_THROW(rom.mirrored(SignedPermutation{{1, 0, 2, 3, 4, 5, 6}, {1, 2, 1, 1, 1, 1, 1}}), romopt::InputError);
+}
+
+TEST(Rom, EmbedMotionIsThetaTimesBasisMotionAndExact) {
+  // Order-4 monomial embedding of chosen inputs (the paper's Cassie family, smaller).
+  Rom rom(3, 0, ref("monomial", {{"input_size", 7}, {"order", 4}, {"indices", {6, 1, 3, 4}}}), ref("composite", kDynOptions));
+  std::mt19937 rng(21);
+  rom.set_theta_e(Eigen::MatrixXd::Random(3, rom.n_phi_e()));
+  const Eigen::VectorXd s = random_vector(7, rng), sd = random_vector(7, rng), sdd = random_vector(7, rng);
+  RomEmbeddingMotion m;
+  rom.embed_motion(s, sd, sdd, m);
+  const BasisMotion b = rom.embedding_basis().basis->motion_at(s, sd, sdd);
+  const Eigen::MatrixXd& T = rom.theta_e();
+  EXPECT_LT(rel_err(m.y, T * b.phi), 1e-15);
+  EXPECT_LT(rel_err(m.ydot, T * b.phidot), 1e-15);
+  EXPECT_LT(rel_err(m.yddot, T * b.phiddot), 1e-15);
+  EXPECT_LT(rel_err(m.J, T * b.J), 1e-15);
+  EXPECT_LT(rel_err(m.dydot_ds, T * b.dphidot_dx), 1e-15);
+  EXPECT_LT(rel_err(m.dyddot_ds, T * b.dphiddot_dx), 1e-15);
+  EXPECT_LT(rel_err(m.dyddot_dsdot, T * b.dphiddot_dxdot), 1e-15);
+  // Against embed(): ẏ = J ṡ, ÿ_kin = J s̈ + J̇ ṡ.
+  const RomEmbedding e = rom.embed(s, sd);
+  EXPECT_LT(rel_err(m.y, e.y), 1e-14);
+  EXPECT_LT(rel_err(m.J, e.J), 1e-14);
+  EXPECT_LT(rel_err(m.ydot, e.ydot), 1e-14);
+  EXPECT_LT(rel_err(m.yddot, e.J * sdd + e.jdot_qdot), 1e-13);
+  // Derivatives vs central differences.
+  using romopt::rom::testing::fd_matrix;
+  auto f = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& ad, const Eigen::VectorXd& add) -> RomEmbeddingMotion {
+    return rom.embed_motion(a, ad, add);
+  };
+  EXPECT_LT(rel_err(m.J, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return rom.y(v); }, s)), 1e-6);
+  EXPECT_LT(rel_err(m.dydot_ds, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return f(v, sd, sdd).ydot; }, s)), 1e-6);
+  EXPECT_LT(rel_err(m.dyddot_ds, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return f(v, sd, sdd).yddot; }, s)), 1e-6);
+  EXPECT_LT(rel_err(m.dyddot_dsdot, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return f(s, v, sdd).yddot; }, sd)), 1e-6);
+  EXPECT_LT(rel_err(m.J, fd_matrix([&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return f(s, sd, v).yddot; }, sdd)), 1e-6);
+  // The mirrored ROM's embedding motion.
+  SignedPermutation M{{0, 2, 1, 3, 4, 5, 6}, {-1, 1, 1, 1, 1, -1, 1}};
+  const Rom mr = rom.mirrored(M);
+  const RomEmbeddingMotion mm = mr.embed_motion(s, sd, sdd), mo = rom.embed_motion(M.apply(s), M.apply(sd), M.apply(sdd));
+  EXPECT_LT(rel_err(mm.yddot, mo.yddot), 1e-15);
+  EXPECT_LT(rel_err(mm.dyddot_ds, mo.dyddot_ds * M.matrix()), 1e-15);
 }

@@ -1,6 +1,7 @@
 // Conformance suite over every basis plugin the registry finds: sizes, exact Jacobian and
-// second-order term vs central differences, description, JSON round trip (basis and ROM file),
-// bad options.
+// second-order term vs central differences, motion derivatives (φ̇, φ̈ and their derivatives, for
+// use as a trajectory-optimization embedding) vs central differences, description, JSON round trip
+// (basis and ROM file), bad options.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -15,6 +16,7 @@
 using romopt::plugin::Registry;
 using romopt::rom::Basis;
 using romopt::rom::testing::check_basis_at;
+using romopt::rom::testing::check_motion_at;
 using romopt::rom::testing::random_vector;
 
 namespace {
@@ -31,6 +33,8 @@ const std::vector<Config>& configs() {
       {"monomial", {{"input_size", 5}, {"order", 3}, {"indices", {0, 2, 4}}}},
       {"monomial", {{"input_size", 6}, {"order", 2}}},
       {"monomial", {{"input_size", 3}, {"order", 0}}},
+      {"monomial", {{"input_size", 7}, {"order", 2}, {"indices", {5, 1, 3}}}},
+      {"monomial", {{"input_size", 6}, {"order", 4}, {"indices", {4, 0, 2, 5}}}},
       {"trigonometric", {{"input_size", 4}, {"order", 2}}},
       {"trigonometric", {{"input_size", 3}, {"order", 3}, {"independent", false}, {"indices", {2, 0}}}},
       {"lip_dynamics", nlohmann::json::object(), true},
@@ -76,6 +80,31 @@ TEST(BasisRegistry, EveryBasisPluginIsCovered) {
 TEST_P(BasisConformance, DerivativesMatchCentralDifferences) {
   std::mt19937 rng(100 + GetParam());
   for (int t = 0; t < 6; ++t) check_basis_at(*basis, sample(rng), random_vector(basis->input_size(), rng, -2, 2));
+}
+
+TEST_P(BasisConformance, MotionDerivativesMatchCentralDifferences) {
+  std::mt19937 rng(600 + GetParam());
+  for (int t = 0; t < 4; ++t) {
+    SCOPED_TRACE("trial " + std::to_string(t));
+    const int n = basis->input_size();
+    check_motion_at(*basis, sample(rng), random_vector(n, rng, -2, 2), random_vector(n, rng, -2, 2));
+  }
+}
+
+TEST_P(BasisConformance, MirroredMotionDerivativesMatchCentralDifferences) {
+  // Reverse the inputs, flipping every other sign; keep the signs of inputs that must stay
+  // positive (the LIP heights are sampled in [0.5, 1.5]).
+  const int n = basis->input_size();
+  romopt::rom::SignedPermutation M;
+  for (int i = 0; i < n; ++i) {
+    M.source.push_back(cfg.positive_inputs ? i : n - 1 - i);
+    M.sign.push_back(cfg.positive_inputs || i % 2 == 0 ? 1.0 : -1.0);
+  }
+  if (cfg.positive_inputs && n >= 2) std::swap(M.source[0], M.source[1]);  // still a permutation
+  const romopt::rom::MirroredBasis mb(basis, M);
+  std::mt19937 rng(700 + GetParam());
+  for (int t = 0; t < 2; ++t)
+    check_motion_at(mb, sample(rng), random_vector(n, rng, -2, 2), random_vector(n, rng, -2, 2));
 }
 
 TEST_P(BasisConformance, ZeroVelocityGivesZeroSecondOrderTerm) {
