@@ -40,8 +40,9 @@ int run_run(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   const std::string started = utc_now();
   if (!ctx.quiet) std::cerr << "romopt: running study '" << exp.study << "' from " << file << "\n";
+  int code = 0;
   try {
-    spec->run(exp, result, ctx);
+    code = spec->run(exp, result, ctx);
   } catch (const romopt::InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -53,11 +54,13 @@ int run_run(int argc, char** argv) {
                                  {"study", exp.study},
                                  {"experiment", file},
                                  {"started_utc", started},
-                                 {"wall_time_s", seconds}});
+                                 {"wall_time_s", seconds},
+                                 {"exit_code", code}});
   result.commit();
   if (!ctx.quiet) std::cerr << "romopt: wrote " << out << " (" << seconds << " s)\n";
+  if (code != 0) std::cerr << "romopt: part of study '" << exp.study << "' failed; see " << out << "/result.json\n";
   std::cout << out << "\n";
-  return 0;
+  return code;
 }
 
 }  // namespace

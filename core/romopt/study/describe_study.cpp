@@ -29,7 +29,7 @@ StudySpec describe_study() {
       {"controller", "controller", false, "a controller"},
       {"executor", "executor", false, "an executor"},
   };
-  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) {
+  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     nlohmann::json plugins = nlohmann::json::array();
     for (const auto& [key, ref] : exp.sections) plugins.push_back(instantiate(exp, key));
     if (!ctx.quiet)
@@ -37,6 +37,7 @@ StudySpec describe_study() {
         std::cerr << "loaded " << p["kind"].get<std::string>() << " '" << p["plugin"].get<std::string>()
                   << "' from " << p["file"].get<std::string>() << "\n";
     out.write_json("result.json", {{"schema", "romopt.describe/1"}, {"plugins", plugins}});
+    return 0;
   };
   return s;
 }

@@ -88,7 +88,7 @@ StudySpec standing_study() {
        "pelvis heights above the ground to stand at [m]"},
       {"plot", OptionType::kBool, true, "draw standing.png"},
   };
-  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) {
+  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     std::vector<double> heights;
     const auto& hs = exp.settings["pelvis_heights"];
     for (size_t i = 0; i < hs.size(); ++i) {
@@ -141,6 +141,7 @@ StudySpec standing_study() {
       io::run_plot("standing.py", {out.path("result.json"), out.path("standing.png")});
     if (failed == static_cast<int>(heights.size()))
       throw StudyError("no pelvis height could be stood at (see result.json)");
+    return 0;
   };
   return s;
 }

@@ -2,6 +2,7 @@
 
 #include "romopt/study/describe_study.h"
 #include "romopt/study/standing_study.h"
+#include "romopt/study/trajopt_study.h"
 
 namespace romopt::study {
 
@@ -9,6 +10,7 @@ const std::vector<StudySpec>& studies() {
   static const std::vector<StudySpec> all = {
       describe_study(),
       standing_study(),
+      trajopt_study(),
   };
   return all;
 }

@@ -30,9 +30,11 @@ struct StudySpec {
   std::string description;
   std::vector<SectionSpec> sections;
   plugin::OptionSpecs settings;
-  /// Writes into `out` (which the CLI commits afterwards). Throws StudyError when the study
-  /// fails on valid input, InputError on input problems found only while running.
-  std::function<void(const experiment::Experiment&, io::ResultDir& out, const RunContext&)> run;
+  /// Writes into `out` (which the CLI commits afterwards) and returns the exit code: 0, or
+  /// kExitStudyFailed when part of the work failed but its results are written (e.g. an
+  /// infeasible task among several). Throws StudyError when the study fails on valid input with
+  /// nothing worth keeping, InputError on input problems found only while running.
+  std::function<int(const experiment::Experiment&, io::ResultDir& out, const RunContext&)> run;
 };
 
 /// Every study the toolkit has, in a fixed order.

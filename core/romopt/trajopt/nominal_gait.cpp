@@ -1,6 +1,7 @@
 #include "romopt/trajopt/nominal_gait.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "romopt/common/error.h"
 #include "romopt/multibody/multibody.h"
@@ -68,9 +69,12 @@ Eigen::VectorXd nominal_gait(const WalkingProblem& p, NominalGaitReport* report)
     q_prev = r.q;
   }
   if (report) *report = rep;
-  if (!rep.success && rep.max_constraint_violation > 1e-6)
-    throw StudyError("nominal gait: the IK could not hold the stance foot and loop closures (violation " +
-                     std::to_string(rep.max_constraint_violation) + ")");
+  if (!rep.success && rep.max_constraint_violation > 1e-6) {
+    std::ostringstream msg;
+    msg << "nominal gait: the IK could not hold the stance foot and loop closures (violation "
+        << rep.max_constraint_violation << ")";
+    throw StudyError(msg.str());
+  }
 
   const double h = p.time_step();
   std::vector<Eigen::VectorXd> vs(N), vds(N);

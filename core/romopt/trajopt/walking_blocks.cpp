@@ -49,271 +49,278 @@ int col(const WalkingProblem::Block& b, int i) {
 
 }  // namespace
 
+void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals,
+                                Eigen::MatrixXd* Jout) const {
+  Workspace& w = *ws_;
+  const auto& model = robot_->model();
+  const auto& spec = robot_->spec();
+  const int nq = model.nq, nv = model.nv;
+  const Mat& B = spec.B;
+  Mat& T = w.T;
+  const bool jac = Jout != nullptr;
+  Mat& J = jac ? *Jout : w.Jloc;
+  vals.setZero(b.rows);
+  if (jac) J.setZero(b.rows, b.cols);
+  auto in = [&](int i) -> Vec { return b.inputs[i].of(x); };
+  switch (b.kind) {
+    case BlockKind::kLinear: {
+      Vec xin(b.cols);
+      for (size_t i = 0; i < b.inputs.size(); ++i) xin.segment(col(b, i), b.inputs[i].size) = in(i);
+      vals = b.A * xin + b.b;
+      if (jac) J = b.A;
+      break;
+    }
+    case BlockKind::kDynamics: {
+      const Vec q = in(0), v = in(1), vd = in(2), u = in(3), lam = in(4);
+      const Vec qh = cmap_.normalized(q);
+      if (jac) {
+        mb::rneaDerivatives<double>(model, w.data, qh, v, vd);
+        mb::constraintDerivatives(model, w.dws, stance_set_, qh, v, vd, lam, w.cd);
+        vals = w.data.tau - B * u - w.cd.J.transpose() * lam;
+        cmap_.tangent_map(q, T);
+        J.block(0, col(b, 0), nv, nq) = (w.data.dtau_dq - w.cd.dJtlambda_dq) * T;
+        J.block(0, col(b, 1), nv, nv) = w.data.dtau_dv;
+        J.block(0, col(b, 2), nv, nv) = w.data.M;
+        J.block(0, col(b, 3), nv, B.cols()) = -B;
+        J.block(0, col(b, 4), nv, m_stance_) = -w.cd.J.transpose();
+      } else {
+        mb::rnea<double>(model, w.data, qh, v, vd);
+        mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qh);
+        vals = w.data.tau - B * u - w.cstance.J.transpose() * lam;
+      }
+      break;
+    }
+    case BlockKind::kKinematics: {
+      const Vec q = in(0), v = in(1), vd = in(2);
+      const Vec qh = cmap_.normalized(q);
+      const int m = m_stance_;
+      if (jac) {
+        mb::constraintDerivatives(model, w.dws, stance_set_, qh, v, vd, Vec::Zero(m), w.cd);
+        vals << w.cd.phi, w.cd.Jv, w.cd.acc;
+        cmap_.tangent_map(q, T);
+        J.block(0, 0, m, nq) = w.cd.J * T;
+        J.block(m, 0, m, nq) = w.cd.dJv_dq * T;
+        J.block(m, nq, m, nv) = w.cd.J;
+        J.block(2 * m, 0, m, nq) = w.cd.dacc_dq * T;
+        J.block(2 * m, nq, m, nv) = w.cd.dacc_dv;
+        J.block(2 * m, nq + nv, m, nv) = w.cd.J;
+      } else {
+        mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qh, v);
+        vals << w.cstance.phi, w.cstance.J * v, w.cstance.J * vd + w.cstance.Jdotv;
+      }
+      break;
+    }
+    case BlockKind::kQuatNorm: {
+      const Vec q = in(0);
+      vals(0) = q.segment<4>(3).squaredNorm() - 1.0;
+      if (jac) J.block(0, 3, 1, 4) = 2.0 * q.segment<4>(3).transpose();
+      break;
+    }
+    case BlockKind::kRom: {
+      const Vec q = in(0), v = in(1), vd = in(2), tau = in(3);
+      const Vec qh = cmap_.normalized(q);
+      signals_->motion(qh, v, vd, w.sm);
+      rom_->embedding_basis().basis->motion(w.sm.s, w.sm.sd, w.sm.sdd, w.bm);
+      const Mat& Te = rom_->theta_e();
+      const Vec y = Te * w.bm.phi, yd = Te * w.bm.phidot, ydd = Te * w.bm.phiddot;
+      const rom::RomDynamicsDerivatives dd = rom_->ydd_derivatives(y, yd, tau);
+      vals = ydd - dd.ydd;
+      if (jac) {
+        const SignalMotion& s = w.sm;
+        const rom::BasisMotion& bm = w.bm;
+        const Mat dy_dq = Te * (bm.J * s.ds_dq);
+        const Mat dyd_dq = Te * (bm.dphidot_dx * s.ds_dq + bm.J * s.dsd_dq);
+        const Mat dyd_dv = Te * (bm.J * s.ds_dq);
+        const Mat dydd_dq = Te * (bm.dphiddot_dx * s.ds_dq + bm.dphiddot_dxdot * s.dsd_dq + bm.J * s.dsdd_dq);
+        const Mat dydd_dv = Te * (bm.dphiddot_dxdot * s.ds_dq + bm.J * s.dsdd_dv);
+        cmap_.tangent_map(q, T);
+        J.block(0, col(b, 0), b.rows, nq) = (dydd_dq - dd.d_y * dy_dq - dd.d_ydot * dyd_dq) * T;
+        J.block(0, col(b, 1), b.rows, nv) = dydd_dv - dd.d_ydot * dyd_dv;
+        J.block(0, col(b, 2), b.rows, nv) = dyd_dv;  // ∂ÿ/∂v̇ = Θe J J_s
+        if (b.inputs[3].size > 0) J.block(0, col(b, 3), b.rows, b.inputs[3].size) = -dd.d_tau;
+      }
+      break;
+    }
+    case BlockKind::kColQ:
+    case BlockKind::kColDynamics: {
+      const Vec qa = in(0), va = in(1), vda = in(2), qb = in(3), vb = in(4), vdb = in(5);
+      const double h = h_;
+      cmap_.rate(qa, va, w.qdot, jac ? &w.Dq : nullptr, jac ? &w.Dv : nullptr);
+      cmap_.rate(qb, vb, w.qdot2, jac ? &w.Dq2 : nullptr, jac ? &w.Dv2 : nullptr);
+      const Vec qc = 0.5 * (qa + qb) + h / 8 * (w.qdot - w.qdot2);
+      const Vec vc = 0.5 * (va + vb) + h / 8 * (vda - vdb);
+      const Vec qch = cmap_.normalized(qc);
+      Mat dqc[4];  // ∂q_c/∂(q_a, v_a, q_b, v_b)
+      if (jac) {
+        const Mat I = Mat::Identity(nq, nq);
+        dqc[0] = 0.5 * I + h / 8 * w.Dq;
+        dqc[1] = h / 8 * w.Dv;
+        dqc[2] = 0.5 * I - h / 8 * w.Dq2;
+        dqc[3] = -h / 8 * w.Dv2;
+        cmap_.tangent_map(qc, T);
+      }
+      const Mat Iv = Mat::Identity(nv, nv);
+      if (b.kind == BlockKind::kColQ) {
+        const Vec gamma = in(6);
+        const Vec qd_int = -1.5 / h * (qa - qb) - 0.25 * (w.qdot + w.qdot2);
+        Vec V;
+        cmap_.velocity_from_rate(qc, qd_int, V, jac ? &w.dV_dq : nullptr, jac ? &w.dV_dqd : nullptr);
+        if (jac) {
+          mb::constraintDerivatives(model, w.dws, stance_set_, qch, Vec::Zero(nv), Vec::Zero(nv), gamma, w.cd);
+          vals = V - vc - w.cd.J.transpose() * gamma;
+          const Mat Aq = w.dV_dq - w.cd.dJtlambda_dq * T;
+          const Mat I = Mat::Identity(nq, nq);
+          const Mat dint[4] = {-1.5 / h * I - 0.25 * w.Dq, -0.25 * w.Dv, 1.5 / h * I - 0.25 * w.Dq2, -0.25 * w.Dv2};
+          J.block(0, col(b, 0), nv, nq) = Aq * dqc[0] + w.dV_dqd * dint[0];
+          J.block(0, col(b, 1), nv, nv) = Aq * dqc[1] + w.dV_dqd * dint[1] - 0.5 * Iv;
+          J.block(0, col(b, 2), nv, nv) = -h / 8 * Iv;
+          J.block(0, col(b, 3), nv, nq) = Aq * dqc[2] + w.dV_dqd * dint[2];
+          J.block(0, col(b, 4), nv, nv) = Aq * dqc[3] + w.dV_dqd * dint[3] - 0.5 * Iv;
+          J.block(0, col(b, 5), nv, nv) = h / 8 * Iv;
+          J.block(0, col(b, 6), nv, m_stance_) = -w.cd.J.transpose();
+        } else {
+          mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qch);
+          vals = V - vc - w.cstance.J.transpose() * gamma;
+        }
+      } else {
+        const Vec ua = in(6), ub = in(7), vdc = in(8), lamc = in(9);
+        const Vec uc = 0.5 * (ua + ub);
+        if (jac) {
+          mb::rneaDerivatives<double>(model, w.data, qch, vc, vdc);
+          mb::constraintDerivatives(model, w.dws, stance_set_, qch, vc, vdc, lamc, w.cd);
+          vals = w.data.tau - B * uc - w.cd.J.transpose() * lamc;
+          const Mat Dq = (w.data.dtau_dq - w.cd.dJtlambda_dq) * T;
+          const Mat& Dv = w.data.dtau_dv;
+          J.block(0, col(b, 0), nv, nq) = Dq * dqc[0];
+          J.block(0, col(b, 1), nv, nv) = Dq * dqc[1] + 0.5 * Dv;
+          J.block(0, col(b, 2), nv, nv) = h / 8 * Dv;
+          J.block(0, col(b, 3), nv, nq) = Dq * dqc[2];
+          J.block(0, col(b, 4), nv, nv) = Dq * dqc[3] + 0.5 * Dv;
+          J.block(0, col(b, 5), nv, nv) = -h / 8 * Dv;
+          J.block(0, col(b, 6), nv, B.cols()) = -0.5 * B;
+          J.block(0, col(b, 7), nv, B.cols()) = -0.5 * B;
+          J.block(0, col(b, 8), nv, nv) = w.data.M;
+          J.block(0, col(b, 9), nv, m_stance_) = -w.cd.J.transpose();
+        } else {
+          mb::rnea<double>(model, w.data, qch, vc, vdc);
+          mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qch);
+          vals = w.data.tau - B * uc - w.cstance.J.transpose() * lamc;
+        }
+      }
+      break;
+    }
+    case BlockKind::kImpact: {
+      const Vec q = in(0), vm = in(1), vp = in(2), Lam = in(3);
+      const Vec qh = cmap_.normalized(q);
+      const Vec dv = vp - vm;
+      const int m = m_impact_;
+      if (jac) {
+        mb::rneaDerivatives<double>(model, w.data, qh, Vec::Zero(nv), Vec::Zero(nv));
+        const Mat dg = w.data.dtau_dq;
+        const Vec g0 = w.data.tau;
+        mb::rneaDerivatives<double>(model, w.data, qh, Vec::Zero(nv), dv);
+        mb::constraintDerivatives(model, w.dws, impact_set_, qh, vp, Vec::Zero(nv), Lam, w.cd);
+        vals.head(nv) = (w.data.tau - g0) - w.cd.J.transpose() * Lam;
+        vals.tail(m) = w.cd.Jv;
+        cmap_.tangent_map(q, T);
+        J.block(0, col(b, 0), nv, nq) = (w.data.dtau_dq - dg - w.cd.dJtlambda_dq) * T;
+        J.block(0, col(b, 1), nv, nv) = -w.data.M;
+        J.block(0, col(b, 2), nv, nv) = w.data.M;
+        J.block(0, col(b, 3), nv, m) = -w.cd.J.transpose();
+        J.block(nv, col(b, 0), m, nq) = w.cd.dJv_dq * T;
+        J.block(nv, col(b, 2), m, nv) = w.cd.J;
+      } else {
+        mb::crba<double>(model, w.data, qh);
+        mb::computeConstraints<double>(model, w.data, impact_set_, w.cimpact, qh);
+        vals.head(nv) = w.data.M * dv - w.cimpact.J.transpose() * Lam;
+        vals.tail(m) = w.cimpact.J * vp;
+      }
+      break;
+    }
+    case BlockKind::kLanding: {
+      const Vec q = in(0);
+      const Vec qh = cmap_.normalized(q);
+      mb::computeConstraints<double>(model, w.data, landing_set_, w.clanding, qh);
+      vals = w.clanding.phi;
+      if (jac) {
+        cmap_.tangent_map(q, T);
+        J = w.clanding.J * T;
+      }
+      break;
+    }
+    case BlockKind::kClearance: {
+      const Vec q = in(0);
+      const Vec qh = cmap_.normalized(q);
+      const auto& foot = spec.feet[swing_foot_];
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& p : foot.points) c += p.point / static_cast<double>(foot.points.size());
+      const Vec z = Vec::Zero(nv);
+      mb::pointDerivatives(model, w.dws, model.frameId(foot.frame), c, qh, z, z, w.pd);
+      const Eigen::Vector3d n = geometry_.normal();
+      vals(0) = n.dot(w.pd.p);
+      if (jac) {
+        cmap_.tangent_map(q, T);
+        J = n.transpose() * w.pd.dp_dq * T;
+      }
+      break;
+    }
+    case BlockKind::kPeriodicQ: {
+      const Vec q0 = in(0), qn = in(1);
+      const Eigen::Quaterniond Qt(geometry_.R_task);
+      const Eigen::Vector4d qt(Qt.x(), Qt.y(), Qt.z(), Qt.w());
+      Vec t = qn;
+      t.head<3>() = geometry_.R_task.transpose() * (qn.head<3>() - geometry_.d);
+      const Eigen::Matrix4d Lc = quat_left(conj(qt));
+      t.segment<4>(3) = Lc * Eigen::Vector4d(qn.segment<4>(3));
+      const Mat P = spec.mirror_q.matrix();
+      const Vec qm = P * t;
+      const Eigen::Vector4d a = q0.segment<4>(3), bq = qm.segment<4>(3);
+      const int nj = nq - 7;
+      vals.head<3>() = q0.head<3>() - qm.head<3>();
+      vals.segment<3>(3) = 2.0 * (quat_left(conj(a)) * bq).head<3>();
+      vals.tail(nj) = q0.tail(nj) - qm.tail(nj);
+      if (jac) {
+        Mat dt = Mat::Identity(nq, nq);
+        dt.block<3, 3>(0, 0) = geometry_.R_task.transpose();
+        dt.block<4, 4>(3, 3) = Lc;
+        const Mat dqm = P * dt;  // ∂q_m/∂q_{N−1}
+        const int c1 = col(b, 1);
+        J.block<3, 3>(0, 0).setIdentity();
+        J.block(0, c1, 3, nq) = -dqm.topRows(3);
+        const Eigen::Matrix4d C = Eigen::Vector4d(-1, -1, -1, 1).asDiagonal();
+        J.block(3, 3, 3, 4) = 2.0 * (quat_right(bq) * C).topRows<3>();
+        J.block(3, c1, 3, nq) = 2.0 * quat_left(conj(a)).topRows<3>() * dqm.middleRows(3, 4);
+        J.block(6, 7, nj, nj).setIdentity();
+        J.block(6, c1, nj, nq) = -dqm.bottomRows(nj);
+      }
+      break;
+    }
+  }
+}
+
 void WalkingProblem::evaluate(const Eigen::VectorXd& x, bool with_jacobian) const {
   Workspace& w = *ws_;
   if (with_jacobian ? (w.j_valid && w.x_j.size() == x.size() && w.x_j == x)
                     : (w.g_valid && w.x_g.size() == x.size() && w.x_g == x))
     return;
-  const auto& model = robot_->model();
-  const auto& spec = robot_->spec();
-  const int nq = model.nq, nv = model.nv;
-  const Mat& B = spec.B;
   w.g.resize(m_);
   if (with_jacobian) w.jac.resize(pattern_.nnz());
   w.ok = true;
-  Vec vals;
-  Mat J;
-  Mat& T = w.T;
+  Vec& vals = w.vals;
+  Mat& J = w.Jloc;
   for (const Block& b : blocks_) {
-    vals.setZero(b.rows);
-    const bool jac = with_jacobian;
-    if (jac) J.setZero(b.rows, b.cols);
-    auto in = [&](int i) -> Vec { return b.inputs[i].of(x); };
     try {
-      switch (b.kind) {
-        case BlockKind::kLinear: {
-          Vec xin(b.cols);
-          for (size_t i = 0; i < b.inputs.size(); ++i) xin.segment(col(b, i), b.inputs[i].size) = in(i);
-          vals = b.A * xin + b.b;
-          if (jac) J = b.A;
-          break;
-        }
-        case BlockKind::kDynamics: {
-          const Vec q = in(0), v = in(1), vd = in(2), u = in(3), lam = in(4);
-          const Vec qh = cmap_.normalized(q);
-          if (jac) {
-            mb::rneaDerivatives<double>(model, w.data, qh, v, vd);
-            mb::constraintDerivatives(model, w.dws, stance_set_, qh, v, vd, lam, w.cd);
-            vals = w.data.tau - B * u - w.cd.J.transpose() * lam;
-            cmap_.tangent_map(q, T);
-            J.block(0, col(b, 0), nv, nq) = (w.data.dtau_dq - w.cd.dJtlambda_dq) * T;
-            J.block(0, col(b, 1), nv, nv) = w.data.dtau_dv;
-            J.block(0, col(b, 2), nv, nv) = w.data.M;
-            J.block(0, col(b, 3), nv, B.cols()) = -B;
-            J.block(0, col(b, 4), nv, m_stance_) = -w.cd.J.transpose();
-          } else {
-            mb::rnea<double>(model, w.data, qh, v, vd);
-            mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qh);
-            vals = w.data.tau - B * u - w.cstance.J.transpose() * lam;
-          }
-          break;
-        }
-        case BlockKind::kKinematics: {
-          const Vec q = in(0), v = in(1), vd = in(2);
-          const Vec qh = cmap_.normalized(q);
-          const int m = m_stance_;
-          if (jac) {
-            mb::constraintDerivatives(model, w.dws, stance_set_, qh, v, vd, Vec::Zero(m), w.cd);
-            vals << w.cd.phi, w.cd.Jv, w.cd.acc;
-            cmap_.tangent_map(q, T);
-            J.block(0, 0, m, nq) = w.cd.J * T;
-            J.block(m, 0, m, nq) = w.cd.dJv_dq * T;
-            J.block(m, nq, m, nv) = w.cd.J;
-            J.block(2 * m, 0, m, nq) = w.cd.dacc_dq * T;
-            J.block(2 * m, nq, m, nv) = w.cd.dacc_dv;
-            J.block(2 * m, nq + nv, m, nv) = w.cd.J;
-          } else {
-            mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qh, v);
-            vals << w.cstance.phi, w.cstance.J * v, w.cstance.J * vd + w.cstance.Jdotv;
-          }
-          break;
-        }
-        case BlockKind::kQuatNorm: {
-          const Vec q = in(0);
-          vals(0) = q.segment<4>(3).squaredNorm() - 1.0;
-          if (jac) J.block(0, 3, 1, 4) = 2.0 * q.segment<4>(3).transpose();
-          break;
-        }
-        case BlockKind::kRom: {
-          const Vec q = in(0), v = in(1), vd = in(2), tau = in(3);
-          const Vec qh = cmap_.normalized(q);
-          signals_->motion(qh, v, vd, w.sm);
-          rom_->embedding_basis().basis->motion(w.sm.s, w.sm.sd, w.sm.sdd, w.bm);
-          const Mat& Te = rom_->theta_e();
-          const Vec y = Te * w.bm.phi, yd = Te * w.bm.phidot, ydd = Te * w.bm.phiddot;
-          const rom::RomDynamicsDerivatives dd = rom_->ydd_derivatives(y, yd, tau);
-          vals = ydd - dd.ydd;
-          if (jac) {
-            const SignalMotion& s = w.sm;
-            const rom::BasisMotion& bm = w.bm;
-            const Mat dy_dq = Te * (bm.J * s.ds_dq);
-            const Mat dyd_dq = Te * (bm.dphidot_dx * s.ds_dq + bm.J * s.dsd_dq);
-            const Mat dyd_dv = Te * (bm.J * s.ds_dq);
-            const Mat dydd_dq = Te * (bm.dphiddot_dx * s.ds_dq + bm.dphiddot_dxdot * s.dsd_dq + bm.J * s.dsdd_dq);
-            const Mat dydd_dv = Te * (bm.dphiddot_dxdot * s.ds_dq + bm.J * s.dsdd_dv);
-            cmap_.tangent_map(q, T);
-            J.block(0, col(b, 0), b.rows, nq) = (dydd_dq - dd.d_y * dy_dq - dd.d_ydot * dyd_dq) * T;
-            J.block(0, col(b, 1), b.rows, nv) = dydd_dv - dd.d_ydot * dyd_dv;
-            J.block(0, col(b, 2), b.rows, nv) = dyd_dv;  // ∂ÿ/∂v̇ = Θe J J_s
-            if (b.inputs[3].size > 0) J.block(0, col(b, 3), b.rows, b.inputs[3].size) = -dd.d_tau;
-          }
-          break;
-        }
-        case BlockKind::kColQ:
-        case BlockKind::kColDynamics: {
-          const Vec qa = in(0), va = in(1), vda = in(2), qb = in(3), vb = in(4), vdb = in(5);
-          const double h = h_;
-          cmap_.rate(qa, va, w.qdot, jac ? &w.Dq : nullptr, jac ? &w.Dv : nullptr);
-          cmap_.rate(qb, vb, w.qdot2, jac ? &w.Dq2 : nullptr, jac ? &w.Dv2 : nullptr);
-          const Vec qc = 0.5 * (qa + qb) + h / 8 * (w.qdot - w.qdot2);
-          const Vec vc = 0.5 * (va + vb) + h / 8 * (vda - vdb);
-          const Vec qch = cmap_.normalized(qc);
-          Mat dqc[4];  // ∂q_c/∂(q_a, v_a, q_b, v_b)
-          if (jac) {
-            const Mat I = Mat::Identity(nq, nq);
-            dqc[0] = 0.5 * I + h / 8 * w.Dq;
-            dqc[1] = h / 8 * w.Dv;
-            dqc[2] = 0.5 * I - h / 8 * w.Dq2;
-            dqc[3] = -h / 8 * w.Dv2;
-            cmap_.tangent_map(qc, T);
-          }
-          const Mat Iv = Mat::Identity(nv, nv);
-          if (b.kind == BlockKind::kColQ) {
-            const Vec gamma = in(6);
-            const Vec qd_int = -1.5 / h * (qa - qb) - 0.25 * (w.qdot + w.qdot2);
-            Vec V;
-            cmap_.velocity_from_rate(qc, qd_int, V, jac ? &w.dV_dq : nullptr, jac ? &w.dV_dqd : nullptr);
-            if (jac) {
-              mb::constraintDerivatives(model, w.dws, stance_set_, qch, Vec::Zero(nv), Vec::Zero(nv), gamma, w.cd);
-              vals = V - vc - w.cd.J.transpose() * gamma;
-              const Mat Aq = w.dV_dq - w.cd.dJtlambda_dq * T;
-              const Mat I = Mat::Identity(nq, nq);
-              const Mat dint[4] = {-1.5 / h * I - 0.25 * w.Dq, -0.25 * w.Dv, 1.5 / h * I - 0.25 * w.Dq2, -0.25 * w.Dv2};
-              J.block(0, col(b, 0), nv, nq) = Aq * dqc[0] + w.dV_dqd * dint[0];
-              J.block(0, col(b, 1), nv, nv) = Aq * dqc[1] + w.dV_dqd * dint[1] - 0.5 * Iv;
-              J.block(0, col(b, 2), nv, nv) = -h / 8 * Iv;
-              J.block(0, col(b, 3), nv, nq) = Aq * dqc[2] + w.dV_dqd * dint[2];
-              J.block(0, col(b, 4), nv, nv) = Aq * dqc[3] + w.dV_dqd * dint[3] - 0.5 * Iv;
-              J.block(0, col(b, 5), nv, nv) = h / 8 * Iv;
-              J.block(0, col(b, 6), nv, m_stance_) = -w.cd.J.transpose();
-            } else {
-              mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qch);
-              vals = V - vc - w.cstance.J.transpose() * gamma;
-            }
-          } else {
-            const Vec ua = in(6), ub = in(7), vdc = in(8), lamc = in(9);
-            const Vec uc = 0.5 * (ua + ub);
-            if (jac) {
-              mb::rneaDerivatives<double>(model, w.data, qch, vc, vdc);
-              mb::constraintDerivatives(model, w.dws, stance_set_, qch, vc, vdc, lamc, w.cd);
-              vals = w.data.tau - B * uc - w.cd.J.transpose() * lamc;
-              const Mat Dq = (w.data.dtau_dq - w.cd.dJtlambda_dq) * T;
-              const Mat& Dv = w.data.dtau_dv;
-              J.block(0, col(b, 0), nv, nq) = Dq * dqc[0];
-              J.block(0, col(b, 1), nv, nv) = Dq * dqc[1] + 0.5 * Dv;
-              J.block(0, col(b, 2), nv, nv) = h / 8 * Dv;
-              J.block(0, col(b, 3), nv, nq) = Dq * dqc[2];
-              J.block(0, col(b, 4), nv, nv) = Dq * dqc[3] + 0.5 * Dv;
-              J.block(0, col(b, 5), nv, nv) = -h / 8 * Dv;
-              J.block(0, col(b, 6), nv, B.cols()) = -0.5 * B;
-              J.block(0, col(b, 7), nv, B.cols()) = -0.5 * B;
-              J.block(0, col(b, 8), nv, nv) = w.data.M;
-              J.block(0, col(b, 9), nv, m_stance_) = -w.cd.J.transpose();
-            } else {
-              mb::rnea<double>(model, w.data, qch, vc, vdc);
-              mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qch);
-              vals = w.data.tau - B * uc - w.cstance.J.transpose() * lamc;
-            }
-          }
-          break;
-        }
-        case BlockKind::kImpact: {
-          const Vec q = in(0), vm = in(1), vp = in(2), Lam = in(3);
-          const Vec qh = cmap_.normalized(q);
-          const Vec dv = vp - vm;
-          const int m = m_impact_;
-          if (jac) {
-            mb::rneaDerivatives<double>(model, w.data, qh, Vec::Zero(nv), Vec::Zero(nv));
-            const Mat dg = w.data.dtau_dq;
-            const Vec g0 = w.data.tau;
-            mb::rneaDerivatives<double>(model, w.data, qh, Vec::Zero(nv), dv);
-            mb::constraintDerivatives(model, w.dws, impact_set_, qh, vp, Vec::Zero(nv), Lam, w.cd);
-            vals.head(nv) = (w.data.tau - g0) - w.cd.J.transpose() * Lam;
-            vals.tail(m) = w.cd.Jv;
-            cmap_.tangent_map(q, T);
-            J.block(0, col(b, 0), nv, nq) = (w.data.dtau_dq - dg - w.cd.dJtlambda_dq) * T;
-            J.block(0, col(b, 1), nv, nv) = -w.data.M;
-            J.block(0, col(b, 2), nv, nv) = w.data.M;
-            J.block(0, col(b, 3), nv, m) = -w.cd.J.transpose();
-            J.block(nv, col(b, 0), m, nq) = w.cd.dJv_dq * T;
-            J.block(nv, col(b, 2), m, nv) = w.cd.J;
-          } else {
-            mb::crba<double>(model, w.data, qh);
-            mb::computeConstraints<double>(model, w.data, impact_set_, w.cimpact, qh);
-            vals.head(nv) = w.data.M * dv - w.cimpact.J.transpose() * Lam;
-            vals.tail(m) = w.cimpact.J * vp;
-          }
-          break;
-        }
-        case BlockKind::kLanding: {
-          const Vec q = in(0);
-          const Vec qh = cmap_.normalized(q);
-          mb::computeConstraints<double>(model, w.data, landing_set_, w.clanding, qh);
-          vals = w.clanding.phi;
-          if (jac) {
-            cmap_.tangent_map(q, T);
-            J = w.clanding.J * T;
-          }
-          break;
-        }
-        case BlockKind::kClearance: {
-          const Vec q = in(0);
-          const Vec qh = cmap_.normalized(q);
-          const auto& foot = spec.feet[swing_foot_];
-          Eigen::Vector3d c = Eigen::Vector3d::Zero();
-          for (const auto& p : foot.points) c += p.point / static_cast<double>(foot.points.size());
-          const Vec z = Vec::Zero(nv);
-          mb::pointDerivatives(model, w.dws, model.frameId(foot.frame), c, qh, z, z, w.pd);
-          const Eigen::Vector3d n = geometry_.normal();
-          vals(0) = n.dot(w.pd.p);
-          if (jac) {
-            cmap_.tangent_map(q, T);
-            J = n.transpose() * w.pd.dp_dq * T;
-          }
-          break;
-        }
-        case BlockKind::kPeriodicQ: {
-          const Vec q0 = in(0), qn = in(1);
-          const Eigen::Quaterniond Qt(geometry_.R_task);
-          const Eigen::Vector4d qt(Qt.x(), Qt.y(), Qt.z(), Qt.w());
-          Vec t = qn;
-          t.head<3>() = geometry_.R_task.transpose() * (qn.head<3>() - geometry_.d);
-          const Eigen::Matrix4d Lc = quat_left(conj(qt));
-          t.segment<4>(3) = Lc * Eigen::Vector4d(qn.segment<4>(3));
-          const Mat P = spec.mirror_q.matrix();
-          const Vec qm = P * t;
-          const Eigen::Vector4d a = q0.segment<4>(3), bq = qm.segment<4>(3);
-          const int nj = nq - 7;
-          vals.head<3>() = q0.head<3>() - qm.head<3>();
-          vals.segment<3>(3) = 2.0 * (quat_left(conj(a)) * bq).head<3>();
-          vals.tail(nj) = q0.tail(nj) - qm.tail(nj);
-          if (jac) {
-            Mat dt = Mat::Identity(nq, nq);
-            dt.block<3, 3>(0, 0) = geometry_.R_task.transpose();
-            dt.block<4, 4>(3, 3) = Lc;
-            const Mat dqm = P * dt;  // ∂q_m/∂q_{N−1}
-            const int c1 = col(b, 1);
-            J.block<3, 3>(0, 0).setIdentity();
-            J.block(0, c1, 3, nq) = -dqm.topRows(3);
-            const Eigen::Matrix4d C = Eigen::Vector4d(-1, -1, -1, 1).asDiagonal();
-            J.block(3, 3, 3, 4) = 2.0 * (quat_right(bq) * C).topRows<3>();
-            J.block(3, c1, 3, nq) = 2.0 * quat_left(conj(a)).topRows<3>() * dqm.middleRows(3, 4);
-            J.block(6, 7, nj, nj).setIdentity();
-            J.block(6, c1, nj, nq) = -dqm.bottomRows(nj);
-          }
-          break;
-        }
-      }
+      eval_block(b, x, vals, with_jacobian ? &J : nullptr);
     } catch (const std::exception&) {
       w.ok = false;
       return;
     }
-    if (!vals.allFinite() || (jac && !J.allFinite())) {
+    if (!vals.allFinite() || (with_jacobian && !J.allFinite())) {
       w.ok = false;
       return;
     }
     w.g.segment(b.row, b.rows) = vals;
-    if (jac)
+    if (with_jacobian)
       for (size_t p = 0; p < b.pattern.size(); ++p) w.jac(b.nnz_offset + p) = J(b.pattern[p].first, b.pattern[p].second);
   }
   w.x_g = x;

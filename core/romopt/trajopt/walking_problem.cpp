@@ -1,8 +1,10 @@
 #include "romopt/trajopt/walking_problem.h"
 
 #include <cmath>
+#include <random>
 
 #include "romopt/common/error.h"
+#include "romopt/multibody/multibody.h"
 #include "romopt/trajopt/walking_blocks.h"
 
 namespace romopt::trajopt {
@@ -57,6 +59,7 @@ WalkingProblem::WalkingProblem(std::shared_ptr<const robot::Robot> robot, const 
   build_layout();
   build_blocks();
   ws_ = std::make_unique<Workspace>(robot_->model(), stance_set_, impact_set_, landing_set_);
+  build_pattern();
 }
 
 WalkingProblem::~WalkingProblem() = default;
@@ -299,36 +302,67 @@ void WalkingProblem::build_blocks() {
     }
     linear("pelvis height", 0, A, Eigen::VectorXd::Constant(1, -task_.pelvis_height), {first.q}, 0, 0);
   }
-  if (options_.swing_clearance >= 0)
-    add(BlockKind::kClearance, "swing clearance", N_ / 2, 1, {L.knots[N_ / 2].q}, options_.swing_clearance, inf);
+  // The swing foot stays above the ground between lift-off and touchdown, and clears it by
+  // swing_clearance at the middle knot.
+  for (int k = 1; k + 1 < N_; ++k) {
+    const bool mid = k == N_ / 2 && options_.swing_clearance >= 0;
+    add(BlockKind::kClearance, "swing foot height[" + std::to_string(k) + "]", k, 1, {L.knots[k].q},
+        mid ? options_.swing_clearance : 0.0, inf);
+  }
 
   m_ = row;
   g_lb_.resize(m_);
   g_ub_.resize(m_);
-  pattern_ = optim::SparsityPattern{};
-  for (auto& b : blocks_) {
+  for (const auto& b : blocks_) {
     g_lb_.segment(b.row, b.rows) = b.lb;
     g_ub_.segment(b.row, b.rows) = b.ub;
+  }
+  // A variable may appear twice in one block's inputs only if the block lists it twice; none does.
+}
+
+// The Jacobian pattern: exact for linear blocks; for the others, the entries that are nonzero at
+// any of three random points (random configurations within the joint limits, unit quaternions,
+// everything else uniform in [-1, 1]) — structural zeros (B, identities, the kinematic tree's
+// zeros in M and J, ...) are exact zeros at every point, other entries vanish at random points
+// with probability zero.
+void WalkingProblem::build_pattern() {
+  const auto& model = robot_->model();
+  std::vector<Eigen::VectorXd> probes;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    std::mt19937 rng(seed * 104729u);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Eigen::VectorXd x(layout_.n);
+    for (int i = 0; i < x.size(); ++i) x(i) = u(rng);
+    int k = 0;
+    for (const auto& kn : layout_.knots) x.segment(kn.q.offset, kn.q.size) = mb::randomConfiguration(model, seed * 1000 + k++);
+    probes.push_back(std::move(x));
+  }
+  pattern_ = optim::SparsityPattern{};
+  Eigen::VectorXd vals;
+  Eigen::MatrixXd J;
+  for (auto& b : blocks_) {
     b.pattern.clear();
     if (b.kind == BlockKind::kLinear) {
       for (int r = 0; r < b.rows; ++r)
         for (int c = 0; c < b.cols; ++c)
           if (b.A(r, c) != 0.0) b.pattern.emplace_back(r, c);
-    } else if (b.kind == BlockKind::kQuatNorm) {
-      for (int c = 3; c < 7; ++c) b.pattern.emplace_back(0, c);
     } else {
+      Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> mask = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(b.rows, b.cols, false);
+      for (const auto& x : probes) {
+        eval_block(b, x, vals, &J);
+        mask = mask || (J.array() != 0.0) || !J.array().isFinite();
+      }
       for (int r = 0; r < b.rows; ++r)
-        for (int c = 0; c < b.cols; ++c) b.pattern.emplace_back(r, c);
+        for (int c = 0; c < b.cols; ++c)
+          if (mask(r, c)) b.pattern.emplace_back(r, c);
     }
     b.nnz_offset = pattern_.nnz();
-    // local column → global column
     std::vector<int> col(b.cols);
     int c0 = 0;
     for (const auto& r : b.inputs)
       for (int i = 0; i < r.size; ++i) col[c0++] = r.offset + i;
     for (const auto& [r, c] : b.pattern) pattern_.add(b.row + r, col[c]);
   }
-  // A variable may appear twice in one block's inputs only if the block lists it twice; none does.
 }
 
 void WalkingProblem::bounds(optim::VectorRef x_lb, optim::VectorRef x_ub, optim::VectorRef g_lb,

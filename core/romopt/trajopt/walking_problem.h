@@ -123,7 +123,9 @@ class WalkingProblem final : public optim::NlpProblem {
   void build_geometry();
   void build_layout();
   void build_blocks();
+  void build_pattern();
   void evaluate(const Eigen::VectorXd& x, bool with_jacobian) const;
+  void eval_block(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
 
   std::shared_ptr<const robot::Robot> robot_;
   Task task_;

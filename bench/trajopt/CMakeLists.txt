@@ -1,0 +1,1 @@
+romopt_add_bench(NAME bench_trajopt SOURCES bench_trajopt.cpp)

@@ -1,0 +1,97 @@
+// Walking trajectory optimization: solve times of the five-link and Cassie, full model (R1) and
+// with the LIP embedded (R2), cold from the nominal gait and warm from a nearby task's solution.
+// Prints one line per solve; `bench_trajopt [--robot five_link|cassie] [--print-level N] [--ipopt JSON]`.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "romopt/optim/nlp_solver.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/trajopt/lip_rom.h"
+#include "romopt/trajopt/nominal_gait.h"
+#include "romopt/trajopt/walking_solution.h"
+
+using namespace romopt;
+using namespace romopt::trajopt;
+
+namespace {
+
+void report(const char* label, const WalkingSolution& s, double ref_cost) {
+  std::printf("%-34s %-10s iters %4d  wall %8.3f s  cost %10.5f  ratio %6.3f  viol %.1e (%s)  drift q %.1e v %.1e\n",
+              label, optim::to_string(s.result.status), s.result.iterations, s.solve_seconds, s.cost,
+              ref_cost > 0 ? s.cost / ref_cost : 1.0, s.violation.max, s.violation.where.c_str(), s.drift.q, s.drift.v);
+  std::fflush(stdout);
+}
+
+void run(const std::string& robot_name, int print_level, const nlohmann::json& extra) {
+  auto& reg = plugin::Registry::global();
+  std::shared_ptr<const robot::Robot> robot = reg.create<robot::Robot>(robot_name);
+  nlohmann::json so = {{"tol", 1e-6}, {"print_level", print_level}, {"max_iter", 3000}, {"constr_viol_tol", 1e-8}};
+  so.update(extra);
+  auto solver = reg.create<optim::NlpSolver>("ipopt", so);
+  const bool cassie = robot_name == "cassie";
+  Task task;
+  task.stride_length = cassie ? 0.0 : 0.25;
+  task.duration = cassie ? 0.35 : 0.4;
+  if (cassie) task.pelvis_height = 0.95;
+  Task near = task;
+  near.stride_length += cassie ? 0.03 : 0.015;
+  const WalkingOptions opt = WalkingOptions::defaults_for(*robot);
+  auto lip = std::make_shared<const rom::Rom>(lip_rom(*robot, {2, 2, rom::Trainable::kBoth}));
+
+  WalkingProblem r1(robot, task, opt);
+  {
+    const Eigen::VectorXd x0 = nominal_gait(r1);
+    Eigen::VectorXd g(r1.num_constraints()), jv(r1.jacobian_structure().nnz());
+    Eigen::VectorXd x = x0;
+    const int reps = 50;
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < reps; ++i) {
+      x(0) = x0(0) + 1e-9 * i;  // defeat the cache
+      r1.constraints(x, g);
+    }
+    auto t1 = std::chrono::steady_clock::now();
+    for (int i = 0; i < reps; ++i) {
+      x(0) = x0(0) + 1e-9 * i;
+      r1.jacobian(x, jv);
+    }
+    auto t2 = std::chrono::steady_clock::now();
+    std::printf("%s: n %d, m %d, jacobian nnz %d; constraints %.3f ms, constraints+jacobian %.3f ms\n", robot_name.c_str(),
+                r1.num_variables(), r1.num_constraints(), static_cast<int>(jv.size()),
+                std::chrono::duration<double, std::milli>(t1 - t0).count() / reps,
+                std::chrono::duration<double, std::milli>(t2 - t1).count() / reps);
+  }
+  const WalkingSolution s1 = solve_walking(r1, *solver, optim::NlpStart(nominal_gait(r1)));
+  report((robot_name + " R1 cold").c_str(), s1, s1.cost);
+  WalkingProblem r2(robot, task, opt, lip);
+  const WalkingSolution s2 = solve_walking(r2, *solver, optim::NlpStart(nominal_gait(r2)));
+  report((robot_name + " R2 cold").c_str(), s2, s1.cost);
+  WalkingProblem r2w(robot, near, opt, lip);
+  const WalkingSolution s3 = solve_walking(r2w, *solver, optim::NlpStart::from(s2.result));
+  report((robot_name + " R2 warm (nearby task)").c_str(), s3, s1.cost);
+  WalkingProblem r1w(robot, near, opt);
+  const WalkingSolution s4 = solve_walking(r1w, *solver, optim::NlpStart::from(s1.result));
+  report((robot_name + " R1 warm (nearby task)").c_str(), s4, s4.cost);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string only;
+  int print_level = 0;
+  nlohmann::json extra = nlohmann::json::object();
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--robot") && i + 1 < argc) only = argv[++i];
+    else if (!std::strcmp(argv[i], "--print-level") && i + 1 < argc) print_level = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ipopt") && i + 1 < argc) extra = nlohmann::json::parse(argv[++i]);
+  }
+  try {
+    for (const char* r : {"five_link", "cassie"})
+      if (only.empty() || only == r) run(r, print_level, extra);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_trajopt: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

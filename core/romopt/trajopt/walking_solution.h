@@ -1,0 +1,49 @@
+#pragma once
+// Solving a WalkingProblem and checking its solution: constraint violation (worst block named),
+// re-integration drift of the solved inputs and forces with the project's own dynamics, the
+// cost and its parts, and the trajectory at the knots as JSON (docs/trajopt.md).
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "romopt/optim/nlp_solver.h"
+#include "romopt/trajopt/walking_problem.h"
+
+namespace romopt::trajopt {
+
+struct ViolationReport {
+  double max = 0;     ///< max over rows and bounds of the distance to the feasible interval
+  std::string where;  ///< the block (or "bounds") where it is largest
+};
+ViolationReport constraint_violation(const WalkingProblem& p, const Eigen::VectorXd& x);
+
+/// Re-integrates each interval from the solved knot state with the solved inputs (linear in
+/// time) and forces (quadratic through knot, collocation point and knot): RK4 with `substeps`
+/// steps of the unconstrained dynamics M v̇ + h = B u + Jᵀλ. Largest end-of-interval error in
+/// q (tangent norm) and v.
+struct DriftReport {
+  double q = 0, v = 0;
+};
+DriftReport integration_drift(const WalkingProblem& p, const Eigen::VectorXd& x, int substeps = 20);
+
+struct WalkingSolution {
+  optim::NlpResult result;
+  bool solved = false;     ///< the solver converged
+  double cost = 0;
+  std::vector<std::pair<std::string, double>> cost_parts;
+  ViolationReport violation;
+  DriftReport drift;
+  double solve_seconds = 0;
+  /// Everything, with the trajectory (t, q, v, v̇, u, λ, y, ẏ, τ at the knots, v⁺, Λ).
+  nlohmann::json to_json(const WalkingProblem& p) const;
+};
+
+/// Solves and checks. Never throws for solver failures (they are the status).
+WalkingSolution solve_walking(const WalkingProblem& p, optim::NlpSolver& solver, const optim::NlpStart& start);
+
+/// Moves a solution of one problem to another of the same robot, knots and ROM dimensions
+/// (warm start across tasks): the decision vectors have the same layout.
+bool same_layout(const WalkingProblem& a, const WalkingProblem& b);
+
+}  // namespace romopt::trajopt
