@@ -13,6 +13,15 @@ namespace mb = romopt::multibody;
 
 namespace {
 
+/// "name[k]" (built without operator+ chains, which trip gcc 12's -Wrestrict false positive).
+std::string indexed(const char* name, int k) {
+  std::string s = name;
+  s += '[';
+  s += std::to_string(k);
+  s += ']';
+  return s;
+}
+
 Eigen::Matrix3d rot_y(double a) {
   return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix();
 }
@@ -234,20 +243,18 @@ void WalkingProblem::build_blocks() {
   const auto& L = layout_;
   for (int k = 0; k < N_; ++k) {
     const auto& kn = L.knots[k];
-    const std::string at = "[" + std::to_string(k) + "]";
-    add(BlockKind::kDynamics, "dynamics" + at, k, nv, {kn.q, kn.v, kn.vd, kn.u, kn.lambda}, 0, 0);
-    add(BlockKind::kKinematics, "stance kinematics" + at, k, 3 * m_stance_, {kn.q, kn.v, kn.vd}, 0, 0);
-    if (floating) add(BlockKind::kQuatNorm, "unit quaternion" + at, k, 1, {kn.q}, 0, 0);
-    if (rom_) add(BlockKind::kRom, "rom" + at, k, rom_->n_y(), {kn.q, kn.v, kn.vd, kn.tau}, 0, 0);
-    linear("friction" + at, k, friction_stance_, Eigen::VectorXd::Zero(friction_stance_.rows()), {kn.lambda}, 0, inf);
+    add(BlockKind::kDynamics, indexed("dynamics", k), k, nv, {kn.q, kn.v, kn.vd, kn.u, kn.lambda}, 0, 0);
+    add(BlockKind::kKinematics, indexed("stance kinematics", k), k, 3 * m_stance_, {kn.q, kn.v, kn.vd}, 0, 0);
+    if (floating) add(BlockKind::kQuatNorm, indexed("unit quaternion", k), k, 1, {kn.q}, 0, 0);
+    if (rom_) add(BlockKind::kRom, indexed("rom", k), k, rom_->n_y(), {kn.q, kn.v, kn.vd, kn.tau}, 0, 0);
+    linear(indexed("friction", k), k, friction_stance_, Eigen::VectorXd::Zero(friction_stance_.rows()), {kn.lambda}, 0, inf);
   }
   const double h = h_;
   for (int k = 0; k + 1 < N_; ++k) {
     const auto& a = L.knots[k];
     const auto& b = L.knots[k + 1];
     const auto& iv = L.intervals[k];
-    const std::string at = "[" + std::to_string(k) + "]";
-    add(BlockKind::kColQ, "collocation q" + at, k, nv, {a.q, a.v, a.vd, b.q, b.v, b.vd, iv.gamma}, 0, 0);
+    add(BlockKind::kColQ, indexed("collocation q", k), k, nv, {a.q, a.v, a.vd, b.q, b.v, b.vd, iv.gamma}, 0, 0);
     // v̇_c(interp) − v̇_c = −3/(2h)(v_k − v_k1) − (v̇_k + v̇_k1)/4 − v̇_c
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nv, 5 * nv);
     const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(nv, nv);
@@ -256,10 +263,10 @@ void WalkingProblem::build_blocks() {
     A.block(0, 2 * nv, nv, nv) = 1.5 / h * I;
     A.block(0, 3 * nv, nv, nv) = -0.25 * I;
     A.block(0, 4 * nv, nv, nv) = -I;
-    linear("collocation v" + at, k, A, Eigen::VectorXd::Zero(nv), {a.v, a.vd, b.v, b.vd, iv.vd}, 0, 0);
-    add(BlockKind::kColDynamics, "collocation dynamics" + at, k, nv,
+    linear(indexed("collocation v", k), k, A, Eigen::VectorXd::Zero(nv), {a.v, a.vd, b.v, b.vd, iv.vd}, 0, 0);
+    add(BlockKind::kColDynamics, indexed("collocation dynamics", k), k, nv,
         {a.q, a.v, a.vd, b.q, b.v, b.vd, a.u, b.u, iv.vd, iv.lambda}, 0, 0);
-    linear("collocation friction" + at, k, friction_stance_, Eigen::VectorXd::Zero(friction_stance_.rows()),
+    linear(indexed("collocation friction", k), k, friction_stance_, Eigen::VectorXd::Zero(friction_stance_.rows()),
            {iv.lambda}, 0, inf);
   }
   const auto& last = L.knots[N_ - 1];
@@ -306,7 +313,7 @@ void WalkingProblem::build_blocks() {
   // swing_clearance at the middle knot.
   for (int k = 1; k + 1 < N_; ++k) {
     const bool mid = k == N_ / 2 && options_.swing_clearance >= 0;
-    add(BlockKind::kClearance, "swing foot height[" + std::to_string(k) + "]", k, 1, {L.knots[k].q},
+    add(BlockKind::kClearance, indexed("swing foot height", k), k, 1, {L.knots[k].q},
         mid ? options_.swing_clearance : 0.0, inf);
   }
 

@@ -1,0 +1,2 @@
+romopt_add_test(NAME test_trajopt_study SOURCES trajopt_study_test.cpp LABELS trajopt)
+add_dependencies(test_trajopt_study romopt)

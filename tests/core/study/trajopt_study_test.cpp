@@ -1,0 +1,108 @@
+// The `trajopt` study as a user runs it: `romopt run` on a small five-link experiment (R1 and R2),
+// the result file's contents, and bad input (unknown option, infeasible task).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out;
+};
+
+CliRun romopt(const std::string& args) {
+  const std::string cmd = std::string(ROMOPT_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path temp_dir() {
+  std::string name = "romopt_trajopt_test_";
+  name += std::to_string(getpid());
+  fs::path d = fs::temp_directory_path() / name;
+  fs::create_directories(d);
+  return d;
+}
+
+std::string experiment(const nlohmann::json& settings, int max_iter = 3000) {
+  nlohmann::json e = {{"study", "trajopt"},
+                      {"robot", {{"plugin", "five_link"}}},
+                      {"solver", {{"plugin", "ipopt"}, {"options", {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"max_iter", max_iter}}}}},
+                      {"settings", settings}};
+  return e.dump(2);
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(TrajoptStudy, FiveLinkFullModelAndLip) {
+  const std::string file = write("five.json", experiment({{"tasks", {{{"stride_length", 0.25}, {"duration", 0.4}}}},
+                                                         {"rom", {"none", "lip"}},
+                                                         {"trajopt", {{"knots", 10}}},
+                                                         {"plot", false}}));
+  const fs::path out = temp_dir() / "five_out";
+  fs::remove_all(out);
+  const CliRun r = romopt("run " + file + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto res = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  EXPECT_EQ(res["schema"], "romopt.trajopt/1");
+  ASSERT_EQ(res["solves"].size(), 2u);
+  const auto& r1 = res["solves"][0];
+  const auto& r2 = res["solves"][1];
+  EXPECT_EQ(r1["setting"], "R1");
+  EXPECT_EQ(r2["setting"], "R2");
+  for (const auto& s : {r1, r2}) {
+    EXPECT_EQ(s["status"], "solved") << s["message"];
+    EXPECT_LT(s["constraint_violation"]["max"].get<double>(), 1e-6) << s["constraint_violation"]["where"];
+    EXPECT_EQ(s["trajectory"]["q"].size(), 10u);
+    EXPECT_EQ(s["trajectory"]["q"][0].size(), 7u);
+    EXPECT_GT(s["cost"].get<double>(), 0.0);
+  }
+  // the LIP restricts the motion: it cannot be cheaper than the full model
+  EXPECT_GT(r2["cost_ratio_to_full_model"].get<double>(), 1.0);
+  EXPECT_EQ(r2["trajectory"]["y"].size(), 10u);
+  // y = CoM − stance foot: its height stays constant under the LIP (ÿ_z = 0, ẏ_z periodic)
+  const double z0 = r2["trajectory"]["y"][0][1], z9 = r2["trajectory"]["y"][9][1];
+  EXPECT_NEAR(z0, z9, 1e-3);
+}
+
+TEST(TrajoptStudy, UnknownOptionIsAnInputError) {
+  const std::string file = write("bad.json", experiment({{"trajopt", {{"knotz", 10}}}}));
+  const CliRun r = romopt("run " + file + " --quiet --out " + (temp_dir() / "bad_out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/settings/trajopt/knotz"), std::string::npos) << r.out;
+}
+
+TEST(TrajoptStudy, InfeasibleTaskIsReportedNotACrash) {
+  // a 3 m stride is beyond the five-link's 1 m legs
+  const std::string file = write("far.json", experiment({{"tasks", {{{"stride_length", 3.0}, {"duration", 0.4}}}},
+                                                        {"trajopt", {{"knots", 6}}},
+                                                        {"plot", false}},
+                                                       150));
+  const fs::path out = temp_dir() / "far_out";
+  fs::remove_all(out);
+  const CliRun r = romopt("run " + file + " --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  const auto res = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  EXPECT_EQ(res["failed"], 1);
+  EXPECT_NE(res["solves"][0]["status"], "solved");
+}
+
+}  // namespace
