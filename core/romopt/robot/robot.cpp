@@ -147,4 +147,14 @@ mb::Model build_model(const RobotSpec& spec) {
 
 SpecRobot::SpecRobot(RobotSpec spec) : spec_(std::move(spec)), model_(build_model(spec_)) {}
 
+SpecRobot::SpecRobot(RobotSpec spec, mb::Model model) : spec_(std::move(spec)), model_(std::move(model)) {
+  if (model_.nq != spec_.nq || model_.nv != spec_.nv)
+    throw InputError(spec_.spec_file, "the model's dimensions differ from the spec's");
+  for (const auto& j : spec_.joints) {
+    const int id = model_.jointId(j.name, spec_.spec_file);
+    if (model_.joints[id].idx_q != j.q_index || model_.joints[id].idx_v != j.v_index)
+      throw InputError(spec_.spec_file, "joint '" + j.name + "' has a different coordinate in the model");
+  }
+}
+
 }  // namespace romopt::robot

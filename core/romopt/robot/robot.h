@@ -73,6 +73,9 @@ multibody::Model build_model(const RobotSpec& spec);
 class SpecRobot : public Robot {
  public:
   explicit SpecRobot(RobotSpec spec);
+  /// With a model built elsewhere (e.g. symmetrize()'s); InputError when its dimensions or
+  /// joint coordinates differ from the spec's.
+  SpecRobot(RobotSpec spec, multibody::Model model);
   const RobotSpec& spec() const override { return spec_; }
   const multibody::Model& model() const override { return model_; }
 

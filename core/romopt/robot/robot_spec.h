@@ -141,6 +141,8 @@ struct RobotSpec {
   StandingSpec standing;
 
   nlohmann::json source;  ///< the spec JSON as read
+  /// True when the model and points were made exactly left/right symmetric (symmetrize.h).
+  bool symmetrized = false;
 
   /// q with the base at the origin (identity orientation) and every joint at 0.
   Eigen::VectorXd neutral_q() const;
