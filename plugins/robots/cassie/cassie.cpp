@@ -7,6 +7,7 @@
 #include "romopt/plugin/abi.h"
 #include "romopt/plugin/registrar.h"
 #include "romopt/robot/robot.h"
+#include "romopt/robot/symmetrize.h"
 
 namespace {
 
@@ -18,7 +19,9 @@ std::unique_ptr<romopt::robot::Robot> make_cassie(const romopt::plugin::Options&
       "cassie.urdf (embedded in the cassie plugin)");
   spec.select_torque_limits(o.get<std::string>("torque_limits"));
   spec.standing.pelvis_height = o.get<double>("pelvis_height");
-  return std::make_unique<romopt::robot::SpecRobot>(std::move(spec));
+  if (!o.get<bool>("symmetric")) return std::make_unique<romopt::robot::SpecRobot>(std::move(spec));
+  auto sym = romopt::robot::symmetrize(spec, romopt::robot::build_model(spec));
+  return std::make_unique<romopt::robot::SpecRobot>(std::move(sym.spec), std::move(sym.model));
 }
 
 void register_cassie(romopt::plugin::Registrar& r) {
@@ -29,7 +32,12 @@ void register_cassie(romopt::plugin::Registrar& r) {
                     "112.5 / 195.2 / 45 N·m)",
                     {"urdf", "motor"}},
                    {"pelvis_height", OptionType::kNumber, 1.0,
-                    "pelvis height of the nominal standing pose (m), 0.75 to 1.05"}},
+                    "pelvis height of the nominal standing pose (m), 0.75 to 1.05"},
+                   {"symmetric", OptionType::kBool, false,
+                    "make the model exactly left/right symmetric (romopt::robot::symmetrize): joint-origin angles "
+                    "1.570796 become pi/2, each leg body's inertia is averaged with the other leg's mirror image "
+                    "(CoMs move by up to 1.1 mm, tarsus), the pelvis CoM y and Ixy, Iyz become 0; total mass kept. "
+                    "false: the reference numbers (mirror holds to ~5e-4 relative in M and h)"}},
        .check_options =
            [](const nlohmann::json& o, std::vector<romopt::Issue>& issues) {
              const double h = o.at("pelvis_height").get<double>();

@@ -1,12 +1,15 @@
 // Cassie-specific checks: the numbers of ../shared/reference/FACTS.md.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "robot_test_util.h"
 #include "romopt/common/error.h"
 #include "romopt/multibody/multibody.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
 #include "romopt/robot/statics.h"
+#include "romopt/robot/symmetrize.h"
 
 namespace mb = romopt::multibody;
 using romopt::robot::Robot;
@@ -149,6 +152,98 @@ TEST(Cassie, MirrorMapIsTheFactsOne) {
     EXPECT_EQ(s.mirror_v.sign[i], vsign[i]) << s.v_names[i];
     EXPECT_EQ(s.mirror_v.index[i], i < 6 ? i : (i < 12 ? i + 6 : i - 6)) << s.v_names[i];
   }
+}
+
+// `"symmetric": true` changes exactly what docs/robots.md says (measured there): joint-origin
+// rotations by ≤ 4.7e-7 rad (1.570796 → π/2), CoMs by ≤ 1.14 mm (tarsus + heel spring z), the
+// pelvis CoM y (0.346 mm) and Ixy, Iyz (≤ 5.2e-4 kg·m²), leg inertias by ≤ 2.7e-5 kg·m²; no mass,
+// joint offset, axis, contact or loop-closure point moves.
+TEST(Cassie, SymmetricOptionChangesOnlyTheDocumentedParameters) {
+  const auto ref = cassie();
+  const auto sym = cassie({{"symmetric", true}});
+  EXPECT_FALSE(ref->spec().symmetrized);
+  EXPECT_TRUE(sym->spec().symmetrized);
+  const auto& a = ref->model();
+  const auto& b = sym->model();
+  EXPECT_NEAR(b.totalMass(), 33.005, 1e-3);
+  EXPECT_NEAR(b.totalMass(), a.totalMass(), 1e-12);
+  ASSERT_EQ(a.nbodies(), b.nbodies());
+  double max_com = 0, max_rot = 0, max_leg_inertia = 0;
+  for (int i = 0; i < a.nbodies(); ++i) {
+    const auto& x = a.bodies[i];
+    const auto& y = b.bodies[i];
+    EXPECT_LE(std::abs(x.mass - y.mass), 1e-15) << x.name;
+    EXPECT_LE((x.p_parent - y.p_parent).norm(), 1e-15) << x.name;
+    EXPECT_LE((x.axis - y.axis).norm(), 1e-15) << x.name;
+    max_com = std::max(max_com, (x.com - y.com).norm());
+    max_rot = std::max(max_rot, (x.R_parent - y.R_parent).norm() / std::sqrt(2.0));  // ≈ angle
+    if (i > 0) max_leg_inertia = std::max(max_leg_inertia, (x.inertia_com - y.inertia_com).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(max_com, 1.14e-3);
+  EXPECT_GE(max_com, 1.13e-3);
+  EXPECT_LE(max_rot, 4.7e-7);
+  EXPECT_LE(max_leg_inertia, 2.7e-5);
+  // the pelvis: CoM y and Ixy, Iyz zeroed, nothing else
+  const auto& p0 = a.bodies[0];
+  const auto& p1 = b.bodies[0];
+  EXPECT_EQ(p1.com.y(), 0.0);
+  EXPECT_EQ(p1.inertia_com(0, 1), 0.0);
+  EXPECT_EQ(p1.inertia_com(1, 2), 0.0);
+  EXPECT_NEAR(p0.com.y(), 0.000346, 1e-12);
+  EXPECT_NEAR(p1.com.x(), p0.com.x(), 1e-15);
+  EXPECT_NEAR(p1.com.z(), p0.com.z(), 1e-15);
+  // (the inertia about the CoM changes by m·Δ(com) terms too: ≤ 10.33 · 0.000346 · 0.0507)
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (!((r == 0 && c == 1) || (r == 1 && c == 0) || (r == 1 && c == 2) || (r == 2 && c == 1))) {
+        EXPECT_NEAR(p1.inertia_com(r, c), p0.inertia_com(r, c), 2e-6) << r << c;
+      }
+  EXPECT_LE((p1.inertia_com - p0.inertia_com).cwiseAbs().maxCoeff(), 5.2e-4);
+  // points and distances of the spec unchanged
+  for (size_t f = 0; f < 2; ++f)
+    for (size_t k = 0; k < 2; ++k)
+      EXPECT_LE((ref->spec().feet[f].points[k].point - sym->spec().feet[f].points[k].point).norm(), 1e-15);
+  for (size_t l = 0; l < 2; ++l) {
+    EXPECT_LE((ref->spec().loop_closures[l].point_a - sym->spec().loop_closures[l].point_a).norm(), 1e-15);
+    EXPECT_LE((ref->spec().loop_closures[l].point_b - sym->spec().loop_closures[l].point_b).norm(), 1e-15);
+    EXPECT_EQ(ref->spec().loop_closures[l].distance, sym->spec().loop_closures[l].distance);
+  }
+  // the report says the same
+  const auto rep = romopt::robot::symmetrize(ref->spec(), ref->model()).report;
+  EXPECT_EQ(rep.max_com_body, "tarsus_left");
+  EXPECT_EQ(rep.max_inertia_body, "pelvis");
+  EXPECT_NEAR(rep.max_inertia, 5.156e-4, 1e-12);
+  EXPECT_EQ(rep.max_mass, 0.0);
+}
+
+// The reference model's mirror error, documented in docs/robots.md (max over 200 random states:
+// 4.2e-4 relative in M, 5.5e-4 in h; 6.7e-7 m at the feet); the conformance suite shows it is
+// explained by the symmetrization's changes. The symmetric model mirrors to round-off.
+TEST(Cassie, MirrorErrorOfTheReferenceModelIsTheDocumentedOne) {
+  const auto ref = cassie();
+  const auto sym = cassie({{"symmetric", true}});
+  const Eigen::MatrixXd P = ref->spec().mirror_v.matrix();
+  double eM = 0, eh = 0, sM = 0, sh = 0;
+  for (const auto& [r, eMax, ehMax] : {std::tuple{ref, &eM, &eh}, std::tuple{sym, &sM, &sh}}) {
+    const auto& m = r->model();
+    mb::Data<double> d(m);
+    for (unsigned seed = 0; seed < 20; ++seed) {
+      Eigen::VectorXd q, v;
+      romopt::robot::testing::random_state(*r, seed, q, v);
+      const Eigen::MatrixXd M = mb::crba<double>(m, d, q);
+      const Eigen::VectorXd h = mb::bias<double>(m, d, q, v);
+      const Eigen::MatrixXd Mm = mb::crba<double>(m, d, r->mirror_q(q));
+      const Eigen::VectorXd hm = mb::bias<double>(m, d, r->mirror_q(q), r->mirror_v(v));
+      *eMax = std::max(*eMax, (Mm - P * M * P).norm() / M.norm());
+      *ehMax = std::max(*ehMax, (hm - P * h).norm() / h.norm());
+    }
+  }
+  EXPECT_LE(eM, 4.2e-4);
+  EXPECT_GE(eM, 1e-4);
+  EXPECT_LE(eh, 5.5e-4);
+  EXPECT_GE(eh, 1e-4);
+  EXPECT_LT(sM, 1e-14);
+  EXPECT_LT(sh, 1e-14);
 }
 
 }  // namespace

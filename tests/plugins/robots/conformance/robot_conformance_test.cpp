@@ -3,12 +3,14 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cstdio>
 
 #include "robot_test_util.h"
 #include "romopt/multibody/multibody.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
 #include "romopt/robot/statics.h"
+#include "romopt/robot/symmetrize.h"
 
 namespace mb = romopt::multibody;
 using romopt::robot::Robot;
@@ -17,20 +19,54 @@ using romopt::robot::testing::rel_err;
 
 namespace {
 
-std::shared_ptr<Robot> load(const std::string& name) {
-  return romopt::plugin::Registry::global().create<Robot>(name);
+/// One robot plugin with options. `exact_mirror`: the model is exactly left/right symmetric, so
+/// the mirror holds to round-off; every robot plugin needs such an instance. The others (Cassie's
+/// reference-faithful model) must show that their mirror error is explained by symmetrize()'s
+/// parameter changes.
+struct Instance {
+  std::string label, plugin;
+  nlohmann::json options;
+  bool exact_mirror;
+};
+
+void PrintTo(const Instance& i, std::ostream* os) { *os << i.label; }
+
+const std::vector<Instance>& instances() {
+  static const std::vector<Instance> all = {
+      {"cassie", "cassie", nlohmann::json::object(), false},
+      {"cassie_symmetric", "cassie", {{"symmetric", true}}, true},
+      {"five_link", "five_link", nlohmann::json::object(), true},
+  };
+  return all;
 }
 
-class RobotConformance : public ::testing::TestWithParam<std::string> {
+class RobotConformance : public ::testing::TestWithParam<Instance> {
  protected:
-  void SetUp() override { robot = load(GetParam()); }
+  void SetUp() override {
+    robot = romopt::plugin::Registry::global().create<Robot>(GetParam().plugin, GetParam().options);
+  }
   std::shared_ptr<Robot> robot;
 };
 
+/// The symmetrized robot of a (not exactly symmetric) robot.
+std::shared_ptr<Robot> symmetrized(const Robot& r, romopt::robot::SymmetrizeReport* report = nullptr) {
+  auto sym = romopt::robot::symmetrize(r.spec(), r.model());
+  if (report) *report = sym.report;
+  return std::make_shared<romopt::robot::SpecRobot>(std::move(sym.spec), std::move(sym.model));
+}
+
 TEST(RobotRegistry, EveryRobotPluginIsCovered) {
   const auto names = romopt::plugin::Registry::global().names(Robot::kKind);
-  for (const auto& n : names)
-    EXPECT_TRUE(n == "cassie" || n == "five_link") << "robot plugin '" << n << "' is not in the conformance suite";
+  for (const auto& n : names) {
+    bool covered = false, exact = false;
+    for (const auto& i : instances())
+      if (i.plugin == n) {
+        covered = true;
+        exact = exact || i.exact_mirror;
+      }
+    EXPECT_TRUE(covered) << "robot plugin '" << n << "' is not in the conformance suite";
+    EXPECT_TRUE(exact) << "robot plugin '" << n << "' has no exactly mirror-symmetric instance in the suite";
+  }
   EXPECT_GE(names.size(), 2u);
 }
 
@@ -64,7 +100,8 @@ TEST_P(RobotConformance, ModelCarriesArmatureAndDamping) {
   // M(q) = M_without_armature(q) + diag(armature)
   mb::ModelOptions opt;
   opt.base = s.base_type;
-  const mb::Model bare = mb::Model::fromUrdfString(s.urdf_text, opt, s.urdf_file);
+  mb::Model bare = mb::Model::fromUrdfString(s.urdf_text, opt, s.urdf_file);
+  if (s.symmetrized) bare = romopt::robot::symmetrize(s, bare).model;
   mb::Data<double> d1(m), d2(bare);
   Eigen::VectorXd q, v;
   random_state(*robot, 3, q, v);
@@ -109,22 +146,19 @@ TEST_P(RobotConformance, MirrorIsAnInvolution) {
   EXPECT_LT((s.B * Pu - Pv * s.B).norm(), 1e-15);
 }
 
-// The mirror is a reflection through the x-z plane: the mirrored state puts the image foot
-// points at the reflected positions. Exact for the five-link; Cassie's URDF writes π/2 as
-// 1.570796 in its joint origins, which breaks the symmetry by ~3e-7 rad.
+// The mirror is a reflection S = diag(1, −1, 1) through the x-z plane: the mirrored state puts
+// the image foot points at the reflected positions, exactly for a mirror-exact model.
 TEST_P(RobotConformance, MirrorReflectsTheKinematics) {
+  if (!GetParam().exact_mirror) GTEST_SKIP() << "not mirror-exact: see MirrorErrorOfTheKinematicsIsExplained";
   const auto& s = robot->spec();
   const auto& m = robot->model();
-  const double tol = s.name == "cassie" ? 2e-6 : 1e-12;
   mb::Data<double> d(m), dm(m);
+  const Eigen::Matrix3d S = Eigen::Vector3d(1, -1, 1).asDiagonal();
   for (unsigned seed = 0; seed < 5; ++seed) {
     Eigen::VectorXd q, v;
     random_state(*robot, seed, q, v);
-    const Eigen::VectorXd qm = robot->mirror_q(q);
-    const Eigen::VectorXd vm = robot->mirror_v(v);
     mb::forwardKinematics<double>(m, d, q, v);
-    mb::forwardKinematics<double>(m, dm, qm, vm);
-    const Eigen::Vector3d S(1, -1, 1);
+    mb::forwardKinematics<double>(m, dm, Eigen::VectorXd(robot->mirror_q(q)), Eigen::VectorXd(robot->mirror_v(v)));
     for (size_t f = 0; f < s.feet.size(); ++f) {
       const auto& foot = s.feet[f];
       const auto& img = s.feet[s.mirror_feet[f]];
@@ -132,21 +166,87 @@ TEST_P(RobotConformance, MirrorReflectsTheKinematics) {
         const int fa = m.frameId(foot.frame), fb = m.frameId(img.frame);
         const Eigen::Vector3d p = mb::pointPosition<double>(m, d, fa, foot.points[k].point);
         const Eigen::Vector3d pm = mb::pointPosition<double>(m, dm, fb, img.points[k].point);
-        EXPECT_LT((pm - S.asDiagonal() * p).norm(), tol) << foot.points[k].name;
+        EXPECT_LT((pm - S * p).norm(), 1e-12) << foot.points[k].name;
         const Eigen::Vector3d w = mb::pointVelocity<double>(m, d, fa, foot.points[k].point);
         const Eigen::Vector3d wm = mb::pointVelocity<double>(m, dm, fb, img.points[k].point);
-        EXPECT_LT((wm - S.asDiagonal() * w).norm(), 5 * tol) << foot.points[k].name;
+        EXPECT_LT((wm - S * w).norm(), 1e-12) << foot.points[k].name;
       }
+    }
+    // loop closure i at q has the residual of its image at mirror(q)
+    const auto set = robot->loop_closure_constraints();
+    if (set.distances.empty()) continue;
+    mb::ConstraintData<double> cd(m, set), cdm(m, set);
+    mb::computeConstraints<double>(m, d, set, cd, q);
+    mb::computeConstraints<double>(m, dm, set, cdm, Eigen::VectorXd(robot->mirror_q(q)));
+    for (int i = 0; i < cd.phi.size(); ++i) {
+      double best = 1e300;
+      for (int j = 0; j < cdm.phi.size(); ++j) best = std::min(best, std::abs(cd.phi[i] - cdm.phi[j]));
+      EXPECT_LT(best, 1e-12) << "loop closure " << i;
     }
   }
 }
 
-// M(mirror q) = P M(q) Pᵀ and h(mirror(q, v)) = P h(q, v), up to the model's own left/right
-// asymmetry (Cassie's URDF has small inertial differences: pelvis CoM y offset, ...).
-TEST_P(RobotConformance, MassMatrixAndBiasMirror) {
+// A model that is not mirror-exact: its mirror error is at most its distance to the
+// symmetrized model (which is exact) at q and at mirror(q), and that distance is bounded by the
+// symmetrization's changes: a placement rotated by δ_b (joint axis by α_b) moves a point at r_b
+// from the joint by at most (δ_b + 2 α_b) r_b (first order), offsets and points move as reported.
+TEST_P(RobotConformance, MirrorErrorOfTheKinematicsIsExplained) {
   const auto& s = robot->spec();
   const auto& m = robot->model();
-  const double tol = s.name == "cassie" ? 5e-3 : 1e-12;
+  romopt::robot::SymmetrizeReport rep;
+  const auto sym = symmetrized(*robot, &rep);
+  const auto& ms = sym->model();
+  const Eigen::Matrix3d S = Eigen::Vector3d(1, -1, 1).asDiagonal();
+  mb::Data<double> d(m), dm(m), ds(ms), dsm(ms);
+  double worst = 0;
+  for (unsigned seed = 0; seed < 5; ++seed) {
+    Eigen::VectorXd q, v;
+    random_state(*robot, seed, q, v);
+    const Eigen::VectorXd qm = robot->mirror_q(q);
+    mb::forwardKinematics<double>(m, d, q);
+    mb::forwardKinematics<double>(m, dm, qm);
+    mb::forwardKinematics<double>(ms, ds, q);
+    mb::forwardKinematics<double>(ms, dsm, qm);
+    for (size_t f = 0; f < s.feet.size(); ++f) {
+      const size_t g = s.mirror_feet[f];
+      for (size_t k = 0; k < s.feet[f].points.size(); ++k) {
+        const auto& a = s.feet[f].points[k];
+        const auto& b = s.feet[g].points[k];
+        const int fa = m.frameId(a.frame), fb = m.frameId(b.frame);
+        // the bound on ‖p_ref − p_sym‖ for a point on frame `fr` at state data `dd`
+        auto bound = [&](int fr, const Eigen::Vector3d& pt, const mb::Data<double>& dd) {
+          const Eigen::Vector3d x = mb::pointPosition<double>(m, dd, fr, pt);
+          double e = rep.max_point + rep.max_frame_rotation * (pt.norm() + m.frames[fr].p.norm());
+          for (int body = m.frames[fr].body; body >= 0; body = m.bodies[body].parent) {
+            const auto& c = rep.bodies[body];
+            e += c.offset + (c.rotation + 2 * c.axis) * (x - dd.op[body]).norm();
+          }
+          return 1.01 * e + 1e-12;
+        };
+        const Eigen::Vector3d p = mb::pointPosition<double>(m, d, fa, a.point);
+        const Eigen::Vector3d pm = mb::pointPosition<double>(m, dm, fb, b.point);
+        const Eigen::Vector3d ps = mb::pointPosition<double>(ms, ds, fa, sym->spec().feet[f].points[k].point);
+        const Eigen::Vector3d psm = mb::pointPosition<double>(ms, dsm, fb, sym->spec().feet[g].points[k].point);
+        EXPECT_LT((psm - S * ps).norm(), 1e-12) << "the symmetrized model is exact";
+        EXPECT_LE((p - ps).norm(), bound(fa, a.point, d)) << a.name;
+        EXPECT_LE((pm - psm).norm(), bound(fb, b.point, dm)) << b.name;
+        const double err = (pm - S * p).norm();
+        EXPECT_LE(err, (p - ps).norm() + (pm - psm).norm() + 1e-12) << a.name;
+        worst = std::max(worst, err);
+      }
+    }
+  }
+  RecordProperty("max_mirror_error_m", std::to_string(worst));
+  if (GetParam().exact_mirror) {
+    EXPECT_LT(worst, 1e-12);
+  }
+}
+
+// M(mirror q) = P M(q) Pᵀ and h(mirror(q, v)) = P h(q, v) to round-off on a mirror-exact model.
+TEST_P(RobotConformance, MassMatrixAndBiasMirror) {
+  if (!GetParam().exact_mirror) GTEST_SKIP() << "not mirror-exact: see MirrorErrorOfMAndHIsExplained";
+  const auto& s = robot->spec();
+  const auto& m = robot->model();
   const Eigen::MatrixXd P = s.mirror_v.matrix();
   mb::Data<double> d(m);
   for (unsigned seed = 0; seed < 5; ++seed) {
@@ -156,8 +256,85 @@ TEST_P(RobotConformance, MassMatrixAndBiasMirror) {
     const Eigen::VectorXd h = mb::bias<double>(m, d, q, v);
     const Eigen::MatrixXd Mm = mb::crba<double>(m, d, robot->mirror_q(q));
     const Eigen::VectorXd hm = mb::bias<double>(m, d, robot->mirror_q(q), robot->mirror_v(v));
-    EXPECT_LT(rel_err(Mm, P * M * P.transpose()), tol) << "seed " << seed;
-    EXPECT_LT(rel_err(hm, P * h), tol) << "seed " << seed;
+    EXPECT_LT(rel_err(Mm, P * M * P.transpose()), 1e-12) << "seed " << seed;
+    EXPECT_LT(rel_err(hm, P * h), 1e-12) << "seed " << seed;
+  }
+}
+
+/// World-aligned spatial inertia [linear; angular] of body b about its origin.
+Eigen::Matrix<double, 6, 6> spatial_inertia(const mb::Body& b, const mb::Data<double>& d, int i) {
+  const Eigen::Vector3d c = d.oR[i] * b.com;
+  const Eigen::Matrix3d I = d.oR[i] * b.inertia_com * d.oR[i].transpose();
+  Eigen::Matrix3d cx;
+  cx << 0, -c.z(), c.y(), c.z(), 0, -c.x(), -c.y(), c.x(), 0;
+  Eigen::Matrix<double, 6, 6> Y;
+  Y << b.mass * Eigen::Matrix3d::Identity(), -b.mass * cx, b.mass * cx,
+      I + b.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  return Y;
+}
+
+// A model that is not mirror-exact: M and h are linear in the inertias, so on the symmetrized
+// kinematics with the model's own inertias ("kin"), the mirror error is exactly twice the distance
+// to the symmetrized model, E = M_kin(mirror q) − P M_kin(q) P = 2 P (M_sym(q) − M_kin(q)) P, and
+// ‖M_sym − M_kin‖ = ‖Σ_b J_bᵀ ΔY_b J_b‖ ≤ Σ_b ‖ΔY_b‖ ‖J_b‖² with ΔY_b the change of body b's
+// spatial inertia. What remains, M − M_kin, comes from the snapped rotations only.
+TEST_P(RobotConformance, MirrorErrorOfMAndHIsExplained) {
+  const auto& s = robot->spec();
+  const auto& m = robot->model();
+  romopt::robot::SymmetrizeReport rep;
+  const auto sym = symmetrized(*robot, &rep);
+  const auto& ms = sym->model();
+  mb::Model kin = ms;
+  for (int b = 0; b < kin.nbodies(); ++b) {
+    kin.bodies[b].mass = m.bodies[b].mass;
+    kin.bodies[b].com = m.bodies[b].com;
+    kin.bodies[b].inertia_com = m.bodies[b].inertia_com;
+  }
+  double snapped = 0;  // Σ_b δ_b + 2 α_b
+  for (const auto& c : rep.bodies) snapped += c.rotation + 2 * c.axis;
+  const Eigen::MatrixXd P = s.mirror_v.matrix();
+  mb::Data<double> d(m), dk(kin), ds(ms);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, m.nv);
+  double worst_M = 0, worst_h = 0;
+  for (unsigned seed = 0; seed < 5; ++seed) {
+    Eigen::VectorXd q, v;
+    random_state(*robot, seed, q, v);
+    const Eigen::VectorXd qm = robot->mirror_q(q), vm = robot->mirror_v(v);
+    const Eigen::MatrixXd M = mb::crba<double>(m, d, q), Mm = mb::crba<double>(m, d, qm);
+    const Eigen::VectorXd h = mb::bias<double>(m, d, q, v), hm = mb::bias<double>(m, d, qm, vm);
+    const Eigen::MatrixXd Mk = mb::crba<double>(kin, dk, q), Mkm = mb::crba<double>(kin, dk, qm);
+    const Eigen::VectorXd hk = mb::bias<double>(kin, dk, q, v), hkm = mb::bias<double>(kin, dk, qm, vm);
+    const Eigen::MatrixXd Ms = mb::crba<double>(ms, ds, q);
+    const Eigen::VectorXd hs = mb::bias<double>(ms, ds, q, v);
+    // the identity
+    EXPECT_LT((Mkm - P * Mk * P - 2 * P * (Ms - Mk) * P).norm(), 1e-12 * M.norm()) << "seed " << seed;
+    EXPECT_LT((hkm - P * hk - 2 * P * (hs - hk)).norm(), 1e-12 * std::max(1.0, h.norm())) << "seed " << seed;
+    // the bound from the inertia changes
+    mb::forwardKinematics<double>(ms, ds, q);
+    double bound = 0;
+    for (int b = 0; b < ms.nbodies(); ++b) {
+      const Eigen::Matrix<double, 6, 6> dY = spatial_inertia(ms.bodies[b], ds, b) - spatial_inertia(kin.bodies[b], ds, b);
+      if (dY.norm() == 0) continue;
+      mb::frameJacobian<double>(ms, ds, ms.frameId(ms.bodies[b].name), J);
+      bound += dY.norm() * J.squaredNorm();
+    }
+    EXPECT_LE((Ms - Mk).norm(), bound * (1 + 1e-9) + 1e-12) << "seed " << seed;
+    // the snapped rotations' share, first order in Σ δ: a conservative 2 Σ δ relative (Cassie's
+    // reference model shows 0.03 Σ δ)
+    EXPECT_LE((M - Mk).norm(), 2 * snapped * M.norm() + 1e-12 * M.norm()) << "seed " << seed;
+    EXPECT_LE((Mm - Mkm).norm(), 2 * snapped * M.norm() + 1e-12 * M.norm()) << "seed " << seed;
+    // hence the model's mirror error
+    const double eM = (Mm - P * M * P).norm();
+    EXPECT_LE(eM, 2 * bound + 4 * snapped * M.norm() + 1e-12 * M.norm()) << "seed " << seed;
+    worst_M = std::max(worst_M, eM / M.norm());
+    worst_h = std::max(worst_h, (hm - P * h).norm() / h.norm());
+  }
+  RecordProperty("max_relative_mirror_error_M", std::to_string(worst_M));
+  RecordProperty("max_relative_mirror_error_h", std::to_string(worst_h));
+  std::printf("%s: relative mirror error max over 5 states: M %.3g, h %.3g\n", GetParam().label.c_str(), worst_M, worst_h);
+  if (GetParam().exact_mirror) {
+    EXPECT_LT(worst_M, 1e-12);
+    EXPECT_LT(worst_h, 1e-12);
   }
 }
 
@@ -247,11 +424,11 @@ TEST_P(RobotConformance, StandingPoseIsSymmetric) {
   const Eigen::VectorXd q = robot->standing_pose();
   const Eigen::VectorXd qm = robot->mirror_q(q);
   // The mirrored standing pose is a standing pose too; with a symmetric guess the IK finds a
-  // (nearly) symmetric one. Cassie's inertial asymmetry moves the CoM a little off centre.
-  EXPECT_LT((qm - q).lpNorm<Eigen::Infinity>(), robot->spec().name == "cassie" ? 5e-2 : 1e-8);
+  // symmetric one. Cassie's reference inertial asymmetry moves the CoM a little off centre.
+  EXPECT_LT((qm - q).lpNorm<Eigen::Infinity>(), GetParam().exact_mirror ? 1e-8 : 5e-2);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllRobots, RobotConformance, ::testing::Values("cassie", "five_link"),
-                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(AllRobots, RobotConformance, ::testing::ValuesIn(instances()),
+                         [](const auto& info) { return info.param.label; });
 
 }  // namespace
