@@ -312,6 +312,8 @@ SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in,
     if ((img - xb).norm() > opt.max_offset)
       throw InputError(where, what + ": the points differ by " + num((img - xb).norm()) +
                                   " m after reflection (more than max_offset)");
+    // already mirror images up to the round-off of the frame transforms: keep the numbers
+    if ((img - xb).norm() <= 1e-14 * std::max(1.0, xb.norm())) return;
     const Eigen::Vector3d nb_ = 0.5 * (xb + img);
     const Eigen::Vector3d na = from_body(fa, C[fb.body].apply(to_body(fb, nb_)));
     rep.max_point = std::max({rep.max_point, (na - xa).norm(), (nb_ - xb).norm()});

@@ -29,7 +29,8 @@
 //     error is exactly twice its distance to the symmetrized model. Total mass is preserved.
 //  4. Contact points (point k of foot f ↔ point k of foot mirror_feet[f]) and loop-closure
 //     points (closures paired by their bodies) are averaged with their partners' reflected
-//     points; paired loop-closure distances are averaged.
+//     points (points that are mirror images to round-off keep their numbers); paired
+//     loop-closure distances are averaged.
 // Armature and damping of mirrored joints and gravity (no y component) must already be
 // symmetric; a mismatch, a mirror map that does not fit the tree, or a left/right difference
 // beyond the options' bounds (then the model is not "nearly" symmetric, and averaging would hide
