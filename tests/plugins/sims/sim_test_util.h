@@ -36,6 +36,19 @@ struct StandingController {
     }
     return u;
   }
+  /// The controller's stored energy: Σ ½ Kp (q − q*)² − u_static·(q − q*) over the actuated
+  /// joints. With the robot's energy it makes a Lyapunov function of the closed loop (it can only
+  /// fall: Kd and the joint damping dissipate).
+  double potential(const Eigen::VectorXd& q) const {
+    double e = 0.0;
+    for (int i = 0; i < robot_.nu(); ++i) {
+      const auto& a = robot_.spec().actuators[i];
+      const int iq = robot_.spec().joints[a.joint_index].q_index;
+      const double d = q[iq] - pose_[iq];
+      e += 0.5 * kp_ * d * d - u_static[i] * d;
+    }
+    return e;
+  }
   Eigen::VectorXd u_static;
 
  private:
