@@ -37,13 +37,14 @@ void BulletSimulator::clear_world() {
     for (auto& c : constraints_) world_->removeMultiBodyConstraint(c.get());
     for (auto& c : colliders_) world_->removeCollisionObject(c.object.get());
     if (ground_) world_->removeCollisionObject(ground_.get());
-    for (auto& f : flywheels_) world_->removeMultiBody(f.body.get());
+    if (flywheels_) world_->removeMultiBody(flywheels_.get());
     if (robot_) world_->removeMultiBody(robot_.get());
   }
   constraints_.clear();
   colliders_.clear();
   spheres_.clear();
-  flywheels_.clear();
+  flywheels_.reset();
+  flywheel_v_.clear();
   robot_.reset();
   ground_.reset();
   ground_shape_.reset();
@@ -206,32 +207,36 @@ void BulletSimulator::do_load() {
 
   // armature: a flywheel of inertia `armature` pinned to the world, geared 1:1 to the joint, so
   // the joint sees M + diag(armature) exactly (the flywheel's angular velocity equals q̇ and
-  // nothing else moves it)
-  if (options_.armature) {
-    for (int k = 0; k < model.nv; ++k) {
-      const double a = model.v_armature[k];
-      if (a <= 0.0 || map_.link_of_v[k] < 0) continue;
-      Flywheel f;
-      f.v_index = k;
-      f.body = std::make_unique<btMultiBody>(1, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true, /*canSleep=*/false);
-      f.body->setupRevolute(0, 0.0, btVector3(a, a, a), -1, btQuaternion::getIdentity(), btVector3(1, 0, 0),
-                            btVector3(0, 0, 0), btVector3(0, 0, 0), true);
-      f.body->setLinearDamping(0.0);
-      f.body->setAngularDamping(0.0);
-      f.body->setMaxCoordinateVelocity(1e6);
-      f.body->setCanSleep(false);
-      f.body->finalizeMultiDof();
-      world_->addMultiBody(f.body.get());
-      add_silent_collider(f.body.get(), 0);
-      auto g = std::make_unique<btMultiBodyGearConstraint>(robot_.get(), map_.link_of_v[k], f.body.get(), 0,
-                                                           btVector3(0, 0, 0), btVector3(0, 0, 0),
-                                                           btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+  // nothing else moves it). All flywheels are links of one fixed-base multibody.
+  flywheel_v_.clear();
+  if (options_.armature)
+    for (int k = 0; k < model.nv; ++k)
+      if (model.v_armature[k] > 0.0 && map_.link_of_v[k] >= 0) flywheel_v_.push_back(k);
+  if (!flywheel_v_.empty()) {
+    const int n = static_cast<int>(flywheel_v_.size());
+    flywheels_ = std::make_unique<btMultiBody>(n, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true, /*canSleep=*/false);
+    for (int i = 0; i < n; ++i) {
+      const double a = model.v_armature[flywheel_v_[i]];
+      flywheels_->setupRevolute(i, 0.0, btVector3(a, a, a), -1, btQuaternion::getIdentity(), btVector3(1, 0, 0),
+                                btVector3(0, 0, 0), btVector3(0, 0, 0), true);
+    }
+    flywheels_->setLinearDamping(0.0);
+    flywheels_->setAngularDamping(0.0);
+    flywheels_->setMaxCoordinateVelocity(1e6);
+    flywheels_->setCanSleep(false);
+    flywheels_->finalizeMultiDof();
+    world_->addMultiBody(flywheels_.get());
+    for (int i = 0; i < n; ++i) {
+      add_silent_collider(flywheels_.get(), i);
+      auto g = std::make_unique<btMultiBodyGearConstraint>(robot_.get(), map_.link_of_v[flywheel_v_[i]],
+                                                           flywheels_.get(), i, btVector3(0, 0, 0),
+                                                           btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
+                                                           btMatrix3x3::getIdentity());
       g->setGearRatio(-1.0);  // q̇_joint − q̇_flywheel = 0
       g->setErp(0.0);         // velocities only: the flywheel's angle does not matter
       g->setMaxAppliedImpulse(kMaxImpulse);
       world_->addMultiBodyConstraint(g.get());
       constraints_.push_back(std::move(g));
-      flywheels_.push_back(std::move(f));
     }
   }
   // allocate every constraint's impulse/Jacobian storage now (Bullet does it lazily on the first
@@ -243,9 +248,9 @@ void BulletSimulator::do_load() {
 void BulletSimulator::do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   const multibody::Model& model = this->model();
   set_multibody_state(*robot_, model, map_, q, v, scratch_q_, scratch_v_);
-  for (auto& f : flywheels_) {
-    f.body->setJointPos(0, 0.0);
-    f.body->setJointVel(0, v[f.v_index]);
+  for (size_t i = 0; i < flywheel_v_.size(); ++i) {
+    flywheels_->setJointPos(static_cast<int>(i), 0.0);
+    flywheels_->setJointVel(static_cast<int>(i), v[flywheel_v_[i]]);
   }
   // forget contacts and warm-start impulses of the previous state (determinism after set_state)
   for (int i = 0; i < dispatcher_->getNumManifolds(); ++i) dispatcher_->getManifoldByIndexInternal(i)->clearManifold();

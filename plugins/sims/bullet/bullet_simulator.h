@@ -65,10 +65,6 @@ class BulletSimulator : public Simulator {
     std::vector<std::unique_ptr<btCollisionShape>> spheres;
     std::vector<int> contact_indices;  ///< per compound child
   };
-  struct Flywheel {
-    std::unique_ptr<btMultiBody> body;
-    int v_index;
-  };
   void clear_world();
   void read_state();
   void read_contacts();
@@ -87,7 +83,8 @@ class BulletSimulator : public Simulator {
   BodyMap map_;
   std::vector<Collider> colliders_;
   std::vector<ContactSphere> spheres_;
-  std::vector<Flywheel> flywheels_;
+  std::unique_ptr<btMultiBody> flywheels_;  ///< one link per joint with armature
+  std::vector<int> flywheel_v_;             ///< velocity index of each flywheel link's joint
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
   Eigen::VectorXd tau_;
   Eigen::Vector4d last_quat_ = Eigen::Vector4d(0, 0, 0, 1);
