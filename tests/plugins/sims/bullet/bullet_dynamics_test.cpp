@@ -87,6 +87,7 @@ Eigen::VectorXd model_vdot(const romopt::robot::Robot& robot, const Eigen::Vecto
 struct Case {
   std::string robot, solver;
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << c.robot << " / " << c.solver; }
 
 class BulletDynamics : public ::testing::TestWithParam<Case> {};
 

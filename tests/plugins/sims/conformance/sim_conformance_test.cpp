@@ -24,6 +24,7 @@ const std::vector<std::string> kRobots = {"cassie", "five_link"};
 struct Param {
   std::string sim, robot;
 };
+void PrintTo(const Param& p, std::ostream* os) { *os << p.sim << " / " << p.robot; }
 std::string name(const ::testing::TestParamInfo<Param>& p) { return p.param.sim + "_" + p.param.robot; }
 std::vector<Param> params() {
   std::vector<Param> ps;
