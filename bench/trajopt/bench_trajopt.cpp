@@ -27,10 +27,15 @@ void report(const char* label, const WalkingSolution& s, double ref_cost) {
 void run(const std::string& robot_name, int print_level, const nlohmann::json& extra) {
   auto& reg = plugin::Registry::global();
   std::shared_ptr<const robot::Robot> robot = reg.create<robot::Robot>(robot_name);
+  const bool cassie = robot_name == "cassie";
   nlohmann::json so = {{"tol", 1e-6}, {"print_level", print_level}, {"max_iter", 3000}, {"constr_viol_tol", 1e-8}};
+  // Five-link: limited_memory_aug_solver = extended. Ipopt 3.11's default (sherman-morrison) does
+  // 2 x history extra MUMPS backsolves per iteration for the L-BFGS low-rank term; the extended
+  // augmented system puts it into the one factorization: 1.5-2x faster on the five-link, but 2x
+  // slower on Cassie (dense columns of 2073 rows), so Cassie keeps the default (docs/results.md).
+  if (!cassie) so["limited_memory_aug_solver"] = "extended";
   so.update(extra);
   auto solver = reg.create<optim::NlpSolver>("ipopt", so);
-  const bool cassie = robot_name == "cassie";
   Task task;
   task.stride_length = cassie ? 0.0 : 0.25;
   task.duration = cassie ? 0.35 : 0.4;
