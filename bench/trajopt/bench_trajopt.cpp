@@ -28,7 +28,7 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   auto& reg = plugin::Registry::global();
   std::shared_ptr<const robot::Robot> robot = reg.create<robot::Robot>(robot_name);
   const bool cassie = robot_name == "cassie";
-  nlohmann::json so = {{"tol", 1e-6}, {"print_level", print_level}, {"max_iter", 3000}, {"constr_viol_tol", 1e-8}};
+  nlohmann::json so = {{"tol", 1e-6}, {"print_level", print_level}, {"max_iter", 3000}, {"constr_viol_tol", 1e-8}, {"bound_relax_factor", 1e-10}};
   // Five-link: limited_memory_aug_solver = extended. Ipopt 3.11's default (sherman-morrison) does
   // 2 x history extra MUMPS backsolves per iteration for the L-BFGS low-rank term; the extended
   // augmented system puts it into the one factorization: 1.5-2x faster on the five-link, but 2x

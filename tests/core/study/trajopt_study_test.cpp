@@ -41,7 +41,7 @@ fs::path temp_dir() {
 std::string experiment(const nlohmann::json& settings, int max_iter = 3000) {
   nlohmann::json e = {{"study", "trajopt"},
                       {"robot", {{"plugin", "five_link"}}},
-                      {"solver", {{"plugin", "ipopt"}, {"options", {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"max_iter", max_iter}}}}},
+                      {"solver", {{"plugin", "ipopt"}, {"options", {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"bound_relax_factor", 1e-10}, {"max_iter", max_iter}}}}},
                       {"settings", settings}};
   return e.dump(2);
 }

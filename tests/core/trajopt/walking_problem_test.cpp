@@ -111,3 +111,32 @@ TEST_P(WalkingProblemTest, NominalGaitHoldsTheStanceFoot) {
 INSTANTIATE_TEST_SUITE_P(Robots, WalkingProblemTest, ::testing::Values("five_link", "cassie"));
 
 }  // namespace
+
+namespace {
+
+// constraints() alone and constraints() after jacobian() (the derivative code path) agree.
+TEST_P(WalkingProblemTest, ValueAndDerivativePathsAgree) {
+  auto robot = make_robot(GetParam());
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.knots = 4;
+  WalkingProblem p(robot, task_for(GetParam()), o);
+  Eigen::VectorXd x = nominal_gait(p);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (int i = 0; i < x.size(); ++i) x(i) += u(rng);
+  Eigen::VectorXd g1(p.num_constraints()), g2(p.num_constraints()), jv(p.jacobian_structure().nnz());
+  ASSERT_TRUE(p.constraints(x, g1));
+  Eigen::VectorXd y = x;
+  y(0) += 1.0;  // evaluate elsewhere, then come back through the Jacobian path
+  ASSERT_TRUE(p.constraints(y, g2));
+  ASSERT_TRUE(p.jacobian(x, jv));
+  ASSERT_TRUE(p.constraints(x, g2));
+  int worst = 0;
+  const double err = (g1 - g2).cwiseAbs().maxCoeff(&worst);
+  std::string name;
+  for (const auto& b : p.blocks())
+    if (worst >= b.row && worst < b.row + b.rows) name = b.name;
+  EXPECT_LT(err, 1e-12) << name;
+}
+
+}  // namespace
