@@ -61,6 +61,12 @@ std::vector<std::string> EmbeddingSignals::paper_signals(const robot::Robot& rob
   return {"com_rel_stance_foot", "q"};
 }
 
+EmbeddingSignals EmbeddingSignals::mirrored() const {
+  EmbeddingSignals m(robot_, signals_, stance_foot_);
+  m.mirrored_ = !mirrored_;
+  return m;
+}
+
 Eigen::VectorXd EmbeddingSignals::values(const Eigen::VectorXd& q) const {
   SignalMotion m;
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(robot_.nv());
@@ -68,8 +74,12 @@ Eigen::VectorXd EmbeddingSignals::values(const Eigen::VectorXd& q) const {
   return m.s;
 }
 
-void EmbeddingSignals::motion(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
+void EmbeddingSignals::motion(const Eigen::VectorXd& q_in, const Eigen::VectorXd& v_in, const Eigen::VectorXd& vd_in,
                               SignalMotion& out) const {
+  const auto& spec = robot_.spec();
+  const Eigen::VectorXd q = mirrored_ ? spec.mirror_q.apply(q_in) : q_in;
+  const Eigen::VectorXd v = mirrored_ ? spec.mirror_v.apply(v_in) : v_in;
+  const Eigen::VectorXd vd = mirrored_ ? spec.mirror_v.apply(vd_in) : vd_in;
   const auto& model = robot_.model();
   const int nv = model.nv;
   out.s.resize(size_);
@@ -124,6 +134,14 @@ void EmbeddingSignals::motion(const Eigen::VectorXd& q, const Eigen::VectorXd& v
         break;
       }
     }
+  }
+  if (mirrored_) {
+    // tangent derivatives at M q map back through P_v (a tangent perturbation δ at q is P_v δ at M q)
+    const Eigen::MatrixXd P = spec.mirror_v.matrix();
+    out.ds_dq = out.ds_dq * P;
+    out.dsd_dq = out.dsd_dq * P;
+    out.dsdd_dq = out.dsdd_dq * P;
+    out.dsdd_dv = out.dsdd_dv * P;
   }
 }
 

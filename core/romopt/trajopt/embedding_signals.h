@@ -34,6 +34,10 @@ class EmbeddingSignals {
   /// unknown signal or one the robot's base type does not allow.
   EmbeddingSignals(const robot::Robot& robot, std::vector<std::string> signals, int stance_foot,
                    const std::string& where = "embedding_signals");
+  /// The mirrored signals (paper Appendix B): s_m(q) = s(M q) with M the robot's mirror map, so a
+  /// ROM fitted for support on `stance_foot` serves the other foot (same Θ, same dynamics);
+  /// derivatives chain through the mirror's signed permutations.
+  EmbeddingSignals mirrored() const;
   int size() const { return size_; }
   const std::vector<std::string>& signals() const { return signals_; }
   /// A readable name per entry ("com_rel_stance_foot.x", "joints.hip_roll_left", ...).
@@ -61,6 +65,7 @@ class EmbeddingSignals {
   std::vector<Entry> entries_;
   std::vector<int> axes_;  // world axes of a 3D point used (x, y, z or x, z)
   int stance_foot_, foot_frame_ = -1, base_frame_ = -1;
+  bool mirrored_ = false;
   Eigen::Vector3d foot_point_ = Eigen::Vector3d::Zero();
   int size_ = 0;
   mutable multibody::DerivativeWorkspace ws_;

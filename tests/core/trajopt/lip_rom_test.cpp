@@ -137,3 +137,50 @@ TEST(LipRomConstraint, JacobiansMatchCentralDifferences) {
 }
 
 }  // namespace
+
+namespace {
+
+// Mirrored signals (paper Appendix B): s_m(q) = s(M q); their tangent derivatives against central
+// differences along q ⊕ ε e_k, and v̇-derivatives by linearity.
+TEST(EmbeddingSignals, MirroredSignalsAndDerivatives) {
+  auto robot = make_robot("cassie");
+  const auto& model = robot->model();
+  const EmbeddingSignals s(*robot, EmbeddingSignals::paper_signals(*robot), 0);
+  const EmbeddingSignals m = s.mirrored();
+  const Eigen::VectorXd q = mb::randomConfiguration(model, 9);
+  const Eigen::VectorXd v = Eigen::VectorXd::Random(model.nv), vd = Eigen::VectorXd::Random(model.nv);
+  SignalMotion a, b;
+  m.motion(q, v, vd, a);
+  s.motion(robot->mirror_q(q), robot->mirror_v(v), robot->mirror_v(vd), b);
+  EXPECT_LT((a.s - b.s).norm(), 1e-14);
+  EXPECT_LT((a.sdd - b.sdd).norm(), 1e-12);
+  double worst = 0;
+  for (int k = 0; k < model.nv; ++k) {
+    const double e = 1e-6;
+    Eigen::VectorXd dk = Eigen::VectorXd::Zero(model.nv);
+    dk(k) = e;
+    SignalMotion p, n;
+    m.motion(mb::integrate<double>(model, q, dk, 1.0), v, vd, p);
+    m.motion(mb::integrate<double>(model, q, -dk, 1.0), v, vd, n);
+    worst = std::max(worst, ((p.s - n.s) / (2 * e) - a.ds_dq.col(k)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, ((p.sd - n.sd) / (2 * e) - a.dsd_dq.col(k)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, ((p.sdd - n.sdd) / (2 * e) - a.dsdd_dq.col(k)).cwiseAbs().maxCoeff());
+    m.motion(q, v + dk, vd, p);
+    m.motion(q, v - dk, vd, n);
+    worst = std::max(worst, ((p.sdd - n.sdd) / (2 * e) - a.dsdd_dv.col(k)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, ((p.sd - n.sd) / (2 * e) - a.ds_dq.col(k)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6);
+  // the mirrored LIP signal is the CoM relative to the other foot, y flipped
+  mb::Data<double> d(model);
+  mb::forwardKinematics<double>(model, d, q);
+  const auto& foot = robot->spec().feet[1];
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : foot.points) c += p.point / static_cast<double>(foot.points.size());
+  const Eigen::Vector3d rel = mb::centerOfMass<double>(model, d) - mb::pointPosition<double>(model, d, model.frameId(foot.frame), c);
+  EXPECT_NEAR(a.s(0), rel.x(), 1e-3);  // up to the reference model's small asymmetry
+  EXPECT_NEAR(a.s(1), -rel.y(), 1e-3);
+  EXPECT_NEAR(a.s(2), rel.z(), 1e-3);
+}
+
+}  // namespace
