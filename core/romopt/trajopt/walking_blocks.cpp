@@ -49,6 +49,26 @@ int col(const WalkingProblem::Block& b, int i) {
 
 }  // namespace
 
+// M(q̂)v̇ + h(q̂, v) − B u − J(q̂)ᵀλ; with `jac` also its tangent derivatives: w.data.dtau_dq holds
+// ∂/∂q (with −∂(Jᵀλ)/∂q folded in), w.data.dtau_dv ∂/∂v, w.data.M ∂/∂v̇, w.cd.J the contact Jacobian.
+void WalkingProblem::dynamics_residual(const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
+                                       const Eigen::VectorXd& u, const Eigen::VectorXd& lam, bool jac,
+                                       Eigen::VectorXd& vals) const {
+  Workspace& w = *ws_;
+  const auto& model = robot_->model();
+  const Mat& B = robot_->spec().B;
+  if (jac) {
+    mb::rneaDerivatives<double>(model, w.data, qh, v, vd);
+    mb::constraintDerivatives(model, w.dws, stance_set_, qh, v, vd, lam, w.cd);
+    vals = w.data.tau - B * u - w.cd.J.transpose() * lam;
+    w.data.dtau_dq -= w.cd.dJtlambda_dq;
+  } else {
+    mb::rnea<double>(model, w.data, qh, v, vd);
+    mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qh);
+    vals = w.data.tau - B * u - w.cstance.J.transpose() * lam;
+  }
+}
+
 void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals,
                                 Eigen::MatrixXd* Jout) const {
   Workspace& w = *ws_;
@@ -73,20 +93,14 @@ void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen:
     case BlockKind::kDynamics: {
       const Vec q = in(0), v = in(1), vd = in(2), u = in(3), lam = in(4);
       const Vec qh = cmap_.normalized(q);
+      dynamics_residual(qh, v, vd, u, lam, jac, vals);
       if (jac) {
-        mb::rneaDerivatives<double>(model, w.data, qh, v, vd);
-        mb::constraintDerivatives(model, w.dws, stance_set_, qh, v, vd, lam, w.cd);
-        vals = w.data.tau - B * u - w.cd.J.transpose() * lam;
         cmap_.tangent_map(q, T);
-        J.block(0, col(b, 0), nv, nq) = (w.data.dtau_dq - w.cd.dJtlambda_dq) * T;
+        J.block(0, col(b, 0), nv, nq) = w.data.dtau_dq * T;
         J.block(0, col(b, 1), nv, nv) = w.data.dtau_dv;
         J.block(0, col(b, 2), nv, nv) = w.data.M;
         J.block(0, col(b, 3), nv, B.cols()) = -B;
         J.block(0, col(b, 4), nv, m_stance_) = -w.cd.J.transpose();
-      } else {
-        mb::rnea<double>(model, w.data, qh, v, vd);
-        mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qh);
-        vals = w.data.tau - B * u - w.cstance.J.transpose() * lam;
       }
       break;
     }
@@ -185,11 +199,9 @@ void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen:
       } else {
         const Vec ua = in(6), ub = in(7), vdc = in(8), lamc = in(9);
         const Vec uc = 0.5 * (ua + ub);
+        dynamics_residual(qch, vc, vdc, uc, lamc, jac, vals);
         if (jac) {
-          mb::rneaDerivatives<double>(model, w.data, qch, vc, vdc);
-          mb::constraintDerivatives(model, w.dws, stance_set_, qch, vc, vdc, lamc, w.cd);
-          vals = w.data.tau - B * uc - w.cd.J.transpose() * lamc;
-          const Mat Dq = (w.data.dtau_dq - w.cd.dJtlambda_dq) * T;
+          const Mat Dq = w.data.dtau_dq * T;
           const Mat& Dv = w.data.dtau_dv;
           J.block(0, col(b, 0), nv, nq) = Dq * dqc[0];
           J.block(0, col(b, 1), nv, nv) = Dq * dqc[1] + 0.5 * Dv;
@@ -201,11 +213,7 @@ void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen:
           J.block(0, col(b, 7), nv, B.cols()) = -0.5 * B;
           J.block(0, col(b, 8), nv, nv) = w.data.M;
           J.block(0, col(b, 9), nv, m_stance_) = -w.cd.J.transpose();
-        } else {
-          mb::rnea<double>(model, w.data, qch, vc, vdc);
-          mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qch);
-          vals = w.data.tau - B * uc - w.cstance.J.transpose() * lamc;
-        }
+          }
       }
       break;
     }

@@ -125,6 +125,8 @@ class WalkingProblem final : public optim::NlpProblem {
   void build_blocks();
   void build_pattern();
   void evaluate(const Eigen::VectorXd& x, bool with_jacobian) const;
+  void dynamics_residual(const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
+                         const Eigen::VectorXd& u, const Eigen::VectorXd& lam, bool jac, Eigen::VectorXd& vals) const;
   void eval_block(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
 
   std::shared_ptr<const robot::Robot> robot_;

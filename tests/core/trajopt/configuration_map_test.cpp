@@ -5,6 +5,7 @@
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
 #include "romopt/trajopt/configuration_map.h"
+#include "../multibody/test_util.h"
 
 namespace {
 
@@ -16,16 +17,7 @@ std::shared_ptr<romopt::robot::Robot> cassie() {
 }
 
 Eigen::MatrixXd fd(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x) {
-  const double e = 1e-6;
-  const Eigen::VectorXd f0 = f(x);
-  Eigen::MatrixXd J(f0.size(), x.size());
-  for (int i = 0; i < x.size(); ++i) {
-    Eigen::VectorXd a = x, b = x;
-    a(i) += e;
-    b(i) -= e;
-    J.col(i) = (f(a) - f(b)) / (2 * e);
-  }
-  return J;
+  return romopt::multibody::test::fdVector(x, f);
 }
 
 double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / std::max(1.0, b.norm()); }
