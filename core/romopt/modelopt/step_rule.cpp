@@ -1,0 +1,84 @@
+#include "romopt/modelopt/step_rule.h"
+
+#include <cmath>
+#include <vector>
+
+#include "romopt/common/error.h"
+
+namespace romopt::modelopt {
+
+StepRule StepRule::from_json(const nlohmann::json& j, const std::string& where) {
+  StepRule r;
+  if (j.is_null()) return r;
+  if (!j.is_object()) throw InputError(where, "must be an object {\"h\", \"momentum\", \"normalize\", \"shrink\"}");
+  std::vector<Issue> issues;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string at = where + "/" + it.key();
+    const auto& v = it.value();
+    if (it.key() == "normalize") {
+      if (!v.is_boolean()) issues.push_back({at, "must be true or false"});
+      else r.normalize = v.get<bool>();
+      continue;
+    }
+    if (it.key() != "h" && it.key() != "momentum" && it.key() != "shrink") {
+      issues.push_back({at, "unknown (known: h, momentum, normalize, shrink)"});
+      continue;
+    }
+    if (!v.is_number()) {
+      issues.push_back({at, "must be a number"});
+      continue;
+    }
+    const double x = v.get<double>();
+    if (it.key() == "h") {
+      if (!(x > 0)) issues.push_back({at, "must be > 0"});
+      r.h = x;
+    } else if (it.key() == "momentum") {
+      if (!(x >= 0 && x < 1)) issues.push_back({at, "must be in [0, 1) (0: plain gradient descent)"});
+      r.momentum = x;
+    } else {
+      if (!(x > 0 && x <= 1)) issues.push_back({at, "must be in (0, 1] (1: never shrink)"});
+      r.shrink = x;
+    }
+  }
+  if (!issues.empty()) throw InputError(issues);
+  return r;
+}
+
+nlohmann::json StepRule::to_json() const {
+  return {{"h", h}, {"momentum", momentum}, {"normalize", normalize}, {"shrink", shrink}};
+}
+
+nlohmann::json StepState::to_json() const {
+  return {{"direction", std::vector<double>(direction.data(), direction.data() + direction.size())},
+          {"h", h},
+          {"last_cost", std::isnan(last_cost) ? nlohmann::json(nullptr) : nlohmann::json(last_cost)}};
+}
+
+StepState StepState::from_json(const nlohmann::json& j) {
+  StepState s;
+  const auto d = j.at("direction").get<std::vector<double>>();
+  s.direction = Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
+  s.h = j.at("h").get<double>();
+  s.last_cost = j.at("last_cost").is_null() ? std::numeric_limits<double>::quiet_NaN() : j.at("last_cost").get<double>();
+  return s;
+}
+
+Step take_step(const StepRule& rule, StepState& state, const Eigen::VectorXd& g, double cost) {
+  Step s;
+  if (state.h < 0) state.h = rule.h;
+  if (!std::isnan(state.last_cost) && cost > state.last_cost && rule.shrink < 1) {
+    state.h *= rule.shrink;
+    s.shrunk = true;
+  }
+  state.last_cost = cost;
+  Eigen::VectorXd d = -g;
+  if (rule.momentum > 0 && state.direction.size() == g.size()) d += rule.momentum * state.direction;
+  state.direction = d;
+  const double n = d.norm();
+  s.h = state.h;
+  s.alpha = (rule.normalize && n > 1) ? state.h / n : state.h;
+  s.delta = s.alpha * d;
+  return s;
+}
+
+}  // namespace romopt::modelopt

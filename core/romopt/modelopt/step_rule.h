@@ -1,0 +1,45 @@
+#pragma once
+// The outer step of Algorithm 1 (FACTS.md, METHOD.md): direction d_k = −ḡ_k + β d_{k−1}
+// (momentum β, 0 = plain gradient descent), step θ ← θ + α d_k with α = h/‖d_k‖ when
+// normalize and ‖d_k‖ > 1, else α = h; h is multiplied by `shrink` whenever the mean cost of an
+// iteration is higher than the previous iteration's.
+//   {"h": 1e-3, "momentum": 0.8, "normalize": true, "shrink": 0.5}     the authors' rule
+//   {"h": 1e-3, "momentum": 0, "normalize": false, "shrink": 1}         plain
+#include <Eigen/Core>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace romopt::modelopt {
+
+struct StepRule {
+  double h = 1e-3;
+  double momentum = 0.8;
+  bool normalize = true;
+  double shrink = 0.5;  ///< in (0, 1]; 1: never shrink
+
+  /// Missing keys keep the defaults above; InputError naming `where` for bad values/keys.
+  static StepRule from_json(const nlohmann::json& j, const std::string& where);
+  nlohmann::json to_json() const;
+};
+
+/// What the rule remembers between iterations (checkpointed).
+struct StepState {
+  Eigen::VectorXd direction;  ///< d_{k−1} (empty before the first step)
+  double h = -1;              ///< current h (< 0: not started, take the rule's)
+  double last_cost = std::numeric_limits<double>::quiet_NaN();  ///< previous mean cost
+  nlohmann::json to_json() const;
+  static StepState from_json(const nlohmann::json& j);
+};
+
+struct Step {
+  Eigen::VectorXd delta;  ///< α d
+  double alpha = 0;       ///< α
+  double h = 0;           ///< h used
+  bool shrunk = false;    ///< h was shrunk this iteration
+};
+
+/// The step for the mean gradient `g` at an iteration whose mean cost is `cost`; updates `state`.
+Step take_step(const StepRule& rule, StepState& state, const Eigen::VectorXd& g, double cost);
+
+}  // namespace romopt::modelopt
