@@ -57,7 +57,9 @@ TEST(EnvelopeGradient, MatchesFiniteDifferenceOfReSolvedCost) {
 
   std::mt19937_64 rng(7);
   std::normal_distribution<double> normal;
-  const double eps = 1e-4;
+  // 1e-5: at 1e-4 the central difference is already off by 1.2e-3 (curvature), at 1e-3 by 8 %
+  // (active-set changes); below, the tol-1e-9 solves still give 5+ digits.
+  const double eps = 1e-5;
   for (int k = 0; k < 3; ++k) {
     Eigen::VectorXd d(rom.n_theta());
     for (int i = 0; i < d.size(); ++i) d[i] = normal(rng);
