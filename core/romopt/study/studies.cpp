@@ -1,6 +1,7 @@
 #include "romopt/study/study.h"
 
 #include "romopt/study/describe_study.h"
+#include "romopt/study/model_optimization_study.h"
 #include "romopt/study/standing_study.h"
 #include "romopt/study/trajopt_study.h"
 
@@ -11,6 +12,7 @@ const std::vector<StudySpec>& studies() {
       describe_study(),
       standing_study(),
       trajopt_study(),
+      model_optimization_study(),
   };
   return all;
 }

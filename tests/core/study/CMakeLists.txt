@@ -1,2 +1,4 @@
 romopt_add_test(NAME test_trajopt_study SOURCES trajopt_study_test.cpp LABELS trajopt)
 add_dependencies(test_trajopt_study romopt)
+romopt_add_test(NAME test_model_optimization_study SOURCES model_optimization_study_test.cpp LABELS modelopt)
+add_dependencies(test_model_optimization_study romopt)

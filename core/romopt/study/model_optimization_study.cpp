@@ -1,0 +1,349 @@
+#include "romopt/study/model_optimization_study.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "romopt/common/error.h"
+#include "romopt/io/atomic_file.h"
+#include "romopt/io/json_file.h"
+#include "romopt/io/plot.h"
+#include "romopt/io/progress.h"
+#include "romopt/modelopt/envelope_gradient.h"
+#include "romopt/modelopt/step_rule.h"
+#include "romopt/optim/nlp_solver.h"
+#include "romopt/robot/robot.h"
+#include "romopt/trajopt/lip_rom.h"
+#include "romopt/trajopt/nominal_gait.h"
+#include "romopt/trajopt/walking_solution.h"
+
+namespace romopt::study {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace romopt::trajopt;
+using nlohmann::json;
+
+constexpr const char* kCheckpointSchema = "romopt.model_optimization.checkpoint/1";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+Eigen::VectorXd json_vec(const json& j) {
+  const auto v = j.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+json num(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
+
+/// A previous iteration's solution, the warm start of the nearest task.
+struct WarmStart {
+  Task task;
+  Eigen::VectorXd x, lambda_g, lambda_x;
+};
+
+/// Everything the run needs to continue exactly where it stopped.
+struct State {
+  int iteration = 0;  ///< the next iteration to run
+  Eigen::VectorXd theta;
+  modelopt::StepState step;
+  std::mt19937_64 rng;
+  std::vector<WarmStart> pool;
+  std::map<std::string, double> r1_cost;  ///< by task (its JSON); NaN: R1 failed
+  json history = json::array();
+  bool converged = false;
+
+  json to_json(const json& fingerprint) const {
+    std::ostringstream r;
+    r << rng;
+    json p = json::array();
+    for (const auto& w : pool)
+      p.push_back({{"task", w.task.to_json()}, {"x", vec_json(w.x)}, {"lambda_g", vec_json(w.lambda_g)},
+                   {"lambda_x", vec_json(w.lambda_x)}});
+    json c = json::array();
+    for (const auto& [k, v] : r1_cost) c.push_back({{"task", json::parse(k)}, {"cost", num(v)}});
+    return {{"schema", kCheckpointSchema}, {"fingerprint", fingerprint}, {"iteration", iteration},
+            {"theta", vec_json(theta)},    {"step_state", step.to_json()}, {"rng", r.str()},
+            {"warm_starts", p},            {"r1_costs", c},                 {"history", history},
+            {"converged", converged}};
+  }
+  static State from_json(const json& j) {
+    State s;
+    s.iteration = j.at("iteration").get<int>();
+    s.theta = json_vec(j.at("theta"));
+    s.step = modelopt::StepState::from_json(j.at("step_state"));
+    std::istringstream r(j.at("rng").get<std::string>());
+    r >> s.rng;
+    for (const auto& w : j.at("warm_starts"))
+      s.pool.push_back({Task::from_json(w.at("task"), "checkpoint"), json_vec(w.at("x")), json_vec(w.at("lambda_g")),
+                        json_vec(w.at("lambda_x"))});
+    for (const auto& c : j.at("r1_costs"))
+      s.r1_cost[c.at("task").dump()] = c.at("cost").is_null() ? kNaN : c.at("cost").get<double>();
+    s.history = j.at("history");
+    s.converged = j.value("converged", false);
+    return s;
+  }
+};
+
+/// What must match for a resumed run to continue this one (everything but the iteration
+/// budget, the stopping tolerance and plotting).
+json fingerprint(const experiment::Experiment& exp) {
+  json s = exp.settings;
+  for (const char* k : {"iterations", "gradient_tolerance", "plot"}) s.erase(k);
+  return {{"robot", exp.raw.value("robot", json())}, {"solver", exp.raw.value("solver", json())}, {"settings", s}};
+}
+
+double task_distance(const Task& a, const Task& b) {
+  double d = 0;
+  for (int i = 0; i < Task::kNumParameters; ++i) {
+    const double x = a.parameter(i), y = b.parameter(i);
+    if (std::isnan(x) || std::isnan(y)) continue;
+    d += (x - y) * (x - y);
+  }
+  return d;
+}
+
+LipRomConfig lip_config(const json& lc, const std::string& at) {
+  LipRomConfig cfg;
+  for (auto it = lc.begin(); it != lc.end(); ++it) {
+    const std::string& k = it.key();
+    if (k == "embedding_order" || k == "dynamics_order") {
+      if (!it->is_number_integer() || it->get<int>() < 0) throw InputError(at + "/" + k, "must be an integer >= 0");
+      (k == "embedding_order" ? cfg.embedding_order : cfg.dynamics_order) = it->get<int>();
+    } else if (k == "trainable") {
+      const std::string t = it->is_string() ? it->get<std::string>() : "";
+      if (t == "both") cfg.trainable = rom::Trainable::kBoth;
+      else if (t == "dynamics_only") cfg.trainable = rom::Trainable::kDynamicsOnly;
+      else throw InputError(at + "/trainable", "must be \"both\" or \"dynamics_only\"");
+    } else {
+      throw InputError(at + "/" + k, "unknown (known: embedding_order, dynamics_order, trainable)");
+    }
+  }
+  return cfg;
+}
+
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  std::ostringstream o;
+  o << std::setprecision(10) << v;
+  return o.str();
+}
+
+std::string history_csv(const json& history, int samples) {
+  std::ostringstream o;
+  o << "iteration,mean_normalized_cost,gradient_norm,step_norm,step_length,h,failures";
+  for (int i = 0; i < samples; ++i) o << ",cost_" << i;
+  o << "\n";
+  for (const auto& r : history) {
+    o << r["iteration"].get<int>() << "," << csv_number(r["mean_normalized_cost"].is_null() ? kNaN : r["mean_normalized_cost"].get<double>())
+      << "," << csv_number(r["gradient_norm"].get<double>()) << "," << csv_number(r["step_norm"].get<double>()) << ","
+      << csv_number(r["step_length"].get<double>()) << "," << csv_number(r["h"].get<double>()) << ","
+      << r["failures"].size();
+    for (const auto& c : r["normalized_costs"]) o << "," << (c.is_null() ? "" : csv_number(c.get<double>()));
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
+StudySpec model_optimization_study() {
+  using plugin::OptionType;
+  StudySpec s;
+  s.name = "model_optimization";
+  s.description = "Algorithm 1: optimize the ROM's parameters over a task distribution by the Envelope-Theorem gradient";
+  s.sections = {{"robot", "robot", true, "the robot that walks"},
+                {"solver", "nlp_solver", true, "the NLP solver of the inner trajectory optimizations (e.g. ipopt)"}};
+  s.settings = {
+      {"tasks", OptionType::kObject, json::object(),
+       "task distribution: per parameter (stride_length, pelvis_height, ground_incline, turning_rate, duration) "
+       "a value, {\"uniform\": [lo, hi]} or {\"grid\": [...]}"},
+      {"samples", OptionType::kInt, 8, "tasks sampled per iteration (N)"},
+      {"iterations", OptionType::kInt, 300, "iteration budget (counting the ones of a resumed run)"},
+      {"seed", OptionType::kInt, 0, "seed of the task sampling"},
+      {"gradient_tolerance", OptionType::kNumber, 0.0, "stop when the mean gradient's norm is below this (0: never)"},
+      {"step", OptionType::kObject, json::object(),
+       "step rule {\"h\": 1e-3, \"momentum\": 0.8, \"normalize\": true, \"shrink\": 0.5} (plain: momentum 0, "
+       "normalize false, shrink 1)"},
+      {"lip", OptionType::kObject, json::object(),
+       "bases of the initial LIP ROM: {\"embedding_order\": 2, \"dynamics_order\": 2, \"trainable\": \"both\"}"},
+      {"trajopt", OptionType::kObject, json::object(), "transcription and cost options (docs/trajopt.md)"},
+      {"plot", OptionType::kBool, true, "draw the cost-vs-iteration figure"},
+  };
+  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
+    const std::string at = exp.file + ":/settings";
+    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
+    auto solver = exp.create<optim::NlpSolver>("solver");
+    WalkingOptions options = WalkingOptions::defaults_for(*robot);
+    options.apply_json(exp.settings["trajopt"], *robot, at + "/trajopt");
+    const TaskDistribution dist = TaskDistribution::from_json(exp.settings["tasks"], at + "/tasks", Task{});
+    const int samples = exp.settings["samples"].get<int>();
+    const int iterations = exp.settings["iterations"].get<int>();
+    const double gtol = exp.settings["gradient_tolerance"].get<double>();
+    if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
+    if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
+    const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
+    rom::Rom rom = lip_rom(*robot, lip_config(exp.settings["lip"], at + "/lip"));
+    rom.origin = "model_optimization of " + exp.file;
+    const json fp = fingerprint(exp);
+
+    // The live checkpoint survives a killed run (the result folder appears only at the end).
+    // A killed run leaves it beside the result: `--resume <out>.checkpoint --out <out>`.
+    const std::string live_dir = fs::absolute(out.out()).string() + ".checkpoint";
+    const std::string live = live_dir + "/checkpoint.json";
+    State st;
+    st.rng.seed(static_cast<std::uint64_t>(exp.settings["seed"].get<long long>()));
+    st.theta = rom.theta();
+    if (!ctx.resume_dir.empty()) {
+      std::vector<std::string> candidates = {ctx.resume_dir + "/checkpoint.json",
+                                             fs::absolute(ctx.resume_dir).string() + ".checkpoint/checkpoint.json"};
+      json best;
+      for (const auto& c : candidates)
+        if (fs::exists(c)) {
+          json j = io::read_json_file(c);
+          if (j.value("schema", "") != kCheckpointSchema) throw InputError(c, "not a model_optimization checkpoint");
+          if (best.is_null() || j["iteration"].get<int>() > best["iteration"].get<int>()) best = j;
+        }
+      if (best.is_null())
+        throw InputError("--resume " + ctx.resume_dir, "no checkpoint.json there (nor " + candidates[1] + ")");
+      if (best["fingerprint"] != fp)
+        throw InputError("--resume " + ctx.resume_dir,
+                         "the checkpoint was made with other settings, robot or solver (only iterations, "
+                         "gradient_tolerance and plot may change); was: " + best["fingerprint"].dump());
+      st = State::from_json(best);
+      if (st.theta.size() != rom.n_theta())
+        throw InputError("--resume " + ctx.resume_dir, "the checkpoint's θ has another size than the ROM's");
+      rom.set_theta(st.theta);
+      if (!ctx.quiet) std::cerr << "model_optimization: resuming at iteration " << st.iteration << "\n";
+    }
+
+    auto write_outputs = [&]() {
+      const json ck = st.to_json(fp);
+      out.write_json("checkpoint.json", ck);
+      fs::create_directories(live_dir);
+      io::write_json_atomic(live, ck);
+      out.write_text("iterations.csv", history_csv(st.history, samples));
+      rom.save(out.path("rom.json"));
+      json first = st.history.empty() ? json() : st.history.front()["mean_normalized_cost"];
+      json last = st.history.empty() ? json() : st.history.back()["mean_normalized_cost"];
+      out.write_json("result.json", {{"schema", "romopt.model_optimization/1"},
+                                     {"robot", robot->spec().name},
+                                     {"options", options.to_json()},
+                                     {"tasks", dist.to_json()},
+                                     {"samples", samples},
+                                     {"step_rule", rule.to_json()},
+                                     {"iterations_done", st.iteration},
+                                     {"converged", st.converged},
+                                     {"first_mean_normalized_cost", first},
+                                     {"last_mean_normalized_cost", last},
+                                     {"theta", vec_json(st.theta)},
+                                     {"history", st.history}});
+    };
+
+    io::Progress progress("model_optimization " + robot->spec().name, std::max(0, iterations - st.iteration), ctx.quiet);
+    const int first_iteration = st.iteration;
+    int total_failures = 0;
+    while (st.iteration < iterations && !st.converged) {
+      const int k = st.iteration;
+      auto current = std::make_shared<const rom::Rom>(rom);
+      std::vector<Task> tasks;
+      for (int i = 0; i < samples; ++i) tasks.push_back(dist.sample(st.rng));
+      Eigen::VectorXd grad_sum = Eigen::VectorXd::Zero(rom.n_theta());
+      json costs = json::array(), raw = json::array(), failures = json::array(), task_json = json::array();
+      std::vector<WarmStart> pool;
+      double cost_sum = 0;
+      int ok = 0;
+      double grad_seconds = 0, solve_seconds = 0;
+      for (int i = 0; i < samples; ++i) {
+        const Task& t = tasks[i];
+        task_json.push_back(t.to_json());
+        const std::string key = t.to_json().dump();
+        auto cached = st.r1_cost.find(key);
+        if (cached == st.r1_cost.end()) {
+          WalkingProblem full(robot, t, options);
+          const WalkingSolution s1 = solve_walking(full, *solver, optim::NlpStart(nominal_gait(full)));
+          solve_seconds += s1.solve_seconds;
+          cached = st.r1_cost.emplace(key, s1.solved && s1.cost > 0 ? s1.cost : kNaN).first;
+        }
+        const double r1 = cached->second;
+        WalkingProblem problem(robot, t, options, current);
+        optim::NlpStart start;
+        const WarmStart* near = nullptr;
+        for (const auto& w : st.pool)
+          if (w.x.size() == problem.num_variables() && (!near || task_distance(w.task, t) < task_distance(near->task, t)))
+            near = &w;
+        if (near) {
+          start = optim::NlpStart(near->x);
+          start.lambda_g = near->lambda_g;
+          start.lambda_x = near->lambda_x;
+        } else {
+          start = optim::NlpStart(nominal_gait(problem));
+        }
+        const WalkingSolution sol = solve_walking(problem, *solver, start);
+        solve_seconds += sol.solve_seconds;
+        raw.push_back(sol.solved ? json(sol.cost) : json(nullptr));
+        if (!sol.solved || std::isnan(r1)) {
+          const std::string why = std::isnan(r1) ? "the full model (R1) did not solve"
+                                                 : std::string("ROM solve: ") + optim::to_string(sol.result.status);
+          failures.push_back({{"sample", i}, {"task", t.to_json()}, {"reason", why}});
+          costs.push_back(nullptr);
+          continue;
+        }
+        const auto g0 = std::chrono::steady_clock::now();
+        grad_sum += modelopt::envelope_gradient(problem, sol) / r1;
+        grad_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+        cost_sum += sol.cost / r1;
+        costs.push_back(sol.cost / r1);
+        pool.push_back({t, sol.result.x, sol.result.lambda_g, sol.result.lambda_x});
+        ++ok;
+      }
+      total_failures += static_cast<int>(failures.size());
+      if (ok == 0) {
+        write_outputs();
+        throw StudyError("iteration " + std::to_string(k) + ": no sample solved (" + failures.dump() + ")");
+      }
+      st.pool = std::move(pool);
+      const Eigen::VectorXd g = grad_sum / ok;
+      const double mean = cost_sum / ok;
+      const modelopt::Step step = modelopt::take_step(rule, st.step, g, mean);
+      st.theta += step.delta;
+      rom.set_theta(st.theta);
+      st.history.push_back({{"iteration", k},
+                            {"mean_normalized_cost", mean},
+                            {"normalized_costs", costs},
+                            {"costs", raw},
+                            {"tasks", task_json},
+                            {"gradient_norm", g.norm()},
+                            {"step_norm", step.delta.norm()},
+                            {"step_length", step.alpha},
+                            {"h", step.h},
+                            {"shrunk", step.shrunk},
+                            {"failures", failures},
+                            {"solve_seconds", solve_seconds},
+                            {"gradient_seconds", grad_seconds}});
+      st.iteration = k + 1;
+      if (gtol > 0 && g.norm() < gtol) st.converged = true;
+      write_outputs();
+      std::ostringstream msg;
+      msg << "iter " << k << ": cost " << std::setprecision(5) << mean << " | failures " << failures.size() << "/"
+          << samples << " | |g| " << std::setprecision(3) << g.norm();
+      progress.update(st.iteration - first_iteration, msg.str());
+    }
+    progress.finish();
+    if (st.history.empty()) write_outputs();
+    if (exp.settings["plot"].get<bool>() && !st.history.empty())
+      io::run_plot("model_optimization.py", {out.path("iterations.csv"), out.path("model_optimization.png")});
+    std::error_code ec;
+    fs::remove_all(live_dir, ec);  // the result folder (committed next) holds the checkpoint now
+    (void)total_failures;  // failed samples are part of Algorithm 1 (left out, recorded): not an error
+    return 0;
+  };
+  return s;
+}
+
+}  // namespace romopt::study

@@ -1,0 +1,159 @@
+// The `model_optimization` study as a user runs it (experiments/model_optimization_five_link_quick.json):
+// outputs, reproducibility, and checkpoints: a run stopped after 2 iterations (finished, or
+// killed with SIGKILL) and resumed ends with the same θ, bit for bit, as an uninterrupted one.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out;
+};
+
+CliRun romopt(const std::string& args) {
+  const std::string cmd = std::string(ROMOPT_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path temp_dir() {
+  fs::path d = fs::temp_directory_path() / ("romopt_modelopt_test_" + std::to_string(getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+/// The quick experiment with `iterations`, written to a temp file.
+std::string quick(int iterations, const std::string& name) {
+  json e = json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/model_optimization_five_link_quick.json"));
+  e["settings"]["iterations"] = iterations;
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << e.dump(2);
+  return p.string();
+}
+
+json result(const fs::path& dir) { return json::parse(std::ifstream(dir / "result.json")); }
+
+TEST(ModelOptimizationStudy, ResumedRunEndsWithTheSameTheta) {
+  const fs::path full = temp_dir() / "full", part = temp_dir() / "part";
+  fs::remove_all(full);
+  fs::remove_all(part);
+  CliRun r = romopt("run " + quick(4, "four.json") + " --quiet --out " + full.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json a = result(full);
+  EXPECT_EQ(a["schema"], "romopt.model_optimization/1");
+  EXPECT_EQ(a["iterations_done"], 4);
+  ASSERT_EQ(a["history"].size(), 4u);
+  for (const char* f : {"iterations.csv", "rom.json", "checkpoint.json", "experiment.json"})
+    EXPECT_TRUE(fs::exists(full / f)) << f;
+  // the LIP is iteration 0; a normalized cost is a ratio to the full model: ≥ 1 up to tolerance
+  for (const auto& h : a["history"]) {
+    EXPECT_GT(h["gradient_norm"].get<double>(), 0.0);
+    for (const auto& c : h["normalized_costs"]) {
+      if (c.is_null()) continue;
+      EXPECT_GT(c.get<double>(), 0.99);
+    }
+  }
+  {  // the CSV has a header and one row per iteration
+    std::ifstream csv(full / "iterations.csv");
+    std::string line;
+    int lines = 0;
+    std::getline(csv, line);
+    EXPECT_EQ(line.rfind("iteration,mean_normalized_cost,gradient_norm", 0), 0u) << line;
+    while (std::getline(csv, line)) ++lines;
+    EXPECT_EQ(lines, 4);
+  }
+  EXPECT_FALSE(fs::exists(full.string() + ".checkpoint"));  // removed once the result is in place
+
+  // 2 iterations, then --resume for 2 more
+  r = romopt("run " + quick(2, "two.json") + " --quiet --out " + part.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(result(part)["iterations_done"], 2);
+  r = romopt("run " + quick(4, "four.json") + " --quiet --resume " + part.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json b = result(part);
+  EXPECT_EQ(b["iterations_done"], 4);
+  ASSERT_EQ(b["history"].size(), 4u);
+  EXPECT_EQ(b["theta"], a["theta"]);  // exactly: same samples, warm starts and steps
+  EXPECT_EQ(b["history"][3]["mean_normalized_cost"], a["history"][3]["mean_normalized_cost"]);
+}
+
+TEST(ModelOptimizationStudy, KilledRunResumesFromTheLiveCheckpoint) {
+  const fs::path out = temp_dir() / "killed", ref = temp_dir() / "ref";
+  fs::remove_all(out);
+  fs::remove_all(ref);
+  const std::string live_dir = fs::absolute(out).string() + ".checkpoint";
+  const std::string live = live_dir + "/checkpoint.json";
+  fs::remove_all(live_dir);
+  const std::string exp = quick(4, "four_k.json");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(ROMOPT_CLI, ROMOPT_CLI, "run", exp.c_str(), "--quiet", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // kill it as soon as one iteration is checkpointed
+  bool seen = false;
+  for (int i = 0; i < 600 && !seen; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (fs::exists(live)) seen = true;
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(seen) << "no checkpoint appeared";
+  EXPECT_FALSE(fs::exists(out / "result.json"));  // the result folder never appeared
+  for (const auto& e : fs::directory_iterator(temp_dir()))  // the killed run's partial folder
+    if (e.path().filename().string().rfind("killed.partial-", 0) == 0) fs::remove_all(e.path());
+  const int done = json::parse(std::ifstream(live))["iteration"].get<int>();
+  EXPECT_GE(done, 1);
+  CliRun r = romopt("run " + exp + " --quiet --resume " + live_dir + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = romopt("run " + exp + " --quiet --out " + ref.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(result(out)["iterations_done"], 4);
+  EXPECT_EQ(result(out)["theta"], result(ref)["theta"]);
+  EXPECT_FALSE(fs::exists(live_dir));
+}
+
+TEST(ModelOptimizationStudy, BadInputIsNamed) {
+  json e = json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/model_optimization_five_link_quick.json"));
+  e["settings"]["step"]["momentum"] = 2;
+  const fs::path p = temp_dir() / "bad.json";
+  std::ofstream(p) << e.dump();
+  CliRun r = romopt("run " + p.string() + " --quiet --out " + (temp_dir() / "bad_out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/settings/step/momentum"), std::string::npos) << r.out;
+  // resuming with other settings is refused
+  const fs::path two = temp_dir() / "two_other";
+  fs::remove_all(two);
+  ASSERT_EQ(romopt("run " + quick(1, "one.json") + " --quiet --out " + two.string()).code, 0);
+  e = json::parse(std::ifstream(quick(3, "three_other.json")));
+  e["settings"]["seed"] = 99;
+  const fs::path q = temp_dir() / "other_seed.json";
+  std::ofstream(q) << e.dump();
+  r = romopt("run " + q.string() + " --quiet --resume " + two.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("checkpoint was made with other settings"), std::string::npos) << r.out;
+}
+
+}  // namespace
