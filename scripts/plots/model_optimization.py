@@ -7,6 +7,7 @@ import sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.ticker import MaxNLocator
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 it = [int(r["iteration"]) for r in rows]
@@ -24,6 +25,7 @@ ax[0].grid(True, alpha=0.3)
 ax[1].semilogy(it, gn)
 ax[1].set_ylabel("‖mean gradient‖")
 ax[1].set_xlabel("iteration")
+ax[1].xaxis.set_major_locator(MaxNLocator(integer=True))
 ax[1].grid(True, alpha=0.3)
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=110)
