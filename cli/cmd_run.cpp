@@ -32,8 +32,11 @@ int run_run(int argc, char** argv) {
   romopt::study::RunContext ctx;
   ctx.quiet = args.flag("quiet");
   ctx.resume_dir = args.value("resume").value_or("");
-  if (!ctx.resume_dir.empty() && !std::filesystem::is_directory(ctx.resume_dir))
-    throw romopt::InputError("--resume " + ctx.resume_dir, "no such result folder to resume from");
+  // A finished run's folder, or the live checkpoint folder a killed run leaves beside it.
+  if (!ctx.resume_dir.empty() && !std::filesystem::is_directory(ctx.resume_dir) &&
+      !std::filesystem::is_directory(ctx.resume_dir + ".checkpoint"))
+    throw romopt::InputError("--resume " + ctx.resume_dir, "no such result folder (nor " + ctx.resume_dir +
+                                                               ".checkpoint) to resume from");
 
   romopt::io::ResultDir result(out);
   result.write_text("experiment.json", text);

@@ -126,7 +126,8 @@ TEST(ModelOptimizationStudy, KilledRunResumesFromTheLiveCheckpoint) {
     if (e.path().filename().string().rfind("killed.partial-", 0) == 0) fs::remove_all(e.path());
   const int done = json::parse(std::ifstream(live))["iteration"].get<int>();
   EXPECT_GE(done, 1);
-  CliRun r = romopt("run " + exp + " --quiet --resume " + live_dir + " --out " + out.string());
+  // the plain form: --resume names the result folder; the live checkpoint beside it is found
+  CliRun r = romopt("run " + exp + " --quiet --resume " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   r = romopt("run " + exp + " --quiet --out " + ref.string());
   ASSERT_EQ(r.code, 0) << r.out;
