@@ -2,6 +2,8 @@
 // outputs, reproducibility, and checkpoints: a run stopped after 2 iterations (finished, or
 // killed with SIGKILL) and resumed ends with the same θ, bit for bit, as an uninterrupted one.
 #include <gtest/gtest.h>
+
+#include "cli_runner.h"
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,27 +22,10 @@ using nlohmann::json;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
+using romopt::test::CliRun;
+using romopt::test::romopt;
 
-CliRun romopt(const std::string& args) {
-  const std::string cmd = std::string(ROMOPT_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path temp_dir() {
-  fs::path d = fs::temp_directory_path() / ("romopt_modelopt_test_" + std::to_string(getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir() { return romopt::test::temp_dir("romopt_modelopt_test_"); }
 
 /// The quick experiment with `iterations`, written to a temp file.
 std::string quick(int iterations, const std::string& name) {

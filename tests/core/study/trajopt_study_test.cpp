@@ -1,6 +1,8 @@
 // The `trajopt` study as a user runs it: `romopt run` on a small five-link experiment (R1 and R2),
 // the result file's contents, and bad input (unknown option, infeasible task).
 #include <gtest/gtest.h>
+
+#include "cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,29 +16,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
+using romopt::test::CliRun;
+using romopt::test::romopt;
 
-CliRun romopt(const std::string& args) {
-  const std::string cmd = std::string(ROMOPT_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path temp_dir() {
-  std::string name = "romopt_trajopt_test_";
-  name += std::to_string(getpid());
-  fs::path d = fs::temp_directory_path() / name;
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir() { return romopt::test::temp_dir("romopt_trajopt_test_"); }
 
 std::string experiment(const nlohmann::json& settings, int max_iter = 3000) {
   nlohmann::json e = {{"study", "trajopt"},
