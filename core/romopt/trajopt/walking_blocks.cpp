@@ -134,23 +134,20 @@ void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen:
       const Vec q = in(0), v = in(1), vd = in(2), tau = in(3);
       const Vec qh = cmap_.normalized(q);
       signals_->motion(qh, v, vd, w.sm);
-      rom_->embedding_basis().basis->motion(w.sm.s, w.sm.sd, w.sm.sdd, w.bm);
-      const Mat& Te = rom_->theta_e();
-      const Vec y = Te * w.bm.phi, yd = Te * w.bm.phidot, ydd = Te * w.bm.phiddot;
-      const rom::RomDynamicsDerivatives dd = rom_->ydd_derivatives(y, yd, tau);
-      vals = ydd - dd.ydd;
+      rom_->embed_motion(w.sm.s, w.sm.sd, w.sm.sdd, w.em);
+      const rom::RomEmbeddingMotion& em = w.em;
+      const rom::RomDynamicsDerivatives dd = rom_->ydd_derivatives(em.y, em.ydot, tau);
+      vals = em.yddot - dd.ydd;
       if (jac) {
         const SignalMotion& s = w.sm;
-        const rom::BasisMotion& bm = w.bm;
-        const Mat dy_dq = Te * (bm.J * s.ds_dq);
-        const Mat dyd_dq = Te * (bm.dphidot_dx * s.ds_dq + bm.J * s.dsd_dq);
-        const Mat dyd_dv = Te * (bm.J * s.ds_dq);
-        const Mat dydd_dq = Te * (bm.dphiddot_dx * s.ds_dq + bm.dphiddot_dxdot * s.dsd_dq + bm.J * s.dsdd_dq);
-        const Mat dydd_dv = Te * (bm.dphiddot_dxdot * s.ds_dq + bm.J * s.dsdd_dv);
+        const Mat dy_dq = em.J * s.ds_dq;  // = ∂ẏ/∂v = ∂ÿ/∂v̇
+        const Mat dyd_dq = em.dydot_ds * s.ds_dq + em.J * s.dsd_dq;
+        const Mat dydd_dq = em.dyddot_ds * s.ds_dq + em.dyddot_dsdot * s.dsd_dq + em.J * s.dsdd_dq;
+        const Mat dydd_dv = em.dyddot_dsdot * s.ds_dq + em.J * s.dsdd_dv;
         cmap_.tangent_map(q, T);
         J.block(0, col(b, 0), b.rows, nq) = (dydd_dq - dd.d_y * dy_dq - dd.d_ydot * dyd_dq) * T;
-        J.block(0, col(b, 1), b.rows, nv) = dydd_dv - dd.d_ydot * dyd_dv;
-        J.block(0, col(b, 2), b.rows, nv) = dyd_dv;  // ∂ÿ/∂v̇ = Θe J J_s
+        J.block(0, col(b, 1), b.rows, nv) = dydd_dv - dd.d_ydot * dy_dq;
+        J.block(0, col(b, 2), b.rows, nv) = dy_dq;
         if (b.inputs[3].size > 0) J.block(0, col(b, 3), b.rows, b.inputs[3].size) = -dd.d_tau;
       }
       break;
@@ -349,9 +346,9 @@ std::vector<Eigen::Triplet<double>> WalkingProblem::rom_parameter_jacobian(const
     if (b.kind != BlockKind::kRom) continue;
     const Vec q = b.inputs[0].of(x), v = b.inputs[1].of(x), vd = b.inputs[2].of(x), tau = b.inputs[3].of(x);
     signals_->motion(cmap_.normalized(q), v, vd, w.sm);
-    r.embedding_basis().basis->motion(w.sm.s, w.sm.sd, w.sm.sdd, w.bm);
-    const Vec y = r.theta_e() * w.bm.phi, yd = r.theta_e() * w.bm.phidot;
-    const rom::RomDynamicsDerivatives dd = r.ydd_derivatives(y, yd, tau);
+    r.embed_motion(w.sm.s, w.sm.sd, w.sm.sdd, w.em);
+    const rom::BasisMotion& bm = w.em.phi;
+    const rom::RomDynamicsDerivatives dd = r.ydd_derivatives(w.em.y, w.em.ydot, tau);
     const int ny = r.n_y();
     for (int i = 0; i < ny; ++i)
       for (int j = 0; j < r.n_phi_d(); ++j)
@@ -360,7 +357,7 @@ std::vector<Eigen::Triplet<double>> WalkingProblem::rom_parameter_jacobian(const
     for (int i = 0; i < ny; ++i)
       for (int j = 0; j < r.n_phi_e(); ++j)
         for (int l = 0; l < ny; ++l) {
-          const double val = (l == i ? w.bm.phiddot(j) : 0.0) - dd.d_y(l, i) * w.bm.phi(j) - dd.d_ydot(l, i) * w.bm.phidot(j);
+          const double val = (l == i ? bm.phiddot(j) : 0.0) - dd.d_y(l, i) * bm.phi(j) - dd.d_ydot(l, i) * bm.phidot(j);
           if (val != 0.0) out.emplace_back(b.row + l, r.theta_e_index(i, j), val);
         }
   }

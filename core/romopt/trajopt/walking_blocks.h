@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "romopt/multibody/multibody.h"
-#include "romopt/rom/basis.h"
+#include "romopt/rom/rom.h"
 #include "romopt/trajopt/walking_problem.h"
 
 namespace romopt::trajopt {
@@ -48,7 +48,7 @@ struct WalkingProblem::Workspace {
   multibody::ConstraintDerivatives cd;
   multibody::PointDerivatives pd;
   SignalMotion sm;
-  rom::BasisMotion bm;
+  rom::RomEmbeddingMotion em;
   Eigen::MatrixXd T, T2, Jloc, Dq, Dv, Dq2, Dv2, dV_dq, dV_dqd;
   Eigen::VectorXd xin, vals, qhat, qdot, qdot2, tmp;
   // caches of the last evaluation

@@ -109,11 +109,6 @@ WalkingSolution solve_walking(const WalkingProblem& p, optim::NlpSolver& solver,
   return s;
 }
 
-bool same_layout(const WalkingProblem& a, const WalkingProblem& b) {
-  return a.num_variables() == b.num_variables() && a.num_constraints() == b.num_constraints() &&
-         a.knots() == b.knots() && a.robot().spec().name == b.robot().spec().name;
-}
-
 nlohmann::json WalkingSolution::to_json(const WalkingProblem& p) const {
   nlohmann::json j;
   j["status"] = solved ? "solved" : (result.status == optim::NlpStatus::kInfeasible ? "infeasible" : "failed");
@@ -143,9 +138,9 @@ nlohmann::json WalkingSolution::to_json(const WalkingProblem& p) const {
     tau.push_back(vec(kn.tau.of(x)));
     if (p.rom()) {
       p.signals()->motion(cm.normalized(kn.q.of(x)), kn.v.of(x), kn.vd.of(x), sm);
-      const rom::BasisMotion bm = p.rom()->embedding_basis().basis->motion_at(sm.s, sm.sd, sm.sdd);
-      y.push_back(vec(p.rom()->theta_e() * bm.phi));
-      yd.push_back(vec(p.rom()->theta_e() * bm.phidot));
+      const rom::RomEmbeddingMotion em = p.rom()->embed_motion(sm.s, sm.sd, sm.sdd);
+      y.push_back(vec(em.y));
+      yd.push_back(vec(em.ydot));
     }
   }
   j["trajectory"] = {{"t", t}, {"q", q}, {"v", v}, {"vdot", vd}, {"u", u}, {"lambda", lam},

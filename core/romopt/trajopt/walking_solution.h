@@ -42,8 +42,4 @@ struct WalkingSolution {
 /// Solves and checks. Never throws for solver failures (they are the status).
 WalkingSolution solve_walking(const WalkingProblem& p, optim::NlpSolver& solver, const optim::NlpStart& start);
 
-/// Moves a solution of one problem to another of the same robot, knots and ROM dimensions
-/// (warm start across tasks): the decision vectors have the same layout.
-bool same_layout(const WalkingProblem& a, const WalkingProblem& b);
-
 }  // namespace romopt::trajopt
