@@ -1,0 +1,383 @@
+// The ROM MPC planner: exact derivatives of its NLP, plans of the LIP against its closed-form
+// solution, turning, bad commands, and a closed-loop ROM-only walk.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+
+#include "romopt/common/error.h"
+#include "romopt/control/rom_planner.h"
+#include "romopt/control/walking_fsm.h"
+#include "romopt/rom/bases.h"
+
+using namespace romopt;
+using namespace romopt::control;
+
+namespace {
+
+constexpr double kG = 9.80665;
+
+/// The LIP in the Table I layout from core classes: embedding monomials (1, x, y, z) of the CoM
+/// relative to the stance foot, dynamics [g y1/y3, g y2/y3] + monomials of (y, ẏ) up to `order`.
+/// `noise` puts random weights on the extra dynamics features (a non-LIP ROM).
+rom::Rom lip(int order, double noise = 0.0, unsigned seed = 1) {
+  auto emb = std::make_shared<rom::MonomialBasis>(3, 1);
+  std::vector<rom::CompositeBasis::Part> parts;
+  parts.push_back({std::make_shared<rom::LipDynamicsBasis>(3, kG), "lip_dynamics", {{"dimension", 3}}});
+  if (order > 0)
+    parts.push_back({std::make_shared<rom::MonomialBasis>(6, order), "monomial", {{"input_size", 6}, {"order", order}}});
+  auto dyn = std::make_shared<rom::CompositeBasis>(parts);
+  rom::Rom r(3, 0, rom::BasisRef{"monomial", {{"input_size", 3}, {"order", 1}}, emb},
+             rom::BasisRef{"composite", {}, dyn});
+  Eigen::MatrixXd Te = Eigen::MatrixXd::Zero(3, 4);
+  for (int i = 0; i < 3; ++i) Te(i, 1 + i) = 1.0;
+  Eigen::MatrixXd Td = Eigen::MatrixXd::Zero(3, r.n_phi_d());
+  Td(0, 0) = 1.0;
+  Td(1, 1) = 1.0;
+  if (noise > 0) {
+    std::mt19937 gen(seed);
+    std::uniform_real_distribution<double> U(-noise, noise);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 2; j < r.n_phi_d(); ++j) Td(i, j) = U(gen);
+  }
+  r.set_theta_e(Te);
+  r.set_theta_d(Td);
+  r.embedding_signals = {"com_rel_stance_foot"};
+  r.origin = "test LIP";
+  return r;
+}
+
+Eigen::MatrixXd dense_jacobian(const RomPlannerProblem& p, const Eigen::VectorXd& x) {
+  const optim::SparsityPattern s = p.jacobian_structure();
+  Eigen::VectorXd v(s.nnz());
+  EXPECT_TRUE(p.jacobian(x, v));
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(p.num_constraints(), p.num_variables());
+  for (int k = 0; k < s.nnz(); ++k) J(s.rows[k], s.cols[k]) += v[k];
+  return J;
+}
+
+RomPlannerParameters generic_parameters(const RomPlannerProblem& pr) {
+  RomPlannerParameters p;
+  const int S = pr.n_strides();
+  p.durations.assign(S, 0.4);
+  p.durations[0] = 0.23;
+  for (int j = 0; j <= S; ++j) {
+    p.stance.push_back(j % 2 == 0 ? Side::kRight : Side::kLeft);
+    p.heading.push_back(0.4 + 0.17 * j);
+  }
+  p.z0 = Eigen::VectorXd::Zero(6);
+  p.z0 << 0.05, 0.08, 0.92, 0.3, -0.2, 0.01;
+  p.vx = 0.5;
+  p.vy = 0.1;
+  p.height = 0.95;
+  p.goal = Eigen::Vector2d(0.3, 0.1);
+  return p;
+}
+
+Eigen::VectorXd random_point(const RomPlannerProblem& pr, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> U(-0.3, 0.3);
+  Eigen::VectorXd x(pr.num_variables());
+  for (int i = 0; i < x.size(); ++i) x[i] = U(gen);
+  auto fix_height = [&](int var) { x[var + 2] = 0.9 + U(gen) * 0.5; };
+  for (int j = 0; j < pr.n_strides(); ++j) {
+    for (int k = 0; k < pr.knots_per_stride(); ++k) fix_height(pr.knot(j, k));
+    for (int i = 0; i + 1 < pr.knots_per_stride(); ++i) fix_height(pr.midpoint(j, i));
+  }
+  fix_height(pr.final_knot());
+  return x;
+}
+
+PlannerInput standing_input() {
+  PlannerInput in;
+  in.time = 0.0;
+  in.time_in_stride = 0.0;
+  in.stance = Side::kLeft;
+  in.stance_foot = Eigen::Vector3d(0.0, 0.1, 0.0);
+  in.stance_heading = 0.0;
+  in.z0 << 0.0, 0.0, 0.9, 0.0, 0.0, 0.0;
+  in.command.vx = 0.5;
+  return in;
+}
+
+/// The LIP's closed form from (x0, ẋ0) over t at height z.
+double lip_x(double x0, double v0, double z, double t) {
+  const double w = std::sqrt(kG / z);
+  return x0 * std::cosh(w * t) + v0 / w * std::sinh(w * t);
+}
+
+}  // namespace
+
+TEST(RomPlannerProblem, ExactDerivativesMatchFiniteDifferences) {
+  auto rom = std::make_shared<const rom::Rom>(lip(2, 0.3));
+  for (bool three : {false, true}) {
+    RomPlannerProblem pr(rom, three ? 3 : 2, three ? 3 : 4);
+    EXPECT_TRUE(optim::check_problem(pr).empty());
+    pr.set_parameters(generic_parameters(pr));
+    const Eigen::VectorXd x = random_point(pr, three ? 3 : 2);
+    const int n = pr.num_variables(), m = pr.num_constraints();
+    const Eigen::MatrixXd J = dense_jacobian(pr, x);
+    Eigen::MatrixXd Jfd(m, n);
+    Eigen::VectorXd grad(n), gfd(n);
+    ASSERT_TRUE(pr.gradient(x, grad));
+    const double eps = 1e-6;
+    for (int i = 0; i < n; ++i) {
+      Eigen::VectorXd xp = x, xm = x;
+      xp[i] += eps;
+      xm[i] -= eps;
+      Eigen::VectorXd cp(m), cm(m);
+      ASSERT_TRUE(pr.constraints(xp, cp));
+      ASSERT_TRUE(pr.constraints(xm, cm));
+      Jfd.col(i) = (cp - cm) / (2 * eps);
+      double fp, fm;
+      pr.objective(xp, fp);
+      pr.objective(xm, fm);
+      gfd[i] = (fp - fm) / (2 * eps);
+    }
+    EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-6 * (1 + J.cwiseAbs().maxCoeff()));
+    EXPECT_LT((grad - gfd).cwiseAbs().maxCoeff(), 1e-5 * (1 + grad.cwiseAbs().maxCoeff()));
+    // Hessian of the Lagrangian against differences of its gradient σ∇f + Jᵀλ.
+    std::mt19937 gen(5);
+    std::normal_distribution<double> N(0.0, 1.0);
+    Eigen::VectorXd lambda(m);
+    for (int i = 0; i < m; ++i) lambda[i] = N(gen);
+    const double sigma = 0.7;
+    const optim::SparsityPattern hs = pr.hessian_structure();
+    Eigen::VectorXd hv(hs.nnz());
+    ASSERT_TRUE(pr.hessian(x, sigma, lambda, hv));
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+    for (int k = 0; k < hs.nnz(); ++k) {
+      ASSERT_GE(hs.rows[k], hs.cols[k]);
+      H(hs.rows[k], hs.cols[k]) += hv[k];
+      if (hs.rows[k] != hs.cols[k]) H(hs.cols[k], hs.rows[k]) += hv[k];
+    }
+    auto lag_grad = [&](const Eigen::VectorXd& xx) {
+      Eigen::VectorXd g(n);
+      pr.gradient(xx, g);
+      return Eigen::VectorXd(sigma * g + dense_jacobian(pr, xx).transpose() * lambda);
+    };
+    Eigen::MatrixXd Hfd(n, n);
+    for (int i = 0; i < n; ++i) {
+      Eigen::VectorXd xp = x, xm = x;
+      xp[i] += eps;
+      xm[i] -= eps;
+      Hfd.col(i) = (lag_grad(xp) - lag_grad(xm)) / (2 * eps);
+    }
+    EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff(), 1e-5 * (1 + H.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST(RomPlanner, RefusesOtherEmbeddings) {
+  rom::Rom r = lip(0);
+  Eigen::MatrixXd Te = r.theta_e();
+  Te(0, 2) = 0.3;  // x mixed with y: not the CoM
+  r.set_theta_e(Te);
+  EXPECT_THROW(RomPlanner(r, {}), InputError);
+  rom::Rom s = lip(0);
+  s.embedding_signals = {"joints"};
+  EXPECT_THROW(RomPlanner(s, {}), InputError);
+  try {
+    RomPlanner p(s, {});
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("com_rel_stance_foot"), std::string::npos);
+  }
+}
+
+TEST(RomPlanner, StandingStartAcceleratesForwardLikeTheLip) {
+  RomPlanner planner(lip(2));
+  const PlannerInput in = standing_input();
+  const PlannerResult r = planner.plan(in);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.warnings.empty());
+  const RomPlan& plan = planner.plan();
+  ASSERT_EQ(plan.strides.size(), 2u);
+  EXPECT_NEAR(plan.touchdown_time(), 0.4, 1e-12);
+  // The final CoM velocity is forward and the footsteps advance.
+  const PlanSample end = plan.sample(plan.strides.back().t_end);
+  EXPECT_GT(end.ydot.x(), 0.3);
+  const auto steps = plan.footsteps();
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_GT(steps[1].x(), steps[0].x() + 0.05);
+  EXPECT_GT(steps[1].x(), in.stance_foot.x() + 0.05);
+  // Legs do not cross: the first step (right foot) lands to the right of the left foot.
+  EXPECT_LT(steps[0].y(), in.stance_foot.y() - 0.099);
+  // The NLP's dynamics rows hold at the solution (Ipopt's constr_viol_tol 1e-4).
+  const RomPlannerProblem& pr = planner.problem();
+  Eigen::VectorXd c(pr.num_constraints());
+  ASSERT_TRUE(pr.constraints(plan.x, c));
+  EXPECT_LT(c.cwiseAbs().maxCoeff(), 1e-4);
+  // The plan between footsteps is the LIP's closed form from each stride's first knot, within the
+  // collocation error; the ROM dynamics hold at the collocation points.
+  for (const RomPlan::Stride& s : plan.strides) {
+    const double z = s.z(2, 0);
+    for (int i = 0; i <= 20; ++i) {
+      const double t = s.t_begin + (s.t_end - s.t_begin) * i / 20.0;
+      const PlanSample q = plan.sample_rom(std::min(t, s.t_end - 1e-12));
+      for (int d = 0; d < 2; ++d) EXPECT_NEAR(q.y[d], lip_x(s.z(d, 0), s.z(3 + d, 0), z, t - s.t_begin), 2e-3);
+      EXPECT_NEAR(q.y[2], z, 1e-6);
+    }
+    for (int k = 0; k + 1 < static_cast<int>(s.t.size()); ++k) {  // the last knot belongs to the next stride
+      const Eigen::Vector3d g(kG * s.z(0, k) / s.z(2, k), kG * s.z(1, k) / s.z(2, k), 0.0);
+      EXPECT_LT((s.ydd.col(k) - g).norm(), 1e-9);
+      const PlanSample q = plan.sample_rom(s.t[k]);
+      EXPECT_LT((q.yddot - g).norm(), 1e-6);  // ÿ_d = g(z) at the knots
+    }
+  }
+  // Standing LIP: the first stride does not move (CoM above the foot at rest is an equilibrium).
+  EXPECT_NEAR(plan.strides[0].z(0, 3), 0.0, 1e-6);
+}
+
+TEST(RomPlanner, TurningCommandTurnsTheFootsteps) {
+  RomPlanner straight(lip(2)), turning(lip(2));
+  PlannerInput in = standing_input();
+  in.z0 << 0.0, -0.05, 0.9, 0.5, 0.1, 0.0;
+  ASSERT_TRUE(straight.plan(in).ok());
+  in.command.turning_rate = 0.5;
+  ASSERT_TRUE(turning.plan(in).ok());
+  const auto hs = turning.plan().footstep_headings();
+  EXPECT_NEAR(hs[0], 0.5 * 0.4, 1e-12);
+  EXPECT_NEAR(hs[1], 0.5 * 0.8, 1e-12);
+  // The turning plan's later footstep lies to the left of the straight one.
+  EXPECT_GT(turning.plan().footsteps()[1].y(), straight.plan().footsteps()[1].y() + 0.01);
+  // A desired heading turns the same way.
+  RomPlanner heading(lip(2));
+  in.command.turning_rate = 0.0;
+  in.command.heading = 0.3;
+  ASSERT_TRUE(heading.plan(in).ok());
+  EXPECT_GT(heading.plan().footstep_headings()[0], 0.0);
+}
+
+TEST(RomPlanner, BadCommandsAreClampedOrRefused) {
+  RomPlannerOptions o;
+  o.max_forward_speed = 1.0;
+  RomPlanner planner(lip(2), o);
+  PlannerInput in = standing_input();
+  in.command.vx = std::nan("");
+  PlannerResult r = planner.plan(in);
+  EXPECT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("NaN"), std::string::npos);
+  in.command.vx = 50.0;
+  in.command.turning_rate = std::numeric_limits<double>::infinity();
+  in.command.com_height = -3.0;
+  r = planner.plan(in);
+  EXPECT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.warnings.size(), 3u);
+  const int failures = planner.failures();
+  const RomPlan before = planner.plan();
+  in.z0[0] = std::nan("");
+  r = planner.plan(in);
+  EXPECT_EQ(r.status, PlanStatus::kBadInput);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_EQ(planner.failures(), failures + 1);
+  EXPECT_TRUE(planner.plan().valid);
+  EXPECT_EQ(planner.plan().x, before.x);  // the previous plan is kept
+}
+
+namespace {
+
+struct WalkLog {
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> com;
+  std::vector<double> heading;
+  int failures = 0, solves = 0, warm = 0;
+};
+
+/// The LIP itself walking under the planner: re-plan every `dt`, apply the plan's footsteps at the
+/// FSM's touchdowns, integrate the LIP exactly (constant height) between.
+WalkLog walk(RomPlanner& planner, const WalkingCommand& cmd, double duration, double dt) {
+  const double T = planner.options().stride_duration;
+  WalkingFsm fsm(T, Side::kLeft, 0.0);
+  Eigen::Vector3d foot(0.0, 0.1, 0.0), p(0.0, 0.1, 0.9), v = Eigen::Vector3d::Zero();
+  double psi = 0.0;
+  WalkLog log;
+  double t = 0.0;
+  int stride = 0;
+  while (t < duration - 1e-9) {
+    const WalkingFsmState st = fsm.state(t);
+    if (st.stride != stride) {  // touchdown: the planned footstep becomes the stance foot
+      stride = st.stride;
+      foot = planner.plan().next_footstep();
+      psi = planner.plan().strides[1].heading;
+    }
+    Eigen::Matrix3d R = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    PlannerInput in;
+    in.time = t;
+    in.time_in_stride = st.time_in_stride;
+    in.stance = st.stance;
+    in.stance_foot = foot;
+    in.stance_heading = psi;
+    in.z0.head<3>() = R.transpose() * (p - foot);
+    in.z0.tail<3>() = R.transpose() * v;
+    in.command = cmd;
+    const PlannerResult r = planner.plan(in);
+    log.failures += r.ok() ? 0 : 1;
+    log.warm += r.warm ? 1 : 0;
+    ++log.solves;
+    const double z = p.z() - foot.z(), w = std::sqrt(kG / z);
+    for (int d = 0; d < 2; ++d) {
+      const double x0 = p[d] - foot[d], v0 = v[d];
+      p[d] = foot[d] + x0 * std::cosh(w * dt) + v0 / w * std::sinh(w * dt);
+      v[d] = x0 * w * std::sinh(w * dt) + v0 * std::cosh(w * dt);
+    }
+    t += dt;
+    log.t.push_back(t);
+    log.com.push_back(p);
+    log.heading.push_back(psi);
+  }
+  return log;
+}
+
+}  // namespace
+
+TEST(RomPlanner, ClosedLoopLipWalksAtTheCommandedSpeed) {
+  RomPlanner planner(lip(2));
+  WalkingCommand cmd;
+  cmd.vx = 0.5;
+  const double dt = 0.02, duration = 3.2;
+  const WalkLog log = walk(planner, cmd, duration, dt);
+  EXPECT_EQ(log.failures, 0);
+  EXPECT_GT(log.warm, log.solves - 3);
+  // Mean velocity over the last gait cycle (two strides) from t = 2.4 s.
+  const int n = static_cast<int>(log.t.size());
+  const int cycle = static_cast<int>(std::lround(0.8 / dt));
+  const Eigen::Vector3d d = log.com[n - 1] - log.com[n - 1 - cycle];
+  EXPECT_NEAR(d.x() / 0.8, 0.5, 0.05);
+  EXPECT_NEAR(d.y() / 0.8, 0.0, 0.05);
+  // and over the cycle before (t = 1.6 .. 2.4 s).
+  const Eigen::Vector3d d2 = log.com[n - 1 - cycle] - log.com[n - 1 - 2 * cycle];
+  EXPECT_NEAR(d2.x() / 0.8, 0.5, 0.05);
+  std::printf("closed loop: %d solves, %d warm, speed %.3f m/s (last cycle), %.3f (before)\n", log.solves, log.warm,
+              d.x() / 0.8, d2.x() / 0.8);
+}
+
+TEST(RomPlanner, ClosedLoopLipTurnsAtTheCommandedRate) {
+  RomPlanner planner(lip(2));
+  WalkingCommand cmd;
+  cmd.vx = 0.5;
+  cmd.turning_rate = 0.3;
+  const double dt = 0.02, duration = 4.8;
+  const WalkLog log = walk(planner, cmd, duration, dt);
+  EXPECT_EQ(log.failures, 0);
+  const int n = static_cast<int>(log.t.size());
+  const int cycle = static_cast<int>(std::lround(0.8 / dt));
+  // Heading rate over the last cycle; the walking direction turns at the same rate and stays
+  // close to the heading of the stance foot (ψ_j is the path direction at the start of stride j,
+  // so over strides 6–7 the path's mean direction is about ψ_7).
+  const double rate = (log.heading[n - 1] - log.heading[n - 1 - cycle]) / 0.8;
+  EXPECT_NEAR(rate, 0.3, 0.02);
+  auto direction = [&](int end) {
+    const Eigen::Vector3d d = log.com[end] - log.com[end - cycle];
+    return std::atan2(d.y(), d.x());
+  };
+  const Eigen::Vector3d d = log.com[n - 1] - log.com[n - 1 - cycle];
+  const double dir = direction(n - 1), dir_before = direction(n - 1 - cycle);
+  EXPECT_NEAR(std::remainder(dir - dir_before, 2 * M_PI) / 0.8, 0.3, 0.03);
+  EXPECT_NEAR(std::remainder(dir - log.heading[n - 1], 2 * M_PI), 0.0, 0.15);
+  EXPECT_NEAR(d.head<2>().norm() / 0.8, 0.5, 0.05);
+  std::printf("turning: heading rate %.3f rad/s, direction rate %.3f rad/s, direction - heading %.3f rad, speed %.3f m/s\n",
+              rate, std::remainder(dir - dir_before, 2 * M_PI) / 0.8, std::remainder(dir - log.heading[n - 1], 2 * M_PI),
+              d.head<2>().norm() / 0.8);
+}
