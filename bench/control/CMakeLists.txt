@@ -1,0 +1,1 @@
+romopt_add_bench(NAME bench_rom_planner SOURCES bench_rom_planner.cpp)
