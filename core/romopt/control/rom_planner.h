@@ -38,7 +38,7 @@ struct RomPlannerOptions {
   int knots_per_stride = 4;     ///< K (both ends included)
   double stride_duration = 0.4; ///< T [s] (the paper's hardware runs)
   /// The first stride lasts the remaining time of the current one, but at least this [s].
-  double min_first_stride = 0.02;
+  double min_first_stride = 0.005;
   // Kinematic limits (box bounds; lateral values in the left-support convention).
   Eigen::Vector3d com_min{-0.4, -0.5, 0.5};  ///< CoM − stance foot, lower bounds [m]
   Eigen::Vector3d com_max{0.4, 0.5, 1.3};    ///< upper bounds [m]

@@ -381,3 +381,40 @@ TEST(RomPlanner, ClosedLoopLipTurnsAtTheCommandedRate) {
               rate, std::remainder(dir - dir_before, 2 * M_PI) / 0.8, std::remainder(dir - log.heading[n - 1], 2 * M_PI),
               d.head<2>().norm() / 0.8);
 }
+
+TEST(RomPlanner, OptionsFromJson) {
+  const RomPlannerOptions o = RomPlannerOptions::from_json(
+      {{"n_strides", 3}, {"stride_duration", 0.35}, {"com_min", {-0.3, -0.4, 0.6}}, {"solver_options", {{"max_iter", 50}}}});
+  EXPECT_EQ(o.n_strides, 3);
+  EXPECT_DOUBLE_EQ(o.stride_duration, 0.35);
+  EXPECT_DOUBLE_EQ(o.com_min[2], 0.6);
+  EXPECT_EQ(o.solver_options["max_iter"], 50);
+  EXPECT_DOUBLE_EQ(o.solver_options["tol"].get<double>(), 1e-2);  // defaults kept
+  EXPECT_THROW(RomPlannerOptions::from_json({{"n_strdes", 3}}), InputError);
+  EXPECT_THROW(RomPlannerOptions::from_json({{"w_goal", "big"}}), InputError);
+  RomPlannerOptions bad;
+  bad.min_step_width = 1.0;
+  EXPECT_THROW(RomPlanner(lip(0), bad), InputError);
+}
+
+TEST(RomPlanner, FourthOrderBasisAndThreeStrides) {
+  RomPlannerOptions o;
+  o.n_strides = 3;
+  RomPlanner planner(lip(4), o);
+  PlannerInput in = standing_input();
+  in.z0 << 0.0, -0.05, 0.9, 0.4, 0.1, 0.0;
+  in.time_in_stride = 0.15;
+  const PlannerResult r = planner.plan(in);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(planner.plan().strides.size(), 3u);
+  EXPECT_NEAR(planner.plan().touchdown_time(), 0.25, 1e-12);
+  // Re-plan 10 ms later: warm-started from the shifted plan.
+  in.time += 0.01;
+  in.time_in_stride += 0.01;
+  in.z0.head<3>() = planner.plan().sample(in.time).y;
+  in.z0.tail<3>() = planner.plan().sample(in.time).ydot;
+  const PlannerResult r2 = planner.plan(in);
+  ASSERT_TRUE(r2.ok()) << r2.message;
+  EXPECT_TRUE(r2.warm);
+  EXPECT_LE(r2.iterations, r.iterations);
+}
