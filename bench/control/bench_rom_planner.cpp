@@ -3,7 +3,8 @@
 // warm (primal + dual from the previous plan), exact Hessian vs Ipopt's L-BFGS, for the LIP in
 // the Table I bases of lip_rom() on Cassie (dynamics monomials of order 2 and 4).
 // Needs the plugins cassie, ipopt, monomial, lip_dynamics, composite.
-// `bench_rom_planner [--tick S] [--duration S] [--vx V] [--turn W] [--solver ipopt|nlopt]`
+// `bench_rom_planner [--tick S] [--duration S] [--vx V] [--turn W] [--solver ipopt|nlopt]
+//  [--ipopt JSON (extra Ipopt options)] [--warm-exact-only 1]`
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -132,19 +133,25 @@ Stats run(const rom::Rom& rom, RomPlannerOptions opt, double tick, double durati
 int main(int argc, char** argv) {
   double tick = 0.01, duration = 6.0, vx = 0.5, turn = 0.0;
   std::string solver = "ipopt";
+  nlohmann::json extra = nlohmann::json::object();  // merged into the solver options
+  bool only_warm_exact = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--tick")) tick = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--duration")) duration = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--vx")) vx = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--turn")) turn = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--solver")) solver = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--ipopt")) extra = nlohmann::json::parse(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--warm-exact-only")) only_warm_exact = std::atoi(argv[i + 1]) != 0;
   }
   auto& reg = plugin::Registry::global();
   auto robot = reg.create<robot::Robot>("cassie");
   std::printf("ROM planner, closed-loop ROM-only run: tick %.3f s, %.1f s, vx %.2f m/s, turn %.2f rad/s "
               "(times: whole plan() call, after the first two strides)\n", tick, duration, vx, turn);
   {
-    auto solver = reg.create<optim::NlpSolver>("ipopt", {{"tol", 1e-2}, {"print_level", 0}});
+    nlohmann::json so = {{"tol", 1e-2}, {"print_level", 0}};
+    so.update(extra);
+    auto solver = reg.create<optim::NlpSolver>("ipopt", so);
     Trivial tr;
     std::vector<double> w, c;
     for (int i = 0; i < 200; ++i) {
@@ -159,16 +166,66 @@ int main(int argc, char** argv) {
   std::printf("%-12s %-5s %-7s %5s %9s %9s %9s %9s %9s %5s %4s %6s\n", "rom", "start", "hessian", "plans", "wall med",
               "wall p99", "wall max", "cpu med", "cpu p99", "iters", "fail", "speed");
   if (duration <= 0) return 0;  // the fixed-cost line only
+  // The planner NLP's own evaluation costs at a solution (what Ipopt calls per iteration).
+  for (int order : {2, 4}) {
+    trajopt::LipRomConfig cfg;
+    cfg.dynamics_order = order;
+    const rom::Rom rom = trajopt::lip_rom(*robot, cfg);
+    RomPlanner planner(rom, {});
+    PlannerInput in;
+    in.z0 << 0.0, -0.05, 0.9, 0.5, 0.1, 0.0;
+    in.time_in_stride = 0.1;
+    in.command.vx = vx;
+    if (!planner.plan(in).ok()) continue;
+    const RomPlannerProblem& pr = planner.problem();
+    Eigen::VectorXd x = planner.plan().x, c(pr.num_constraints()), jv(pr.jacobian_structure().nnz()),
+                    hv(pr.hessian_structure().nnz()), lam = planner.plan().lambda_g, gr(pr.num_variables());
+    const int reps = 2000;
+    double tc = 0, tj = 0, th = 0, tf = 0, thf = 0;
+    RomPlannerProblem fd(std::make_shared<rom::Rom>(rom), pr.n_strides(), pr.knots_per_stride());
+    fd.set_parameters(pr.parameters());
+    fd.set_fd_hessian(true);
+    for (int k = 0; k < reps; ++k) {
+      x[7] += 1e-9;  // defeat the evaluation cache
+      double c0 = cpu_now();
+      pr.constraints(x, c);
+      double c1 = cpu_now();
+      pr.jacobian(x, jv);
+      double c2 = cpu_now();
+      pr.hessian(x, 1.0, lam, hv);
+      double c3 = cpu_now();
+      double f;
+      pr.objective(x, f);
+      pr.gradient(x, gr);
+      double c4 = cpu_now();
+      fd.hessian(x, 1.0, lam, hv);
+      thf += cpu_now() - c4;
+      tc += c1 - c0;
+      tj += c2 - c1;
+      th += c3 - c2;
+      tf += c4 - c3;
+    }
+    std::printf("NLP evaluations, lip o%d (%d dynamics features), n %d, m %d, jac nnz %d, hess nnz %d: CPU us per call: "
+                "constraints (with g, G at %d points) %.1f, jacobian %.1f, hessian %.1f (FD of the Jacobian %.1f), "
+                "objective+gradient %.1f\n",
+                order, rom.n_phi_d(), pr.num_variables(), pr.num_constraints(), static_cast<int>(jv.size()),
+                static_cast<int>(hv.size()), pr.n_strides() * (2 * pr.knots_per_stride() - 1), 1e6 * tc / reps,
+                1e6 * tj / reps, 1e6 * th / reps, 1e6 * thf / reps, 1e6 * tf / reps);
+  }
   for (int order : {2, 4}) {
     trajopt::LipRomConfig cfg;
     cfg.embedding_order = 2;
     cfg.dynamics_order = order;
     const rom::Rom rom = trajopt::lip_rom(*robot, cfg);
-    for (bool exact : {true, false})
+    for (int hm : {0, 1, 2})  // exact Hessian, FD of the exact Jacobian, L-BFGS
       for (bool warm : {false, true}) {
+        const bool exact = hm < 2;
         RomPlannerOptions opt;
+        opt.fd_hessian = hm == 1;
+        if (only_warm_exact && !(warm && exact)) continue;
+        if (solver != "ipopt" && hm > 0) continue;
+        opt.solver_options.update(extra);
         if (solver != "ipopt") {
-          if (!exact) continue;  // a Hessian-free solver: one row per start
           opt.solver = solver;
           opt.solver_options = {{"xtol_rel", 1e-6}, {"ftol_rel", 1e-8}, {"kkt_tol", 1e-4}, {"feasibility_tol", 1e-4}};
         }
@@ -179,7 +236,7 @@ int main(int argc, char** argv) {
         char name[32];
         std::snprintf(name, sizeof name, "lip o%d (%d)", order, rom.n_phi_d());
         std::printf("%-12s %-5s %-7s %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %5.1f %4d %6.3f\n", name, warm ? "warm" : "cold",
-                    exact ? "exact" : "lbfgs", s.t.size(), 1e3 * pct(s.t, 0.5), 1e3 * pct(s.t, 0.99),
+                    hm == 0 ? "exact" : hm == 1 ? "fd-jac" : "lbfgs", s.t.size(), 1e3 * pct(s.t, 0.5), 1e3 * pct(s.t, 0.99),
                     1e3 * pct(s.t, 1.0), 1e3 * pct(s.cpu, 0.5), 1e3 * pct(s.cpu, 0.99), pct(it, 0.5), s.failures, s.speed);
         std::fflush(stdout);
       }

@@ -142,7 +142,7 @@ RomPlannerOptions RomPlannerOptions::from_json(const nlohmann::json& j, const st
       "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "com_min", "com_max",
       "max_step_x", "min_step_width", "max_step_width", "max_speed", "w_vx", "w_vy", "w_vz", "w_height",
       "w_step", "w_goal", "w_terminal", "max_forward_speed", "max_lateral_speed", "max_turning_rate", "min_height",
-      "max_height", "heading_time_constant", "solver", "solver_options", "exact_hessian", "warm_start"};
+      "max_height", "heading_time_constant", "solver", "solver_options", "exact_hessian", "fd_hessian", "warm_start"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       issues.push_back({where + "/" + it.key(), "unknown planner option (known: n_strides, knots_per_stride, "
@@ -183,6 +183,7 @@ RomPlannerOptions RomPlannerOptions::from_json(const nlohmann::json& j, const st
       o.solver_options.update(j["solver_options"]);
   }
   bool_key("exact_hessian", o.exact_hessian);
+  bool_key("fd_hessian", o.fd_hessian);
   bool_key("warm_start", o.warm_start);
   if (!issues.empty()) throw InputError(issues);
   return o;
@@ -253,6 +254,7 @@ RomPlanner::RomPlanner(const rom::Rom& rom, RomPlannerOptions options, std::shar
     if (!(w >= 0)) issues.push_back({"rom_planner/w_*", "weights must be >= 0"});
   if (!issues.empty()) throw InputError(issues);
   problem_ = std::make_unique<RomPlannerProblem>(rom_, opt_.n_strides, opt_.knots_per_stride, opt_.exact_hessian);
+  problem_->set_fd_hessian(opt_.fd_hessian);
   if (!solver_)
     solver_ = plugin::Registry::global().create<optim::NlpSolver>(opt_.solver, opt_.solver_options, "rom_planner/solver");
 }

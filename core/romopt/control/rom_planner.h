@@ -62,6 +62,9 @@ struct RomPlannerOptions {
   /// Options of the solver plugin; the defaults: the authors' tolerance 1e-2 (FACTS.md).
   nlohmann::json solver_options = {{"tol", 1e-2}, {"print_level", 0}, {"max_iter", 100}};
   bool exact_hessian = true;  ///< false: the solver's quasi-Newton (Ipopt: L-BFGS)
+  /// With exact_hessian: the Hessian by forward differences of the exact Jacobian instead of the
+  /// basis' exact second derivatives (cheaper for large bases; see docs/results.md).
+  bool fd_hessian = true;
   bool warm_start = true;     ///< primal + dual from the previous plan shifted in time
 
   /// Reads the keys above (snake_case, vectors as 3-arrays) from a JSON object; unknown keys and

@@ -348,15 +348,29 @@ bool RomPlannerProblem::hessian(const optim::ConstVectorRef& x, double sigma, co
   Eigen::Matrix<double, kNz, 1> e = Eigen::Matrix<double, kNz, 1>::Zero();
   const Eigen::Matrix<double, kNz, 1> zero = Eigen::Matrix<double, kNz, 1>::Zero();
   Eigen::Matrix<double, kNz, kNz> H;
+  if (fd_hessian_ && !eval_points(x)) return false;
   for (int p = 0; p < n_points_; ++p) {
     if (w.col(p).isZero(0.0)) continue;
-    u.noalias() = Td.transpose() * w.col(p);
     const auto z = x.segment<kNz>(point_var_[p]);
-    for (int dir = 0; dir < kNz; ++dir) {
-      e.setZero();
-      e[dir] = 1.0;
-      basis.motion(z, e, zero, motion_);
-      H.row(dir).noalias() = u.transpose() * motion_.dphidot_dx;
+    u.noalias() = Td.transpose() * w.col(p);
+    if (fd_hessian_) {
+      // Column j of ∇²(wᵀg) = (G(z + ε e_j) − G(z))ᵀ w / ε.
+      const Eigen::Matrix<double, kNz, 1> base = G_[p].transpose() * w.col(p);
+      Eigen::Matrix<double, kNz, 1> zp = z;
+      for (int dir = 0; dir < kNz; ++dir) {
+        const double eps = 1e-7 * std::max(1.0, std::abs(z[dir]));
+        zp[dir] = z[dir] + eps;
+        basis.jacobian(zp, dphi_);
+        zp[dir] = z[dir];
+        H.col(dir).noalias() = (dphi_.transpose() * u - base) / eps;
+      }
+    } else {
+      for (int dir = 0; dir < kNz; ++dir) {
+        e.setZero();
+        e[dir] = 1.0;
+        basis.motion(z, e, zero, motion_);
+        H.row(dir).noalias() = u.transpose() * motion_.dphidot_dx;
+      }
     }
     for (int c = 0; c < kNz; ++c)
       for (int r = c; r < kNz; ++r) values[hess_index_(point_var_[p] + r, point_var_[p] + c)] += 0.5 * (H(r, c) + H(c, r));

@@ -33,7 +33,8 @@
 // footstep, otherwise free: no dynamics follow it).
 //
 // Derivatives: exact sparse Jacobian (the basis' ∂φd/∂z) and exact Lagrangian Hessian (the
-// basis' ∇²φd through BasisMotion::dphidot_dx, one call per input direction), lower triangle.
+// basis' ∇²φd through BasisMotion::dphidot_dx, one call per input direction), lower triangle;
+// optionally the Hessian by forward differences of the exact Jacobian (set_fd_hessian).
 #include <Eigen/Core>
 #include <memory>
 #include <vector>
@@ -75,6 +76,10 @@ class RomPlannerProblem final : public optim::NlpProblem {
   /// with n_τ = 0 (the planner checks the embedding).
   RomPlannerProblem(std::shared_ptr<const rom::Rom> rom, int n_strides, int knots_per_stride,
                     bool exact_hessian = true);
+  /// Whether hessian() differentiates the exact Jacobian ∂g/∂z by forward differences at each
+  /// dynamics point (6 basis Jacobians per point) instead of the exact ∇²φd (6 basis motion()
+  /// calls per point, which also compute unused third derivatives).
+  void set_fd_hessian(bool on) { fd_hessian_ = on; }
 
   /// Sets the per-solve data; asserts the sizes.
   void set_parameters(const RomPlannerParameters& p);
@@ -125,6 +130,7 @@ class RomPlannerProblem final : public optim::NlpProblem {
   std::shared_ptr<const rom::Rom> rom_;
   int S_, K_;
   bool exact_hessian_;
+  bool fd_hessian_ = false;
   int stride_vars_, stride_rows_, n_, m_;
   int n_points_;                  // dynamics points: S·K knots + S·(K−1) midpoints
   std::vector<int> point_var_;    // first variable index of each point

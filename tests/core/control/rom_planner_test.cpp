@@ -166,6 +166,11 @@ TEST(RomPlannerProblem, ExactDerivativesMatchFiniteDifferences) {
       Hfd.col(i) = (lag_grad(xp) - lag_grad(xm)) / (2 * eps);
     }
     EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff(), 1e-5 * (1 + H.cwiseAbs().maxCoeff()));
+    // The forward-difference Hessian of the exact Jacobian is close to the exact one.
+    pr.set_fd_hessian(true);
+    Eigen::VectorXd hv2(hs.nnz());
+    ASSERT_TRUE(pr.hessian(x, sigma, lambda, hv2));
+    EXPECT_LT((hv2 - hv).cwiseAbs().maxCoeff(), 1e-5 * (1 + hv.cwiseAbs().maxCoeff()));
   }
 }
 
