@@ -153,15 +153,22 @@ int main(int argc, char** argv) {
     so.update(extra);
     auto solver = reg.create<optim::NlpSolver>("ipopt", so);
     Trivial tr;
-    std::vector<double> w, c;
-    for (int i = 0; i < 200; ++i) {
-      const double c0 = cpu_now();
-      const optim::NlpResult r = solver->solve(tr, optim::NlpStart(Eigen::VectorXd::Constant(1, 0.0)));
-      c.push_back(cpu_now() - c0);
-      w.push_back(r.wall_time);
+    for (bool warm : {false, true}) {
+      std::vector<double> w, c;
+      int iters = 0;
+      const optim::NlpResult first = solver->solve(tr, optim::NlpStart(Eigen::VectorXd::Constant(1, 0.0)));
+      for (int i = 0; i < 200; ++i) {
+        const optim::NlpStart st = warm ? optim::NlpStart::from(first) : optim::NlpStart(Eigen::VectorXd::Constant(1, 0.0));
+        const double c0 = cpu_now();
+        const optim::NlpResult r = solver->solve(tr, st);
+        c.push_back(cpu_now() - c0);
+        w.push_back(r.wall_time);
+        iters = r.iterations;
+      }
+      std::printf("ipopt plugin floor: 1-variable problem, %s (%d iterations), 200 solves: wall median %.3f ms p99 %.3f ms, "
+                  "CPU median %.3f ms\n", warm ? "warm from its solution" : "cold", iters, 1e3 * pct(w, 0.5),
+                  1e3 * pct(w, 0.99), 1e3 * pct(c, 0.5));
     }
-    std::printf("ipopt plugin fixed cost (1-variable problem, 200 solves): wall median %.3f ms p99 %.3f ms, "
-                "CPU median %.3f ms\n", 1e3 * pct(w, 0.5), 1e3 * pct(w, 0.99), 1e3 * pct(c, 0.5));
   }
   std::printf("%-12s %-5s %-7s %5s %9s %9s %9s %9s %9s %5s %4s %6s\n", "rom", "start", "hessian", "plans", "wall med",
               "wall p99", "wall max", "cpu med", "cpu p99", "iters", "fail", "speed");
@@ -171,7 +178,9 @@ int main(int argc, char** argv) {
     trajopt::LipRomConfig cfg;
     cfg.dynamics_order = order;
     const rom::Rom rom = trajopt::lip_rom(*robot, cfg);
-    RomPlanner planner(rom, {});
+    RomPlannerOptions exact_opt;
+    exact_opt.fd_hessian = false;
+    RomPlanner planner(rom, exact_opt);
     PlannerInput in;
     in.z0 << 0.0, -0.05, 0.9, 0.5, 0.1, 0.0;
     in.time_in_stride = 0.1;
