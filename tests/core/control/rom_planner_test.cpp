@@ -423,3 +423,32 @@ TEST(RomPlanner, FourthOrderBasisAndThreeStrides) {
   EXPECT_TRUE(r2.warm);
   EXPECT_LE(r2.iterations, r.iterations);
 }
+
+TEST(RomPlanner, ReturnedMultipliersSatisfyStationarity) {
+  RomPlanner planner(lip(2));
+  PlannerInput in = standing_input();
+  in.z0 << 0.0, -0.05, 0.9, 0.4, 0.1, 0.0;
+  in.time_in_stride = 0.15;
+  ASSERT_TRUE(planner.plan(in).ok());
+  const RomPlan& plan = planner.plan();
+  const RomPlannerProblem& pr = planner.problem();
+  Eigen::VectorXd grad(pr.num_variables());
+  ASSERT_TRUE(pr.gradient(plan.x, grad));
+  const Eigen::VectorXd r = grad + dense_jacobian(pr, plan.x).transpose() * plan.lambda_g + plan.lambda_x;
+  Eigen::Index i;
+  const double worst = r.cwiseAbs().maxCoeff(&i);
+  EXPECT_LT(worst, 1e-3) << "at variable " << i;
+  // Re-planning the same input from its own solution: Ipopt accepts the start at iteration 0.
+  const PlannerResult again = planner.plan(in);
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again.warm);
+  EXPECT_EQ(again.iterations, 0);
+  PlannerInput later = in;
+  later.time += 0.01;
+  later.time_in_stride += 0.01;
+  later.z0.head<3>() = planner.plan().sample(later.time).y;
+  later.z0.tail<3>() = planner.plan().sample(later.time).ydot;
+  const PlannerResult shifted = planner.plan(later);
+  ASSERT_TRUE(shifted.ok());
+  EXPECT_LE(shifted.iterations, 2);  // measured: 1
+}
