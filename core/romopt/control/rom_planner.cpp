@@ -259,9 +259,9 @@ RomPlanner::RomPlanner(const rom::Rom& rom, RomPlannerOptions options, std::shar
     solver_ = plugin::Registry::global().create<optim::NlpSolver>(opt_.solver, opt_.solver_options, "rom_planner/solver");
 }
 
-WalkingCommand RomPlanner::sanitize(const WalkingCommand& c, double measured_height, double heading,
+PlannerCommand RomPlanner::sanitize(const PlannerCommand& c, double measured_height, double heading,
                                     std::vector<std::string>& warnings) const {
-  WalkingCommand o = c;
+  PlannerCommand o = c;
   auto fix = [&](double& v, double lim, const char* name) {
     if (std::isnan(v)) {
       std::string m = name;
@@ -305,7 +305,7 @@ WalkingCommand RomPlanner::sanitize(const WalkingCommand& c, double measured_hei
   return o;
 }
 
-RomPlannerParameters RomPlanner::parameters(const PlannerInput& in, const WalkingCommand& cmd) const {
+RomPlannerParameters RomPlanner::parameters(const PlannerInput& in, const PlannerCommand& cmd) const {
   RomPlannerParameters p;
   const int S = opt_.n_strides;
   const double T = opt_.stride_duration;
@@ -482,7 +482,7 @@ PlannerResult RomPlanner::plan(const PlannerInput& in) {
   if (!in.stance_foot.allFinite() || !std::isfinite(in.stance_heading))
     return refuse("the stance foot position or heading is not finite");
   if (!(in.z0[2] > 0.0)) return refuse("the measured CoM is not above the stance foot (z0[2] <= 0)");
-  const WalkingCommand cmd = sanitize(in.command, in.z0[2], in.stance_heading, res.warnings);
+  const PlannerCommand cmd = sanitize(in.command, in.z0[2], in.stance_heading, res.warnings);
   const RomPlannerParameters p = parameters(in, cmd);
   problem_->set_parameters(p);
   optim::NlpStart start;

@@ -72,8 +72,10 @@ struct RomPlannerOptions {
   static RomPlannerOptions from_json(const nlohmann::json& j, const std::string& where = "rom_planner");
 };
 
-/// A walking command. NaN fields: see each.
-struct WalkingCommand {
+/// What the planner is asked to do. NaN fields: see each. (The controller's WalkingCommand,
+/// walking_command.h, maps to it: forward_velocity → vx, lateral_velocity → vy, turning_rate;
+/// a pelvis height must be turned into a CoM height by the caller.)
+struct PlannerCommand {
   double vx = 0.0;  ///< forward velocity along the heading [m/s] (NaN: 0)
   double vy = 0.0;  ///< lateral velocity, + left [m/s] (NaN: 0)
   double turning_rate = 0.0;  ///< [rad/s] (NaN: 0); ignored when `heading` is finite
@@ -90,7 +92,7 @@ struct PlannerInput {
   /// (y, ẏ): CoM − stance foot and the CoM velocity, in the stance foot's frame (x along the
   /// heading, y left, z up), physical coordinates (the planner mirrors right support itself).
   Eigen::VectorXd z0 = Eigen::VectorXd::Zero(6);
-  WalkingCommand command;
+  PlannerCommand command;
 };
 
 /// Desired ROM output at one time.
@@ -181,8 +183,8 @@ class RomPlanner {
   static void check_rom(const rom::Rom& rom);
 
  private:
-  RomPlannerParameters parameters(const PlannerInput& in, const WalkingCommand& cmd) const;
-  WalkingCommand sanitize(const WalkingCommand& c, double measured_height, double heading,
+  RomPlannerParameters parameters(const PlannerInput& in, const PlannerCommand& cmd) const;
+  PlannerCommand sanitize(const PlannerCommand& c, double measured_height, double heading,
                           std::vector<std::string>& warnings) const;
   Eigen::VectorXd cold_start(const RomPlannerParameters& p) const;
   bool shifted_start(const RomPlannerParameters& p, const PlannerInput& in, optim::NlpStart& start) const;

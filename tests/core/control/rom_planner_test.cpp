@@ -292,7 +292,7 @@ struct WalkLog {
 
 /// The LIP itself walking under the planner: re-plan every `dt`, apply the plan's footsteps at the
 /// FSM's touchdowns, integrate the LIP exactly (constant height) between.
-WalkLog walk(RomPlanner& planner, const WalkingCommand& cmd, double duration, double dt) {
+WalkLog walk(RomPlanner& planner, const PlannerCommand& cmd, double duration, double dt) {
   const double T = planner.options().stride_duration;
   WalkingFsm fsm(T, Side::kLeft, 0.0);
   Eigen::Vector3d foot(0.0, 0.1, 0.0), p(0.0, 0.1, 0.9), v = Eigen::Vector3d::Zero();
@@ -339,7 +339,7 @@ WalkLog walk(RomPlanner& planner, const WalkingCommand& cmd, double duration, do
 
 TEST(RomPlanner, ClosedLoopLipWalksAtTheCommandedSpeed) {
   RomPlanner planner(lip(2));
-  WalkingCommand cmd;
+  PlannerCommand cmd;
   cmd.vx = 0.5;
   const double dt = 0.02, duration = 3.2;
   const WalkLog log = walk(planner, cmd, duration, dt);
@@ -360,7 +360,7 @@ TEST(RomPlanner, ClosedLoopLipWalksAtTheCommandedSpeed) {
 
 TEST(RomPlanner, ClosedLoopLipTurnsAtTheCommandedRate) {
   RomPlanner planner(lip(2));
-  WalkingCommand cmd;
+  PlannerCommand cmd;
   cmd.vx = 0.5;
   cmd.turning_rate = 0.3;
   const double dt = 0.02, duration = 4.8;
