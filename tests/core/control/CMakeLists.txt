@@ -1,0 +1,6 @@
+romopt_add_test(NAME test_control_osc SOURCES osc_output_test.cpp osc_closed_loop_test.cpp LABELS control)
+if(TARGET romopt_plugin_bullet)
+  target_compile_definitions(test_control_osc PRIVATE ROMOPT_HAVE_BULLET=1)
+  add_dependencies(test_control_osc romopt_plugin_bullet)
+endif()
+add_dependencies(test_control_osc romopt_plugin_cassie romopt_plugin_five_link romopt_plugin_active_set_qp)

@@ -1,0 +1,157 @@
+// The operational-space controller on Cassie in the Bullet simulator (double support):
+//  * standing: CoM and pelvis orientation held after a kick, 3 s; no QP failure;
+//  * squatting: the CoM height follows a 0.5 Hz, 4 cm sinusoid;
+//  * the QP's contact forces balance gravity and respect the friction pyramid.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "romopt/control/operational_space_controller.h"
+#include "romopt/multibody/multibody.h"
+#include "romopt/optim/qp_goldfarb_idnani.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/robot/robot.h"
+#include "romopt/sim/simulate.h"
+
+namespace mb = romopt::multibody;
+using namespace romopt::control;
+
+#ifdef ROMOPT_HAVE_BULLET
+
+namespace {
+
+struct Setup {
+  std::shared_ptr<romopt::robot::Robot> robot;
+  std::unique_ptr<OperationalSpaceController> osc;
+  int com = -1, pelvis = -1;
+  Eigen::Vector3d com0;
+  Eigen::VectorXd quat0;
+  Eigen::VectorXd q0;
+};
+
+Setup make_setup() {
+  Setup s;
+  s.robot = romopt::plugin::Registry::global().create<romopt::robot::Robot>("cassie", nlohmann::json::object());
+  s.osc = std::make_unique<OperationalSpaceController>(s.robot, OscOptions{},
+                                                      std::make_unique<romopt::optim::GoldfarbIdnaniQp>());
+  const auto& m = s.robot->model();
+  s.com = s.osc->add_output(com_output(), OscGains::uniform(3, 10.0, 100.0, 20.0));
+  s.pelvis = s.osc->add_output(orientation_output(m.frameId(s.robot->spec().base_link), "pelvis"),
+                               OscGains::uniform(3, 2.0, 200.0, 20.0));
+  s.osc->set_contacts(s.robot->spec().standing.stance_feet);
+  s.q0 = s.robot->standing_pose();
+  mb::Data<double> d(m);
+  mb::forwardKinematics<double>(m, d, s.q0);
+  s.com0 = mb::centerOfMass(m, d);
+  s.quat0 = s.q0.segment(3, 4);
+  s.osc->set_target(s.com, s.com0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  s.osc->set_target(s.pelvis, s.quat0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  return s;
+}
+
+std::shared_ptr<romopt::sim::Simulator> bullet(const romopt::robot::Robot& robot) {
+  auto sim = romopt::plugin::Registry::global().create<romopt::sim::Simulator>("bullet", nlohmann::json::object());
+  sim->load(robot, romopt::sim::Terrain::flat());
+  return sim;
+}
+
+Eigen::Vector3d com_of(const romopt::robot::Robot& robot, const Eigen::VectorXd& q) {
+  mb::Data<double> d(robot.model());
+  mb::forwardKinematics<double>(robot.model(), d, q);
+  return mb::centerOfMass(robot.model(), d);
+}
+
+}  // namespace
+
+TEST(OscClosedLoop, CassieStandsAfterAKick) {
+  auto s = make_setup();
+  auto sim = bullet(*s.robot);
+  Eigen::VectorXd v0 = Eigen::VectorXd::Zero(s.robot->nv());
+  v0[0] = 0.05;  // a small push of the pelvis (the contacts take it up)
+  v0[1] = -0.03;
+  sim->set_state(s.q0, v0);
+  double max_qp = 0;
+  int failures = 0;
+  double max_com_err_late = 0, min_pelvis_z = 1e9;
+  Eigen::VectorXd u;
+  auto r = romopt::sim::simulate(
+      *sim,
+      [&](const romopt::sim::SimState& st) {
+        const auto& tick = s.osc->compute(st.q, st.v, u);
+        failures += tick.fallback;
+        max_qp = std::max(max_qp, tick.qp_seconds);
+        const double e = (com_of(*s.robot, st.q) - s.com0).norm();
+        if (st.time > 2.0) max_com_err_late = std::max(max_com_err_late, e);
+        min_pelvis_z = std::min(min_pelvis_z, st.q[2]);
+        return u;
+      },
+      1000.0, 3.0);
+  EXPECT_EQ(failures, 0);
+  EXPECT_LT(max_com_err_late, 0.01) << "CoM not held";
+  EXPECT_GT(min_pelvis_z, s.q0[2] - 0.05);
+  const Eigen::VectorXd& qf = r.q.back();
+  const Eigen::Quaterniond qa(qf[6], qf[3], qf[4], qf[5]), qb(s.quat0[3], s.quat0[0], s.quat0[1], s.quat0[2]);
+  EXPECT_LT(qa.angularDistance(qb), 0.02);
+  EXPECT_LT(r.v.back().norm(), 0.05);
+}
+
+TEST(OscClosedLoop, CassieSquatsAlongACoMSinusoid) {
+  auto s = make_setup();
+  auto sim = bullet(*s.robot);
+  sim->set_state(s.q0, Eigen::VectorXd::Zero(s.robot->nv()));
+  const double A = 0.04, w = 2 * M_PI * 0.5;
+  double sq = 0;
+  int n = 0, failures = 0;
+  Eigen::VectorXd u;
+  romopt::sim::simulate(
+      *sim,
+      [&](const romopt::sim::SimState& st) {
+        const double t = st.time;
+        // starts at zero velocity: z = z0 − A (1 − cos ωt)
+        const Eigen::Vector3d yd = s.com0 - Eigen::Vector3d(0, 0, A * (1 - std::cos(w * t)));
+        const Eigen::Vector3d yd_dot(0, 0, -A * w * std::sin(w * t));
+        const Eigen::Vector3d yd_ddot(0, 0, -A * w * w * std::cos(w * t));
+        s.osc->set_target(s.com, yd, yd_dot, yd_ddot);
+        const auto& tick = s.osc->compute(st.q, st.v, u);
+        failures += tick.fallback;
+        if (t > 1.0) {
+          sq += (com_of(*s.robot, st.q) - yd).squaredNorm();
+          ++n;
+        }
+        return u;
+      },
+      1000.0, 4.0);
+  EXPECT_EQ(failures, 0);
+  EXPECT_LT(std::sqrt(sq / n), 0.005) << "CoM RMS tracking error";
+}
+
+TEST(OscClosedLoop, ContactForcesBalanceGravityWithinFriction) {
+  auto s = make_setup();
+  Eigen::VectorXd u;
+  const auto& tick = s.osc->compute(s.q0, Eigen::VectorXd::Zero(s.robot->nv()), u);
+  ASSERT_TRUE(romopt::optim::QpStatus::kSolved == tick.status) << tick.message;
+  const double mg = s.robot->model().totalMass() * 9.80665;
+  const int npts = static_cast<int>(s.robot->contact_constraints(s.robot->spec().standing.stance_feet, false).contacts.size());
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (int p = 0; p < npts; ++p) {
+    const Eigen::Vector3d f = tick.lambda.segment<3>(3 * p);
+    total += f;
+    EXPECT_GE(f.z(), -1e-9);
+    EXPECT_LE(std::abs(f.x()), 0.8 * f.z() + 1e-9);
+    EXPECT_LE(std::abs(f.y()), 0.8 * f.z() + 1e-9);
+  }
+  // at rest: the ground carries the weight up to the CoM acceleration the QP trades for lower
+  // torques (the weighted costs are soft: W_u ‖u‖² against W_com ‖ÿ_com‖²; about 1 mm/s² here)
+  mb::Data<double> d(s.robot->model());
+  mb::forwardKinematics<double>(s.robot->model(), d, s.q0);
+  mb::centerOfMass(s.robot->model(), d);
+  const Eigen::Vector3d com_acc = mb::centerOfMassJacobian(s.robot->model(), d) * tick.vdot;
+  EXPECT_LT(com_acc.norm(), 0.01);
+  EXPECT_NEAR(total.z(), mg * (1 + com_acc.z() / 9.80665), 1e-6 * mg);
+  EXPECT_NEAR(total.x(), s.robot->model().totalMass() * com_acc.x(), 1e-6 * mg);
+}
+
+#else
+TEST(OscClosedLoop, NeedsBullet) { GTEST_SKIP() << "the bullet simulator plugin is not built"; }
+#endif
