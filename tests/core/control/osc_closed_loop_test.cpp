@@ -152,6 +152,40 @@ TEST(OscClosedLoop, ContactForcesBalanceGravityWithinFriction) {
   EXPECT_NEAR(total.x(), s.robot->model().totalMass() * com_acc.x(), 1e-6 * mg);
 }
 
+TEST(OscQp, ForceBlendingBoundsAFootsNormalForce) {
+  auto robot = romopt::plugin::Registry::global().create<romopt::robot::Robot>("cassie", nlohmann::json::object());
+  OperationalSpaceController osc(robot, OscOptions{}, std::make_unique<romopt::optim::GoldfarbIdnaniQp>());
+  const Eigen::VectorXd q0 = robot->standing_pose();
+  const int com = osc.add_output(com_output(), OscGains::uniform(3, 10.0, 100.0, 20.0));
+  const int pelvis = osc.add_output(orientation_output(robot->model().frameId(robot->spec().base_link), "pelvis"),
+                                    OscGains::uniform(3, 2.0, 200.0, 20.0));
+  {
+    mb::Data<double> d(robot->model());
+    mb::forwardKinematics<double>(robot->model(), d, q0);
+    osc.set_target(com, mb::centerOfMass(robot->model(), d), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    osc.set_target(pelvis, q0.segment(3, 4), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  }
+  const auto feet = robot->spec().standing.stance_feet;
+  ASSERT_EQ(feet.size(), 2u);
+  Eigen::VectorXd u;
+  const double mg = robot->model().totalMass() * 9.80665;
+  for (double blend : {1.0, 0.2, 0.0}) {
+    osc.set_contacts(feet, {1.0, blend});
+    const auto& tick = osc.compute(q0, Eigen::VectorXd::Zero(robot->nv()), u);
+    ASSERT_EQ(tick.status, romopt::optim::QpStatus::kSolved) << tick.message;
+    const int per_foot = static_cast<int>(robot->spec().feet[feet[1]].points.size());
+    double fz = 0;
+    for (int p = 0; p < per_foot; ++p) fz += tick.lambda[3 * (per_foot + p) + 2];
+    EXPECT_LE(fz, blend * per_foot * OscOptions{}.max_normal_force + 1e-6) << "blend " << blend;
+    if (blend == 0.0) EXPECT_NEAR(fz, 0.0, 1e-9);
+    double fz_all = 0;
+    for (int p = 0; p < 2 * per_foot; ++p) fz_all += tick.lambda[3 * p + 2];
+    // with some force allowed on both feet the weight is carried (with none, the CoM between the
+    // feet cannot be held on one line foot: the QP lets it accelerate)
+    if (blend > 0) EXPECT_NEAR(fz_all, mg, 0.01 * mg) << "blend " << blend;
+  }
+}
+
 #else
 TEST(OscClosedLoop, NeedsBullet) { GTEST_SKIP() << "the bullet simulator plugin is not built"; }
 #endif
