@@ -1,2 +1,2 @@
 # control: controllers' building blocks (the operational-space QP controller and its outputs).
-target_sources(romopt_core PRIVATE osc_output.cpp operational_space_controller.cpp)
+target_sources(romopt_core PRIVATE osc_output.cpp operational_space_controller.cpp walking_command.cpp)

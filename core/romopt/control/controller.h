@@ -1,9 +1,44 @@
 #pragma once
-// Controller plugin interface (kind "controller"): maps the measured state to joint inputs.
-// Minimal for now; the closed-loop issue adds the ROM MPC planner and the OSC.
+// Controller plugin interface (kind "controller"): maps the measured state to joint inputs at its
+// own rate, following a walking command. Implementations: `osc_balance` (stand and squat with
+// the operational-space controller), `rom_mpc` (the ROM planner + OSC; issue 7).
+//
+//   auto c = Registry::global().create<control::Controller>("osc_balance", options);
+//   c->start({robot, terrain, q0, v0, 0.0});        // binds it to the robot (InputError if unsupported)
+//   auto check = c->set_command(cmd);                // clamps or refuses, never throws
+//   c->compute(t, q, v, u);                          // every period()
+//   c->last_tick();                                  // solve times of that call
 #include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "romopt/control/walking_command.h"
+#include "romopt/sim/terrain.h"
+
+namespace romopt::robot {
+class Robot;
+}
 
 namespace romopt::control {
+
+/// What a controller is started with.
+struct ControllerSetup {
+  std::shared_ptr<const robot::Robot> robot;
+  sim::Terrain terrain;
+  Eigen::VectorXd q0, v0;  ///< the initial state (the controller may plan from it)
+  double t0 = 0.0;
+};
+
+/// Timing and health of one compute() call.
+struct ControllerTick {
+  double planner_seconds = std::numeric_limits<double>::quiet_NaN();  ///< NaN: no planner ran
+  double qp_seconds = std::numeric_limits<double>::quiet_NaN();       ///< NaN: no QP ran
+  bool planner_failed = false;  ///< the planner failed and the previous plan was used
+  bool qp_failed = false;       ///< the QP failed and the previous input was held
+};
 
 class Controller {
  public:
@@ -11,9 +46,17 @@ class Controller {
   virtual ~Controller() = default;
   /// Control period [s].
   virtual double period() const = 0;
-  /// Inputs u at time t for state (q, v).
+  /// Binds the controller to a robot and terrain; InputError when it cannot control that robot.
+  virtual void start(const ControllerSetup& setup) = 0;
+  /// The command to follow from now on. Bad entries (NaN, beyond the controller's limits) are
+  /// clamped or replaced, with a message each; never throws.
+  virtual CommandCheck set_command(const WalkingCommand& command) = 0;
+  /// Inputs u (nu) at time t for state (q, v). Never throws for a failed solve (last_tick says).
   virtual void compute(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> u) = 0;
+  virtual ControllerTick last_tick() const { return {}; }
+  /// Controller-specific figures for the result (counts, settings in use).
+  virtual nlohmann::json statistics() const { return nlohmann::json::object(); }
 };
 
 }  // namespace romopt::control

@@ -18,7 +18,7 @@ OscGains OscGains::uniform(int dim, double w, double kp, double kd) {
 
 OperationalSpaceController::OperationalSpaceController(std::shared_ptr<const robot::Robot> robot,
                                                        const OscOptions& options,
-                                                       std::unique_ptr<optim::QpSolver> qp)
+                                                       std::shared_ptr<optim::QpSolver> qp)
     : robot_(std::move(robot)), options_(options), qp_(std::move(qp)), data_(robot_->model()) {
   if (!qp_) throw InputError("osc", "no QP solver given");
   if (!(options_.friction > 0)) throw InputError("osc/friction", "must be positive");

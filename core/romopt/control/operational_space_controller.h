@@ -64,7 +64,7 @@ struct OscTick {
 class OperationalSpaceController {
  public:
   OperationalSpaceController(std::shared_ptr<const robot::Robot> robot, const OscOptions& options,
-                             std::unique_ptr<optim::QpSolver> qp);
+                             std::shared_ptr<optim::QpSolver> qp);
   ~OperationalSpaceController();
 
   /// Adds a tracked output; returns its index. Targets start at zero with the output inactive.
@@ -97,7 +97,7 @@ class OperationalSpaceController {
 
   std::shared_ptr<const robot::Robot> robot_;
   OscOptions options_;
-  std::unique_ptr<optim::QpSolver> qp_;
+  std::shared_ptr<optim::QpSolver> qp_;
   std::vector<Tracked> outputs_;
   std::vector<int> feet_;
   std::vector<double> blend_;

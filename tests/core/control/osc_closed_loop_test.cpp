@@ -177,12 +177,16 @@ TEST(OscQp, ForceBlendingBoundsAFootsNormalForce) {
     double fz = 0;
     for (int p = 0; p < per_foot; ++p) fz += tick.lambda[3 * (per_foot + p) + 2];
     EXPECT_LE(fz, blend * per_foot * OscOptions{}.max_normal_force + 1e-6) << "blend " << blend;
-    if (blend == 0.0) EXPECT_NEAR(fz, 0.0, 1e-9);
+    if (blend == 0.0) {
+      EXPECT_NEAR(fz, 0.0, 1e-9);
+    }
     double fz_all = 0;
     for (int p = 0; p < 2 * per_foot; ++p) fz_all += tick.lambda[3 * p + 2];
     // with some force allowed on both feet the weight is carried (with none, the CoM between the
     // feet cannot be held on one line foot: the QP lets it accelerate)
-    if (blend > 0) EXPECT_NEAR(fz_all, mg, 0.01 * mg) << "blend " << blend;
+    if (blend > 0) {
+      EXPECT_NEAR(fz_all, mg, 0.01 * mg) << "blend " << blend;
+    }
   }
 }
 
