@@ -166,6 +166,8 @@ namespace {
 class CountingController : public romopt::control::Controller {
  public:
   double period() const override { return 0.01; }
+  void start(const romopt::control::ControllerSetup&) override {}
+  romopt::control::CommandCheck set_command(const romopt::control::WalkingCommand& c) override { return {c, {}}; }
   void compute(double, const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
                Eigen::Ref<Eigen::VectorXd> u) override {
     u.setConstant(1.0);
