@@ -2,6 +2,7 @@
 
 #include "romopt/study/describe_study.h"
 #include "romopt/study/model_optimization_study.h"
+#include "romopt/study/simulate_study.h"
 #include "romopt/study/standing_study.h"
 #include "romopt/study/trajopt_study.h"
 
@@ -13,6 +14,7 @@ const std::vector<StudySpec>& studies() {
       standing_study(),
       trajopt_study(),
       model_optimization_study(),
+      simulate_study(),
   };
   return all;
 }

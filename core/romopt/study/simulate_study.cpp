@@ -1,0 +1,352 @@
+#include "romopt/study/simulate_study.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <sstream>
+
+#include "romopt/common/error.h"
+#include "romopt/control/controller.h"
+#include "romopt/io/plot.h"
+#include "romopt/io/progress.h"
+#include "romopt/multibody/multibody.h"
+#include "romopt/robot/robot.h"
+#include "romopt/sim/gait_analysis.h"
+#include "romopt/sim/simulate.h"
+#include "romopt/sim/simulator.h"
+
+namespace romopt::study {
+
+namespace {
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct TimedCommand {
+  double t = 0;
+  control::WalkingCommand command;
+};
+
+std::vector<TimedCommand> parse_commands(const nlohmann::json& j, const std::string& where) {
+  std::vector<TimedCommand> out;
+  for (size_t i = 0; i < j.size(); ++i) {
+    const std::string at = where + "/" + std::to_string(i);
+    TimedCommand c;
+    if (j[i].is_object() && j[i].contains("t")) {
+      if (!j[i]["t"].is_number() || !(j[i]["t"].get<double>() >= 0))
+        throw InputError(at + "/t", "must be a time >= 0 s");
+      c.t = j[i]["t"].get<double>();
+    }
+    c.command = control::command_from_json(j[i], at);
+    if (!out.empty() && c.t < out.back().t) throw InputError(at + "/t", "commands must be in time order");
+    out.push_back(c);
+  }
+  if (out.empty() || out.front().t > 0) out.insert(out.begin(), TimedCommand{});
+  return out;
+}
+
+/// Percentile of the finite entries (NaN when there are none).
+double percentile(std::vector<double> x, double p) {
+  x.erase(std::remove_if(x.begin(), x.end(), [](double v) { return !std::isfinite(v); }), x.end());
+  if (x.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(x.begin(), x.end());
+  return x[std::min(x.size() - 1, static_cast<size_t>(p * static_cast<double>(x.size() - 1) + 0.5))];
+}
+
+nlohmann::json timing(const std::vector<double>& x) {
+  const double med = percentile(x, 0.5);
+  if (!std::isfinite(med)) return nullptr;
+  return {{"median_s", med}, {"p99_s", percentile(x, 0.99)}, {"max_s", percentile(x, 1.0)},
+          {"count", std::count_if(x.begin(), x.end(), [](double v) { return std::isfinite(v); })}};
+}
+
+double yaw_of(const Eigen::VectorXd& q) {
+  const Eigen::Matrix3d R = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+/// The standing pose at `height`, turned with the ground under it (feet flat on an incline).
+Eigen::VectorXd initial_pose(const robot::Robot& robot, double height, const sim::Terrain& terrain) {
+  Eigen::VectorXd q = robot.standing_pose(height);
+  const Eigen::Vector3d n = terrain.normal(0, 0);
+  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+  Eigen::Vector3d p = R * q.head<3>();
+  p.z() += terrain.height(0, 0);
+  q.head<3>() = p;
+  const Eigen::Quaterniond r(R * Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix());
+  q.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
+  return q;
+}
+
+}  // namespace
+
+StudySpec simulate_study() {
+  using plugin::OptionType;
+  StudySpec s;
+  s.name = "simulate";
+  s.description = "closed loop: a controller plugin drives the robot in a simulator plugin through a command profile";
+  s.sections = {{"robot", "robot", true, "the robot"},
+                {"simulator", "simulator", true, "the physics engine (bullet, ...)"},
+                {"controller", "controller", true, "the controller (osc_balance, rom_mpc, ...)"}};
+  s.settings = {
+      {"duration", OptionType::kNumber, 10.0, "simulated time, s"},
+      {"terrain", OptionType::kObject, nlohmann::json{{"flat", 0.0}},
+       "the ground: {\"flat\": h}, {\"incline\": rad, \"heading\": rad} or {\"planes\": [...]}"},
+      {"commands", OptionType::kArray, nlohmann::json::array(),
+       "piecewise-constant command profile: [{\"t\": s, \"forward_velocity\": m/s, \"lateral_velocity\": m/s, "
+       "\"turning_rate\": rad/s, \"pelvis_height\": m}, ...] (missing entries: 0; pelvis_height: the "
+       "controller's default)"},
+      {"pelvis_height", OptionType::kNumber, 0.0, "initial standing pelvis height, m (0: the robot's)"},
+      {"fall_height", OptionType::kNumber, 0.6, "the run stops as a fall when the pelvis is lower above the ground, m"},
+      {"record_rate", OptionType::kNumber, 200.0, "trajectory samples per second in trajectory.csv"},
+      {"speed_window", OptionType::kNumber, 4.0, "mean speed and turning rate over the last this many seconds"},
+      {"gait_criteria", OptionType::kObject, nlohmann::json::object(),
+       "periodic-gait criteria {window, stride_length, side_step, pelvis_height, pelvis_yaw} (FACTS.md defaults)"},
+      {"plot", OptionType::kBool, true, "draw simulate.png"},
+  };
+  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
+    const auto& st = exp.settings;
+    const std::string at = exp.file + ":/settings";
+    const double duration = st["duration"].get<double>();
+    if (!(duration > 0) || !std::isfinite(duration)) throw InputError(at + "/duration", "must be a positive time");
+    sim::Terrain terrain = sim::Terrain::from_json(st["terrain"], at + "/terrain");
+    const auto commands = parse_commands(st["commands"], at + "/commands");
+    const double fall_height = st["fall_height"].get<double>();
+    const double record_rate = st["record_rate"].get<double>();
+    if (!(record_rate > 0)) throw InputError(at + "/record_rate", "must be positive");
+    const double speed_window = st["speed_window"].get<double>();
+    sim::GaitCriteria criteria;
+    for (auto it = st["gait_criteria"].begin(); it != st["gait_criteria"].end(); ++it) {
+      const std::string k = it.key(), where = at + "/gait_criteria/" + k;
+      if (!it.value().is_number()) throw InputError(where, "must be a number");
+      const double x = it.value().get<double>();
+      if (k == "window") criteria.window = static_cast<int>(x);
+      else if (k == "stride_length") criteria.stride_length = x;
+      else if (k == "side_step") criteria.side_step = x;
+      else if (k == "pelvis_height") criteria.pelvis_height = x;
+      else if (k == "pelvis_yaw") criteria.pelvis_yaw = x;
+      else throw InputError(where, "unknown criterion (known: window, stride_length, side_step, pelvis_height, pelvis_yaw)");
+    }
+
+    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
+    auto simulator = exp.create<sim::Simulator>("simulator");
+    auto controller = exp.create<control::Controller>("controller");
+    const auto& spec = robot->spec();
+    if (spec.base_type != multibody::BaseType::kFloating)
+      throw InputError(exp.file + ":/robot", "the simulate study runs floating-base robots");
+    double height = spec.standing.pelvis_height;
+    if (st["pelvis_height"].get<double>() != 0.0) {
+      height = st["pelvis_height"].get<double>();
+      if (!(height > 0)) throw InputError(at + "/pelvis_height", "must be a positive height (0: the robot's)");
+    }
+    const Eigen::VectorXd q0 = initial_pose(*robot, height, terrain);
+    const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(robot->nv());
+    simulator->load(*robot, terrain);
+    simulator->set_state(q0, v0);
+    controller->start({robot, terrain, q0, v0, 0.0});
+
+    // the command profile, with what each command became
+    nlohmann::json applied = nlohmann::json::array();
+    size_t next_command = 0;
+    control::WalkingCommand current;
+    auto apply_due = [&](double t) {
+      while (next_command < commands.size() && commands[next_command].t <= t + 1e-12) {
+        const auto check = controller->set_command(commands[next_command].command);
+        current = check.applied;
+        nlohmann::json a{{"t", commands[next_command].t},
+                         {"requested", control::to_json(commands[next_command].command)},
+                         {"applied", control::to_json(check.applied)},
+                         {"messages", check.messages}};
+        for (const auto& m : check.messages)
+          if (!ctx.quiet) std::fprintf(stderr, "simulate: command at t = %.3f s: %s\n", commands[next_command].t, m.c_str());
+        applied.push_back(std::move(a));
+        ++next_command;
+      }
+    };
+
+    const auto& model = robot->model();
+    multibody::Data<double> data(model);
+    const auto points = spec.contact_points();
+    const int nfeet = static_cast<int>(spec.feet.size());
+    std::vector<double> planner_s, qp_s, t_rec;
+    std::vector<Eigen::VectorXd> q_rec, v_rec, u_rec;
+    std::vector<double> cmd_rec;
+    std::vector<sim::GaitSample> gait;
+    std::vector<double> u2;  // ‖u‖² per control tick
+    std::vector<double> tick_t;
+    long planner_failures = 0, qp_failures = 0;
+    double min_height = 1e300, fall_time = -1;
+    double last_record = -1e300;
+    long last_progress = 0;
+    io::Progress progress("simulate " + spec.name, static_cast<long>(std::ceil(duration * 10)), ctx.quiet);
+    Eigen::VectorXd u(robot->nu());
+    const double rate = 1.0 / controller->period();
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double cpu0 = cpu_seconds();
+    sim::SimulateOptions so;
+    so.record_every = 0;
+    so.stop = [&](const sim::SimState& s) {
+      const double hgt = s.q[2] - terrain.height(s.q[0], s.q[1]);
+      min_height = std::min(min_height, hgt);
+      // gait sample every simulator step (contacts are per step)
+      sim::GaitSample g;
+      g.t = s.time;
+      g.foot_contact.assign(nfeet, false);
+      g.foot_position.assign(nfeet, Eigen::Vector3d::Zero());
+      std::vector<int> count(nfeet, 0);
+      for (size_t i = 0; i < s.contacts.size(); ++i) {
+        const int f = points[i].foot;
+        g.foot_contact[f] = g.foot_contact[f] || s.contacts[i].in_contact;
+        g.foot_position[f] += s.contacts[i].position;
+        ++count[f];
+      }
+      for (int f = 0; f < nfeet; ++f) g.foot_position[f] /= std::max(count[f], 1);
+      g.pelvis_height = hgt;
+      g.pelvis_yaw = yaw_of(s.q);
+      gait.push_back(std::move(g));
+      if (hgt < fall_height) {
+        fall_time = s.time;
+        return true;
+      }
+      return false;
+    };
+    auto control_fn = [&](const sim::SimState& s) -> Eigen::VectorXd {
+      apply_due(s.time);
+      controller->compute(s.time, s.q, s.v, u);
+      const auto tick = controller->last_tick();
+      planner_s.push_back(tick.planner_seconds);
+      qp_s.push_back(tick.qp_seconds);
+      planner_failures += tick.planner_failed;
+      qp_failures += tick.qp_failed;
+      u2.push_back(u.squaredNorm());
+      tick_t.push_back(s.time);
+      if (s.time - last_record >= 1.0 / record_rate - 1e-9) {
+        last_record = s.time;
+        t_rec.push_back(s.time);
+        q_rec.push_back(s.q);
+        v_rec.push_back(s.v);
+        u_rec.push_back(u);
+        cmd_rec.push_back(current.forward_velocity);
+      }
+      if (static_cast<long>(s.time * 10) > last_progress) {
+        last_progress = static_cast<long>(s.time * 10);
+        progress.update(last_progress, "pelvis " + std::to_string(s.q[2]).substr(0, 5) + " m");
+      }
+      return u;
+    };
+    const auto run = sim::simulate(*simulator, control_fn, rate, duration, so);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double cpu = cpu_seconds() - cpu0;
+    const double t_end = simulator->state().time;
+    const bool fell = run.stopped;
+    progress.finish(fell ? "fell at t = " + std::to_string(fall_time) + " s" : "done");
+
+    // speed over the last window, along the pelvis heading; turning rate
+    nlohmann::json speed = nullptr;
+    if (t_rec.size() >= 2) {
+      const double t1 = t_rec.back(), t0 = std::max(t_rec.front(), t1 - speed_window);
+      size_t i0 = 0;
+      while (i0 + 1 < t_rec.size() && t_rec[i0] < t0) ++i0;
+      const Eigen::Vector3d d = q_rec.back().head<3>() - q_rec[i0].head<3>();
+      const double yaw0 = yaw_of(q_rec[i0]), yaw1 = yaw_of(q_rec.back());
+      const double dt = t_rec.back() - t_rec[i0];
+      double dyaw = std::atan2(std::sin(yaw1 - yaw0), std::cos(yaw1 - yaw0));
+      // heading-frame displacement, summed over the samples (a turning path's chord is shorter)
+      double fwd = 0, lat = 0;
+      for (size_t i = i0 + 1; i < t_rec.size(); ++i) {
+        const Eigen::Vector3d di = q_rec[i].head<3>() - q_rec[i - 1].head<3>();
+        const double y = yaw_of(q_rec[i - 1]);
+        fwd += std::cos(y) * di.x() + std::sin(y) * di.y();
+        lat += -std::sin(y) * di.x() + std::cos(y) * di.y();
+      }
+      (void)d;
+      if (dt > 0)
+        speed = {{"window_s", dt}, {"forward_velocity", fwd / dt}, {"lateral_velocity", lat / dt},
+                 {"turning_rate", dyaw / dt}, {"command_forward_velocity", current.forward_velocity},
+                 {"command_turning_rate", current.turning_rate}};
+    }
+
+    const auto steps = sim::detect_footsteps(gait);
+    const auto window = sim::find_periodic_window(steps, criteria);
+    nlohmann::json footsteps = nlohmann::json::array();
+    for (const auto& f : steps)
+      footsteps.push_back({{"t", f.t}, {"foot", spec.feet[f.foot].name},
+                           {"position", {f.position.x(), f.position.y(), f.position.z()}},
+                           {"pelvis_height", f.pelvis_height}, {"pelvis_yaw", f.pelvis_yaw}});
+    nlohmann::json periodic = nullptr;
+    if (window) {
+      double cost = 0;
+      for (size_t i = 0; i + 1 < tick_t.size(); ++i)
+        if (tick_t[i] >= window->t_begin && tick_t[i] < window->t_end) cost += u2[i] * (tick_t[i + 1] - tick_t[i]);
+      periodic = {{"first_footstep", window->first}, {"last_footstep", window->last},
+                  {"t_begin", window->t_begin}, {"t_end", window->t_end},
+                  {"stride_length", window->stride_length}, {"side_step", window->side_step},
+                  {"torque_cost", cost}, {"torque_cost_per_second", cost / (window->t_end - window->t_begin)}};
+    }
+
+    // trajectory.csv
+    std::ostringstream csv;
+    csv.precision(10);
+    csv << "t,command_forward_velocity";
+    for (const auto& n : spec.q_names) csv << ",q_" << n;
+    for (const auto& n : spec.v_names) csv << ",v_" << n;
+    for (const auto& a : spec.actuators) csv << ",u_" << a.name;
+    csv << "\n";
+    for (size_t i = 0; i < t_rec.size(); ++i) {
+      csv << t_rec[i] << "," << cmd_rec[i];
+      for (int k = 0; k < q_rec[i].size(); ++k) csv << "," << q_rec[i][k];
+      for (int k = 0; k < v_rec[i].size(); ++k) csv << "," << v_rec[i][k];
+      for (int k = 0; k < u_rec[i].size(); ++k) csv << "," << u_rec[i][k];
+      csv << "\n";
+    }
+    out.write_text("trajectory.csv", csv.str());
+    nlohmann::json hist_planner = nlohmann::json::array(), hist_qp = nlohmann::json::array();
+    for (double x : planner_s)
+      if (std::isfinite(x)) hist_planner.push_back(x);
+    for (double x : qp_s)
+      if (std::isfinite(x)) hist_qp.push_back(x);
+    out.write_json("solve_times.json", {{"planner_s", hist_planner}, {"qp_s", hist_qp}});
+    out.write_json("result.json",
+                   {{"schema", "romopt.simulate/1"},
+                    {"robot", spec.name},
+                    {"engine", simulator->engine()},
+                    {"controller", exp.section("controller").plugin},
+                    {"controller_statistics", controller->statistics()},
+                    {"terrain", terrain.to_json()},
+                    {"duration_requested", duration},
+                    {"duration_simulated", t_end},
+                    {"fell", fell},
+                    {"fall_time", fell ? nlohmann::json(fall_time) : nlohmann::json(nullptr)},
+                    {"min_pelvis_height", min_height},
+                    {"commands", applied},
+                    {"speed", speed},
+                    {"planner_time", timing(planner_s)},
+                    {"qp_time", timing(qp_s)},
+                    {"planner_failures", planner_failures},
+                    {"qp_failures", qp_failures},
+                    {"controller_calls", run.controller_calls},
+                    {"clamped_steps", run.clamped_steps},
+                    {"real_time_factor_wall", t_end / std::max(wall, 1e-9)},
+                    {"real_time_factor_cpu", t_end / std::max(cpu, 1e-9)},
+                    {"footsteps", footsteps},
+                    {"periodic_gait", periodic},
+                    {"q_names", spec.q_names},
+                    {"actuators", [&] {
+                       nlohmann::json a = nlohmann::json::array();
+                       for (const auto& x : spec.actuators) a.push_back(x.name);
+                       return a;
+                     }()}});
+    if (st["plot"].get<bool>())
+      io::run_plot("simulate.py", {out.path("result.json"), out.path("trajectory.csv"), out.path("solve_times.json"),
+                                   out.path("simulate.png")});
+    return fell ? kExitStudyFailed : 0;
+  };
+  return s;
+}
+
+}  // namespace romopt::study

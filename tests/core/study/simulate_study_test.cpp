@@ -1,0 +1,97 @@
+// The `simulate` study as a user runs it: Cassie under `osc_balance` in Bullet, a squat command,
+// a walking command the controller refuses (clamped, with a message), a fall (exit 1, results
+// written), and bad input (exit 2 naming the JSON pointer).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace fs = std::filesystem;
+
+static romopt::test::CliRun run_cli(const std::string& args) { return romopt::test::romopt(args); }
+
+
+#ifdef ROMOPT_HAVE_BULLET
+
+namespace {
+
+fs::path write_experiment(const std::string& name, const nlohmann::json& settings,
+                          const nlohmann::json& controller = {{"plugin", "osc_balance"}}) {
+  const fs::path d = romopt::test::temp_dir("romopt_simulate_test_");
+  nlohmann::json e = {{"study", "simulate"},
+                      {"robot", {{"plugin", "cassie"}}},
+                      {"simulator", {{"plugin", "bullet"}}},
+                      {"controller", controller},
+                      {"settings", settings}};
+  const fs::path p = d / (name + ".json");
+  std::ofstream(p) << e.dump(2);
+  return p;
+}
+
+nlohmann::json read(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
+
+}  // namespace
+
+TEST(SimulateStudy, SquatsAndRefusesToWalk) {
+  const auto exp = write_experiment(
+      "squat", {{"duration", 2.5},
+                {"plot", false},
+                {"commands", {{{"t", 0.0}}, {{"t", 0.5}, {"pelvis_height", 0.9}, {"forward_velocity", 0.5}}}}});
+  const fs::path out = exp.parent_path() / "squat_out";
+  fs::remove_all(out);
+  const auto r = run_cli("run " + exp.string() + " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto res = read(out / "result.json");
+  EXPECT_EQ(res["schema"], "romopt.simulate/1");
+  EXPECT_FALSE(res["fell"].get<bool>());
+  EXPECT_NEAR(res["duration_simulated"].get<double>(), 2.5, 1e-9);
+  // the walking part of the command was refused with a message, the squat applied
+  const auto& c = res["commands"][1];
+  EXPECT_EQ(c["applied"]["forward_velocity"].get<double>(), 0.0);
+  ASSERT_FALSE(c["messages"].empty());
+  EXPECT_NE(c["messages"][0].get<std::string>().find("forward_velocity"), std::string::npos);
+  EXPECT_DOUBLE_EQ(c["applied"]["pelvis_height"].get<double>(), 0.9);
+  // 2 s at 0.1 m/s from t = 0.5: the pelvis went down (most of) the 10 cm and stayed up
+  EXPECT_LT(res["min_pelvis_height"].get<double>(), 0.93);
+  EXPECT_GT(res["min_pelvis_height"].get<double>(), 0.85);
+  EXPECT_EQ(res["qp_failures"].get<long>(), 0);
+  EXPECT_TRUE(res["planner_time"].is_null());
+  EXPECT_GT(res["qp_time"]["count"].get<long>(), 2000);
+  EXPECT_TRUE(res["footsteps"].empty());
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+  EXPECT_LT(std::abs(res["speed"]["forward_velocity"].get<double>()), 0.01);
+}
+
+TEST(SimulateStudy, AFallIsReportedWithExitCode1AndResults) {
+  // a fall height above the pelvis: the first step counts as a fall
+  const auto exp = write_experiment("fall", {{"duration", 1.0}, {"plot", false}, {"fall_height", 2.0}});
+  const fs::path out = exp.parent_path() / "fall_out";
+  fs::remove_all(out);
+  const auto r = run_cli("run " + exp.string() + " --out " + out.string() + " --quiet");
+  EXPECT_EQ(r.code, 1) << r.out;
+  const auto res = read(out / "result.json");
+  EXPECT_TRUE(res["fell"].get<bool>());
+  EXPECT_LT(res["duration_simulated"].get<double>(), 0.01);
+}
+
+TEST(SimulateStudy, BadInputNamesTheJsonPointer) {
+  {
+    const auto exp = write_experiment("unknown_plugin", {{"duration", 1.0}}, {{"plugin", "no_such_controller"}});
+    const auto r = run_cli("run " + exp.string() + " --out " + (exp.parent_path() / "x").string() + " --quiet");
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("no_such_controller"), std::string::npos) << r.out;
+  }
+  {
+    const auto exp = write_experiment("bad_command", {{"duration", 1.0}, {"commands", {{{"t", 0.0}, {"speed", 1.0}}}}});
+    const auto r = run_cli("run " + exp.string() + " --out " + (exp.parent_path() / "y").string() + " --quiet");
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("/settings/commands/0/speed"), std::string::npos) << r.out;
+  }
+}
+
+#else
+TEST(SimulateStudy, NeedsBullet) { GTEST_SKIP() << "the bullet simulator plugin is not built"; }
+#endif
