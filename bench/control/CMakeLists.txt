@@ -1,2 +1,4 @@
-# Operational-space controller: QP and tick times in a closed loop with Bullet (prints its figures).
+# Controllers: the operational-space QP in a closed loop with Bullet, and the ROM planner (each
+# prints its figures).
 romopt_add_bench(NAME bench_osc SOURCES bench_osc.cpp)
+romopt_add_bench(NAME bench_rom_planner SOURCES bench_rom_planner.cpp)
