@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "romopt/common/error.h"
+#include "romopt/control/swing_foot_spline.h"
 #include "romopt/multibody/multibody.h"
 #include "romopt/robot/inverse_kinematics.h"
 
@@ -46,7 +47,12 @@ Eigen::VectorXd nominal_gait(const WalkingProblem& p, NominalGaitReport* report)
       ik.add_distance(model.frameId(l.frame_a), l.point_a, model.frameId(l.frame_b), l.point_b, l.distance, kHard);
     for (size_t i = 0; i < swing.points.size(); ++i) {
       const Eigen::Vector3d start = S.asDiagonal() * geo.stance_anchors[i] - geo.d;
-      const Eigen::Vector3d target = (1 - s) * start + s * geo.landing_anchors[i] + n * (bump * std::sin(M_PI * s));
+      // on the swing spline when it is constrained to it, otherwise a sine arc
+      const Eigen::Vector3d target =
+          p.options().swing_spline.enabled
+              ? control::SwingFootSpline(start, geo.landing_anchors[i], n, p.options().swing_spline.height, task.duration)
+                    .position(s * task.duration)
+              : Eigen::Vector3d((1 - s) * start + s * geo.landing_anchors[i] + n * (bump * std::sin(M_PI * s)));
       ik.add_point_position(fsw, swing.points[i].point, target, axes, 1e3);
     }
     const Eigen::Vector3d pb = geo.R_plane * Eigen::Vector3d((s - 0.5) * task.stride_length, 0, 0) + n * height;

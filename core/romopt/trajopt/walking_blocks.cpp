@@ -2,6 +2,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "romopt/control/swing_foot_spline.h"
 #include "romopt/trajopt/walking_blocks.h"
 
 namespace romopt::trajopt {
@@ -266,6 +267,42 @@ void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen:
       if (jac) {
         cmap_.tangent_map(q, T);
         J = n.transpose() * w.pd.dp_dq * T;
+      }
+      break;
+    }
+    case BlockKind::kSwingSpline: {
+      // p_sw(q_k) − (a p_sw(q₀) + b p₁ + c h n), p₁ = the landing spot (mean of the landing
+      // anchors), rows: world x, y, z (x, z for a planar base).
+      const Vec q0 = in(0), qk = in(1);
+      const auto& foot = spec.feet[swing_foot_];
+      const int fid = model.frameId(foot.frame);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
+      for (const auto& pt : foot.points) c += pt.point / static_cast<double>(foot.points.size());
+      for (const auto& a : geometry_.landing_anchors) p1 += a / static_cast<double>(geometry_.landing_anchors.size());
+      const control::SplineWeights wt = control::swing_foot_spline_weights(b.index * h_, task_.duration).p;
+      const Eigen::Vector3d n = geometry_.normal();
+      const bool planar = spec.base_type == robot::BaseType::kPlanar;
+      const int axes[3] = {0, planar ? 2 : 1, 2};
+      Eigen::Vector3d p[2];
+      Eigen::Matrix3Xd Jp[2];
+      const Vec* qs[2] = {&q0, &qk};
+      for (int i = 0; i < 2; ++i) {
+        const Vec qh = cmap_.normalized(*qs[i]);
+        mb::forwardKinematics<double>(model, w.data, qh);
+        p[i] = mb::pointPosition<double>(model, w.data, fid, c);
+        if (jac) {
+          Jp[i].resize(3, nv);
+          mb::pointJacobian<double>(model, w.data, fid, c, Jp[i]);
+        }
+      }
+      const Eigen::Vector3d r = p[1] - (wt.a * p[0] + wt.b * p1 + (wt.c * options_.swing_spline.height) * n);
+      for (int i = 0; i < b.rows; ++i) vals(i) = r(axes[i]);
+      if (jac) {
+        for (int i = 0; i < 2; ++i) {
+          cmap_.tangent_map(*qs[i], T);
+          const Mat D = (i == 0 ? -wt.a : 1.0) * (Jp[i] * T);
+          for (int row = 0; row < b.rows; ++row) J.block(row, col(b, i), 1, nq) = D.row(axes[row]);
+        }
       }
       break;
     }

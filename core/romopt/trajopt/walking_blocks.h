@@ -23,6 +23,7 @@ enum class BlockKind {
   kLanding,     ///< swing foot points − landing anchors             [q]
   kPeriodicQ,   ///< floating base: q₀ ⊖ mirror(T⁻¹ q_{N−1})         [q₀ q_{N−1}]
   kClearance,   ///< n · swing foot reference point                  [q]
+  kSwingSpline, ///< knot k: p_sw(q_k) − spline(t_k; p_sw(q₀), landing) [q₀ q_k]
 };
 
 struct WalkingProblem::Block {

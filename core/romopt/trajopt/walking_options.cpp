@@ -72,9 +72,23 @@ void WalkingOptions::apply_json(const nlohmann::json& j, const robot::Robot& rob
       const int f = robot.spec().foot_index(v.get<std::string>());
       if (f < 0) throw InputError(at, "robot '" + robot.spec().name + "' has no foot '" + v.get<std::string>() + "'");
       stance_foot = f;
+    } else if (k == "swing_spline") {
+      if (v.is_null() || (v.is_boolean() && !v.get<bool>())) {
+        swing_spline.enabled = false;
+        continue;
+      }
+      if (!v.is_object())
+        throw InputError(at, "must be an object {\"height\": m, \"tolerance\": m} (or false / null: off)");
+      swing_spline.enabled = true;
+      for (auto w = v.begin(); w != v.end(); ++w) {
+        const std::string wat = at + "/" + w.key();
+        if (w.key() == "height") swing_spline.height = number(*w, wat, 0, 1);
+        else if (w.key() == "tolerance") swing_spline.tolerance = number(*w, wat, 0, 1);
+        else throw InputError(wat, "unknown swing_spline option (known: height, tolerance)");
+      }
     } else {
       throw InputError(at, "unknown trajopt option (known: knots, weights, friction, swing_clearance, cop_margin, "
-                           "periodic_q_tolerance, periodic_v_tolerance, stance_foot)");
+                           "periodic_q_tolerance, periodic_v_tolerance, stance_foot, swing_spline)");
     }
   }
 }
@@ -89,7 +103,10 @@ nlohmann::json WalkingOptions::to_json() const {
           {"cop_margin", cop_margin},
           {"periodic_q_tolerance", periodic_q_tolerance},
           {"periodic_v_tolerance", periodic_v_tolerance},
-          {"stance_foot", stance_foot}};
+          {"stance_foot", stance_foot},
+          {"swing_spline", swing_spline.enabled ? nlohmann::json{{"height", swing_spline.height},
+                                                                 {"tolerance", swing_spline.tolerance}}
+                                                : nlohmann::json(nullptr)}};
 }
 
 }  // namespace romopt::trajopt

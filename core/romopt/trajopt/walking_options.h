@@ -17,6 +17,16 @@ struct CostWeights {
   double lambda = 0.0, input_rate = 0.0, hip_roll_yaw = 0.0;
 };
 
+/// The swing foot constrained to the controller's cubic spline (paper §VIII-B,
+/// control/swing_foot_spline.h): at every interior knot k the swing foot's reference point
+/// p_sw(q_k) lies within ±tolerance (per world component) of the spline at t_k from p_sw(q_0) to
+/// the landing spot with its apex `height` above their midpoint along the ground normal.
+struct SwingSplineOptions {
+  bool enabled = false;
+  double height = 0.05;     ///< apex above the start–end midpoint (m); the authors' 0.05
+  double tolerance = 0.0;   ///< ± per component (m); the authors' code: equality
+};
+
 struct WalkingOptions {
   int knots = 20;  ///< knots of the stride (the post-impact state comes on top)
   CostWeights weights;
@@ -30,13 +40,17 @@ struct WalkingOptions {
   /// Half-gait periodicity x₀ = mirror(x⁺), relaxed to ±tolerance (positions, velocities).
   double periodic_q_tolerance = 1e-3, periodic_v_tolerance = 1e-2;
   int stance_foot = 0;  ///< index into the spec's feet (the other foot swings)
+  /// Off by default. When on, it replaces the middle-knot clearance (the spline sets the swing
+  /// height; the swing foot still stays ≥ 0 above the ground at every interior knot).
+  SwingSplineOptions swing_spline;
 
   /// The defaults for a robot: the authors' weights for Cassie (u 2e-4, v 0.1, v̇ 1e-5) or the
   /// five-link (u 0.1, v 1), and the robot spec's friction coefficient.
   static WalkingOptions defaults_for(const robot::Robot& robot);
   /// Overrides from JSON (keys: knots, weights{u,v,vdot,lambda,input_rate,hip_roll_yaw},
   /// friction, swing_clearance, cop_margin, periodic_q_tolerance, periodic_v_tolerance,
-  /// stance_foot (a foot name)). InputError naming `where`.
+  /// stance_foot (a foot name), swing_spline ({"height": m, "tolerance": m}, or false/null:
+  /// off)). InputError naming `where`.
   void apply_json(const nlohmann::json& j, const robot::Robot& robot, const std::string& where);
   nlohmann::json to_json() const;
 };

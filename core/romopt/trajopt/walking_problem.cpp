@@ -311,10 +311,18 @@ void WalkingProblem::build_blocks() {
   }
   // The swing foot stays above the ground between lift-off and touchdown, and clears it by
   // swing_clearance at the middle knot.
+  // With the swing spline on, the spline sets the swing height instead of the clearance.
+  const bool spline = options_.swing_spline.enabled;
   for (int k = 1; k + 1 < N_; ++k) {
-    const bool mid = k == N_ / 2 && options_.swing_clearance >= 0;
+    const bool mid = k == N_ / 2 && options_.swing_clearance >= 0 && !spline;
     add(BlockKind::kClearance, indexed("swing foot height", k), k, 1, {L.knots[k].q},
         mid ? options_.swing_clearance : 0.0, inf);
+  }
+  // The swing foot on the controller's cubic spline (paper §VIII-B), ± tolerance per component.
+  if (spline) {
+    const double tol = options_.swing_spline.tolerance;
+    for (int k = 1; k + 1 < N_; ++k)
+      add(BlockKind::kSwingSpline, indexed("swing spline", k), k, planar ? 2 : 3, {first.q, L.knots[k].q}, -tol, tol);
   }
 
   m_ = row;

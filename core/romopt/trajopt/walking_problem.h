@@ -15,7 +15,8 @@
 //              collocation point with λ_c, friction on λ_c
 //   impact:    swing foot on its landing spot at q_{N−1}; M(v⁺ − v⁻) = J_impᵀΛ, J_imp v⁺ = 0
 //   task:      half-gait periodicity x₀ = mirror(T⁻¹ x⁺) (T: the stride's rigid motion), pelvis
-//              height at knot 0, swing-foot clearance at the middle knot
+//              height at knot 0, swing-foot clearance at the middle knot; optionally the
+//              swing foot within ±tol of the controller's cubic spline at knots 1..N−2
 // Model quantities are evaluated at the normalized quaternion (configuration_map.h), with exact
 // analytical Jacobians (multibody/derivatives.h); the Hessian is left to the solver's
 // limited-memory approximation.

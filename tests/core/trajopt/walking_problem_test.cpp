@@ -3,6 +3,9 @@
 
 #include <random>
 
+#include "romopt/common/error.h"
+#include "romopt/control/swing_foot_spline.h"
+#include "romopt/multibody/multibody.h"
 #include "romopt/optim/nlp_problem.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/trajopt/nominal_gait.h"
@@ -80,6 +83,7 @@ TEST_P(WalkingProblemTest, JacobianMatchesCentralDifferences) {
   WalkingOptions o = WalkingOptions::defaults_for(*robot);
   o.knots = 4;
   o.cop_margin = 0.1;
+  o.swing_spline = {true, 0.06, 0.01};  // the swing-spline blocks too
   Task t = task_for(GetParam());
   t.ground_incline = 0.1;
   t.turning_rate = GetParam() == "cassie" ? 0.5 : 0.0;
@@ -137,6 +141,85 @@ TEST_P(WalkingProblemTest, ValueAndDerivativePathsAgree) {
   for (const auto& b : p.blocks())
     if (worst >= b.row && worst < b.row + b.rows) name = b.name;
   EXPECT_LT(err, 1e-12) << name;
+}
+
+}  // namespace
+
+namespace {
+
+// The swing-spline rows are p_sw(q_k) − spline(t_k) computed independently (multibody
+// kinematics and control::SwingFootSpline), for every interior knot, with the world x, y, z rows
+// (x, z for the planar five-link); bounds ±tolerance; the middle-knot clearance gives way.
+TEST_P(WalkingProblemTest, SwingSplineRowsAreTheFootToSplineOffset) {
+  auto robot = make_robot(GetParam());
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.knots = 7;
+  o.apply_json(nlohmann::json::parse(R"({"swing_spline": {"height": 0.07, "tolerance": 0.002}})"), *robot, "test");
+  ASSERT_TRUE(o.swing_spline.enabled);
+  EXPECT_EQ(o.to_json()["swing_spline"]["height"], 0.07);
+  Task t = task_for(GetParam());
+  t.ground_incline = 0.1;
+  WalkingProblem p(robot, t, o);
+  EXPECT_TRUE(romopt::optim::check_problem(p).empty());
+  Eigen::VectorXd x = nominal_gait(p);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (int i = 0; i < x.size(); ++i) x(i) += u(rng);
+  Eigen::VectorXd g(p.num_constraints()), xl(x.size()), xu(x.size()), gl(g.size()), gu(g.size());
+  ASSERT_TRUE(p.constraints(x, g));
+  p.bounds(xl, xu, gl, gu);
+  const auto& model = robot->model();
+  const auto& foot = robot->spec().feet[p.swing_foot()];
+  Eigen::Vector3d c = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
+  for (const auto& pt : foot.points) c += pt.point / static_cast<double>(foot.points.size());
+  for (const auto& a : p.geometry().landing_anchors) p1 += a / static_cast<double>(p.geometry().landing_anchors.size());
+  romopt::multibody::Data<double> data(model);
+  auto foot_point = [&](int k) {
+    Eigen::VectorXd q = p.layout().knots[k].q.of(x);
+    romopt::multibody::normalize<double>(model, q);
+    romopt::multibody::forwardKinematics<double>(model, data, q);
+    return romopt::multibody::pointPosition<double>(model, data, model.frameId(foot.frame), c);
+  };
+  const romopt::control::SwingFootSpline spline(foot_point(0), p1, p.geometry().normal(), 0.07, t.duration);
+  const bool planar = GetParam() == "five_link";
+  int found = 0;
+  for (const auto& b : p.blocks()) {
+    if (b.name.rfind("swing foot height", 0) == 0) {
+      EXPECT_EQ(gl(b.row), 0.0) << b.name;  // no clearance lift
+    }
+    if (b.name.rfind("swing spline[", 0) != 0) continue;
+    const int k = std::stoi(b.name.substr(13));
+    ++found;
+    ASSERT_EQ(b.rows, planar ? 2 : 3);
+    const Eigen::Vector3d r = foot_point(k) - spline.position(k * p.time_step());
+    Eigen::VectorXd want = r;
+    if (planar) want = Eigen::Vector2d(r.x(), r.z());
+    EXPECT_LT((g.segment(b.row, b.rows) - want).cwiseAbs().maxCoeff(), 1e-12) << b.name;
+    EXPECT_EQ(gl(b.row), -0.002);
+    EXPECT_EQ(gu(b.row), 0.002);
+  }
+  EXPECT_EQ(found, o.knots - 2);
+}
+
+TEST(WalkingOptionsTest, SwingSplineOptionIsCheckedAndOffByDefault) {
+  auto robot = make_robot("five_link");
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  EXPECT_FALSE(o.swing_spline.enabled);
+  EXPECT_TRUE(o.to_json()["swing_spline"].is_null());
+  o.apply_json(nlohmann::json::parse(R"({"swing_spline": {}})"), *robot, "t");
+  EXPECT_TRUE(o.swing_spline.enabled);
+  EXPECT_EQ(o.swing_spline.height, 0.05);
+  EXPECT_EQ(o.swing_spline.tolerance, 0.0);
+  o.apply_json(nlohmann::json::parse(R"({"swing_spline": false})"), *robot, "t");
+  EXPECT_FALSE(o.swing_spline.enabled);
+  try {
+    o.apply_json(nlohmann::json::parse(R"({"swing_spline": {"hieght": 0.1}})"), *robot, "exp.json:/settings/trajopt");
+    FAIL() << "no error";
+  } catch (const romopt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/settings/trajopt/swing_spline/hieght"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(o.apply_json(nlohmann::json::parse(R"({"swing_spline": {"tolerance": -1}})"), *robot, "t"),
+               romopt::InputError);
 }
 
 }  // namespace
