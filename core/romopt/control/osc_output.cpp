@@ -52,30 +52,6 @@ class Point final : public OscOutput {
   std::string name_;
 };
 
-class ComRelativePoint final : public OscOutput {
- public:
-  ComRelativePoint(int frame, const Eigen::Vector3d& point, std::string name)
-      : frame_(frame), point_(point), name_(std::move(name)) {}
-  std::string name() const override { return name_; }
-  int dim() const override { return 3; }
-  void evaluate(const multibody::Model& model, multibody::Data<double>& data, const Eigen::VectorXd&,
-                const Eigen::VectorXd& v, OscOutputValue& out) const override {
-    size(out, 3, model.nv);
-    J_.resize(3, model.nv);
-    multibody::pointJacobian<double>(model, data, frame_, point_, J_);
-    out.y = data.com - multibody::pointPosition(model, data, frame_, point_);
-    out.J = data.Jcom - J_;
-    out.ydot.noalias() = out.J * v;
-    out.Jdotv = multibody::centerOfMassJdotV(model, data) - multibody::pointJdotV(model, data, frame_, point_);
-  }
-
- private:
-  int frame_;
-  Eigen::Vector3d point_;
-  std::string name_;
-  mutable Eigen::Matrix3Xd J_;
-};
-
 class Orientation final : public OscOutput {
  public:
   Orientation(int frame, std::string name) : frame_(frame), name_(std::move(name)) {}
@@ -125,6 +101,18 @@ class Joint final : public OscOutput {
 
 }  // namespace
 
+void ComRelativePointOutput::evaluate(const multibody::Model& model, multibody::Data<double>& data,
+                                      const Eigen::VectorXd&, const Eigen::VectorXd& v, OscOutputValue& out) const {
+  size(out, 3, model.nv);
+  J_.resize(3, model.nv);
+  multibody::pointJacobian<double>(model, data, frame_, point_, J_);
+  out.y.noalias() = R_.transpose() * (data.com - multibody::pointPosition(model, data, frame_, point_));
+  out.J.noalias() = R_.transpose() * (data.Jcom - J_);
+  out.ydot.noalias() = out.J * v;
+  out.Jdotv.noalias() =
+      R_.transpose() * (multibody::centerOfMassJdotV(model, data) - multibody::pointJdotV(model, data, frame_, point_));
+}
+
 Eigen::VectorXd OscOutput::error(const Eigen::VectorXd& y_desired, const OscOutputValue& value) const {
   return y_desired - value.y;
 }
@@ -150,8 +138,9 @@ std::unique_ptr<OscOutput> orientation_output(int frame, std::string name) {
 std::unique_ptr<OscOutput> joint_output(int q_index, int v_index, std::string name) {
   return std::make_unique<Joint>(q_index, v_index, std::move(name));
 }
-std::unique_ptr<OscOutput> com_relative_point_output(int frame, const Eigen::Vector3d& point, std::string name) {
-  return std::make_unique<ComRelativePoint>(frame, point, std::move(name));
+std::unique_ptr<ComRelativePointOutput> com_relative_point_output(int frame, const Eigen::Vector3d& point,
+                                                                  std::string name) {
+  return std::make_unique<ComRelativePointOutput>(frame, point, std::move(name));
 }
 
 }  // namespace romopt::control

@@ -49,7 +49,29 @@ std::unique_ptr<OscOutput> point_output(int frame, const Eigen::Vector3d& point,
 std::unique_ptr<OscOutput> orientation_output(int frame, std::string name);
 /// A joint coordinate: q index and v index.
 std::unique_ptr<OscOutput> joint_output(int q_index, int v_index, std::string name);
-std::unique_ptr<OscOutput> com_relative_point_output(int frame, const Eigen::Vector3d& point, std::string name);
+/// CoM − a point fixed in a frame, expressed in a rotated frame R (y = Rᵀ (CoM − p); R = I: world
+/// axes). A walking controller sets R to the stance foot's heading so that the components are
+/// forward, lateral and vertical (Table II weighs them separately).
+class ComRelativePointOutput final : public OscOutput {
+ public:
+  ComRelativePointOutput(int frame, const Eigen::Vector3d& point, std::string name)
+      : frame_(frame), point_(point), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  int dim() const override { return 3; }
+  void evaluate(const multibody::Model& model, multibody::Data<double>& data, const Eigen::VectorXd& q,
+                const Eigen::VectorXd& v, OscOutputValue& out) const override;
+  void set_rotation(const Eigen::Matrix3d& R) { R_ = R; }
+  const Eigen::Matrix3d& rotation() const { return R_; }
+
+ private:
+  int frame_;
+  Eigen::Vector3d point_;
+  std::string name_;
+  Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
+  mutable Eigen::Matrix3Xd J_;
+};
+std::unique_ptr<ComRelativePointOutput> com_relative_point_output(int frame, const Eigen::Vector3d& point,
+                                                                  std::string name);
 
 /// log map of a rotation matrix (axis · angle), for orientation errors.
 Eigen::Vector3d rotation_log(const Eigen::Matrix3d& R);

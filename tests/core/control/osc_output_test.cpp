@@ -72,6 +72,9 @@ TEST(OscOutput, CassieJacobiansAndBiasMatchFiniteDifferences) {
   outs.push_back(orientation_output(pelvis, "pelvis"));
   outs.push_back(joint_output(robot->spec().joints.back().q_index, toe_joint, "last joint"));
   outs.push_back(com_relative_point_output(ff, foot.points[0].point, "com - toe"));
+  auto rotated = com_relative_point_output(ff, foot.points[0].point, "com - toe, heading frame");
+  rotated->set_rotation(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+  outs.push_back(std::move(rotated));
   for (const auto& o : outs) check(*o, m, q, v);
 }
 

@@ -1,0 +1,376 @@
+// Plugin `rom_mpc` (kind controller): the paper's Fig. 1 right half / Fig. 9. A time-based FSM
+// alternates the stance foot every stride; every `replan_period` the ROM planner (rom_planner.h,
+// Eq. 16) plans two strides from the measured ROM state (CoM relative to the stance foot, in its
+// heading frame); every control tick the operational-space controller
+// (operational_space_controller.h, Eq. 17) tracks the plan's y_d (Table II: the second element not
+// tracked), the pelvis orientation (level, the stance foot's heading), the swing foot along the
+// clamped cubic spline from its lift-off point to the planned footstep (swing_foot_spline.h), the
+// swing hip yaw and the swing toe (foot level). At a stance change the old stance foot's forces
+// are blended out over `blend_time`. A planner failure keeps the previous plan (counted).
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "romopt/common/error.h"
+#include "romopt/control/controller.h"
+#include "romopt/control/operational_space_controller.h"
+#include "romopt/control/rom_planner.h"
+#include "romopt/control/swing_foot_spline.h"
+#include "romopt/control/walking_fsm.h"
+#include "romopt/multibody/multibody.h"
+#include "romopt/optim/qp_solver.h"
+#include "romopt/plugin/abi.h"
+#include "romopt/plugin/registrar.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/robot/robot.h"
+#include "romopt/trajopt/lip_rom.h"
+
+namespace {
+
+using namespace romopt;
+using plugin::OptionType;
+
+struct MpcOptions {
+  double period = 1e-3;
+  double replan_period = 0.01;
+  double stride_duration = 0.35;
+  std::string rom = "lip";  ///< "lip" or a ROM file
+  int lip_embedding_order = 2, lip_dynamics_order = 2;
+  nlohmann::json planner = nlohmann::json::object();
+  double swing_height = 0.1;
+  double blend_time = 0.03;
+  double pelvis_height = 0.95;  ///< default commanded CoM-height reference: the standing pelvis height
+  std::string qp_solver = "active_set_qp";
+  nlohmann::json gains = nlohmann::json::object();
+};
+
+Eigen::Matrix3d yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+class RomMpc final : public control::Controller {
+ public:
+  explicit RomMpc(MpcOptions o) : o_(std::move(o)) {}
+  double period() const override { return o_.period; }
+
+  void start(const control::ControllerSetup& s) override {
+    robot_ = s.robot;
+    if (!robot_) throw InputError("rom_mpc", "no robot");
+    const auto& spec = robot_->spec();
+    if (spec.base_type != multibody::BaseType::kFloating || spec.feet.size() != 2)
+      throw InputError("rom_mpc", "robot '" + spec.name + "': rom_mpc walks floating-base bipeds (two feet)");
+    // the ROM
+    if (o_.rom == "lip") {
+      trajopt::LipRomConfig c;
+      c.embedding_order = o_.lip_embedding_order;
+      c.dynamics_order = o_.lip_dynamics_order;
+      rom_ = std::make_shared<rom::Rom>(trajopt::lip_rom(*robot_, c));
+    } else {
+      rom_ = std::make_shared<rom::Rom>(rom::Rom::load(o_.rom));
+    }
+    auto popt = control::RomPlannerOptions::from_json(o_.planner, "rom_mpc/planner");
+    popt.stride_duration = o_.stride_duration;
+    planner_ = std::make_unique<control::RomPlanner>(*rom_, popt);
+    fsm_ = control::WalkingFsm(o_.stride_duration, control::Side::kLeft, s.t0);
+
+    // the OSC and its outputs (Table II)
+    auto qp = plugin::Registry::global().create<optim::QpSolver>(o_.qp_solver, nlohmann::json::object(),
+                                                                 "rom_mpc/qp_solver");
+    control::OscOptions oo;
+    oo.friction = spec.friction_coefficient;
+    oo.ground_normal = s.terrain.normal(s.q0[0], s.q0[1]);
+    osc_ = std::make_unique<control::OperationalSpaceController>(robot_, oo, qp);
+    const auto& m = robot_->model();
+    auto g = [&](const char* key, Eigen::Vector3d w, Eigen::Vector3d kp, Eigen::Vector3d kd) {
+      if (o_.gains.contains(key)) {
+        const auto& j = o_.gains[key];
+        auto rd = [&](const char* k, Eigen::Vector3d& x) {
+          if (j.contains(k)) x = Eigen::Vector3d(j[k][0].get<double>(), j[k][1].get<double>(), j[k][2].get<double>());
+        };
+        rd("W", w);
+        rd("Kp", kp);
+        rd("Kd", kd);
+      }
+      return control::OscGains{w, kp, kd};
+    };
+    for (int f = 0; f < 2; ++f) {
+      const auto& foot = spec.feet[f];
+      const int fr = m.frameId(foot.points.front().frame);
+      Eigen::Vector3d mid = Eigen::Vector3d::Zero();
+      for (const auto& p : foot.points) mid += p.point;
+      mid /= static_cast<double>(foot.points.size());
+      foot_frame_[f] = fr;
+      foot_point_[f] = mid;
+      auto r = control::com_relative_point_output(fr, mid, "rom (" + foot.name + " stance)");
+      rom_out_[f] = r.get();
+      rom_idx_[f] = osc_->add_output(std::move(r), g("rom", {0.1, 0.0, 10.0}, {10, 0, 50}, {0.2, 0, 1}));
+      swing_idx_[f] = osc_->add_output(control::point_output(fr, mid, foot.name + " swing"),
+                                       g("swing_foot", {4, 4, 4}, {150, 150, 200}, {1, 1, 1}));
+    }
+    pelvis_idx_ = osc_->add_output(control::orientation_output(m.frameId(spec.base_link), "pelvis"),
+                                   g("pelvis", {2, 4, 0.02}, {200, 200, 0}, {10, 10, 10}));
+    // swing hip yaw and toe: the joints whose names contain "hip_yaw" / "toe" and the side's name
+    for (int f = 0; f < 2; ++f) {
+      const std::string side = spec.feet[f].name.find("left") != std::string::npos ? "left" : "right";
+      for (const auto& j : spec.joints) {
+        if (j.name.find(side) == std::string::npos) continue;
+        if (j.name.find("hip_yaw") != std::string::npos)
+          hip_yaw_idx_[f] = osc_->add_output(control::joint_output(j.q_index, j.v_index, j.name),
+                                             control::OscGains::uniform(1, 0.5, 40, 0.5));
+        if (j.name.find("toe") != std::string::npos && j.name.find("crank") == std::string::npos)
+          toe_idx_[f] = osc_->add_output(control::joint_output(j.q_index, j.v_index, j.name),
+                                         control::OscGains::uniform(1, 2, 1500, 10)), toe_q_[f] = j.q_index;
+      }
+    }
+    data_ = std::make_unique<multibody::Data<double>>(m);
+    // how the foot's pitch responds to its toe joint (its sign), at the initial pose
+    for (int f = 0; f < 2; ++f) {
+      if (toe_idx_[f] < 0) continue;
+      Eigen::VectorXd qp = s.q0, qm = s.q0;
+      qp[toe_q_[f]] += 1e-4;
+      qm[toe_q_[f]] -= 1e-4;
+      multibody::forwardKinematics<double>(m, *data_, qp);
+      const double pp = foot_pitch(m, *data_, f);
+      multibody::forwardKinematics<double>(m, *data_, qm);
+      const double pm = foot_pitch(m, *data_, f);
+      toe_sign_[f] = (pp - pm) / 2e-4;
+    }
+    command_ = {};
+    last_plan_t_ = -1e300;
+    stride_ = -1;
+    t0_ = s.t0;
+    height_ = o_.pelvis_height;
+  }
+
+  control::CommandCheck set_command(const control::WalkingCommand& c) override {
+    control::CommandLimits lim;
+    lim.forward_velocity = planner_ ? planner_->options().max_forward_speed : 1.5;
+    lim.lateral_velocity = planner_ ? planner_->options().max_lateral_speed : 0.5;
+    lim.turning_rate = planner_ ? planner_->options().max_turning_rate : 1.5;
+    auto check = control::check_command(c, lim, command_);
+    command_ = check.applied;
+    return check;
+  }
+
+  void compute(double t, const Eigen::Ref<const Eigen::VectorXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& vr,
+               Eigen::Ref<Eigen::VectorXd> u) override {
+    if (!osc_) throw InputError("rom_mpc", "compute() before start()");
+    tick_ = {};
+    const Eigen::VectorXd q = qr, v = vr;
+    const auto& m = robot_->model();
+    auto& d = *data_;
+    multibody::forwardKinematics<double>(m, d, q, v);
+    const Eigen::Vector3d com = multibody::centerOfMass(m, d);
+    const Eigen::Vector3d comv = multibody::centerOfMassVelocity(m, d);
+    auto foot_pos = [&](int f) { return multibody::pointPosition(m, d, foot_frame_[f], foot_point_[f]); };
+    auto foot_yaw = [&](int f) {
+      const auto& pts = robot_->spec().feet[f].points;
+      const Eigen::Vector3d a = multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.front().point));
+      const Eigen::Vector3d b = multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.back().point));
+      Eigen::Vector3d dir = a - b;  // along the line foot
+      if (dir.head<2>().norm() < 1e-9) return 0.0;
+      double yaw = std::atan2(dir.y(), dir.x());
+      // the foot's line may point backwards: take the direction closest to the pelvis heading
+      const Eigen::Matrix3d Rp = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
+      const double pyaw = std::atan2(Rp(1, 0), Rp(0, 0));
+      if (std::cos(yaw - pyaw) < 0) yaw += M_PI;
+      return std::atan2(std::sin(yaw), std::cos(yaw));
+    };
+    const auto st = fsm_.state(t);
+    const int stance = st.stance == control::Side::kLeft ? left_ : 1 - left_;
+    const int swing = 1 - stance;
+    if (st.stride != stride_) {  // a new stride: the swing foot lifts off from where it is
+      stride_ = st.stride;
+      liftoff_ = foot_pos(swing);
+      stance_yaw_ = foot_yaw(stance);
+      stride_start_ = st.stride_start;
+    }
+    // re-plan
+    if (t - last_plan_t_ >= o_.replan_period - 1e-9) {
+      last_plan_t_ = t;
+      control::PlannerInput in;
+      in.time = t;
+      in.time_in_stride = st.time_in_stride;
+      in.stance = st.stance;
+      in.stance_foot = foot_pos(stance);
+      in.stance_heading = stance_yaw_;
+      const Eigen::Matrix3d Rh = yaw_rotation(stance_yaw_);
+      in.z0.resize(6);
+      in.z0 << Rh.transpose() * (com - in.stance_foot), Rh.transpose() * comv;
+      in.command.vx = command_.forward_velocity;
+      in.command.vy = command_.lateral_velocity;
+      in.command.turning_rate = command_.turning_rate;
+      if (std::isfinite(command_.pelvis_height)) in.command.com_height = com_height_offset() + command_.pelvis_height;
+      const auto r = planner_->plan(in);
+      tick_.planner_seconds = r.total_seconds;
+      tick_.planner_failed = !r.ok();
+      planner_failures_ += !r.ok();
+      if (!r.ok()) {
+        last_failure_ = r.message;
+        last_failure_ += " at t = ";
+        last_failure_ += std::to_string(t);
+        if (!first_failure_set_) {
+          first_failure_ = last_failure_;
+          first_failure_set_ = true;
+        }
+      }
+    }
+    if (!planner_->has_plan()) {  // nothing to track yet: hold with the OSC on both feet
+      osc_->set_contacts({0, 1});
+      for (int i = 0; i < osc_->num_outputs(); ++i) osc_->set_active(i, false);
+      osc_->set_target(pelvis_idx_, level(stance_yaw_), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+      finish(q, v, u);
+      return;
+    }
+    const auto& plan = planner_->plan();
+    const auto sample = plan.sample(t);
+    // contacts: the stance foot, the old stance foot blended out at the start of a stride
+    const double s_in = st.time_in_stride;
+    if (s_in < o_.blend_time && stride_ > 0)
+      osc_->set_contacts({stance, swing}, {1.0, 1.0 - s_in / o_.blend_time});
+    else
+      osc_->set_contacts({stance});
+    // ROM output of the stance foot, in its heading frame; y₂ is not tracked (W = 0)
+    rom_out_[stance]->set_rotation(yaw_rotation(stance_yaw_));
+    osc_->set_active(rom_idx_[swing], false);
+    osc_->set_target(rom_idx_[stance], sample.y, sample.ydot, sample.yddot);
+    osc_->set_target(pelvis_idx_, level(stance_yaw_), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    // the swing foot along the spline to the planned footstep
+    osc_->set_active(swing_idx_[stance], false);
+    if (s_in >= o_.blend_time || stride_ == 0) {
+      const double T = plan.touchdown_time() - stride_start_;
+      const Eigen::Vector3d target = plan.next_footstep();
+      const control::SwingFootSpline spline(liftoff_, target, Eigen::Vector3d::UnitZ(), o_.swing_height,
+                                            std::max(T, 1e-3));
+      const double ts = t - stride_start_;
+      osc_->set_target(swing_idx_[swing], spline.position(ts), spline.velocity(ts), spline.acceleration(ts));
+    } else {
+      osc_->set_active(swing_idx_[swing], false);
+    }
+    // swing hip yaw straight; swing toe: keep the foot level (feedback on the foot's pitch)
+    for (int f = 0; f < 2; ++f) {
+      if (hip_yaw_idx_[f] >= 0) {
+        if (f == swing)
+          osc_->set_target(hip_yaw_idx_[f], Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
+        else
+          osc_->set_active(hip_yaw_idx_[f], false);
+      }
+      if (toe_idx_[f] >= 0) {
+        if (f == swing) {
+          const double pitch = foot_pitch(m, d, f);
+          Eigen::VectorXd qd(1);
+          qd[0] = q[toe_q_[f]] - pitch / toe_sign_[f];
+          osc_->set_target(toe_idx_[f], qd, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
+        } else {
+          osc_->set_active(toe_idx_[f], false);
+        }
+      }
+    }
+    finish(q, v, u);
+  }
+
+  control::ControllerTick last_tick() const override { return tick_; }
+  nlohmann::json statistics() const override {
+    return {{"planner_solves", planner_ ? planner_->solves() : 0},
+            {"planner_failures", planner_failures_},
+            {"qp_fallbacks", osc_ ? osc_->fallbacks() : 0},
+            {"rom", o_.rom},
+            {"first_planner_failure", first_failure_},
+            {"last_planner_failure", last_failure_},
+            {"stride_duration", o_.stride_duration}};
+  }
+
+ private:
+  void finish(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
+    const auto& k = osc_->compute(q, v, u_);
+    u = u_;
+    tick_.qp_seconds = k.qp_seconds;
+    tick_.qp_failed = k.fallback;
+  }
+  static Eigen::VectorXd level(double yaw) {
+    const Eigen::Quaterniond r(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    return Eigen::Vector4d(r.x(), r.y(), r.z(), r.w());
+  }
+  double com_height_offset() const { return com_offset_; }
+  /// The pitch of foot f's line (front − rear contact point) above the horizontal.
+  double foot_pitch(const multibody::Model& m, multibody::Data<double>& d, int f) const {
+    const auto& pts = robot_->spec().feet[f].points;
+    const Eigen::Vector3d a = multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.front().point));
+    const Eigen::Vector3d b = multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.back().point));
+    const Eigen::Vector3d dir = a - b;
+    return std::atan2(dir.z(), dir.head<2>().norm());
+  }
+
+  MpcOptions o_;
+  std::shared_ptr<const robot::Robot> robot_;
+  std::shared_ptr<rom::Rom> rom_;
+  std::unique_ptr<control::RomPlanner> planner_;
+  control::WalkingFsm fsm_{0.35};
+  std::unique_ptr<control::OperationalSpaceController> osc_;
+  std::unique_ptr<multibody::Data<double>> data_;
+  control::ComRelativePointOutput* rom_out_[2] = {nullptr, nullptr};
+  int rom_idx_[2] = {-1, -1}, swing_idx_[2] = {-1, -1}, hip_yaw_idx_[2] = {-1, -1}, toe_idx_[2] = {-1, -1};
+  int toe_q_[2] = {0, 0};
+  double toe_sign_[2] = {1.0, 1.0};
+  int pelvis_idx_ = -1;
+  int foot_frame_[2] = {-1, -1};
+  Eigen::Vector3d foot_point_[2];
+  int left_ = 0;
+  control::WalkingCommand command_;
+  double last_plan_t_ = -1e300, stride_start_ = 0, stance_yaw_ = 0, t0_ = 0, height_ = 0.95, com_offset_ = 0;
+  int stride_ = -1;
+  Eigen::Vector3d liftoff_ = Eigen::Vector3d::Zero();
+  long planner_failures_ = 0;
+  std::string first_failure_, last_failure_;
+  bool first_failure_set_ = false;
+  control::ControllerTick tick_;
+  Eigen::VectorXd u_;
+};
+
+void register_rom_mpc(plugin::Registrar& r) {
+  const MpcOptions d;
+  r.add<control::Controller>(
+      {.description = "walks with the ROM MPC planner (Eq. 16) and the operational-space QP controller (Eq. 17): "
+                      "time-based FSM, swing-foot splines, Table II gains",
+       .options = {{"period", OptionType::kNumber, d.period, "OSC control period, s"},
+                   {"replan_period", OptionType::kNumber, d.replan_period, "planner period, s"},
+                   {"stride_duration", OptionType::kNumber, d.stride_duration, "stride duration, s"},
+                   {"rom", OptionType::kString, d.rom, "\"lip\" or a ROM file (CoM-relative-to-stance-foot embedding)"},
+                   {"lip_embedding_order", OptionType::kInt, d.lip_embedding_order, "LIP bases: embedding order"},
+                   {"lip_dynamics_order", OptionType::kInt, d.lip_dynamics_order, "LIP bases: dynamics order"},
+                   {"planner", OptionType::kObject, d.planner, "RomPlannerOptions (docs/control.md)"},
+                   {"swing_height", OptionType::kNumber, d.swing_height, "swing-foot apex height, m"},
+                   {"blend_time", OptionType::kNumber, d.blend_time, "force blending at a stance change, s"},
+                   {"pelvis_height", OptionType::kNumber, d.pelvis_height, "default pelvis height, m"},
+                   {"qp_solver", OptionType::kString, d.qp_solver, "qp_solver plugin"},
+                   {"gains", OptionType::kObject, d.gains,
+                    "per output (rom, swing_foot, pelvis): {\"W\": [3], \"Kp\": [3], \"Kd\": [3]} (Table II defaults)"}},
+       .check_options =
+           [](const nlohmann::json& o, std::vector<Issue>& issues) {
+             const double p = o.at("period").get<double>();
+             if (!(p >= 1e-4 && p <= 0.01)) issues.push_back({"/period", "must be within [1e-4, 0.01] s"});
+             if (!(o.at("replan_period").get<double>() >= p)) issues.push_back({"/replan_period", "must be >= period"});
+             if (!(o.at("stride_duration").get<double>() > 0.1)) issues.push_back({"/stride_duration", "must be > 0.1 s"});
+           },
+       .create =
+           [](const plugin::Options& o) {
+             MpcOptions m;
+             m.period = o.get<double>("period");
+             m.replan_period = o.get<double>("replan_period");
+             m.stride_duration = o.get<double>("stride_duration");
+             m.rom = o.get<std::string>("rom");
+             m.lip_embedding_order = o.get<int>("lip_embedding_order");
+             m.lip_dynamics_order = o.get<int>("lip_dynamics_order");
+             m.planner = o.json().at("planner");
+             m.swing_height = o.get<double>("swing_height");
+             m.blend_time = o.get<double>("blend_time");
+             m.pelvis_height = o.get<double>("pelvis_height");
+             m.qp_solver = o.get<std::string>("qp_solver");
+             m.gains = o.json().at("gains");
+             return std::make_unique<RomMpc>(m);
+           }});
+}
+
+}  // namespace
+
+ROMOPT_PLUGIN("rom_mpc", "controller", "0.1.0", register_rom_mpc)

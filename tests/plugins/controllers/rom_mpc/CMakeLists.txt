@@ -1,0 +1,3 @@
+romopt_add_test(NAME test_controller_rom_mpc SOURCES rom_mpc_test.cpp LABELS control)
+add_dependencies(test_controller_rom_mpc romopt_plugin_rom_mpc romopt_plugin_cassie romopt_plugin_five_link
+  romopt_plugin_ipopt romopt_plugin_active_set_qp romopt_plugin_monomial romopt_plugin_lip_dynamics romopt_plugin_composite)

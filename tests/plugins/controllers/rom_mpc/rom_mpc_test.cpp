@@ -1,0 +1,52 @@
+// The `rom_mpc` controller plugin's contract (it does not walk Cassie yet: docs/control.md):
+// it starts on Cassie and plans, refuses a robot it cannot walk, clamps bad commands with a
+// message, and its first ticks give finite torques within the limits, with the planner solving.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "romopt/common/error.h"
+#include "romopt/control/controller.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/robot/robot.h"
+
+using namespace romopt;
+
+namespace {
+std::shared_ptr<control::Controller> mpc() {
+  return plugin::Registry::global().create<control::Controller>("rom_mpc", nlohmann::json::object());
+}
+}  // namespace
+
+TEST(RomMpc, RefusesARobotWithoutAFloatingBase) {
+  auto five = plugin::Registry::global().create<robot::Robot>("five_link", nlohmann::json::object());
+  auto c = mpc();
+  EXPECT_THROW(c->start({five, sim::Terrain::flat(), five->standing_pose(), Eigen::VectorXd::Zero(five->nv()), 0.0}),
+               InputError);
+}
+
+TEST(RomMpc, PlansAndGivesFiniteLimitedTorquesOnCassie) {
+  auto cassie = plugin::Registry::global().create<robot::Robot>("cassie", nlohmann::json::object());
+  auto c = mpc();
+  const Eigen::VectorXd q0 = cassie->standing_pose();
+  const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(cassie->nv());
+  c->start({cassie, sim::Terrain::flat(), q0, v0, 0.0});
+  control::WalkingCommand bad;
+  bad.forward_velocity = 5.0;
+  bad.turning_rate = std::nan("");
+  const auto check = c->set_command(bad);
+  EXPECT_EQ(check.messages.size(), 2u);
+  EXPECT_LE(check.applied.forward_velocity, 1.5);
+  EXPECT_EQ(check.applied.turning_rate, 0.0);
+  Eigen::VectorXd u(cassie->nu());
+  for (int k = 0; k < 20; ++k) {
+    c->compute(k * c->period(), q0, v0, u);
+    ASSERT_TRUE(u.allFinite());
+    EXPECT_LE((u.cwiseAbs() - cassie->spec().torque_limit).maxCoeff(), 1e-9);
+  }
+  const auto tick = c->last_tick();
+  EXPECT_FALSE(tick.qp_failed);
+  const auto stats = c->statistics();
+  EXPECT_GE(stats["planner_solves"].get<int>(), 2);
+  EXPECT_EQ(stats["planner_failures"].get<int>(), 0) << stats.dump();
+}
