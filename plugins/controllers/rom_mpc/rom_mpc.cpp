@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "romopt/common/error.h"
@@ -42,6 +44,13 @@ struct MpcOptions {
   double swing_height = 0.1;
   double blend_time = 0.03;
   double pelvis_height = 0.95;  ///< default commanded CoM-height reference: the standing pelvis height
+  /// Start phase: in double support the CoM is moved toward the first stance foot, reaching
+  /// `start_velocity` at `start_shift` (m) from the feet's centre after `start_duration`, so the
+  /// first stride begins near the lateral LIP orbit of a periodic gait instead of at rest.
+  double start_duration = 0.4, start_shift = 0.02, start_velocity = 0.12;
+  /// Track the commanded CoM height instead of the plan's z (for ROMs whose z is not actuated,
+  /// like the LIP's ÿ_z = 0).
+  bool regulate_height = true;
   std::string qp_solver = "active_set_qp";
   nlohmann::json gains = nlohmann::json::object();
 };
@@ -71,7 +80,8 @@ class RomMpc final : public control::Controller {
     auto popt = control::RomPlannerOptions::from_json(o_.planner, "rom_mpc/planner");
     popt.stride_duration = o_.stride_duration;
     planner_ = std::make_unique<control::RomPlanner>(*rom_, popt);
-    fsm_ = control::WalkingFsm(o_.stride_duration, control::Side::kLeft, s.t0);
+    fsm_ = control::WalkingFsm(o_.stride_duration, control::Side::kLeft, s.t0 + o_.start_duration);
+    walk_t0_ = s.t0 + o_.start_duration;
 
     // the OSC and its outputs (Table II)
     auto qp = plugin::Registry::global().create<optim::QpSolver>(o_.qp_solver, nlohmann::json::object(),
@@ -107,6 +117,7 @@ class RomMpc final : public control::Controller {
       swing_idx_[f] = osc_->add_output(control::point_output(fr, mid, foot.name + " swing"),
                                        g("swing_foot", {4, 4, 4}, {150, 150, 200}, {1, 1, 1}));
     }
+    com_idx_ = osc_->add_output(control::com_output(), control::OscGains::uniform(3, 10.0, 100.0, 20.0));
     pelvis_idx_ = osc_->add_output(control::orientation_output(m.frameId(spec.base_link), "pelvis"),
                                    g("pelvis", {2, 4, 0.02}, {200, 200, 0}, {10, 10, 10}));
     // swing hip yaw and toe: the joints whose names contain "hip_yaw" / "toe" and the side's name
@@ -123,6 +134,18 @@ class RomMpc final : public control::Controller {
       }
     }
     data_ = std::make_unique<multibody::Data<double>>(m);
+    multibody::forwardKinematics<double>(m, *data_, s.q0);
+    com0_ = multibody::centerOfMass(m, *data_);
+    pelvis0_ = s.q0[2] - s.terrain.height(s.q0[0], s.q0[1]);
+    {
+      const Eigen::Vector3d l = multibody::pointPosition(m, *data_, foot_frame_[left_], foot_point_[left_]);
+      const Eigen::Vector3d r = multibody::pointPosition(m, *data_, foot_frame_[1 - left_], foot_point_[1 - left_]);
+      feet_centre_ = 0.5 * (l + r);
+      com0_height_ = com0_.z() - feet_centre_.z();
+      toward_left_ = (l - r);
+      toward_left_.z() = 0;
+      toward_left_.normalize();
+    }
     // how the foot's pitch responds to its toe joint (its sign), at the initial pose
     for (int f = 0; f < 2; ++f) {
       if (toe_idx_[f] < 0) continue;
@@ -176,6 +199,27 @@ class RomMpc final : public control::Controller {
       if (std::cos(yaw - pyaw) < 0) yaw += M_PI;
       return std::atan2(std::sin(yaw), std::cos(yaw));
     };
+    if (t < walk_t0_ - 1e-9) {  // start phase: double support, the CoM shifted toward the first stance foot
+      const double T = o_.start_duration, s01 = (t - t0_) / T;
+      // cubic Hermite from (0, 0) to (shift, velocity) along the lateral direction
+      const double h00 = 0, h10 = 0, h01 = -2 * s01 * s01 * s01 + 3 * s01 * s01, h11 = s01 * s01 * s01 - s01 * s01;
+      (void)h00;
+      (void)h10;
+      const double y = h01 * o_.start_shift + h11 * T * o_.start_velocity;
+      const double dh01 = (-6 * s01 * s01 + 6 * s01) / T, dh11 = (3 * s01 * s01 - 2 * s01) / T;
+      const double yd = dh01 * o_.start_shift + dh11 * T * o_.start_velocity;
+      const double ddh01 = (-12 * s01 + 6) / (T * T), ddh11 = (6 * s01 - 2) / (T * T);
+      const double ydd = ddh01 * o_.start_shift + ddh11 * T * o_.start_velocity;
+      Eigen::Vector3d target = com0_;
+      target.head<2>() = feet_centre_.head<2>() + y * toward_left_.head<2>();
+      osc_->set_contacts({0, 1});
+      for (int i = 0; i < osc_->num_outputs(); ++i) osc_->set_active(i, false);
+      osc_->set_target(com_idx_, target, yd * toward_left_, ydd * toward_left_);
+      osc_->set_target(pelvis_idx_, level(foot_yaw(left_)), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+      finish(q, v, u);
+      return;
+    }
+    osc_->set_active(com_idx_, false);
     const auto st = fsm_.state(t);
     const int stance = st.stance == control::Side::kLeft ? left_ : 1 - left_;
     const int swing = 1 - stance;
@@ -200,8 +244,17 @@ class RomMpc final : public control::Controller {
       in.command.vx = command_.forward_velocity;
       in.command.vy = command_.lateral_velocity;
       in.command.turning_rate = command_.turning_rate;
-      if (std::isfinite(command_.pelvis_height)) in.command.com_height = com_height_offset() + command_.pelvis_height;
+      // CoM height above the stance foot: the initial one, moved with a commanded pelvis height
+      in.command.com_height = com0_height_;
+      if (std::isfinite(command_.pelvis_height)) in.command.com_height += command_.pelvis_height - pelvis0_;
       const auto r = planner_->plan(in);
+      if (std::getenv("ROMOPT_MPC_DEBUG") && r.ok() && std::fmod(t + 1e-9, 0.05) < 1e-3) {
+        const auto fs = planner_->plan().footsteps();
+        std::fprintf(stderr, "t %.3f stride %d stance %s foot (%.3f %.3f) z0 %.3f %.3f %.3f | %.3f %.3f %.3f -> step1 (%.3f %.3f) step2 (%.3f %.3f)\n",
+                     t, st.stride, control::to_string(st.stance), in.stance_foot.x(), in.stance_foot.y(), in.z0[0], in.z0[1],
+                     in.z0[2], in.z0[3], in.z0[4], in.z0[5], fs[0].x(), fs[0].y(), fs.size() > 1 ? fs[1].x() : 0.0,
+                     fs.size() > 1 ? fs[1].y() : 0.0);
+      }
       tick_.planner_seconds = r.total_seconds;
       tick_.planner_failed = !r.ok();
       planner_failures_ += !r.ok();
@@ -223,10 +276,24 @@ class RomMpc final : public control::Controller {
       return;
     }
     const auto& plan = planner_->plan();
-    const auto sample = plan.sample(t);
+    auto sample = plan.sample(t);
+    if (o_.regulate_height) {
+      // the LIP's ÿ_z = 0 leaves the planned height where the measured state puts it (the plan
+      // starts at the measurement), so errors would accumulate: hold the commanded CoM height
+      double h = com0_height_;
+      if (std::isfinite(command_.pelvis_height)) h += command_.pelvis_height - pelvis0_;
+      sample.y.z() = h;
+      sample.ydot.z() = 0.0;
+      sample.yddot.z() = 0.0;
+    }
+    if (std::getenv("ROMOPT_MPC_DEBUG") && std::fmod(t + 1e-9, 0.25) < 1e-3)
+      std::fprintf(stderr, "t %.3f y_d (%.3f %.3f %.3f) y (%.3f %.3f %.3f) com_h %.3f\n", t, sample.y.x(), sample.y.y(),
+                   sample.y.z(), osc_->last_value(rom_idx_[stance]).y.size() ? osc_->last_value(rom_idx_[stance]).y[0] : 0.0,
+                   osc_->last_value(rom_idx_[stance]).y.size() ? osc_->last_value(rom_idx_[stance]).y[1] : 0.0,
+                   osc_->last_value(rom_idx_[stance]).y.size() ? osc_->last_value(rom_idx_[stance]).y[2] : 0.0, com0_height_);
     // contacts: the stance foot, the old stance foot blended out at the start of a stride
     const double s_in = st.time_in_stride;
-    if (s_in < o_.blend_time && stride_ > 0)
+    if (s_in < o_.blend_time)
       osc_->set_contacts({stance, swing}, {1.0, 1.0 - s_in / o_.blend_time});
     else
       osc_->set_contacts({stance});
@@ -237,7 +304,7 @@ class RomMpc final : public control::Controller {
     osc_->set_target(pelvis_idx_, level(stance_yaw_), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
     // the swing foot along the spline to the planned footstep
     osc_->set_active(swing_idx_[stance], false);
-    if (s_in >= o_.blend_time || stride_ == 0) {
+    if (s_in >= o_.blend_time) {
       const double T = plan.touchdown_time() - stride_start_;
       const Eigen::Vector3d target = plan.next_footstep();
       const control::SwingFootSpline spline(liftoff_, target, Eigen::Vector3d::UnitZ(), o_.swing_height,
@@ -291,7 +358,6 @@ class RomMpc final : public control::Controller {
     const Eigen::Quaterniond r(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
     return Eigen::Vector4d(r.x(), r.y(), r.z(), r.w());
   }
-  double com_height_offset() const { return com_offset_; }
   /// The pitch of foot f's line (front − rear contact point) above the horizontal.
   double foot_pitch(const multibody::Model& m, multibody::Data<double>& d, int f) const {
     const auto& pts = robot_->spec().feet[f].points;
@@ -312,12 +378,15 @@ class RomMpc final : public control::Controller {
   int rom_idx_[2] = {-1, -1}, swing_idx_[2] = {-1, -1}, hip_yaw_idx_[2] = {-1, -1}, toe_idx_[2] = {-1, -1};
   int toe_q_[2] = {0, 0};
   double toe_sign_[2] = {1.0, 1.0};
-  int pelvis_idx_ = -1;
+  int pelvis_idx_ = -1, com_idx_ = -1;
+  double walk_t0_ = 0, pelvis0_ = 0, com0_height_ = 0.85;
+  Eigen::Vector3d com0_ = Eigen::Vector3d::Zero(), feet_centre_ = Eigen::Vector3d::Zero(),
+                  toward_left_ = Eigen::Vector3d::UnitY();
   int foot_frame_[2] = {-1, -1};
   Eigen::Vector3d foot_point_[2];
   int left_ = 0;
   control::WalkingCommand command_;
-  double last_plan_t_ = -1e300, stride_start_ = 0, stance_yaw_ = 0, t0_ = 0, height_ = 0.95, com_offset_ = 0;
+  double last_plan_t_ = -1e300, stride_start_ = 0, stance_yaw_ = 0, t0_ = 0, height_ = 0.95;
   int stride_ = -1;
   Eigen::Vector3d liftoff_ = Eigen::Vector3d::Zero();
   long planner_failures_ = 0;
@@ -342,6 +411,14 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"swing_height", OptionType::kNumber, d.swing_height, "swing-foot apex height, m"},
                    {"blend_time", OptionType::kNumber, d.blend_time, "force blending at a stance change, s"},
                    {"pelvis_height", OptionType::kNumber, d.pelvis_height, "default pelvis height, m"},
+                   {"start_duration", OptionType::kNumber, d.start_duration,
+                    "start phase in double support before the first stride, s"},
+                   {"start_shift", OptionType::kNumber, d.start_shift,
+                    "CoM shift toward the first stance foot at the end of the start phase, m"},
+                   {"start_velocity", OptionType::kNumber, d.start_velocity,
+                    "CoM velocity toward the first stance foot at the end of the start phase, m/s"},
+                   {"regulate_height", OptionType::kBool, d.regulate_height,
+                    "track the commanded CoM height instead of the plan's (LIP: its z is not actuated)"},
                    {"qp_solver", OptionType::kString, d.qp_solver, "qp_solver plugin"},
                    {"gains", OptionType::kObject, d.gains,
                     "per output (rom, swing_foot, pelvis): {\"W\": [3], \"Kp\": [3], \"Kd\": [3]} (Table II defaults)"}},
@@ -366,6 +443,10 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.blend_time = o.get<double>("blend_time");
              m.pelvis_height = o.get<double>("pelvis_height");
              m.qp_solver = o.get<std::string>("qp_solver");
+             m.start_duration = o.get<double>("start_duration");
+             m.regulate_height = o.get<bool>("regulate_height");
+             m.start_shift = o.get<double>("start_shift");
+             m.start_velocity = o.get<double>("start_velocity");
              m.gains = o.json().at("gains");
              return std::make_unique<RomMpc>(m);
            }});
