@@ -11,8 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 
 #include "romopt/common/error.h"
@@ -113,9 +111,9 @@ class RomMpc final : public control::Controller {
       foot_point_[f] = mid;
       auto r = control::com_relative_point_output(fr, mid, "rom (" + foot.name + " stance)");
       rom_out_[f] = r.get();
-      rom_idx_[f] = osc_->add_output(std::move(r), g("rom", {0.1, 0.0, 10.0}, {10, 0, 50}, {0.2, 0, 1}));
+      rom_idx_[f] = osc_->add_output(std::move(r), g("rom", {1.0, 0.0, 10.0}, {20, 0, 50}, {5, 0, 10}));
       swing_idx_[f] = osc_->add_output(control::point_output(fr, mid, foot.name + " swing"),
-                                       g("swing_foot", {4, 4, 4}, {150, 150, 200}, {1, 1, 1}));
+                                       g("swing_foot", {4, 4, 4}, {150, 150, 200}, {20, 20, 20}));
     }
     com_idx_ = osc_->add_output(control::com_output(), control::OscGains::uniform(3, 10.0, 100.0, 20.0));
     pelvis_idx_ = osc_->add_output(control::orientation_output(m.frameId(spec.base_link), "pelvis"),
@@ -200,7 +198,7 @@ class RomMpc final : public control::Controller {
       return std::atan2(std::sin(yaw), std::cos(yaw));
     };
     if (t < walk_t0_ - 1e-9) {  // start phase: double support, the CoM shifted toward the first stance foot
-      const double T = o_.start_duration, s01 = (t - t0_) / T;
+      const double T = o_.start_duration, s01 = std::clamp((t - t0_) / T, 0.0, 1.0);
       // cubic Hermite from (0, 0) to (shift, velocity) along the lateral direction
       const double h00 = 0, h10 = 0, h01 = -2 * s01 * s01 * s01 + 3 * s01 * s01, h11 = s01 * s01 * s01 - s01 * s01;
       (void)h00;
@@ -248,13 +246,6 @@ class RomMpc final : public control::Controller {
       in.command.com_height = com0_height_;
       if (std::isfinite(command_.pelvis_height)) in.command.com_height += command_.pelvis_height - pelvis0_;
       const auto r = planner_->plan(in);
-      if (std::getenv("ROMOPT_MPC_DEBUG") && r.ok() && std::fmod(t + 1e-9, 0.05) < 1e-3) {
-        const auto fs = planner_->plan().footsteps();
-        std::fprintf(stderr, "t %.3f stride %d stance %s foot (%.3f %.3f) z0 %.3f %.3f %.3f | %.3f %.3f %.3f -> step1 (%.3f %.3f) step2 (%.3f %.3f)\n",
-                     t, st.stride, control::to_string(st.stance), in.stance_foot.x(), in.stance_foot.y(), in.z0[0], in.z0[1],
-                     in.z0[2], in.z0[3], in.z0[4], in.z0[5], fs[0].x(), fs[0].y(), fs.size() > 1 ? fs[1].x() : 0.0,
-                     fs.size() > 1 ? fs[1].y() : 0.0);
-      }
       tick_.planner_seconds = r.total_seconds;
       tick_.planner_failed = !r.ok();
       planner_failures_ += !r.ok();
@@ -286,11 +277,6 @@ class RomMpc final : public control::Controller {
       sample.ydot.z() = 0.0;
       sample.yddot.z() = 0.0;
     }
-    if (std::getenv("ROMOPT_MPC_DEBUG") && std::fmod(t + 1e-9, 0.25) < 1e-3)
-      std::fprintf(stderr, "t %.3f y_d (%.3f %.3f %.3f) y (%.3f %.3f %.3f) com_h %.3f\n", t, sample.y.x(), sample.y.y(),
-                   sample.y.z(), osc_->last_value(rom_idx_[stance]).y.size() ? osc_->last_value(rom_idx_[stance]).y[0] : 0.0,
-                   osc_->last_value(rom_idx_[stance]).y.size() ? osc_->last_value(rom_idx_[stance]).y[1] : 0.0,
-                   osc_->last_value(rom_idx_[stance]).y.size() ? osc_->last_value(rom_idx_[stance]).y[2] : 0.0, com0_height_);
     // contacts: the stance foot, the old stance foot blended out at the start of a stride
     const double s_in = st.time_in_stride;
     if (s_in < o_.blend_time)
@@ -301,7 +287,15 @@ class RomMpc final : public control::Controller {
     rom_out_[stance]->set_rotation(yaw_rotation(stance_yaw_));
     osc_->set_active(rom_idx_[swing], false);
     osc_->set_target(rom_idx_[stance], sample.y, sample.ydot, sample.yddot);
-    osc_->set_target(pelvis_idx_, level(stance_yaw_), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    // pelvis heading: from the stance foot's heading to the next footstep's over the stride (a
+    // turning plan turns the footsteps; the pelvis and the swing hip yaw follow them)
+    const double T_stride = std::max(plan.touchdown_time() - stride_start_, 1e-3);
+    const auto headings = plan.footstep_headings();
+    const double next_heading = headings.empty() ? stance_yaw_ : headings.front();
+    const double dpsi = std::atan2(std::sin(next_heading - stance_yaw_), std::cos(next_heading - stance_yaw_));
+    const double frac = std::clamp((t - stride_start_) / T_stride, 0.0, 1.0);
+    const double yaw_d = stance_yaw_ + frac * dpsi;
+    osc_->set_target(pelvis_idx_, level(yaw_d), Eigen::Vector3d(0, 0, dpsi / T_stride), Eigen::Vector3d::Zero());
     // the swing foot along the spline to the planned footstep
     osc_->set_active(swing_idx_[stance], false);
     if (s_in >= o_.blend_time) {
@@ -318,7 +312,14 @@ class RomMpc final : public control::Controller {
     for (int f = 0; f < 2; ++f) {
       if (hip_yaw_idx_[f] >= 0) {
         if (f == swing)
-          osc_->set_target(hip_yaw_idx_[f], Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
+        {
+          // the swing foot's heading: the next footstep's, relative to the pelvis (hip yaw axis ≈ pelvis z)
+          const Eigen::Matrix3d Rp = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
+          const double pyaw = std::atan2(Rp(1, 0), Rp(0, 0));
+          Eigen::VectorXd hy(1);
+          hy[0] = std::atan2(std::sin(next_heading - pyaw), std::cos(next_heading - pyaw));
+          osc_->set_target(hip_yaw_idx_[f], hy, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
+        }
         else
           osc_->set_active(hip_yaw_idx_[f], false);
       }
@@ -421,13 +422,16 @@ void register_rom_mpc(plugin::Registrar& r) {
                     "track the commanded CoM height instead of the plan's (LIP: its z is not actuated)"},
                    {"qp_solver", OptionType::kString, d.qp_solver, "qp_solver plugin"},
                    {"gains", OptionType::kObject, d.gains,
-                    "per output (rom, swing_foot, pelvis): {\"W\": [3], \"Kp\": [3], \"Kd\": [3]} (Table II defaults)"}},
+                    "per output (rom, swing_foot, pelvis): {\"W\": [3], \"Kp\": [3], \"Kd\": [3]} (defaults: Table II's, "
+                    "except rom W 1/0/10, Kp 20/0/50, Kd 5/0/10 and swing_foot Kd 20: docs/control.md)"}},
        .check_options =
            [](const nlohmann::json& o, std::vector<Issue>& issues) {
              const double p = o.at("period").get<double>();
              if (!(p >= 1e-4 && p <= 0.01)) issues.push_back({"/period", "must be within [1e-4, 0.01] s"});
              if (!(o.at("replan_period").get<double>() >= p)) issues.push_back({"/replan_period", "must be >= period"});
              if (!(o.at("stride_duration").get<double>() > 0.1)) issues.push_back({"/stride_duration", "must be > 0.1 s"});
+             if (!(o.at("start_duration").get<double>() >= 0)) issues.push_back({"/start_duration", "must be >= 0 s"});
+             if (!(o.at("blend_time").get<double>() >= 0)) issues.push_back({"/blend_time", "must be >= 0 s"});
            },
        .create =
            [](const plugin::Options& o) {

@@ -27,7 +27,8 @@ TEST(RomMpc, RefusesARobotWithoutAFloatingBase) {
 
 TEST(RomMpc, PlansAndGivesFiniteLimitedTorquesOnCassie) {
   auto cassie = plugin::Registry::global().create<robot::Robot>("cassie", nlohmann::json::object());
-  auto c = mpc();
+  // no start phase: the first tick walks (plans) at once
+  auto c = plugin::Registry::global().create<control::Controller>("rom_mpc", {{"start_duration", 0.0}});
   const Eigen::VectorXd q0 = cassie->standing_pose();
   const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(cassie->nv());
   c->start({cassie, sim::Terrain::flat(), q0, v0, 0.0});
