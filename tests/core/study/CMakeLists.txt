@@ -2,3 +2,5 @@ romopt_add_test(NAME test_trajopt_study SOURCES trajopt_study_test.cpp LABELS tr
 add_dependencies(test_trajopt_study romopt)
 romopt_add_test(NAME test_model_optimization_study SOURCES model_optimization_study_test.cpp LABELS modelopt)
 add_dependencies(test_model_optimization_study romopt)
+romopt_add_test(NAME test_cassie_examples SOURCES cassie_examples_test.cpp LABELS modelopt)
+add_dependencies(test_cassie_examples romopt)
