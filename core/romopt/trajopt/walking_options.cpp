@@ -73,12 +73,12 @@ void WalkingOptions::apply_json(const nlohmann::json& j, const robot::Robot& rob
       if (f < 0) throw InputError(at, "robot '" + robot.spec().name + "' has no foot '" + v.get<std::string>() + "'");
       stance_foot = f;
     } else if (k == "swing_spline") {
-      if (v.is_null() || (v.is_boolean() && !v.get<bool>())) {
-        swing_spline.enabled = false;
+      if (v.is_null() || v.is_boolean()) {  // false / null: off; true: on with the defaults
+        swing_spline.enabled = v.is_boolean() && v.get<bool>();
         continue;
       }
       if (!v.is_object())
-        throw InputError(at, "must be an object {\"height\": m, \"tolerance\": m} (or false / null: off)");
+        throw InputError(at, "must be an object {\"height\": m, \"tolerance\": m}, true (defaults) or false / null (off)");
       swing_spline.enabled = true;
       for (auto w = v.begin(); w != v.end(); ++w) {
         const std::string wat = at + "/" + w.key();

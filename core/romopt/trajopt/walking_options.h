@@ -49,8 +49,8 @@ struct WalkingOptions {
   static WalkingOptions defaults_for(const robot::Robot& robot);
   /// Overrides from JSON (keys: knots, weights{u,v,vdot,lambda,input_rate,hip_roll_yaw},
   /// friction, swing_clearance, cop_margin, periodic_q_tolerance, periodic_v_tolerance,
-  /// stance_foot (a foot name), swing_spline ({"height": m, "tolerance": m}, or false/null:
-  /// off)). InputError naming `where`.
+  /// stance_foot (a foot name), swing_spline ({"height": m, "tolerance": m}; true: the defaults;
+  /// false/null: off)). InputError naming `where`.
   void apply_json(const nlohmann::json& j, const robot::Robot& robot, const std::string& where);
   nlohmann::json to_json() const;
 };

@@ -212,6 +212,9 @@ TEST(WalkingOptionsTest, SwingSplineOptionIsCheckedAndOffByDefault) {
   EXPECT_EQ(o.swing_spline.tolerance, 0.0);
   o.apply_json(nlohmann::json::parse(R"({"swing_spline": false})"), *robot, "t");
   EXPECT_FALSE(o.swing_spline.enabled);
+  o.apply_json(nlohmann::json::parse(R"({"swing_spline": true})"), *robot, "t");
+  EXPECT_TRUE(o.swing_spline.enabled);
+  EXPECT_THROW(o.apply_json(nlohmann::json::parse(R"({"swing_spline": 0.05})"), *robot, "t"), romopt::InputError);
   try {
     o.apply_json(nlohmann::json::parse(R"({"swing_spline": {"hieght": 0.1}})"), *robot, "exp.json:/settings/trajopt");
     FAIL() << "no error";
