@@ -3,7 +3,9 @@
 //  * flat, 0.5 m/s: mean speed over the last 4 s within 0.1 m/s of the command, pelvis never
 //    below 0.6 m, a periodic gait found (Table III criteria), no planner or QP failure;
 //  * turning at 0.3 rad/s: the measured turning rate within 0.05 rad/s of the command;
-//  * up a 0.1 rad slope: no fall, moving forward at > 0.3 m/s.
+//  * up a 0.1 rad slope: no fall, moving forward at > 0.3 m/s;
+//  * with an optimized ROM: the ROM of Table I Example 5's quick model optimization (only g
+//    trained, so the embedding stays the CoM relative to the stance foot), walking on flat ground.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,10 +19,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json run(const std::string& experiment) {
+nlohmann::json run(const std::string& experiment, const std::string& file = "") {
   const fs::path out = romopt::test::temp_dir("romopt_rom_mpc_walk_") / experiment;
   fs::remove_all(out);
-  const std::string exp = std::string(ROMOPT_SOURCE_DIR) + "/experiments/" + experiment + ".json";
+  const std::string exp =
+      file.empty() ? std::string(ROMOPT_SOURCE_DIR) + "/experiments/" + experiment + ".json" : file;
   const auto r = romopt::test::romopt("run " + exp + " --out " + out.string() + " --quiet");
   EXPECT_EQ(r.code, 0) << r.out;
   return nlohmann::json::parse(std::ifstream(out / "result.json"));
@@ -57,4 +60,25 @@ TEST(RomMpcWalking, CassieWalksUpATenthOfARadianSlope) {
   const auto& f = r["footsteps"];
   ASSERT_GE(f.size(), 10u);
   EXPECT_GT(f.back()["position"][2].get<double>(), f.front()["position"][2].get<double>() + 0.1);
+}
+
+TEST(RomMpcWalking, CassieWalksWithAnOptimizedRom) {
+  // the ROM: one step of Example 5's model optimization (quick variant: 2 samples, 6 knots)
+  const fs::path dir = romopt::test::temp_dir("romopt_rom_mpc_walk_");
+  const fs::path mo = dir / "example5_quick";
+  fs::remove_all(mo);
+  const auto r0 = romopt::test::romopt("run " + std::string(ROMOPT_SOURCE_DIR) +
+                                       "/experiments/model_optimization_cassie_example5_quick.json --out " +
+                                       mo.string() + " --quiet");
+  ASSERT_EQ(r0.code, 0) << r0.out;
+  ASSERT_TRUE(fs::exists(mo / "rom.json"));
+  auto e = nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/simulate_cassie_walk.json"));
+  e["controller"]["options"]["rom"] = (mo / "rom.json").string();
+  const fs::path exp = dir / "walk_optimized.json";
+  std::ofstream(exp) << e.dump(2);
+  const auto r = run("walk_optimized", exp.string());
+  EXPECT_FALSE(r["fell"].get<bool>());
+  EXPECT_GT(r["min_pelvis_height"].get<double>(), 0.6);
+  EXPECT_NEAR(r["speed"]["forward_velocity"].get<double>(), 0.5, 0.1);
+  EXPECT_EQ(r["planner_failures"].get<long>(), 0);
 }
