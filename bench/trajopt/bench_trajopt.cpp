@@ -17,10 +17,11 @@ using namespace romopt::trajopt;
 
 namespace {
 
-void report(const char* label, const WalkingSolution& s, double ref_cost) {
-  std::printf("%-34s %-10s iters %4d  wall %8.3f s  cost %10.5f  ratio %6.3f  viol %.1e (%s)  drift q %.1e v %.1e\n",
-              label, optim::to_string(s.result.status), s.result.iterations, s.solve_seconds, s.cost,
-              ref_cost > 0 ? s.cost / ref_cost : 1.0, s.violation.max, s.violation.where.c_str(), s.drift.q, s.drift.v);
+void report(const char* label, const WalkingProblem& p, const WalkingSolution& s, double ref_cost) {
+  std::printf("%-34s %-10s iters %4d  wall %8.3f s  hessian %4d x = %7.3f s  cost %.9g  ratio %6.3f  viol %.1e (%s)  drift q %.1e v %.1e\n",
+              label, optim::to_string(s.result.status), s.result.iterations, s.solve_seconds, p.hessian_calls(),
+              p.hessian_seconds(), s.cost, ref_cost > 0 ? s.cost / ref_cost : 1.0, s.violation.max,
+              s.violation.where.c_str(), s.drift.q, s.drift.v);
   std::fflush(stdout);
 }
 
@@ -45,39 +46,48 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   const WalkingOptions opt = WalkingOptions::defaults_for(*robot);
   auto lip = std::make_shared<const rom::Rom>(lip_rom(*robot, {2, 2, rom::Trainable::kBoth}));
 
-  WalkingProblem r1(robot, task, opt);
+  const auto tc0 = std::chrono::steady_clock::now();
+  WalkingProblem pt(robot, task, opt);  // evaluation timings (its own counters)
+  const double construct_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tc0).count();
   {
-    const Eigen::VectorXd x0 = nominal_gait(r1);
-    Eigen::VectorXd g(r1.num_constraints()), jv(r1.jacobian_structure().nnz());
+    const Eigen::VectorXd x0 = nominal_gait(pt);
+    Eigen::VectorXd g(pt.num_constraints()), jv(pt.jacobian_structure().nnz());
     Eigen::VectorXd x = x0;
     const int reps = 50;
     auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < reps; ++i) {
       x(0) = x0(0) + 1e-9 * i;  // defeat the cache
-      r1.constraints(x, g);
+      pt.constraints(x, g);
     }
     auto t1 = std::chrono::steady_clock::now();
     for (int i = 0; i < reps; ++i) {
       x(0) = x0(0) + 1e-9 * i;
-      r1.jacobian(x, jv);
+      pt.jacobian(x, jv);
     }
     auto t2 = std::chrono::steady_clock::now();
-    std::printf("%s: n %d, m %d, jacobian nnz %d; constraints %.3f ms, constraints+jacobian %.3f ms\n", robot_name.c_str(),
-                r1.num_variables(), r1.num_constraints(), static_cast<int>(jv.size()),
-                std::chrono::duration<double, std::milli>(t1 - t0).count() / reps,
-                std::chrono::duration<double, std::milli>(t2 - t1).count() / reps);
+    Eigen::VectorXd lam = Eigen::VectorXd::Constant(pt.num_constraints(), 0.5), hv(pt.hessian_structure().nnz());
+    const int hreps = 5;
+    for (int i = 0; i < hreps; ++i) pt.hessian(x, 1.0, lam, hv);
+    auto t3 = std::chrono::steady_clock::now();
+    std::printf("%s: n %d, m %d, jacobian nnz %d, hessian nnz %d; construction %.1f ms; constraints %.3f ms, "
+                "constraints+jacobian %.3f ms, hessian %.2f ms\n",
+                robot_name.c_str(), pt.num_variables(), pt.num_constraints(), static_cast<int>(jv.size()),
+                static_cast<int>(hv.size()), construct_ms, std::chrono::duration<double, std::milli>(t1 - t0).count() / reps,
+                std::chrono::duration<double, std::milli>(t2 - t1).count() / reps,
+                std::chrono::duration<double, std::milli>(t3 - t2).count() / hreps);
   }
+  WalkingProblem r1(robot, task, opt);
   const WalkingSolution s1 = solve_walking(r1, *solver, optim::NlpStart(nominal_gait(r1)));
-  report((robot_name + " R1 cold").c_str(), s1, s1.cost);
+  report((robot_name + " R1 cold").c_str(), r1, s1, s1.cost);
   WalkingProblem r2(robot, task, opt, lip);
   const WalkingSolution s2 = solve_walking(r2, *solver, optim::NlpStart(nominal_gait(r2)));
-  report((robot_name + " R2 cold").c_str(), s2, s1.cost);
+  report((robot_name + " R2 cold").c_str(), r2, s2, s1.cost);
   WalkingProblem r2w(robot, near, opt, lip);
   const WalkingSolution s3 = solve_walking(r2w, *solver, optim::NlpStart::from(s2.result));
-  report((robot_name + " R2 warm (nearby task)").c_str(), s3, s1.cost);
+  report((robot_name + " R2 warm (nearby task)").c_str(), r2w, s3, s1.cost);
   WalkingProblem r1w(robot, near, opt);
   const WalkingSolution s4 = solve_walking(r1w, *solver, optim::NlpStart::from(s1.result));
-  report((robot_name + " R1 warm (nearby task)").c_str(), s4, s4.cost);
+  report((robot_name + " R1 warm (nearby task)").c_str(), r1w, s4, s4.cost);
 }
 
 }  // namespace

@@ -37,6 +37,15 @@ struct WalkingProblem::Block {
   Eigen::MatrixXd A;  ///< kLinear
   Eigen::VectorXd b;  ///< kLinear
   Eigen::VectorXd lb, ub;
+  // Hessian (walking_hessian.cpp): the local columns whose Jacobian column is perturbed (a vertex
+  // cover of the block's second-derivative graph) and the block's lower-triangle entries.
+  struct HessianEntry {
+    int i, j;  ///< local columns (global column of i ≥ that of j)
+    int nnz;   ///< index into the problem's Hessian values
+  };
+  std::vector<int> hess_cover;
+  std::vector<char> in_cover;  ///< per local column
+  std::vector<HessianEntry> hess;
 };
 
 struct WalkingProblem::Workspace {
@@ -51,6 +60,8 @@ struct WalkingProblem::Workspace {
   rom::RomEmbeddingMotion em;
   Eigen::MatrixXd T, T2, Jloc, Dq, Dv, Dq2, Dv2, dV_dq, dV_dqd;
   Eigen::VectorXd xin, vals, qhat, qdot, qdot2, tmp;
+  Eigen::VectorXd xh, vh, hcol;  // Hessian: perturbed x, values, one column of ∂(Jᵀλ)/∂x
+  Eigen::MatrixXd Jp, Jm, Hcols;
   // caches of the last evaluation
   Eigen::VectorXd x_g, x_j, g, jac;
   bool g_valid = false, j_valid = false, ok = false;

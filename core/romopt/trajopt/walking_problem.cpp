@@ -69,6 +69,7 @@ WalkingProblem::WalkingProblem(std::shared_ptr<const robot::Robot> robot, const 
   build_blocks();
   ws_ = std::make_unique<Workspace>(robot_->model(), stance_set_, impact_set_, landing_set_);
   build_pattern();
+  build_hessian_pattern();
 }
 
 WalkingProblem::~WalkingProblem() = default;

@@ -17,8 +17,9 @@
 //   task:      half-gait periodicity x₀ = mirror(T⁻¹ x⁺) (T: the stride's rigid motion), pelvis
 //              height at knot 0, swing-foot clearance at the middle knot
 // Model quantities are evaluated at the normalized quaternion (configuration_map.h), with exact
-// analytical Jacobians (multibody/derivatives.h); the Hessian is left to the solver's
-// limited-memory approximation.
+// analytical Jacobians (multibody/derivatives.h). The Hessian of the Lagrangian
+// (walking_hessian.cpp): the cost's and the unit-quaternion rows' exactly, every other nonlinear
+// block's by central differences of its exact local Jacobian (docs/trajopt.md).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
@@ -84,7 +85,15 @@ class WalkingProblem final : public optim::NlpProblem {
   bool constraints(const optim::ConstVectorRef& x, optim::VectorRef g) const override;
   optim::SparsityPattern jacobian_structure() const override { return pattern_; }
   bool jacobian(const optim::ConstVectorRef& x, optim::VectorRef values) const override;
+  bool has_hessian() const override { return true; }
+  optim::SparsityPattern hessian_structure() const override { return hess_pattern_; }
+  bool hessian(const optim::ConstVectorRef& x, double sigma, const optim::ConstVectorRef& lambda,
+               optim::VectorRef values) const override;
   std::string name() const override;
+
+  /// Time spent in hessian() since construction (s) and its number of calls (for benchmarks).
+  double hessian_seconds() const { return hess_seconds_; }
+  int hessian_calls() const { return hess_calls_; }
 
   // Introspection
   const robot::Robot& robot() const { return *robot_; }
@@ -124,6 +133,8 @@ class WalkingProblem final : public optim::NlpProblem {
   void build_layout();
   void build_blocks();
   void build_pattern();
+  void build_hessian_pattern();
+  bool block_hessian(const Block& b, const Eigen::VectorXd& lambda, Eigen::VectorXd& values) const;
   void evaluate(const Eigen::VectorXd& x, bool with_jacobian) const;
   void dynamics_residual(const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
                          const Eigen::VectorXd& u, const Eigen::VectorXd& lam, bool jac, Eigen::VectorXd& vals) const;
@@ -144,6 +155,14 @@ class WalkingProblem final : public optim::NlpProblem {
   std::vector<Block> blocks_;
   int m_ = 0;
   optim::SparsityPattern pattern_;
+  optim::SparsityPattern hess_pattern_;
+  struct CostHessianEntry {
+    int nnz;
+    double value;  ///< ∂²f/∂x_i∂x_j (f is quadratic)
+  };
+  std::vector<CostHessianEntry> cost_hess_;
+  mutable double hess_seconds_ = 0;
+  mutable int hess_calls_ = 0;
   Eigen::VectorXd g_lb_, g_ub_;
   Eigen::MatrixXd friction_stance_, friction_impact_;  // linear rows on λ (A λ ≥ 0)
   std::vector<int> hip_q_;  // q indices regularized by hip_roll_yaw

@@ -1,0 +1,116 @@
+// WalkingProblem::hessian against central differences of the exact Lagrangian gradient ∇f + Jᵀλ,
+// on both robots, R1 and R2 (LIP), with incline, turning and CoP margin (the setup of
+// walking_problem_test.cpp's Jacobian test).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "romopt/optim/nlp_problem.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/trajopt/lip_rom.h"
+#include "romopt/trajopt/nominal_gait.h"
+#include "romopt/trajopt/walking_problem.h"
+
+namespace {
+
+using namespace romopt::trajopt;
+
+Task task_for(const std::string& robot) {
+  Task t;
+  if (robot == "cassie") {
+    t.stride_length = 0.2;
+    t.pelvis_height = 0.95;
+    t.duration = 0.35;
+    t.turning_rate = 0.5;
+  } else {
+    t.stride_length = 0.25;
+    t.duration = 0.4;
+  }
+  t.ground_incline = 0.1;
+  return t;
+}
+
+/// ∇f + Jᵀλ at x.
+Eigen::VectorXd lagrangian_gradient(const WalkingProblem& p, const Eigen::VectorXd& x, double sigma,
+                                    const Eigen::VectorXd& lambda) {
+  const auto pat = p.jacobian_structure();
+  Eigen::VectorXd g(p.num_variables()), jv(pat.nnz());
+  EXPECT_TRUE(p.gradient(x, g));
+  EXPECT_TRUE(p.jacobian(x, jv));
+  g *= sigma;
+  for (int k = 0; k < pat.nnz(); ++k) g(pat.cols[k]) += jv(k) * lambda(pat.rows[k]);
+  return g;
+}
+
+struct HessianCase {
+  std::string robot;
+  bool rom;
+};
+
+class WalkingHessianTest : public ::testing::TestWithParam<HessianCase> {};
+
+TEST_P(WalkingHessianTest, MatchesCentralDifferencesOfTheLagrangianGradient) {
+  const HessianCase c = GetParam();
+  auto robot = romopt::plugin::Registry::global().create<romopt::robot::Robot>(c.robot);
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.knots = 4;
+  o.cop_margin = 0.1;
+  o.weights.input_rate = 1e-3;  // every cost term on
+  o.weights.lambda = 1e-4;
+  std::shared_ptr<const romopt::rom::Rom> rom;
+  if (c.rom) rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot, {2, 2, romopt::rom::Trainable::kBoth}));
+  WalkingProblem p(robot, task_for(c.robot), o, rom);
+  const auto issues = romopt::optim::check_problem(p);
+  EXPECT_TRUE(issues.empty()) << issues.front();
+  ASSERT_TRUE(p.has_hessian());
+
+  const int n = p.num_variables(), m = p.num_constraints();
+  std::mt19937 rng(c.rom ? 5 : 3);
+  std::uniform_real_distribution<double> u(-0.05, 0.05), ul(-1.0, 1.0);
+  for (int trial = 0; trial < 2; ++trial) {
+    Eigen::VectorXd x = nominal_gait(p);
+    for (int i = 0; i < n; ++i) x(i) += u(rng);
+    Eigen::VectorXd lambda(m);
+    for (int i = 0; i < m; ++i) lambda(i) = ul(rng);
+    const double sigma = 0.5 + 0.5 * ul(rng);
+
+    const auto hp = p.hessian_structure();
+    Eigen::VectorXd hv(hp.nnz());
+    ASSERT_TRUE(p.hessian(x, sigma, lambda, hv));
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+    for (int k = 0; k < hp.nnz(); ++k) {
+      ASSERT_GE(hp.rows[k], hp.cols[k]);
+      H(hp.rows[k], hp.cols[k]) = hv(k);
+      H(hp.cols[k], hp.rows[k]) = hv(k);
+    }
+    Eigen::MatrixXd Hfd(n, n);
+    for (int i = 0; i < n; ++i) {
+      const double e = 1e-6 * std::max(1.0, std::abs(x(i)));
+      Eigen::VectorXd a = x, b = x;
+      a(i) += e;
+      b(i) -= e;
+      Hfd.col(i) = (lagrangian_gradient(p, a, sigma, lambda) - lagrangian_gradient(p, b, sigma, lambda)) / (2 * e);
+    }
+    Hfd = (0.5 * (Hfd + Hfd.transpose())).eval();
+    double worst = 0;
+    int wr = 0, wc = 0;
+    for (int r = 0; r < n; ++r)
+      for (int col = 0; col <= r; ++col) {
+        const double err = std::abs(H(r, col) - Hfd(r, col)) / std::max(1.0, std::abs(Hfd(r, col)));
+        if (err > worst) worst = err, wr = r, wc = col;
+      }
+    std::printf("%s %s: %d Hessian nonzeros, worst relative difference %.2e\n", c.robot.c_str(), c.rom ? "R2" : "R1",
+                hp.nnz(), worst);
+    // The difference includes the test's own central-difference error (step 1e-6).
+    EXPECT_LT(worst, 2e-5) << c.robot << (c.rom ? " R2" : " R1") << ": worst entry (" << wr << ", " << wc
+                           << "): hessian " << H(wr, wc) << ", differences " << Hfd(wr, wc);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, WalkingHessianTest,
+                         ::testing::Values(HessianCase{"five_link", false}, HessianCase{"five_link", true},
+                                           HessianCase{"cassie", false}, HessianCase{"cassie", true}),
+                         [](const auto& info) { return info.param.robot + (info.param.rom ? "_R2" : "_R1"); });
+
+}  // namespace
