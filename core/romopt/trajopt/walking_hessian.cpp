@@ -13,14 +13,16 @@
 //
 // The pattern is fixed at construction: at two random points (as for the Jacobian pattern), local
 // column j is joined to column c when perturbing x_c changes any entry of the exact Jacobian's
-// column j (bitwise). Entries that vanish at random points with probability zero are thereby
+// column j (bitwise); probed once per block signature (kind, rows, input sizes). Entries that vanish at random points with probability zero are thereby
 // found; a spurious entry (round-off) only costs a stored zero.
 #include <algorithm>
 #include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <unordered_map>
@@ -42,10 +44,11 @@ std::vector<int> global_columns(const WalkingProblem::Block& b) {
   return g;
 }
 
-/// The central-difference step for a variable of magnitude |x|: ε^(1/3)·max(1, |x|), rounded so
-/// that x ± h are exact.
-double fd_step(double x) {
-  const double h = std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(x));
+/// The difference step for a variable of magnitude |x|: ε^(1/3)·max(1, |x|) (central) or
+/// ε^(1/2)·max(1, |x|) (forward), rounded so that x ± h are exact.
+double fd_step(double x, bool central) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double h = (central ? std::cbrt(eps) : std::sqrt(eps)) * std::max(1.0, std::abs(x));
   volatile double t = x + h;
   return t - x;
 }
@@ -104,6 +107,7 @@ void WalkingProblem::build_hessian_pattern() {
   Workspace& ws = *ws_;
   Eigen::VectorXd vals;
   Eigen::MatrixXd J0, J1;
+  std::map<std::vector<int>, std::vector<std::vector<char>>> adjacency;
   for (auto& b : blocks_) {
     b.hess.clear();
     b.hess_cover.clear();
@@ -114,24 +118,33 @@ void WalkingProblem::build_hessian_pattern() {
       for (int i = 3; i < 7; ++i) b.hess.push_back({i, i, entry(gcol[i], gcol[i])});
       continue;
     }
-    // adjacency of the second-derivative graph (symmetric, with self-loops)
-    std::vector<std::vector<char>> adj(b.cols, std::vector<char>(b.cols, 0));
-    for (const auto& x0 : probes) {
-      eval_block(b, x0, vals, &J0);
-      ws.xh = x0;
-      for (int c = 0; c < b.cols; ++c) {
-        const double keep = ws.xh(gcol[c]);
-        ws.xh(gcol[c]) = keep + 0.3;
-        eval_block(b, ws.xh, vals, &J1);
-        ws.xh(gcol[c]) = keep;
-        for (int j = 0; j < b.cols; ++j)
-          for (int r = 0; r < b.rows; ++r)
-            if (!(J1(r, j) == J0(r, j))) {  // NaN-safe: a NaN also marks the entry
-              adj[j][c] = adj[c][j] = 1;
-              break;
-            }
+    // Adjacency of the second-derivative graph (symmetric, with self-loops), probed once per
+    // block signature: eval_block is a function of the block's kind and input values only (not
+    // of its knot index), so blocks of one kind with the same input sizes share it.
+    std::vector<int> sig = {static_cast<int>(b.kind), b.rows};
+    for (const auto& r : b.inputs) sig.push_back(r.size);
+    auto found = adjacency.find(sig);
+    if (found == adjacency.end()) {
+      std::vector<std::vector<char>> a(b.cols, std::vector<char>(b.cols, 0));
+      for (const auto& x0 : probes) {
+        eval_block(b, x0, vals, &J0);
+        ws.xh = x0;
+        for (int c = 0; c < b.cols; ++c) {
+          const double keep = ws.xh(gcol[c]);
+          ws.xh(gcol[c]) = keep + 0.3;
+          eval_block(b, ws.xh, vals, &J1);
+          ws.xh(gcol[c]) = keep;
+          for (int j = 0; j < b.cols; ++j)
+            for (int r = 0; r < b.rows; ++r)
+              if (!(J1(r, j) == J0(r, j))) {  // NaN-safe: a NaN also marks the entry
+                a[j][c] = a[c][j] = 1;
+                break;
+              }
+        }
       }
+      found = adjacency.emplace(sig, std::move(a)).first;
     }
+    const std::vector<std::vector<char>>& adj = found->second;
     // Greedy vertex cover: self-loops first, then the column covering most open edges.
     std::vector<std::vector<char>> open = adj;
     auto take = [&](int c) {
@@ -177,19 +190,34 @@ bool WalkingProblem::block_hessian(const Block& b, const Eigen::VectorXd& lambda
   const int nc = static_cast<int>(b.hess_cover.size());
   w.Hcols.resize(b.cols, nc);
   std::vector<int> pos(b.cols, -1);
+  const bool central = hess_differences_ == HessianDifferences::kCentral;
+  if (!central) {
+    eval_block(b, w.xh, w.vh, &w.Jm);
+    w.hcol.noalias() = w.Jm.transpose() * lam;
+  }
   for (int k = 0; k < nc; ++k) {
     const int c = b.hess_cover[k];
     pos[c] = k;
     const int g = gcol[c];
     const double keep = w.xh(g);
-    const double h = fd_step(keep);
-    w.xh(g) = keep + h;
-    eval_block(b, w.xh, w.vh, &w.Jp);
-    w.xh(g) = keep - h;
-    eval_block(b, w.xh, w.vh, &w.Jm);
-    w.xh(g) = keep;
-    w.Hcols.col(k).noalias() = (w.Jp - w.Jm).transpose() * lam;
-    w.Hcols.col(k) /= 2 * h;
+    if (central) {
+      const double h = fd_step(keep, true);
+      w.xh(g) = keep + h;
+      eval_block(b, w.xh, w.vh, &w.Jp);
+      w.xh(g) = keep - h;
+      eval_block(b, w.xh, w.vh, &w.Jm);
+      w.xh(g) = keep;
+      w.Hcols.col(k).noalias() = (w.Jp - w.Jm).transpose() * lam;
+      w.Hcols.col(k) /= 2 * h;
+    } else {
+      const double h = fd_step(keep, false);
+      w.xh(g) = keep + h;
+      eval_block(b, w.xh, w.vh, &w.Jp);
+      w.xh(g) = keep;
+      w.Hcols.col(k).noalias() = w.Jp.transpose() * lam;
+      w.Hcols.col(k) -= w.hcol;
+      w.Hcols.col(k) /= h;
+    }
   }
   if (!w.Hcols.allFinite()) return false;
   for (const auto& e : b.hess) {
@@ -203,6 +231,9 @@ bool WalkingProblem::block_hessian(const Block& b, const Eigen::VectorXd& lambda
   return true;
 }
 
+struct KindStats { double t = 0; long evals = 0; int cols = 0, cover = 0, blocks = 0; };
+static KindStats g_stats[16];
+struct Printer { ~Printer() { for (int k = 0; k < 16; ++k) if (g_stats[k].blocks) std::fprintf(stderr, "kind %d: blocks %d cols %d cover %d evals %ld time %.3f s\n", k, g_stats[k].blocks, g_stats[k].cols, g_stats[k].cover, g_stats[k].evals, g_stats[k].t); } } g_printer;
 bool WalkingProblem::hessian(const optim::ConstVectorRef& x, double sigma, const optim::ConstVectorRef& lambda,
                              optim::VectorRef values) const {
   const auto t0 = std::chrono::steady_clock::now();
@@ -214,7 +245,11 @@ bool WalkingProblem::hessian(const optim::ConstVectorRef& x, double sigma, const
   bool ok = true;
   for (const Block& b : blocks_) {
     try {
+      const auto tb = std::chrono::steady_clock::now();
       if (!block_hessian(b, lam, acc)) ok = false;
+      auto& st = g_stats[static_cast<int>(b.kind)];
+      st.t += std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
+      st.evals += 2 * b.hess_cover.size(); st.cols = b.cols; st.cover = b.hess_cover.size(); if (hess_calls_ == 0) st.blocks++;
     } catch (const std::exception&) {
       ok = false;
     }

@@ -91,6 +91,12 @@ class WalkingProblem final : public optim::NlpProblem {
                optim::VectorRef values) const override;
   std::string name() const override;
 
+  /// How hessian() differentiates the exact block Jacobians: central (default; 2 block
+  /// evaluations per perturbed column, step ε^(1/3)) or forward (1 per column + 1, step ε^(1/2)).
+  enum class HessianDifferences { kCentral, kForward };
+  void set_hessian_differences(HessianDifferences d) { hess_differences_ = d; }
+  HessianDifferences hessian_differences() const { return hess_differences_; }
+
   /// Time spent in hessian() since construction (s) and its number of calls (for benchmarks).
   double hessian_seconds() const { return hess_seconds_; }
   int hessian_calls() const { return hess_calls_; }
@@ -161,6 +167,7 @@ class WalkingProblem final : public optim::NlpProblem {
     double value;  ///< ∂²f/∂x_i∂x_j (f is quadratic)
   };
   std::vector<CostHessianEntry> cost_hess_;
+  HessianDifferences hess_differences_ = HessianDifferences::kCentral;
   mutable double hess_seconds_ = 0;
   mutable int hess_calls_ = 0;
   Eigen::VectorXd g_lb_, g_ub_;

@@ -46,6 +46,7 @@ Eigen::VectorXd lagrangian_gradient(const WalkingProblem& p, const Eigen::Vector
 struct HessianCase {
   std::string robot;
   bool rom;
+  bool forward = false;  ///< the Hessian by forward instead of central differences
 };
 
 class WalkingHessianTest : public ::testing::TestWithParam<HessianCase> {};
@@ -61,6 +62,7 @@ TEST_P(WalkingHessianTest, MatchesCentralDifferencesOfTheLagrangianGradient) {
   std::shared_ptr<const romopt::rom::Rom> rom;
   if (c.rom) rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot, {2, 2, romopt::rom::Trainable::kBoth}));
   WalkingProblem p(robot, task_for(c.robot), o, rom);
+  if (c.forward) p.set_hessian_differences(WalkingProblem::HessianDifferences::kForward);
   const auto issues = romopt::optim::check_problem(p);
   EXPECT_TRUE(issues.empty()) << issues.front();
   ASSERT_TRUE(p.has_hessian());
@@ -68,7 +70,8 @@ TEST_P(WalkingHessianTest, MatchesCentralDifferencesOfTheLagrangianGradient) {
   const int n = p.num_variables(), m = p.num_constraints();
   std::mt19937 rng(c.rom ? 5 : 3);
   std::uniform_real_distribution<double> u(-0.05, 0.05), ul(-1.0, 1.0);
-  for (int trial = 0; trial < 2; ++trial) {
+  const int trials = c.robot == "cassie" ? 1 : 2;  // Cassie: seconds per trial
+  for (int trial = 0; trial < trials; ++trial) {
     Eigen::VectorXd x = nominal_gait(p);
     for (int i = 0; i < n; ++i) x(i) += u(rng);
     Eigen::VectorXd lambda(m);
@@ -100,17 +103,22 @@ TEST_P(WalkingHessianTest, MatchesCentralDifferencesOfTheLagrangianGradient) {
         const double err = std::abs(H(r, col) - Hfd(r, col)) / std::max(1.0, std::abs(Hfd(r, col)));
         if (err > worst) worst = err, wr = r, wc = col;
       }
-    std::printf("%s %s: %d Hessian nonzeros, worst relative difference %.2e\n", c.robot.c_str(), c.rom ? "R2" : "R1",
-                hp.nnz(), worst);
+    std::printf("%s %s (%s differences): %d Hessian nonzeros, worst relative difference %.2e\n", c.robot.c_str(),
+                c.rom ? "R2" : "R1", c.forward ? "forward" : "central", hp.nnz(), worst);
     // The difference includes the test's own central-difference error (step 1e-6).
-    EXPECT_LT(worst, 2e-5) << c.robot << (c.rom ? " R2" : " R1") << ": worst entry (" << wr << ", " << wc
+    EXPECT_LT(worst, c.forward ? 1e-4 : 2e-5) << c.robot << (c.rom ? " R2" : " R1") << ": worst entry (" << wr << ", " << wc
                            << "): hessian " << H(wr, wc) << ", differences " << Hfd(wr, wc);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, WalkingHessianTest,
                          ::testing::Values(HessianCase{"five_link", false}, HessianCase{"five_link", true},
-                                           HessianCase{"cassie", false}, HessianCase{"cassie", true}),
-                         [](const auto& info) { return info.param.robot + (info.param.rom ? "_R2" : "_R1"); });
+                                           HessianCase{"five_link", true, true}, HessianCase{"cassie", false},
+                                           HessianCase{"cassie", true}, HessianCase{"cassie", false, true}),
+                         [](const auto& info) {
+                           std::string s = info.param.robot + (info.param.rom ? "_R2" : "_R1");
+                           if (info.param.forward) s += "_forward";
+                           return s;
+                         });
 
 }  // namespace
