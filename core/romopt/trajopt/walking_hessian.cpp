@@ -20,7 +20,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <random>
@@ -231,9 +230,6 @@ bool WalkingProblem::block_hessian(const Block& b, const Eigen::VectorXd& lambda
   return true;
 }
 
-struct KindStats { double t = 0; long evals = 0; int cols = 0, cover = 0, blocks = 0; };
-static KindStats g_stats[16];
-struct Printer { ~Printer() { for (int k = 0; k < 16; ++k) if (g_stats[k].blocks) std::fprintf(stderr, "kind %d: blocks %d cols %d cover %d evals %ld time %.3f s\n", k, g_stats[k].blocks, g_stats[k].cols, g_stats[k].cover, g_stats[k].evals, g_stats[k].t); } } g_printer;
 bool WalkingProblem::hessian(const optim::ConstVectorRef& x, double sigma, const optim::ConstVectorRef& lambda,
                              optim::VectorRef values) const {
   const auto t0 = std::chrono::steady_clock::now();
@@ -245,11 +241,7 @@ bool WalkingProblem::hessian(const optim::ConstVectorRef& x, double sigma, const
   bool ok = true;
   for (const Block& b : blocks_) {
     try {
-      const auto tb = std::chrono::steady_clock::now();
       if (!block_hessian(b, lam, acc)) ok = false;
-      auto& st = g_stats[static_cast<int>(b.kind)];
-      st.t += std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
-      st.evals += 2 * b.hess_cover.size(); st.cols = b.cols; st.cover = b.hess_cover.size(); if (hess_calls_ == 0) st.blocks++;
     } catch (const std::exception&) {
       ok = false;
     }
