@@ -1,8 +1,8 @@
 // Walking trajectory optimization: solve times of the five-link and Cassie, full model (R1) and
 // with the LIP embedded (R2), cold from the nominal gait and warm from a nearby task's solution.
-// Prints one line per solve; `bench_trajopt [--robot five_link|cassie] [--print-level N] [--ipopt JSON] [--forward-differences]
+// Prints one line per solve; `bench_trajopt [--robot five_link|cassie] [--print-level N] [--ipopt JSON] [--central-differences]
 // [--solves r1c,r2c,r2w,r1w]`
-// (the Hessian by forward instead of central differences; `--ipopt '{"hessian_approximation":
+// (the Hessian by central instead of the default forward differences; `--ipopt '{"hessian_approximation":
 // "limited-memory"}'` for Ipopt's L-BFGS).
 #include <chrono>
 #include <cstdio>
@@ -28,7 +28,7 @@ void report(const char* label, const WalkingProblem& p, const WalkingSolution& s
   std::fflush(stdout);
 }
 
-bool g_forward = false;
+bool g_forward = true;
 std::string g_solves = "r1c,r2c,r2w,r1w";  // which solves (a warm one needs its cold one)
 bool wanted(const char* s) { return g_solves.find(s) != std::string::npos; }
 
@@ -55,7 +55,7 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
 
   const auto tc0 = std::chrono::steady_clock::now();
   WalkingProblem pt(robot, task, opt);  // evaluation timings (its own counters)
-  if (g_forward) pt.set_hessian_differences(WalkingProblem::HessianDifferences::kForward);
+  if (!g_forward) pt.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
   const double construct_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tc0).count();
   {
     const Eigen::VectorXd x0 = nominal_gait(pt);
@@ -85,14 +85,14 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
                 std::chrono::duration<double, std::milli>(t3 - t2).count() / hreps);
   }
   WalkingProblem r1(robot, task, opt);
-  if (g_forward) r1.set_hessian_differences(WalkingProblem::HessianDifferences::kForward);
+  if (!g_forward) r1.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
   WalkingSolution s1;
   if (wanted("r1")) {
     s1 = solve_walking(r1, *solver, optim::NlpStart(nominal_gait(r1)));
     report((robot_name + " R1 cold").c_str(), r1, s1, s1.cost);
   }
   WalkingProblem r2(robot, task, opt, lip);
-  if (g_forward) r2.set_hessian_differences(WalkingProblem::HessianDifferences::kForward);
+  if (!g_forward) r2.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
   WalkingSolution s2;
   if (wanted("r2")) {
     s2 = solve_walking(r2, *solver, optim::NlpStart(nominal_gait(r2)));
@@ -100,13 +100,13 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   }
   if (wanted("r2w")) {
     WalkingProblem r2w(robot, near, opt, lip);
-    if (g_forward) r2w.set_hessian_differences(WalkingProblem::HessianDifferences::kForward);
+    if (!g_forward) r2w.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
     const WalkingSolution s3 = solve_walking(r2w, *solver, optim::NlpStart::from(s2.result));
     report((robot_name + " R2 warm (nearby task)").c_str(), r2w, s3, s1.cost);
   }
   if (wanted("r1w")) {
     WalkingProblem r1w(robot, near, opt);
-    if (g_forward) r1w.set_hessian_differences(WalkingProblem::HessianDifferences::kForward);
+    if (!g_forward) r1w.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
     const WalkingSolution s4 = solve_walking(r1w, *solver, optim::NlpStart::from(s1.result));
     report((robot_name + " R1 warm (nearby task)").c_str(), r1w, s4, s4.cost);
   }
@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--robot") && i + 1 < argc) only = argv[++i];
     else if (!std::strcmp(argv[i], "--print-level") && i + 1 < argc) print_level = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--central-differences")) g_forward = false;
     else if (!std::strcmp(argv[i], "--forward-differences")) g_forward = true;
     else if (!std::strcmp(argv[i], "--solves") && i + 1 < argc) g_solves = argv[++i];
     else if (!std::strcmp(argv[i], "--ipopt") && i + 1 < argc) extra = nlohmann::json::parse(argv[++i]);

@@ -91,8 +91,9 @@ class WalkingProblem final : public optim::NlpProblem {
                optim::VectorRef values) const override;
   std::string name() const override;
 
-  /// How hessian() differentiates the exact block Jacobians: central (default; 2 block
-  /// evaluations per perturbed column, step ε^(1/3)) or forward (1 per column + 1, step ε^(1/2)).
+  /// How hessian() differentiates the exact block Jacobians: forward (default: 1 block
+  /// evaluation per perturbed column + 1, step ε^(1/2); same iterations as central on every
+  /// bench_trajopt solve at half the cost) or central (2 per column, step ε^(1/3), more accurate).
   enum class HessianDifferences { kCentral, kForward };
   void set_hessian_differences(HessianDifferences d) { hess_differences_ = d; }
   HessianDifferences hessian_differences() const { return hess_differences_; }
@@ -167,7 +168,7 @@ class WalkingProblem final : public optim::NlpProblem {
     double value;  ///< ∂²f/∂x_i∂x_j (f is quadratic)
   };
   std::vector<CostHessianEntry> cost_hess_;
-  HessianDifferences hess_differences_ = HessianDifferences::kCentral;
+  HessianDifferences hess_differences_ = HessianDifferences::kForward;
   mutable double hess_seconds_ = 0;
   mutable int hess_calls_ = 0;
   Eigen::VectorXd g_lb_, g_ub_;

@@ -46,7 +46,7 @@ Eigen::VectorXd lagrangian_gradient(const WalkingProblem& p, const Eigen::Vector
 struct HessianCase {
   std::string robot;
   bool rom;
-  bool forward = false;  ///< the Hessian by forward instead of central differences
+  bool forward = false;  ///< the Hessian by forward (the default) instead of central differences
 };
 
 class WalkingHessianTest : public ::testing::TestWithParam<HessianCase> {};
@@ -62,7 +62,8 @@ TEST_P(WalkingHessianTest, MatchesCentralDifferencesOfTheLagrangianGradient) {
   std::shared_ptr<const romopt::rom::Rom> rom;
   if (c.rom) rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot, {2, 2, romopt::rom::Trainable::kBoth}));
   WalkingProblem p(robot, task_for(c.robot), o, rom);
-  if (c.forward) p.set_hessian_differences(WalkingProblem::HessianDifferences::kForward);
+  p.set_hessian_differences(c.forward ? WalkingProblem::HessianDifferences::kForward
+                                      : WalkingProblem::HessianDifferences::kCentral);
   const auto issues = romopt::optim::check_problem(p);
   EXPECT_TRUE(issues.empty()) << issues.front();
   ASSERT_TRUE(p.has_hessian());
