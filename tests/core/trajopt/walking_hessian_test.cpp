@@ -11,6 +11,8 @@
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_problem.h"
+#include "romopt/trajopt/walking_solution.h"
+#include "romopt/optim/nlp_solver.h"
 
 namespace {
 
@@ -121,5 +123,39 @@ INSTANTIATE_TEST_SUITE_P(Robots, WalkingHessianTest,
                            if (info.param.forward) s += "_forward";
                            return s;
                          });
+
+}  // namespace
+
+namespace {
+
+// Ipopt uses the exact Hessian by default; "hessian_approximation": "limited-memory" still forces
+// L-BFGS (then hessian() is never called). Five-link, 6 knots, R1. (L-BFGS needs ~500 iterations
+// here, so it is only run for 20 and the costs are compared in bench_trajopt, docs/results.md.)
+TEST(WalkingHessianSolve, ExactByDefaultLimitedMemoryStillSelectable) {
+  auto& reg = romopt::plugin::Registry::global();
+  auto robot = reg.create<romopt::robot::Robot>("five_link");
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.knots = 6;
+  Task t;
+  t.stride_length = 0.25;
+  t.duration = 0.4;
+  nlohmann::json so = {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"bound_relax_factor", 1e-10}, {"max_iter", 3000}};
+  {
+    auto solver = reg.create<romopt::optim::NlpSolver>("ipopt", so);
+    WalkingProblem p(robot, t, o);
+    const WalkingSolution s = solve_walking(p, *solver, romopt::optim::NlpStart(nominal_gait(p)));
+    ASSERT_TRUE(s.solved) << s.result.message;
+    EXPECT_LT(s.violation.max, 1e-6);
+    EXPECT_LT(s.result.iterations, 60);
+    EXPECT_GE(p.hessian_calls(), s.result.iterations);  // one per iteration
+  }
+  so["hessian_approximation"] = "limited-memory";
+  so["max_iter"] = 20;
+  auto solver = reg.create<romopt::optim::NlpSolver>("ipopt", so);
+  WalkingProblem p(robot, t, o);
+  const WalkingSolution s = solve_walking(p, *solver, romopt::optim::NlpStart(nominal_gait(p)));
+  EXPECT_EQ(s.result.iterations, 20);
+  EXPECT_EQ(p.hessian_calls(), 0);
+}
 
 }  // namespace
