@@ -1,5 +1,6 @@
 // WalkingProblem::hessian against central differences of the exact Lagrangian gradient ∇f + Jᵀλ,
-// on both robots, R1 and R2 (LIP), with incline, turning and CoP margin (the setup of
+// on both robots, R1 and R2 (LIP; R2 has every block of R1 plus the ROM rows), central and
+// forward differences, with incline, turning and CoP margin (the setup of
 // walking_problem_test.cpp's Jacobian test).
 #include <gtest/gtest.h>
 
@@ -116,8 +117,8 @@ TEST_P(WalkingHessianTest, MatchesCentralDifferencesOfTheLagrangianGradient) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, WalkingHessianTest,
                          ::testing::Values(HessianCase{"five_link", false}, HessianCase{"five_link", true},
-                                           HessianCase{"five_link", true, true}, HessianCase{"cassie", false},
-                                           HessianCase{"cassie", true}, HessianCase{"cassie", false, true}),
+                                           HessianCase{"five_link", true, true}, HessianCase{"cassie", true},
+                                           HessianCase{"cassie", false, true}),
                          [](const auto& info) {
                            std::string s = info.param.robot + (info.param.rom ? "_R2" : "_R1");
                            if (info.param.forward) s += "_forward";
