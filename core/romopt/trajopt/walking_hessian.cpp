@@ -4,8 +4,8 @@
 // - Linear blocks contribute nothing; the unit-quaternion row ‖quat‖² − 1 contributes 2λ·I, exact.
 // - Every other block (dynamics, kinematics, ROM, collocation, impact, landing, periodicity,
 //   clearance, and any block kind added later) is handled by ONE generic code path: its
-//   λ-weighted Hessian over its own local inputs, H_b = ∂(J_b(x)ᵀλ_b)/∂x_b, by central
-//   differences of the block's exact local Jacobian (eval_block), then symmetrized. Only the
+//   λ-weighted Hessian over its own local inputs, H_b = ∂(J_b(x)ᵀλ_b)/∂x_b, by forward (default)
+//   or central differences of the block's exact local Jacobian (eval_block), then symmetrized. Only the
 //   columns of a vertex cover of the block's second-derivative graph are perturbed (a column
 //   that enters the block linearly and only multiplies covered columns, e.g. u, λ or v̇ in the
 //   dynamics, needs no perturbation: its entries come from the other side by symmetry).
