@@ -1,6 +1,6 @@
 // WalkingProblem::hessian against central differences of the exact Lagrangian gradient ∇f + Jᵀλ,
 // on both robots, R1 and R2 (LIP; R2 has every block of R1 plus the ROM rows), central and
-// forward differences, with incline, turning and CoP margin (the setup of
+// forward differences, with incline, turning, CoP margin and the swing spline (the setup of
 // walking_problem_test.cpp's Jacobian test).
 #include <gtest/gtest.h>
 
@@ -62,6 +62,7 @@ TEST_P(WalkingHessianTest, MatchesCentralDifferencesOfTheLagrangianGradient) {
   o.cop_margin = 0.1;
   o.weights.input_rate = 1e-3;  // every cost term on
   o.weights.lambda = 1e-4;
+  o.swing_spline = {true, 0.06, 0.01};  // the swing-spline blocks (a block kind the Hessian code does not name)
   std::shared_ptr<const romopt::rom::Rom> rom;
   if (c.rom) rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot, {2, 2, romopt::rom::Trainable::kBoth}));
   WalkingProblem p(robot, task_for(c.robot), o, rom);

@@ -1,0 +1,9 @@
+romopt_add_test(NAME test_control SOURCES swing_foot_spline_test.cpp LABELS control)
+romopt_add_test(NAME test_control_osc SOURCES osc_output_test.cpp osc_closed_loop_test.cpp LABELS control)
+if(TARGET romopt_plugin_bullet)
+  target_compile_definitions(test_control_osc PRIVATE ROMOPT_HAVE_BULLET=1)
+  add_dependencies(test_control_osc romopt_plugin_bullet)
+endif()
+add_dependencies(test_control_osc romopt_plugin_cassie romopt_plugin_five_link romopt_plugin_active_set_qp)
+# The ROM MPC planner and the walking FSM. Loads the ipopt plugin: build romopt_plugin_ipopt.
+romopt_add_test(NAME test_control_planner SOURCES walking_fsm_test.cpp rom_planner_test.cpp LABELS control)
