@@ -18,8 +18,9 @@
 //              height at knot 0, swing-foot clearance at the middle knot; optionally the
 //              swing foot within ±tol of the controller's cubic spline at knots 1..N−2
 // Model quantities are evaluated at the normalized quaternion (configuration_map.h), with exact
-// analytical Jacobians (multibody/derivatives.h); the Hessian is left to the solver's
-// limited-memory approximation.
+// analytical Jacobians (multibody/derivatives.h). The Hessian of the Lagrangian
+// (walking_hessian.cpp): the cost's and the unit-quaternion rows' exactly, every other nonlinear
+// block's by central differences of its exact local Jacobian (docs/trajopt.md).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
@@ -85,7 +86,22 @@ class WalkingProblem final : public optim::NlpProblem {
   bool constraints(const optim::ConstVectorRef& x, optim::VectorRef g) const override;
   optim::SparsityPattern jacobian_structure() const override { return pattern_; }
   bool jacobian(const optim::ConstVectorRef& x, optim::VectorRef values) const override;
+  bool has_hessian() const override { return true; }
+  optim::SparsityPattern hessian_structure() const override { return hess_pattern_; }
+  bool hessian(const optim::ConstVectorRef& x, double sigma, const optim::ConstVectorRef& lambda,
+               optim::VectorRef values) const override;
   std::string name() const override;
+
+  /// How hessian() differentiates the exact block Jacobians: forward (default: 1 block
+  /// evaluation per perturbed column + 1, step ε^(1/2); same iterations as central on every
+  /// bench_trajopt solve at half the cost) or central (2 per column, step ε^(1/3), more accurate).
+  enum class HessianDifferences { kCentral, kForward };
+  void set_hessian_differences(HessianDifferences d) { hess_differences_ = d; }
+  HessianDifferences hessian_differences() const { return hess_differences_; }
+
+  /// Time spent in hessian() since construction (s) and its number of calls (for benchmarks).
+  double hessian_seconds() const { return hess_seconds_; }
+  int hessian_calls() const { return hess_calls_; }
 
   // Introspection
   const robot::Robot& robot() const { return *robot_; }
@@ -125,6 +141,8 @@ class WalkingProblem final : public optim::NlpProblem {
   void build_layout();
   void build_blocks();
   void build_pattern();
+  void build_hessian_pattern();
+  bool block_hessian(const Block& b, const Eigen::VectorXd& lambda, Eigen::VectorXd& values) const;
   void evaluate(const Eigen::VectorXd& x, bool with_jacobian) const;
   void dynamics_residual(const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
                          const Eigen::VectorXd& u, const Eigen::VectorXd& lam, bool jac, Eigen::VectorXd& vals) const;
@@ -145,6 +163,15 @@ class WalkingProblem final : public optim::NlpProblem {
   std::vector<Block> blocks_;
   int m_ = 0;
   optim::SparsityPattern pattern_;
+  optim::SparsityPattern hess_pattern_;
+  struct CostHessianEntry {
+    int nnz;
+    double value;  ///< ∂²f/∂x_i∂x_j (f is quadratic)
+  };
+  std::vector<CostHessianEntry> cost_hess_;
+  HessianDifferences hess_differences_ = HessianDifferences::kForward;
+  mutable double hess_seconds_ = 0;
+  mutable int hess_calls_ = 0;
   Eigen::VectorXd g_lb_, g_ub_;
   Eigen::MatrixXd friction_stance_, friction_impact_;  // linear rows on λ (A λ ≥ 0)
   std::vector<int> hip_q_;  // q indices regularized by hip_roll_yaw
