@@ -6,6 +6,8 @@ target_sources(romopt_core PRIVATE qp_problem.cpp qp_solver.cpp qp_kkt.cpp qp_go
 # NLP (sparse): problem/solver interfaces, guarded evaluation, KKT multiplier recovery
 # (SuiteSparseQR from Debian's libsuitesparse-dev; headers in /usr/include/suitesparse).
 target_sources(romopt_core PRIVATE nlp_problem.cpp nlp_solver.cpp nlp_evaluator.cpp kkt_multipliers.cpp)
+# Coloured finite-difference Hessian of the Lagrangian (for problems without hessian()).
+target_sources(romopt_core PRIVATE lagrangian_hessian_fd.cpp)
 find_path(ROMOPT_SUITESPARSE_INCLUDE_DIR SuiteSparseQR.hpp PATH_SUFFIXES suitesparse REQUIRED)
 find_library(ROMOPT_SPQR_LIBRARY spqr REQUIRED)
 find_library(ROMOPT_CHOLMOD_LIBRARY cholmod REQUIRED)
