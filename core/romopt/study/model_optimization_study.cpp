@@ -108,25 +108,6 @@ double task_distance(const Task& a, const Task& b) {
   return d;
 }
 
-LipRomConfig lip_config(const json& lc, const std::string& at) {
-  LipRomConfig cfg;
-  for (auto it = lc.begin(); it != lc.end(); ++it) {
-    const std::string& k = it.key();
-    if (k == "embedding_order" || k == "dynamics_order") {
-      if (!it->is_number_integer() || it->get<int>() < 0) throw InputError(at + "/" + k, "must be an integer >= 0");
-      (k == "embedding_order" ? cfg.embedding_order : cfg.dynamics_order) = it->get<int>();
-    } else if (k == "trainable") {
-      const std::string t = it->is_string() ? it->get<std::string>() : "";
-      if (t == "both") cfg.trainable = rom::Trainable::kBoth;
-      else if (t == "dynamics_only") cfg.trainable = rom::Trainable::kDynamicsOnly;
-      else throw InputError(at + "/trainable", "must be \"both\" or \"dynamics_only\"");
-    } else {
-      throw InputError(at + "/" + k, "unknown (known: embedding_order, dynamics_order, trainable)");
-    }
-  }
-  return cfg;
-}
-
 std::string csv_number(double v) {
   if (std::isnan(v)) return "";
   std::ostringstream o;
@@ -188,7 +169,7 @@ StudySpec model_optimization_study() {
     if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
     if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
     const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
-    rom::Rom rom = lip_rom(*robot, lip_config(exp.settings["lip"], at + "/lip"));
+    rom::Rom rom = lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
     rom.origin = "model_optimization of " + exp.file;
     const json fp = fingerprint(exp);
 

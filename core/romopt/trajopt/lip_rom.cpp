@@ -1,8 +1,30 @@
 #include "romopt/trajopt/lip_rom.h"
 
+#include "romopt/common/error.h"
 #include "romopt/trajopt/embedding_signals.h"
 
 namespace romopt::trajopt {
+
+LipRomConfig LipRomConfig::from_json(const nlohmann::json& lc, const std::string& at) {
+  LipRomConfig cfg;
+  if (lc.is_null()) return cfg;
+  if (!lc.is_object()) throw InputError(at, "must be an object {\"embedding_order\", \"dynamics_order\", \"trainable\"}");
+  for (auto it = lc.begin(); it != lc.end(); ++it) {
+    const std::string& k = it.key();
+    if (k == "embedding_order" || k == "dynamics_order") {
+      if (!it->is_number_integer() || it->get<int>() < 0) throw InputError(at + "/" + k, "must be an integer >= 0");
+      (k == "embedding_order" ? cfg.embedding_order : cfg.dynamics_order) = it->get<int>();
+    } else if (k == "trainable") {
+      const std::string t = it->is_string() ? it->get<std::string>() : "";
+      if (t == "both") cfg.trainable = rom::Trainable::kBoth;
+      else if (t == "dynamics_only") cfg.trainable = rom::Trainable::kDynamicsOnly;
+      else throw InputError(at + "/trainable", "must be \"both\" or \"dynamics_only\"");
+    } else {
+      throw InputError(at + "/" + k, "unknown (known: embedding_order, dynamics_order, trainable)");
+    }
+  }
+  return cfg;
+}
 
 rom::Rom lip_rom(const robot::Robot& robot, const LipRomConfig& config) {
   const bool planar = robot.spec().base_type != robot::BaseType::kFloating;

@@ -4,6 +4,9 @@
 // features the LIP's (g·y1/y3, g·y2/y3) plus monomials of (y, ẏ); Θ picks the LIP terms so that
 // the ROM is exactly the LIP: y = CoM − foot, ÿ = (g y1/y3, g y2/y3, 0) (3D) or
 // y = (x, z), ÿ = (g y1/y2, 0) (planar robots).
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "romopt/rom/rom.h"
 #include "romopt/robot/robot.h"
 
@@ -16,6 +19,9 @@ struct LipRomConfig {
   /// Highest monomial order of the extra dynamics features (of y, ẏ); 0: the LIP's only.
   int dynamics_order = 2;
   rom::Trainable trainable = rom::Trainable::kBoth;
+  /// From {"embedding_order": 2, "dynamics_order": 2, "trainable": "both" | "dynamics_only"}
+  /// (missing keys: the defaults); InputError naming `where` + the key's pointer.
+  static LipRomConfig from_json(const nlohmann::json& j, const std::string& where);
 };
 
 /// The LIP ROM for `robot` (bases created through the plugin registry: monomial, lip_dynamics,
