@@ -1,1 +1,1 @@
-romopt_add_test(NAME test_modelopt SOURCES envelope_gradient_test.cpp step_rule_test.cpp LABELS modelopt)
+romopt_add_test(NAME test_modelopt SOURCES envelope_gradient_test.cpp gradient_check_test.cpp ift_sensitivity_test.cpp step_rule_test.cpp LABELS modelopt)
