@@ -86,7 +86,8 @@ TEST(CheckGradientCli, PrintsTheTableAndWritesJson) {
                         out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("envelope"));
-  EXPECT_THAT(r.out, HasSubstr("IFT: Hessian finite differences"));
+  EXPECT_THAT(r.out, HasSubstr("IFT: Hessian "));  // exact or finite differences
+  EXPECT_THAT(r.out, HasSubstr("dx-fd rel"));
   ASSERT_TRUE(fs::exists(out));
   const json j = json::parse(std::ifstream(out));
   EXPECT_EQ(j["schema"], "romopt.check_gradient/1");

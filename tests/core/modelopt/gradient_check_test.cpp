@@ -33,9 +33,14 @@ TEST(GradientCheck, EnvelopeAndIftMatchFiniteDifferencesOfTheReSolvedCost) {
   ASSERT_TRUE(r.ift_ok) << r.ift_message;
   ASSERT_EQ(r.gradient.size(), rom.n_theta());
   EXPECT_GT(r.gradient.norm(), 0.0);
-  EXPECT_EQ(r.ift.hessian, "finite differences");  // WalkingProblem has no exact Hessian (yet)
-  EXPECT_GT(r.ift.hessian_colors, 0);
-  EXPECT_LT(r.ift.hessian_colors, r.ift.free_variables);
+  // WalkingProblem has no exact Hessian yet (another branch adds one): then the coloured FD one
+  if (r.ift.hessian == "finite differences") {
+    EXPECT_GT(r.ift.hessian_colors, 0);
+    EXPECT_LT(r.ift.hessian_colors, r.ift.free_variables);
+  } else {
+    EXPECT_EQ(r.ift.hessian, "exact");
+  }
+  EXPECT_EQ(r.ift.kkt_rank, r.ift.kkt_size);
   ASSERT_EQ(r.directions.size(), 3u);
   for (std::size_t k = 0; k < r.directions.size(); ++k) {
     const auto& d = r.directions[k];
