@@ -1,5 +1,6 @@
 // romopt check-gradient EXP [--task JSON] [--rom FILE] [--directions K] [--epsilon E] [--seed S]
-//                           [--theta-step D] [--active-tol T] [--hessian-step H] [--no-ift] [--out FILE]
+//                           [--theta-step D] [--active-tol T] [--hessian-step H] [--no-ift] [--no-fd]
+//                           [--out FILE]
 // Compares, at one θ, the Envelope-Theorem gradient of the optimal walking cost with re-solved
 // central finite differences and the implicit-function-theorem sensitivity
 // (modelopt/gradient_check.h, docs/modelopt.md "Gradient checks").
@@ -62,7 +63,7 @@ std::string pad(const std::string& s, std::size_t w) { return s.size() >= w ? s 
 int run_check_gradient(int argc, char** argv) {
   romopt::cli::Args args(argc, argv,
                          {"task", "rom", "directions", "epsilon", "seed", "theta-step", "active-tol", "hessian-step", "out"},
-                         {"no-ift"});
+                         {"no-ift", "no-fd"});
   const std::string& file = args.require(0, "EXP (a model_optimization experiment JSON file)");
   if (args.positional().size() > 1) throw InputError("check-gradient", "unexpected argument '" + args.positional()[1] + "'");
   const romopt::experiment::Experiment exp = romopt::experiment::load_experiment(file);
@@ -77,6 +78,7 @@ int run_check_gradient(int argc, char** argv) {
   opt.ift_options.active_tol = parse_number(args, "active-tol", opt.ift_options.active_tol, true);
   opt.ift_options.hessian_step = parse_number(args, "hessian-step", opt.ift_options.hessian_step, true);
   opt.ift = !args.flag("no-ift");
+  opt.fd = !args.flag("no-fd");
 
   const std::string at = file + ":/settings";
   romopt::modelopt::WalkingCase c;
@@ -141,7 +143,7 @@ int run_check_gradient(int argc, char** argv) {
     if (!r.ift_ok) std::cout << "  IFT failed: " << r.ift_message << "\n";
   }
   std::cout << "\n" << pad("dir", 4) << pad("envelope", 16) << pad("fd", 16) << pad("ift", 16) << pad("env-fd rel", 12)
-            << pad("ift-fd rel", 12) << pad("dx-fd rel", 11) << pad("t_env ms", 10) << pad("t_fd s", 9)
+            << pad("ift-fd rel", 12) << pad("dx-fd rel", 11) << pad("ift t_max", 11) << pad("t_env ms", 10) << pad("t_fd s", 9)
             << pad("t_ift s", 9) << "\n";
   for (std::size_t k = 0; k < r.directions.size(); ++k) {
     const auto& d = r.directions[k];
@@ -150,13 +152,16 @@ int run_check_gradient(int argc, char** argv) {
               << pad(fmt("%.9e", d.ift), 16)
               << pad(fmt("%.2e", d.fd_ok ? romopt::modelopt::relative_difference(d.envelope, d.fd) : nan), 12)
               << pad(fmt("%.2e", d.fd_ok ? romopt::modelopt::relative_difference(d.ift, d.fd) : nan), 12)
-              << pad(fmt("%.2e", d.dx_relative_difference), 11) << pad(fmt("%.3f", 1e3 * r.envelope_seconds), 10)
+              << pad(fmt("%.2e", d.dx_relative_difference), 11) << pad(fmt("%.2e", d.ift_step_limit), 11)
+              << pad(fmt("%.3f", 1e3 * r.envelope_seconds), 10)
               << pad(fmt("%.2f", d.fd_seconds), 9) << pad(opt.ift ? fmt("%.3f", d.ift_seconds) : "-", 9) << "\n";
     if (!d.fd_ok) std::cout << "      " << d.fd_message << "\n";
-    else if (d.fd_status != "solved/solved")
+    else if (opt.fd && d.fd_status != "solved/solved")
       std::cout << "      fd solves: " << d.fd_status << " (acceptable: converged only to the solver's looser tolerance)\n";
   }
-  std::cout << "(t_env: the whole gradient, once; t_ift: per direction, after the shared Hessian and factorization)\n";
+  std::cout << "(t_env: the whole gradient, once; t_ift: per direction, after the shared Hessian and factorization;\n"
+               " ift t_max: the step along d beyond which the IFT's linear path changes the active set —\n"
+               " an fd epsilon above it differences across an active-set change)\n";
   write();
   if (!r.ok()) {
     std::cerr << "error: " << (r.ift_ok || !opt.ift ? "a finite-difference solve did not converge" : r.ift_message)
@@ -171,7 +176,7 @@ int run_check_gradient(int argc, char** argv) {
 ROMOPT_CLI_COMMAND("check-gradient", "compare the envelope gradient with finite differences and the IFT sensitivity",
                    "usage: romopt check-gradient EXP [--task JSON] [--rom FILE] [--directions K] [--epsilon E]\n"
                    "                             [--seed S] [--theta-step D] [--active-tol T] [--hessian-step H]\n"
-                   "                             [--no-ift] [--out FILE]\n\n"
+                   "                             [--no-ift] [--no-fd] [--out FILE]\n\n"
                    "EXP is a model_optimization experiment: its robot, solver, trajopt options, and its ROM at\n"
                    "iteration 0 (the LIP of settings/lip) or --rom FILE; the task is the centre of settings/tasks\n"
                    "with the parameters of --task '{\"stride_length\": 0.25, ...}' replaced. At that θ, along K\n"
@@ -183,6 +188,8 @@ ROMOPT_CLI_COMMAND("check-gradient", "compare the envelope gradient with finite 
                    "            Hessian exact or by coloured finite differences, step --hessian-step 1e-5;\n"
                    "            ∂(∇L)/∂θ·d by a central difference of step --theta-step 1e-6; active within\n"
                    "            --active-tol 1e-6); --no-ift skips it\n"
+                   "--no-fd skips the re-solves (envelope and IFT only). \"ift t_max\": the largest step along d\n"
+                   "for which the IFT's linear path keeps the active set (an epsilon above it crosses a change).\n"
                    "and the relative differences to fd (dx-fd: the IFT's dx against the re-solved dx*).\n"
                    "--out FILE: the result as JSON (written atomically). Exit 0; 1 if a solve did not converge\n"
                    "or the IFT failed; 2 on bad input.\n",

@@ -114,7 +114,8 @@ nlohmann::json GradientCheck::to_json() const {
                     {"ift_residual", num(d.ift_residual)},
                     {"dx_norm", num(d.dx_norm)},
                     {"dx_fd_norm", num(d.dx_fd_norm)},
-                    {"dx_vs_fd", num(d.dx_relative_difference)}});
+                    {"dx_vs_fd", num(d.dx_relative_difference)},
+                    {"ift_step_limit", num(d.ift_step_limit)}});
   return {{"schema", "romopt.check_gradient/1"},
           {"ok", ok()},
           {"solved", solved},
@@ -131,6 +132,7 @@ nlohmann::json GradientCheck::to_json() const {
            {{"directions", options.directions},
             {"epsilon", options.epsilon},
             {"seed", options.seed},
+            {"fd", options.fd},
             {"theta_step", options.theta_step},
             {"active_tol", options.ift_options.active_tol},
             {"hessian_step", options.ift_options.hessian_step}}},
@@ -185,6 +187,30 @@ GradientCheck check_gradient(const WalkingCase& c, const rom::Rom& rom, optim::N
   }
   Eigen::VectorXd grad_f(p->num_variables());
   p->gradient(sol.result.x, grad_f);
+  const optim::NlpBounds bounds(*p);
+  const optim::SparsityPattern jp = p->jacobian_structure();
+  Eigen::VectorXd jv(jp.nnz()), g(p->num_constraints());
+  p->jacobian(sol.result.x, jv);
+  p->constraints(sol.result.x, g);
+  // the largest |t| keeping inactive rows and bounds feasible along the linear path
+  auto step_limit = [&](const Eigen::VectorXd& dx, const Eigen::VectorXd& dg) {
+    Eigen::VectorXd rate = dg;
+    for (int k = 0; k < jp.nnz(); ++k) rate[jp.rows[k]] += jv[k] * dx[jp.cols[k]];
+    double t = std::numeric_limits<double>::infinity();
+    auto limit = [&](double v, double lb, double ub, double r, bool active) {
+      if (active || r == 0.0) return;
+      // both signs of t: the nearer bound in either direction
+      for (double s : {1.0, -1.0}) {
+        const double rs = s * r;
+        const double room = rs > 0 ? ub - v : v - lb;
+        if (optim::is_finite_bound(rs > 0 ? ub : lb)) t = std::min(t, std::max(0.0, room) / std::abs(r));
+      }
+    };
+    for (int i = 0; i < g.size(); ++i) limit(g[i], bounds.g_lb[i], bounds.g_ub[i], rate[i], ift->row_active(i));
+    for (int j = 0; j < dx.size(); ++j)
+      limit(sol.result.x[j], bounds.x_lb[j], bounds.x_ub[j], dx[j], ift->bound_active(j));
+    return t;
+  };
 
   const optim::NlpStart warm = optim::NlpStart::from(sol.result);
   std::mt19937_64 rng(opt.seed);
@@ -195,7 +221,9 @@ GradientCheck check_gradient(const WalkingCase& c, const rom::Rom& rom, optim::N
     for (int i = 0; i < dc.d.size(); ++i) dc.d[i] = normal(rng);
     dc.d.normalize();
     dc.envelope = out.gradient.dot(dc.d);
-    const CostDifference fd = resolved_cost_difference(c, rom, solver, warm, dc.d, opt.epsilon);
+    CostDifference fd;
+    if (opt.fd) fd = resolved_cost_difference(c, rom, solver, warm, dc.d, opt.epsilon);
+    else fd.ok = true;  // not asked for
     dc.fd_ok = fd.ok;
     dc.fd_message = fd.message;
     dc.fd_status = fd.status_plus + "/" + fd.status_minus;
@@ -212,7 +240,8 @@ GradientCheck check_gradient(const WalkingCase& c, const rom::Rom& rom, optim::N
       if (dx.size()) {
         dc.ift = grad_f.dot(dx) + td.df;
         dc.dx_norm = dx.norm();
-        if (fd.ok) {
+        dc.ift_step_limit = step_limit(dx, td.dg);
+        if (fd.ok && opt.fd) {
           const Eigen::VectorXd dx_fd = (fd.x_plus - fd.x_minus) / (2 * opt.epsilon);
           dc.dx_fd_norm = dx_fd.norm();
           dc.dx_relative_difference = (dx - dx_fd).norm() / dx_fd.norm();

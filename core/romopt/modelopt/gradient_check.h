@@ -69,6 +69,7 @@ struct GradientCheckOptions {
   std::uint64_t seed = 7;    ///< of the directions (normal entries, normalized; mt19937_64)
   double theta_step = 1e-6;  ///< the IFT mixed term's step in θ
   bool ift = true;
+  bool fd = true;  ///< false: skip the re-solves (envelope and IFT only)
   IftOptions ift_options;
 };
 
@@ -84,6 +85,10 @@ struct DirectionCheck {
   /// ‖dx − dx_fd‖ / ‖dx_fd‖, dx_fd = (x*(θ+εd) − x*(θ−εd)) / 2ε.
   double dx_relative_difference = std::numeric_limits<double>::quiet_NaN();
   double dx_norm = std::numeric_limits<double>::quiet_NaN(), dx_fd_norm = std::numeric_limits<double>::quiet_NaN();
+  /// The largest |t| for which the IFT's linear path x* + t·dx keeps every inactive row and
+  /// bound inside its bounds (linearized: g + t(J dx + ∂g/∂θ·d)): beyond it the active set
+  /// changes, so a finite difference with ε above it measures another branch.
+  double ift_step_limit = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct GradientCheck {

@@ -59,6 +59,8 @@ TEST(GradientCheck, EnvelopeAndIftMatchFiniteDifferencesOfTheReSolvedCost) {
     // 3e-5 .. 1.8e-4 (‖dx‖ ~ 1e5: the reduced Hessian's eigenvalues are 1e-5 .. 1e-3)
     EXPECT_LT(d.dx_relative_difference, 1e-2) << "direction " << k;
     EXPECT_LT(d.ift_residual, 1e-8) << "direction " << k;
+    // the active set holds along the linear path well beyond ±ε (measured 4e-3 .. 6e-3)
+    EXPECT_GT(d.ift_step_limit, 10 * opt.epsilon) << "direction " << k;
   }
   EXPECT_TRUE(r.ok());
 }
