@@ -3,9 +3,12 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <unistd.h>
 
 #include "command.h"
 #include "romopt/common/error.h"
+#include "romopt/exec/create_executor.h"
+#include "romopt/exec/executor.h"
 #include "romopt/experiment/experiment.h"
 #include "romopt/io/json_file.h"
 #include "romopt/study/study.h"
@@ -38,6 +41,16 @@ int run_run(int argc, char** argv) {
     throw romopt::InputError("--resume " + ctx.resume_dir, "no such result folder (nor " + ctx.resume_dir +
                                                                ".checkpoint) to resume from");
 
+  // A study with an executor gets it from here, before any output: under mpirun this initializes
+  // MPI, and the ranks other than 0 run the study silently into a scratch folder they discard.
+  for (const auto& sec : spec->sections)
+    if (sec.kind == romopt::exec::Executor::kKind) ctx.executor = romopt::exec::create_executor(exp);
+  const bool root = !ctx.executor || ctx.executor->is_root();
+  if (!root) {
+    ctx.quiet = true;
+    out = (std::filesystem::temp_directory_path() / ("romopt-rank-" + std::to_string(::getpid()))).string();
+  }
+
   romopt::io::ResultDir result(out);
   result.write_text("experiment.json", text);
   const auto start = std::chrono::steady_clock::now();
@@ -51,6 +64,7 @@ int run_run(int argc, char** argv) {
   } catch (const std::exception& e) {
     throw romopt::StudyError("study '" + exp.study + "' failed: " + e.what());
   }
+  if (!root) return code;  // the scratch folder is removed with `result`
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.write_json("run.json", {{"romopt_version", ROMOPT_VERSION},

@@ -10,6 +10,8 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 # Bullet's CMake config is unusable on Debian 12; use the double-precision pkg-config file.
 pkg_check_modules(BULLET IMPORTED_TARGET bullet-float64)
 find_package(Ceres QUIET)
+# OpenMPI (Debian: libopenmpi-dev, openmpi-bin) for the mpi executor plugin and its test; optional.
+find_package(MPI COMPONENTS C QUIET)
 if(ROMOPT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

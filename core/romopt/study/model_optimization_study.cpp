@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "romopt/common/error.h"
+#include "romopt/exec/create_executor.h"
+#include "romopt/exec/executor.h"
 #include "romopt/io/atomic_file.h"
 #include "romopt/io/json_file.h"
 #include "romopt/io/plot.h"
@@ -41,10 +43,23 @@ Eigen::VectorXd json_vec(const json& j) {
 }
 json num(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
 
-/// A previous iteration's solution, the warm start of the nearest task.
+/// A previous solution, the warm start of the nearest task.
 struct WarmStart {
   Task task;
   Eigen::VectorXd x, lambda_g, lambda_x;
+  json to_json() const {
+    return {{"task", task.to_json()}, {"x", vec_json(x)}, {"lambda_g", vec_json(lambda_g)}, {"lambda_x", vec_json(lambda_x)}};
+  }
+  static WarmStart from_json(const json& w) {
+    return {Task::from_json(w.at("task"), "checkpoint"), json_vec(w.at("x")), json_vec(w.at("lambda_g")),
+            json_vec(w.at("lambda_x"))};
+  }
+  optim::NlpStart start() const {
+    optim::NlpStart s(x);
+    s.lambda_g = lambda_g;
+    s.lambda_x = lambda_x;
+    return s;
+  }
 };
 
 /// Everything the run needs to continue exactly where it stopped.
@@ -55,22 +70,22 @@ struct State {
   std::mt19937_64 rng;
   std::vector<WarmStart> pool;
   std::map<std::string, double> r1_cost;  ///< by task (its JSON); NaN: R1 failed
+  std::vector<WarmStart> r1_pool;         ///< the latest full-model (R1) solutions, oldest first
   json history = json::array();
   bool converged = false;
 
   json to_json(const json& fingerprint) const {
     std::ostringstream r;
     r << rng;
-    json p = json::array();
-    for (const auto& w : pool)
-      p.push_back({{"task", w.task.to_json()}, {"x", vec_json(w.x)}, {"lambda_g", vec_json(w.lambda_g)},
-                   {"lambda_x", vec_json(w.lambda_x)}});
+    json p = json::array(), p1 = json::array();
+    for (const auto& w : pool) p.push_back(w.to_json());
+    for (const auto& w : r1_pool) p1.push_back(w.to_json());
     json c = json::array();
     for (const auto& [k, v] : r1_cost) c.push_back({{"task", json::parse(k)}, {"cost", num(v)}});
     return {{"schema", kCheckpointSchema}, {"fingerprint", fingerprint}, {"iteration", iteration},
             {"theta", vec_json(theta)},    {"step_state", step.to_json()}, {"rng", r.str()},
-            {"warm_starts", p},            {"r1_costs", c},                 {"history", history},
-            {"converged", converged}};
+            {"warm_starts", p},            {"r1_costs", c},                 {"r1_warm_starts", p1},
+            {"history", history},          {"converged", converged}};
   }
   static State from_json(const json& j) {
     State s;
@@ -79,9 +94,9 @@ struct State {
     s.step = modelopt::StepState::from_json(j.at("step_state"));
     std::istringstream r(j.at("rng").get<std::string>());
     r >> s.rng;
-    for (const auto& w : j.at("warm_starts"))
-      s.pool.push_back({Task::from_json(w.at("task"), "checkpoint"), json_vec(w.at("x")), json_vec(w.at("lambda_g")),
-                        json_vec(w.at("lambda_x"))});
+    for (const auto& w : j.at("warm_starts")) s.pool.push_back(WarmStart::from_json(w));
+    if (j.contains("r1_warm_starts"))
+      for (const auto& w : j.at("r1_warm_starts")) s.r1_pool.push_back(WarmStart::from_json(w));
     for (const auto& c : j.at("r1_costs"))
       s.r1_cost[c.at("task").dump()] = c.at("cost").is_null() ? kNaN : c.at("cost").get<double>();
     s.history = j.at("history");
@@ -106,6 +121,80 @@ double task_distance(const Task& a, const Task& b) {
     d += (x - y) * (x - y);
   }
   return d;
+}
+
+/// The nearest solution of `pool` with `n` variables (the first of equally near ones), or null.
+const WarmStart* nearest(const std::vector<WarmStart>& pool, const Task& t, long n) {
+  const WarmStart* best = nullptr;
+  double best_d = 0;
+  for (const auto& w : pool) {
+    if (w.x.size() != n) continue;
+    const double d = task_distance(w.task, t);
+    if (!best || d < best_d) {
+      best = &w;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+json start_json(const WarmStart* w) { return w ? w->to_json() : json(nullptr); }
+
+/// One inner job of an iteration (run by the executor, in any worker): the sample's full-model
+/// (R1) solve unless its cost is cached, its ROM solve and its envelope gradient. A pure function
+/// of `in` and of what the study fixed for the iteration (robot, solver, options, the ROM).
+///   in:  {sample, task, r1: {cached: true, cost} | {cached: false, start: WarmStart | null},
+///         start: WarmStart | null}
+///   out: {r1: {solved, cost, solution?, seconds}?, r1_cost, solved, status, cost, gradient,
+///         solution, solve_seconds, gradient_seconds}
+json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot, optim::NlpSolver& solver,
+               const WalkingOptions& options, const std::shared_ptr<const rom::Rom>& rom) {
+  const Task t = Task::from_json(in.at("task"), "job");
+  json out = json::object();
+  double solve_seconds = 0;
+  double r1 = kNaN;
+  const json& r1_in = in.at("r1");
+  if (r1_in.at("cached").get<bool>()) {
+    r1 = r1_in.at("cost").is_null() ? kNaN : r1_in.at("cost").get<double>();
+  } else {
+    WalkingProblem full(robot, t, options);
+    WalkingSolution s1;
+    bool warm = false;
+    if (!r1_in.at("start").is_null()) {  // from the nearest R1 solution of an earlier iteration
+      s1 = solve_walking(full, solver, WarmStart::from_json(r1_in.at("start")).start());
+      solve_seconds += s1.solve_seconds;
+      warm = true;
+    }
+    if (!warm || !s1.solved) {  // from the nominal gait (also when the warm start failed)
+      s1 = solve_walking(full, solver, optim::NlpStart(nominal_gait(full)));
+      solve_seconds += s1.solve_seconds;
+    }
+    const bool ok = s1.solved && s1.cost > 0;
+    r1 = ok ? s1.cost : kNaN;
+    json r = {{"solved", ok}, {"cost", num(r1)}};
+    if (ok) r["solution"] = WarmStart{t, s1.result.x, s1.result.lambda_g, s1.result.lambda_x}.to_json();
+    out["r1"] = r;
+  }
+  out["r1_cost"] = num(r1);
+  WalkingProblem problem(robot, t, options, rom);
+  const optim::NlpStart start = in.at("start").is_null() ? optim::NlpStart(nominal_gait(problem))
+                                                          : WarmStart::from_json(in.at("start")).start();
+  const WalkingSolution sol = solve_walking(problem, solver, start);
+  solve_seconds += sol.solve_seconds;
+  out["solved"] = sol.solved;
+  out["status"] = optim::to_string(sol.result.status);
+  out["cost"] = sol.solved ? json(sol.cost) : json(nullptr);
+  double grad_seconds = 0;
+  if (sol.solved && !std::isnan(r1)) {
+    const auto g0 = std::chrono::steady_clock::now();
+    const Eigen::VectorXd g = modelopt::envelope_gradient(problem, sol) / r1;
+    grad_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+    out["gradient"] = vec_json(g);
+    out["solution"] = WarmStart{t, sol.result.x, sol.result.lambda_g, sol.result.lambda_x}.to_json();
+  }
+  out["solve_seconds"] = solve_seconds;
+  out["gradient_seconds"] = grad_seconds;
+  return out;
 }
 
 LipRomConfig lip_config(const json& lc, const std::string& at) {
@@ -158,7 +247,9 @@ StudySpec model_optimization_study() {
   s.name = "model_optimization";
   s.description = "Algorithm 1: optimize the ROM's parameters over a task distribution by the Envelope-Theorem gradient";
   s.sections = {{"robot", "robot", true, "the robot that walks"},
-                {"solver", "nlp_solver", true, "the NLP solver of the inner trajectory optimizations (e.g. ipopt)"}};
+                {"solver", "nlp_solver", true, "the NLP solver of the inner trajectory optimizations (e.g. ipopt)"},
+                {"executor", "executor", false,
+                 "where the N inner solves of an iteration run: processes (default, one worker per core), mpi, serial"}};
   s.settings = {
       {"tasks", OptionType::kObject, json::object(),
        "task distribution: per parameter (stride_length, pelvis_height, ground_incline, turning_rate, duration) "
@@ -174,9 +265,17 @@ StudySpec model_optimization_study() {
        "bases of the initial LIP ROM: {\"embedding_order\": 2, \"dynamics_order\": 2, \"trainable\": \"both\"}"},
       {"trajopt", OptionType::kObject, json::object(), "transcription and cost options (docs/trajopt.md)"},
       {"plot", OptionType::kBool, true, "draw the cost-vs-iteration figure"},
+      {"r1_warm_starts", OptionType::kInt, 16,
+       "full-model (R1) solutions kept to warm-start the R1 solve of a new task from the nearest one (0: always "
+       "from the nominal gait)"},
   };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const std::string at = exp.file + ":/settings";
+    // The executor first: under mpirun it initializes MPI. Every rank runs this whole function
+    // with the same state; only the root writes files and prints.
+    const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : exec::create_executor(exp);
+    const bool root = executor->is_root();
+    const bool quiet = ctx.quiet || !root;
     std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
     auto solver = exp.create<optim::NlpSolver>("solver");
     WalkingOptions options = WalkingOptions::defaults_for(*robot);
@@ -185,7 +284,9 @@ StudySpec model_optimization_study() {
     const int samples = exp.settings["samples"].get<int>();
     const int iterations = exp.settings["iterations"].get<int>();
     const double gtol = exp.settings["gradient_tolerance"].get<double>();
+    const int r1_warm_starts = exp.settings["r1_warm_starts"].get<int>();
     if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
+    if (r1_warm_starts < 0) throw InputError(at + "/r1_warm_starts", "must be >= 0");
     if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
     const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
     rom::Rom rom = lip_rom(*robot, lip_config(exp.settings["lip"], at + "/lip"));
@@ -219,10 +320,13 @@ StudySpec model_optimization_study() {
       if (st.theta.size() != rom.n_theta())
         throw InputError("--resume " + ctx.resume_dir, "the checkpoint's θ has another size than the ROM's");
       rom.set_theta(st.theta);
-      if (!ctx.quiet) std::cerr << "model_optimization: resuming at iteration " << st.iteration << "\n";
+      if (!quiet) std::cerr << "model_optimization: resuming at iteration " << st.iteration << "\n";
     }
 
+    const json executor_info = {{"plugin", exp.has("executor") ? exp.section("executor").plugin : exec::kDefaultExecutor},
+                                {"workers", executor->workers()}};
     auto write_outputs = [&]() {
+      if (!root) return;  // MPI ranks other than 0 write nothing
       const json ck = st.to_json(fp);
       out.write_json("checkpoint.json", ck);
       fs::create_directories(live_dir);
@@ -236,6 +340,7 @@ StudySpec model_optimization_study() {
                                      {"options", options.to_json()},
                                      {"tasks", dist.to_json()},
                                      {"samples", samples},
+                                     {"executor", executor_info},
                                      {"step_rule", rule.to_json()},
                                      {"iterations_done", st.iteration},
                                      {"converged", st.converged},
@@ -245,7 +350,7 @@ StudySpec model_optimization_study() {
                                      {"history", st.history}});
     };
 
-    io::Progress progress("model_optimization " + robot->spec().name, std::max(0, iterations - st.iteration), ctx.quiet);
+    io::Progress progress("model_optimization " + robot->spec().name, std::max(0, iterations - st.iteration), quiet);
     const int first_iteration = st.iteration;
     int total_failures = 0;
     while (st.iteration < iterations && !st.converged) {
@@ -255,51 +360,64 @@ StudySpec model_optimization_study() {
       for (int i = 0; i < samples; ++i) tasks.push_back(dist.sample(st.rng));
       Eigen::VectorXd grad_sum = Eigen::VectorXd::Zero(rom.n_theta());
       json costs = json::array(), raw = json::array(), failures = json::array(), task_json = json::array();
+      // One map() over the N samples: the jobs' inputs fix everything they depend on (the
+      // warm starts, the cached R1 costs), so the result does not depend on the executor.
+      std::vector<json> inputs;
+      for (int i = 0; i < samples; ++i) {
+        const Task& t = tasks[i];
+        task_json.push_back(t.to_json());
+        json r1 = {{"cached", false}};
+        if (auto c = st.r1_cost.find(t.to_json().dump()); c != st.r1_cost.end()) {
+          r1 = {{"cached", true}, {"cost", num(c->second)}};
+        } else {
+          const long n_full = WalkingProblem(robot, t, options).num_variables();
+          r1["start"] = start_json(r1_warm_starts > 0 ? nearest(st.r1_pool, t, n_full) : nullptr);
+        }
+        const long n_rom = WalkingProblem(robot, t, options, current).num_variables();
+        inputs.push_back({{"sample", i}, {"task", t.to_json()}, {"r1", r1}, {"start", start_json(nearest(st.pool, t, n_rom))}});
+      }
+      const auto m0 = std::chrono::steady_clock::now();
+      const std::vector<exec::JobResult> results = executor->map(
+          inputs, [&robot, &solver, &options, current](const json& in) { return inner_job(in, robot, *solver, options, current); });
+      const double map_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
       std::vector<WarmStart> pool;
       double cost_sum = 0;
       int ok = 0;
       double grad_seconds = 0, solve_seconds = 0;
       for (int i = 0; i < samples; ++i) {
         const Task& t = tasks[i];
-        task_json.push_back(t.to_json());
-        const std::string key = t.to_json().dump();
-        auto cached = st.r1_cost.find(key);
-        if (cached == st.r1_cost.end()) {
-          WalkingProblem full(robot, t, options);
-          const WalkingSolution s1 = solve_walking(full, *solver, optim::NlpStart(nominal_gait(full)));
-          solve_seconds += s1.solve_seconds;
-          cached = st.r1_cost.emplace(key, s1.solved && s1.cost > 0 ? s1.cost : kNaN).first;
+        const exec::JobResult& res = results[i];
+        if (!res.ok) {
+          failures.push_back({{"sample", i}, {"task", t.to_json()}, {"reason", "the job failed: " + res.error}});
+          raw.push_back(nullptr);
+          costs.push_back(nullptr);
+          continue;
         }
-        const double r1 = cached->second;
-        WalkingProblem problem(robot, t, options, current);
-        optim::NlpStart start;
-        const WarmStart* near = nullptr;
-        for (const auto& w : st.pool)
-          if (w.x.size() == problem.num_variables() && (!near || task_distance(w.task, t) < task_distance(near->task, t)))
-            near = &w;
-        if (near) {
-          start = optim::NlpStart(near->x);
-          start.lambda_g = near->lambda_g;
-          start.lambda_x = near->lambda_x;
-        } else {
-          start = optim::NlpStart(nominal_gait(problem));
+        const json& o = res.output;
+        solve_seconds += o.at("solve_seconds").get<double>();
+        grad_seconds += o.at("gradient_seconds").get<double>();
+        if (o.contains("r1")) {  // solved in this job: cache it (in sample order)
+          const json& r1 = o.at("r1");
+          st.r1_cost.emplace(t.to_json().dump(), r1.at("cost").is_null() ? kNaN : r1.at("cost").get<double>());
+          if (r1.contains("solution") && r1_warm_starts > 0) {
+            st.r1_pool.push_back(WarmStart::from_json(r1.at("solution")));
+            if (st.r1_pool.size() > static_cast<std::size_t>(r1_warm_starts)) st.r1_pool.erase(st.r1_pool.begin());
+          }
         }
-        const WalkingSolution sol = solve_walking(problem, *solver, start);
-        solve_seconds += sol.solve_seconds;
-        raw.push_back(sol.solved ? json(sol.cost) : json(nullptr));
-        if (!sol.solved || std::isnan(r1)) {
+        const double r1 = o.at("r1_cost").is_null() ? kNaN : o.at("r1_cost").get<double>();
+        raw.push_back(o.at("cost"));
+        if (!o.at("solved").get<bool>() || std::isnan(r1)) {
           const std::string why = std::isnan(r1) ? "the full model (R1) did not solve"
-                                                 : std::string("ROM solve: ") + optim::to_string(sol.result.status);
+                                                 : "ROM solve: " + o.at("status").get<std::string>();
           failures.push_back({{"sample", i}, {"task", t.to_json()}, {"reason", why}});
           costs.push_back(nullptr);
           continue;
         }
-        const auto g0 = std::chrono::steady_clock::now();
-        grad_sum += modelopt::envelope_gradient(problem, sol) / r1;
-        grad_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
-        cost_sum += sol.cost / r1;
-        costs.push_back(sol.cost / r1);
-        pool.push_back({t, sol.result.x, sol.result.lambda_g, sol.result.lambda_x});
+        grad_sum += json_vec(o.at("gradient"));
+        const double c = o.at("cost").get<double>() / r1;
+        cost_sum += c;
+        costs.push_back(c);
+        pool.push_back(WarmStart::from_json(o.at("solution")));
         ++ok;
       }
       total_failures += static_cast<int>(failures.size());
@@ -325,7 +443,8 @@ StudySpec model_optimization_study() {
                             {"shrunk", step.shrunk},
                             {"failures", failures},
                             {"solve_seconds", solve_seconds},
-                            {"gradient_seconds", grad_seconds}});
+                            {"gradient_seconds", grad_seconds},
+                            {"wall_seconds", map_seconds}});
       st.iteration = k + 1;
       if (gtol > 0 && g.norm() < gtol) st.converged = true;
       write_outputs();
@@ -336,6 +455,7 @@ StudySpec model_optimization_study() {
     }
     progress.finish();
     if (st.history.empty()) write_outputs();
+    if (!root) return 0;
     if (exp.settings["plot"].get<bool>() && !st.history.empty())
       io::run_plot("model_optimization.py", {out.path("iterations.csv"), out.path("model_optimization.png")});
     std::error_code ec;

@@ -7,6 +7,8 @@ namespace romopt::study {
 /// from the nearest task's solution of the previous iteration), normalizes its cost by the
 /// task's full-model (R1) cost (solved once per task and cached), averages the Envelope-Theorem
 /// gradients of the successful solves and steps (modelopt/step_rule.h). The LIP is iteration 0.
-/// Checkpoints every iteration; `--resume DIR` continues. Serial, in-process (docs/modelopt.md).
+/// Checkpoints every iteration; `--resume DIR` continues. The N inner solves of an iteration are
+/// one map() of the experiment's executor (processes by default, mpi, serial; docs/modelopt.md);
+/// the result does not depend on the executor or the worker count.
 StudySpec model_optimization_study();
 }  // namespace romopt::study

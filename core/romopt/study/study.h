@@ -3,12 +3,17 @@
 // experiment to a result directory. Each declares the plugin sections it takes and its settings,
 // so experiments are validated before anything runs.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "romopt/experiment/experiment.h"
 #include "romopt/io/result_dir.h"
 #include "romopt/plugin/options.h"
+
+namespace romopt::exec {
+class Executor;
+}
 
 namespace romopt::study {
 
@@ -23,6 +28,9 @@ struct SectionSpec {
 struct RunContext {
   bool quiet = false;       ///< no progress output
   std::string resume_dir;   ///< `--resume DIR`, for studies that checkpoint
+  /// For studies with an `executor` section: the executor the CLI created (before any output,
+  /// so that MPI is initialized and the non-root ranks stay silent). Empty: the study creates it.
+  std::shared_ptr<exec::Executor> executor;
 };
 
 struct StudySpec {
