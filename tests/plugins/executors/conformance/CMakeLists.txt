@@ -1,0 +1,6 @@
+romopt_add_test(NAME test_executor_conformance SOURCES executor_conformance_test.cpp LABELS exec)
+foreach(p romopt_plugin_serial romopt_plugin_processes romopt_plugin_mpi)
+  if(TARGET ${p})
+    add_dependencies(test_executor_conformance ${p})
+  endif()
+endforeach()

@@ -1,0 +1,70 @@
+#pragma once
+// Runs the `romopt` CLI on the quick five-link model_optimization experiment with a given
+// executor, for the executor tests: exit code, output, θ.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace romopt::test {
+
+struct CliRun {
+  int code;
+  std::string out;  ///< stdout and stderr together
+};
+
+/// Runs `prefix ROMOPT_CLI args` in a shell (prefix: e.g. an mpirun command line).
+inline CliRun shell(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+/// <tmp>/romopt_exec_test_<pid>, created.
+inline std::filesystem::path temp_dir() {
+  std::filesystem::path d = std::filesystem::temp_directory_path() / ("romopt_exec_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+/// Knots of the tests' runs: the quick experiment has 6; 4 take a third of the time and exercise
+/// the same code.
+constexpr int kTestKnots = 4;
+
+/// The quick experiment with `iterations`, kTestKnots knots and `executor` (null: no executor
+/// section), written to <tmp>/<name>.json.
+inline std::string quick_experiment(const std::string& name, int iterations, const nlohmann::json& executor) {
+  nlohmann::json e = nlohmann::json::parse(
+      std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/model_optimization_five_link_quick.json"));
+  e["settings"]["iterations"] = iterations;
+  e["settings"]["trajopt"]["knots"] = kTestKnots;
+  if (!executor.is_null()) e["executor"] = executor;
+  const std::filesystem::path p = temp_dir() / (name + ".json");
+  std::ofstream(p) << e.dump(2);
+  return p.string();
+}
+
+/// Runs it (through `launcher`, e.g. "mpirun -n 2", or directly) into <tmp>/<name>; returns the
+/// run and fills `result` with result.json when it exists.
+inline CliRun run_quick(const std::string& name, int iterations, const nlohmann::json& executor,
+                        nlohmann::json& result, const std::string& launcher = "", bool quiet = true) {
+  const std::filesystem::path out = temp_dir() / name;
+  std::filesystem::remove_all(out);
+  const std::string exp = quick_experiment(name, iterations, executor);
+  std::string cmd = launcher.empty() ? "" : launcher + " ";
+  cmd += std::string(ROMOPT_CLI) + " run " + exp + (quiet ? " --quiet" : "") + " --out " + out.string();
+  CliRun r = shell(cmd);
+  if (std::filesystem::exists(out / "result.json")) result = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  return r;
+}
+
+}  // namespace romopt::test
