@@ -1,5 +1,5 @@
-// Conformance of every executor plugin found on the plugin path (serial, processes with 1 to 3
-// workers, mpi as one rank without a launcher): results in input order, a throwing job becomes
+// Conformance of every executor plugin found on the plugin path (in-tree: serial, processes, also
+// with 1 to 3 workers, mpi as one rank without a launcher): results in input order, a throwing job becomes
 // a failed result with its message, outputs bit for bit those of the job run in process
 // (doubles, NaN, ±inf, −0 included), large payloads, empty input, repeated map() calls, options.
 #include <gtest/gtest.h>
@@ -28,13 +28,15 @@ struct Case {
   std::string label;
 };
 
+/// Every executor plugin on the plugin path with its default options (a new plugin is tested
+/// by putting it there), and processes with 1, 2 and 3 workers.
 std::vector<Case> cases() {
-  std::vector<Case> c = {{"serial", json::object(), "serial"},
-                         {"processes", {{"workers", 1}}, "processes_1"},
-                         {"processes", {{"workers", 2}}, "processes_2"},
-                         {"processes", {{"workers", 3}}, "processes_3"},
-                         {"processes", json::object(), "processes_default"}};
-  if (romopt::plugin::Registry::global().has("executor", "mpi")) c.push_back({"mpi", json::object(), "mpi_one_rank"});
+  std::vector<Case> c;
+  for (const auto& name : romopt::plugin::Registry::global().names("executor")) {
+    c.push_back({name, json::object(), name + "_default"});
+    if (name == "processes")
+      for (int w : {1, 2, 3}) c.push_back({name, {{"workers", w}}, name + "_" + std::to_string(w)});
+  }
   return c;
 }
 
