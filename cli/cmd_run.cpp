@@ -88,5 +88,7 @@ ROMOPT_CLI_COMMAND("run", "run an experiment's study and write its result folder
                    "(default results/<FILE stem>): result.json, tables, plots and a copy of the\n"
                    "experiment. The folder appears atomically when the study ends. --resume DIR\n"
                    "continues a checkpointed run (studies that checkpoint). Exit 0 on success,\n"
-                   "1 if the study failed, 2 on bad input.\n",
+                   "1 if the study failed, 2 on bad input.\n\n"
+                   "With \"executor\": {\"plugin\": \"mpi\"} in FILE, `mpirun -n K romopt run FILE`\n"
+                   "spreads the inner solves over K ranks; only rank 0 writes DIR and prints.\n",
                    run_run)

@@ -1,0 +1,6 @@
+romopt_add_bench(NAME bench_modelopt SOURCES bench_modelopt.cpp)
+target_compile_definitions(bench_modelopt PRIVATE ROMOPT_CLI="$<TARGET_FILE:romopt>")
+if(MPIEXEC_EXECUTABLE)
+  target_compile_definitions(bench_modelopt PRIVATE ROMOPT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(bench_modelopt romopt)
