@@ -7,6 +7,8 @@
 // clamped cubic spline from its lift-off point to the planned footstep (swing_foot_spline.h), the
 // swing hip yaw and the swing toe (foot level). At a stance change the old stance foot's forces
 // are blended out over `blend_time`. A planner failure keeps the previous plan (counted).
+#include <malloc.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -49,6 +51,9 @@ struct MpcOptions {
   /// Track the commanded CoM height instead of the plan's z (for ROMs whose z is not actuated,
   /// like the LIP's ÿ_z = 0).
   bool regulate_height = true;
+  /// Keep freed heap memory in the process (mallopt) so the planner's solver does not page its
+  /// work arrays in and out on every solve. Process-wide.
+  bool keep_heap = true;
   std::string qp_solver = "active_set_qp";
   nlohmann::json gains = nlohmann::json::object();
 };
@@ -61,6 +66,14 @@ class RomMpc final : public control::Controller {
   double period() const override { return o_.period; }
 
   void start(const control::ControllerSetup& s) override {
+    if (o_.keep_heap) {
+      // Ipopt/MUMPS allocate and free their work arrays on every planner solve; with glibc's
+      // defaults those go back to the kernel and fault in again each time (≈ 40 % of a warm
+      // solve, docs/results.md): keep freed memory in the process instead (process-wide).
+      mallopt(M_MMAP_THRESHOLD, 1 << 30);
+      mallopt(M_TRIM_THRESHOLD, 1 << 30);
+      mallopt(M_TOP_PAD, 64 << 20);
+    }
     robot_ = s.robot;
     if (!robot_) throw InputError("rom_mpc", "no robot");
     const auto& spec = robot_->spec();
@@ -420,6 +433,8 @@ void register_rom_mpc(plugin::Registrar& r) {
                     "CoM velocity toward the first stance foot at the end of the start phase, m/s"},
                    {"regulate_height", OptionType::kBool, d.regulate_height,
                     "track the commanded CoM height instead of the plan's (LIP: its z is not actuated)"},
+                   {"keep_heap", OptionType::kBool, d.keep_heap,
+                    "keep freed heap memory in the process (mallopt; faster planner solves; process-wide)"},
                    {"qp_solver", OptionType::kString, d.qp_solver, "qp_solver plugin"},
                    {"gains", OptionType::kObject, d.gains,
                     "per output (rom, swing_foot, pelvis): {\"W\": [3], \"Kp\": [3], \"Kd\": [3]} (defaults: Table II's, "
@@ -449,6 +464,7 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.qp_solver = o.get<std::string>("qp_solver");
              m.start_duration = o.get<double>("start_duration");
              m.regulate_height = o.get<bool>("regulate_height");
+             m.keep_heap = o.get<bool>("keep_heap");
              m.start_shift = o.get<double>("start_shift");
              m.start_velocity = o.get<double>("start_velocity");
              m.gains = o.json().at("gains");
