@@ -252,7 +252,6 @@ StudySpec simulate_study() {
       const double t1 = t_rec.back(), t0 = std::max(t_rec.front(), t1 - speed_window);
       size_t i0 = 0;
       while (i0 + 1 < t_rec.size() && t_rec[i0] < t0) ++i0;
-      const Eigen::Vector3d d = q_rec.back().head<3>() - q_rec[i0].head<3>();
       const double yaw0 = yaw_of(q_rec[i0]), yaw1 = yaw_of(q_rec.back());
       const double dt = t_rec.back() - t_rec[i0];
       double dyaw = std::atan2(std::sin(yaw1 - yaw0), std::cos(yaw1 - yaw0));
@@ -264,7 +263,6 @@ StudySpec simulate_study() {
         fwd += std::cos(y) * di.x() + std::sin(y) * di.y();
         lat += -std::sin(y) * di.x() + std::cos(y) * di.y();
       }
-      (void)d;
       if (dt > 0)
         speed = {{"window_s", dt}, {"forward_velocity", fwd / dt}, {"lateral_velocity", lat / dt},
                  {"turning_rate", dyaw / dt}, {"command_forward_velocity", current.forward_velocity},

@@ -43,7 +43,6 @@ struct MpcOptions {
   nlohmann::json planner = nlohmann::json::object();
   double swing_height = 0.1;
   double blend_time = 0.03;
-  double pelvis_height = 0.95;  ///< default commanded CoM-height reference: the standing pelvis height
   /// Start phase: in double support the CoM is moved toward the first stance foot, reaching
   /// `start_velocity` at `start_shift` (m) from the feet's centre after `start_duration`, so the
   /// first stride begins near the lateral LIP orbit of a periodic gait instead of at rest.
@@ -113,7 +112,7 @@ class RomMpc final : public control::Controller {
         rd("Kd", kd);
       }
       return control::OscGains{w, kp, kd};
-    };
+    };  // the gains' shape is checked with the options (check_options)
     for (int f = 0; f < 2; ++f) {
       const auto& foot = spec.feet[f];
       const int fr = m.frameId(foot.points.front().frame);
@@ -173,7 +172,6 @@ class RomMpc final : public control::Controller {
     last_plan_t_ = -1e300;
     stride_ = -1;
     t0_ = s.t0;
-    height_ = o_.pelvis_height;
   }
 
   control::CommandCheck set_command(const control::WalkingCommand& c) override {
@@ -197,25 +195,19 @@ class RomMpc final : public control::Controller {
     const Eigen::Vector3d com = multibody::centerOfMass(m, d);
     const Eigen::Vector3d comv = multibody::centerOfMassVelocity(m, d);
     auto foot_pos = [&](int f) { return multibody::pointPosition(m, d, foot_frame_[f], foot_point_[f]); };
+    const double pyaw = yaw_of(q);
     auto foot_yaw = [&](int f) {
-      const auto& pts = robot_->spec().feet[f].points;
-      const Eigen::Vector3d a = multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.front().point));
-      const Eigen::Vector3d b = multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.back().point));
-      Eigen::Vector3d dir = a - b;  // along the line foot
+      const Eigen::Vector3d dir = foot_line(m, d, f);
       if (dir.head<2>().norm() < 1e-9) return 0.0;
       double yaw = std::atan2(dir.y(), dir.x());
       // the foot's line may point backwards: take the direction closest to the pelvis heading
-      const Eigen::Matrix3d Rp = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
-      const double pyaw = std::atan2(Rp(1, 0), Rp(0, 0));
       if (std::cos(yaw - pyaw) < 0) yaw += M_PI;
       return std::atan2(std::sin(yaw), std::cos(yaw));
     };
     if (t < walk_t0_ - 1e-9) {  // start phase: double support, the CoM shifted toward the first stance foot
       const double T = o_.start_duration, s01 = std::clamp((t - t0_) / T, 0.0, 1.0);
       // cubic Hermite from (0, 0) to (shift, velocity) along the lateral direction
-      const double h00 = 0, h10 = 0, h01 = -2 * s01 * s01 * s01 + 3 * s01 * s01, h11 = s01 * s01 * s01 - s01 * s01;
-      (void)h00;
-      (void)h10;
+      const double h01 = -2 * s01 * s01 * s01 + 3 * s01 * s01, h11 = s01 * s01 * s01 - s01 * s01;
       const double y = h01 * o_.start_shift + h11 * T * o_.start_velocity;
       const double dh01 = (-6 * s01 * s01 + 6 * s01) / T, dh11 = (3 * s01 * s01 - 2 * s01) / T;
       const double yd = dh01 * o_.start_shift + dh11 * T * o_.start_velocity;
@@ -255,9 +247,7 @@ class RomMpc final : public control::Controller {
       in.command.vx = command_.forward_velocity;
       in.command.vy = command_.lateral_velocity;
       in.command.turning_rate = command_.turning_rate;
-      // CoM height above the stance foot: the initial one, moved with a commanded pelvis height
-      in.command.com_height = com0_height_;
-      if (std::isfinite(command_.pelvis_height)) in.command.com_height += command_.pelvis_height - pelvis0_;
+      in.command.com_height = com_height_target();
       const auto r = planner_->plan(in);
       tick_.planner_seconds = r.total_seconds;
       tick_.planner_failed = !r.ok();
@@ -284,9 +274,7 @@ class RomMpc final : public control::Controller {
     if (o_.regulate_height) {
       // the LIP's ÿ_z = 0 leaves the planned height where the measured state puts it (the plan
       // starts at the measurement), so errors would accumulate: hold the commanded CoM height
-      double h = com0_height_;
-      if (std::isfinite(command_.pelvis_height)) h += command_.pelvis_height - pelvis0_;
-      sample.y.z() = h;
+      sample.y.z() = com_height_target();
       sample.ydot.z() = 0.0;
       sample.yddot.z() = 0.0;
     }
@@ -327,8 +315,6 @@ class RomMpc final : public control::Controller {
         if (f == swing)
         {
           // the swing foot's heading: the next footstep's, relative to the pelvis (hip yaw axis ≈ pelvis z)
-          const Eigen::Matrix3d Rp = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
-          const double pyaw = std::atan2(Rp(1, 0), Rp(0, 0));
           Eigen::VectorXd hy(1);
           hy[0] = std::atan2(std::sin(next_heading - pyaw), std::cos(next_heading - pyaw));
           osc_->set_target(hip_yaw_idx_[f], hy, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
@@ -368,16 +354,27 @@ class RomMpc final : public control::Controller {
     tick_.qp_seconds = k.qp_seconds;
     tick_.qp_failed = k.fallback;
   }
+  /// CoM height above the stance foot to hold: the initial one, moved with a commanded pelvis height.
+  double com_height_target() const {
+    return com0_height_ + (std::isfinite(command_.pelvis_height) ? command_.pelvis_height - pelvis0_ : 0.0);
+  }
+  static double yaw_of(const Eigen::VectorXd& q) {
+    const Eigen::Matrix3d R = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
+    return std::atan2(R(1, 0), R(0, 0));
+  }
   static Eigen::VectorXd level(double yaw) {
     const Eigen::Quaterniond r(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
     return Eigen::Vector4d(r.x(), r.y(), r.z(), r.w());
   }
-  /// The pitch of foot f's line (front − rear contact point) above the horizontal.
-  double foot_pitch(const multibody::Model& m, multibody::Data<double>& d, int f) const {
+  /// Foot f's line, front minus rear contact point, in the world (after forward kinematics).
+  Eigen::Vector3d foot_line(const multibody::Model& m, const multibody::Data<double>& d, int f) const {
     const auto& pts = robot_->spec().feet[f].points;
-    const Eigen::Vector3d a = multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.front().point));
-    const Eigen::Vector3d b = multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.back().point));
-    const Eigen::Vector3d dir = a - b;
+    return multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.front().point)) -
+           multibody::pointPosition(m, d, foot_frame_[f], Eigen::Vector3d(pts.back().point));
+  }
+  /// The pitch of foot f's line above the horizontal.
+  double foot_pitch(const multibody::Model& m, const multibody::Data<double>& d, int f) const {
+    const Eigen::Vector3d dir = foot_line(m, d, f);
     return std::atan2(dir.z(), dir.head<2>().norm());
   }
 
@@ -400,7 +397,7 @@ class RomMpc final : public control::Controller {
   Eigen::Vector3d foot_point_[2];
   int left_ = 0;
   control::WalkingCommand command_;
-  double last_plan_t_ = -1e300, stride_start_ = 0, stance_yaw_ = 0, t0_ = 0, height_ = 0.95;
+  double last_plan_t_ = -1e300, stride_start_ = 0, stance_yaw_ = 0, t0_ = 0;
   int stride_ = -1;
   Eigen::Vector3d liftoff_ = Eigen::Vector3d::Zero();
   long planner_failures_ = 0;
@@ -424,7 +421,6 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"planner", OptionType::kObject, d.planner, "RomPlannerOptions (docs/control.md)"},
                    {"swing_height", OptionType::kNumber, d.swing_height, "swing-foot apex height, m"},
                    {"blend_time", OptionType::kNumber, d.blend_time, "force blending at a stance change, s"},
-                   {"pelvis_height", OptionType::kNumber, d.pelvis_height, "default pelvis height, m"},
                    {"start_duration", OptionType::kNumber, d.start_duration,
                     "start phase in double support before the first stride, s"},
                    {"start_shift", OptionType::kNumber, d.start_shift,
@@ -446,6 +442,25 @@ void register_rom_mpc(plugin::Registrar& r) {
              if (!(o.at("replan_period").get<double>() >= p)) issues.push_back({"/replan_period", "must be >= period"});
              if (!(o.at("stride_duration").get<double>() > 0.1)) issues.push_back({"/stride_duration", "must be > 0.1 s"});
              if (!(o.at("start_duration").get<double>() >= 0)) issues.push_back({"/start_duration", "must be >= 0 s"});
+             for (auto it = o.at("gains").begin(); it != o.at("gains").end(); ++it) {
+               const std::string at = "/gains/" + it.key();
+               if (it.key() != "rom" && it.key() != "swing_foot" && it.key() != "pelvis") {
+                 issues.push_back({at, "unknown output (known: rom, swing_foot, pelvis)"});
+                 continue;
+               }
+               if (!it->is_object()) {
+                 issues.push_back({at, "must be an object {\"W\": [3], \"Kp\": [3], \"Kd\": [3]}"});
+                 continue;
+               }
+               for (auto g = it->begin(); g != it->end(); ++g) {
+                 const bool three = g->is_array() && g->size() == 3 &&
+                                    std::all_of(g->begin(), g->end(), [](const nlohmann::json& x) { return x.is_number(); });
+                 if (g.key() != "W" && g.key() != "Kp" && g.key() != "Kd")
+                   issues.push_back({at + "/" + g.key(), "unknown gain (known: W, Kp, Kd)"});
+                 else if (!three)
+                   issues.push_back({at + "/" + g.key(), "must be an array of 3 numbers"});
+               }
+             }
              if (!(o.at("blend_time").get<double>() >= 0)) issues.push_back({"/blend_time", "must be >= 0 s"});
            },
        .create =
@@ -460,7 +475,6 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.planner = o.json().at("planner");
              m.swing_height = o.get<double>("swing_height");
              m.blend_time = o.get<double>("blend_time");
-             m.pelvis_height = o.get<double>("pelvis_height");
              m.qp_solver = o.get<std::string>("qp_solver");
              m.start_duration = o.get<double>("start_duration");
              m.regulate_height = o.get<bool>("regulate_height");

@@ -51,3 +51,15 @@ TEST(RomMpc, PlansAndGivesFiniteLimitedTorquesOnCassie) {
   EXPECT_GE(stats["planner_solves"].get<int>(), 2);
   EXPECT_EQ(stats["planner_failures"].get<int>(), 0) << stats.dump();
 }
+
+TEST(RomMpc, MalformedGainsAreRefusedNamingTheOption) {
+  for (const auto& gains : {nlohmann::json{{"rom", {{"Kd", {1.0, 2.0}}}}}, nlohmann::json{{"rom", {{"Kq", {1, 2, 3}}}}},
+                            nlohmann::json{{"ankle", {{"W", {1, 2, 3}}}}}}) {
+    try {
+      plugin::Registry::global().create<control::Controller>("rom_mpc", {{"gains", gains}});
+      ADD_FAILURE() << "accepted " << gains.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("/gains/"), std::string::npos) << e.what();
+    }
+  }
+}
