@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <time.h>
 
+#include "romopt/control/lip_walk.h"
 #include "romopt/control/rom_planner.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/trajopt/lip_rom.h"
@@ -80,48 +81,22 @@ double pct(std::vector<double> v, double q) {
 
 Stats run(const rom::Rom& rom, RomPlannerOptions opt, double tick, double duration, double vx, double turn) {
   RomPlanner planner(rom, opt);
-  const double T = opt.stride_duration, g = 9.80665;
-  WalkingFsm fsm(T, Side::kLeft, 0.0);
-  Eigen::Vector3d foot(0.0, 0.1, 0.0), p(0.0, 0.05, 0.9), v = Eigen::Vector3d::Zero();
-  double psi = 0.0, t = 0.0;
-  int stride = 0;
+  const double T = opt.stride_duration;
+  PlannerCommand cmd;
+  cmd.vx = vx;
+  cmd.turning_rate = turn;
+  LipWalkStart start;
+  start.com = Eigen::Vector3d(0.0, 0.05, 0.9);
   Stats s;
   std::vector<Eigen::Vector3d> com;
-  while (t < duration - 1e-9) {
-    const WalkingFsmState st = fsm.state(t);
-    if (st.stride != stride) {
-      stride = st.stride;
-      foot = planner.plan().next_footstep();
-      psi = planner.plan().strides[1].heading;
+  for (const auto& step : walk_lip(planner, cmd, duration, tick, start)) {
+    if (step.t > 2 * T) {  // skip the start-up from standing
+      s.t.push_back(step.result.total_seconds);
+      s.cpu.push_back(step.cpu_seconds);
+      s.iters.push_back(step.result.iterations);
     }
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    PlannerInput in;
-    in.time = t;
-    in.time_in_stride = st.time_in_stride;
-    in.stance = st.stance;
-    in.stance_foot = foot;
-    in.stance_heading = psi;
-    in.z0.head<3>() = R.transpose() * (p - foot);
-    in.z0.tail<3>() = R.transpose() * v;
-    in.command.vx = vx;
-    in.command.turning_rate = turn;
-    const double c0 = cpu_now();
-    const PlannerResult r = planner.plan(in);
-    const double c1 = cpu_now();
-    if (t > 2 * T) {  // skip the start-up from standing
-      s.t.push_back(r.total_seconds);
-      s.cpu.push_back(c1 - c0);
-      s.iters.push_back(r.iterations);
-    }
-    if (!r.ok()) ++s.failures;
-    const double z = p.z() - foot.z(), w = std::sqrt(g / z);
-    for (int d = 0; d < 2; ++d) {
-      const double x0 = p[d] - foot[d], v0 = v[d];
-      p[d] = foot[d] + x0 * std::cosh(w * tick) + v0 / w * std::sinh(w * tick);
-      v[d] = x0 * w * std::sinh(w * tick) + v0 * std::cosh(w * tick);
-    }
-    t += tick;
-    com.push_back(p);
+    if (!step.result.ok()) ++s.failures;
+    com.push_back(step.com);
   }
   const int cycle = static_cast<int>(std::lround(2 * T / tick));
   if (static_cast<int>(com.size()) > cycle) s.speed = (com.back() - com[com.size() - 1 - cycle]).head<2>().norm() / (2 * T);

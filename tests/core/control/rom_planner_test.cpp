@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "romopt/common/error.h"
+#include "romopt/control/lip_walk.h"
 #include "romopt/control/rom_planner.h"
 #include "romopt/control/walking_fsm.h"
 #include "romopt/rom/bases.h"
@@ -290,47 +291,16 @@ struct WalkLog {
   int failures = 0, solves = 0, warm = 0;
 };
 
-/// The LIP itself walking under the planner: re-plan every `dt`, apply the plan's footsteps at the
-/// FSM's touchdowns, integrate the LIP exactly (constant height) between.
+/// The LIP itself walking under the planner (control/lip_walk.h).
 WalkLog walk(RomPlanner& planner, const PlannerCommand& cmd, double duration, double dt) {
-  const double T = planner.options().stride_duration;
-  WalkingFsm fsm(T, Side::kLeft, 0.0);
-  Eigen::Vector3d foot(0.0, 0.1, 0.0), p(0.0, 0.1, 0.9), v = Eigen::Vector3d::Zero();
-  double psi = 0.0;
   WalkLog log;
-  double t = 0.0;
-  int stride = 0;
-  while (t < duration - 1e-9) {
-    const WalkingFsmState st = fsm.state(t);
-    if (st.stride != stride) {  // touchdown: the planned footstep becomes the stance foot
-      stride = st.stride;
-      foot = planner.plan().next_footstep();
-      psi = planner.plan().strides[1].heading;
-    }
-    Eigen::Matrix3d R = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    PlannerInput in;
-    in.time = t;
-    in.time_in_stride = st.time_in_stride;
-    in.stance = st.stance;
-    in.stance_foot = foot;
-    in.stance_heading = psi;
-    in.z0.head<3>() = R.transpose() * (p - foot);
-    in.z0.tail<3>() = R.transpose() * v;
-    in.command = cmd;
-    const PlannerResult r = planner.plan(in);
-    log.failures += r.ok() ? 0 : 1;
-    log.warm += r.warm ? 1 : 0;
+  for (const auto& s : walk_lip(planner, cmd, duration, dt)) {
+    log.failures += s.result.ok() ? 0 : 1;
+    log.warm += s.result.warm ? 1 : 0;
     ++log.solves;
-    const double z = p.z() - foot.z(), w = std::sqrt(kG / z);
-    for (int d = 0; d < 2; ++d) {
-      const double x0 = p[d] - foot[d], v0 = v[d];
-      p[d] = foot[d] + x0 * std::cosh(w * dt) + v0 / w * std::sinh(w * dt);
-      v[d] = x0 * w * std::sinh(w * dt) + v0 * std::cosh(w * dt);
-    }
-    t += dt;
-    log.t.push_back(t);
-    log.com.push_back(p);
-    log.heading.push_back(psi);
+    log.t.push_back(s.t + dt);
+    log.com.push_back(s.com);
+    log.heading.push_back(s.heading);
   }
   return log;
 }

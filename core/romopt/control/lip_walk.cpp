@@ -1,0 +1,62 @@
+#include "romopt/control/lip_walk.h"
+
+#include <time.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace romopt::control {
+
+namespace {
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+std::vector<LipWalkStep> walk_lip(RomPlanner& planner, const PlannerCommand& command, double duration, double dt,
+                                  const LipWalkStart& start) {
+  const double T = planner.options().stride_duration, g = 9.80665;
+  WalkingFsm fsm(T, Side::kLeft, 0.0);
+  Eigen::Vector3d foot = start.foot, p = start.com, v = Eigen::Vector3d::Zero();
+  double psi = 0.0, t = 0.0;
+  int stride = 0;
+  std::vector<LipWalkStep> steps;
+  while (t < duration - 1e-9) {
+    const WalkingFsmState st = fsm.state(t);
+    if (st.stride != stride) {  // touchdown: the planned footstep becomes the stance foot
+      stride = st.stride;
+      foot = planner.plan().next_footstep();
+      psi = planner.plan().strides[1].heading;
+    }
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    PlannerInput in;
+    in.time = t;
+    in.time_in_stride = st.time_in_stride;
+    in.stance = st.stance;
+    in.stance_foot = foot;
+    in.stance_heading = psi;
+    in.z0.head<3>() = R.transpose() * (p - foot);
+    in.z0.tail<3>() = R.transpose() * v;
+    in.command = command;
+    LipWalkStep s;
+    s.t = t;
+    const double c0 = thread_cpu_seconds();
+    s.result = planner.plan(in);
+    s.cpu_seconds = thread_cpu_seconds() - c0;
+    const double z = p.z() - foot.z(), w = std::sqrt(g / z);
+    for (int d = 0; d < 2; ++d) {
+      const double x0 = p[d] - foot[d], v0 = v[d];
+      p[d] = foot[d] + x0 * std::cosh(w * dt) + v0 / w * std::sinh(w * dt);
+      v[d] = x0 * w * std::sinh(w * dt) + v0 * std::cosh(w * dt);
+    }
+    t += dt;
+    s.com = p;
+    s.heading = psi;
+    steps.push_back(std::move(s));
+  }
+  return steps;
+}
+
+}  // namespace romopt::control
