@@ -10,7 +10,7 @@ romopt_add_test(NAME test_nlp_test_problems SOURCES nlp_test_problems_test.cpp
 romopt_add_test(NAME test_nlp_conformance SOURCES nlp_conformance_test.cpp
   LIBS romopt_nlp_test_problems LABELS optim nlp conformance)
 # The plugins under test must be built first.
-foreach(p romopt_plugin_ipopt romopt_plugin_nlopt)
+foreach(p romopt_plugin_ipopt romopt_plugin_nlopt romopt_plugin_sqp)
   if(TARGET ${p})
     add_dependencies(test_nlp_conformance ${p})
   endif()

@@ -57,6 +57,7 @@ std::string sanitize(std::string s) {
 
 void set_tolerances(SolverConfig& c, const std::string& name) {
   if (name == "ipopt") c.tol_x = 1e-6, c.tol_lambda = 1e-5;  // issue 4: Ipopt 1e-6 / 1e-5
+  if (name == "sqp") c.tol_x = 1e-6, c.tol_lambda = 1e-5;    // the same for the dense SQP
 }
 
 /// Options the suite gives a known plugin when none are selected. Ipopt runs at tol = 1e-12:
