@@ -3,8 +3,10 @@
 // warm (primal + dual from the previous plan), exact Hessian vs Ipopt's L-BFGS, for the LIP in
 // the Table I bases of lip_rom() on Cassie (dynamics monomials of order 2 and 4).
 // Needs the plugins cassie, ipopt, monomial, lip_dynamics, composite.
-// `bench_rom_planner [--tick S] [--duration S] [--vx V] [--turn W] [--solver ipopt|nlopt]
-//  [--ipopt JSON (extra Ipopt options)] [--warm-exact-only 1]`
+// `bench_rom_planner [--tick S] [--duration S] [--vx V] [--turn W] [--solver ipopt|sqp|nlopt]
+//  [--ipopt JSON (extra solver options, also for sqp)] [--warm-exact-only 1]`
+// With --solver sqp: the dense SQP plugin (tol 1e-2, constr_viol_tol 1e-4; without a Hessian it
+// uses damped BFGS, the row "bfgs").
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -124,9 +126,10 @@ int main(int argc, char** argv) {
   std::printf("ROM planner, closed-loop ROM-only run: tick %.3f s, %.1f s, vx %.2f m/s, turn %.2f rad/s "
               "(times: whole plan() call, after the first two strides)\n", tick, duration, vx, turn);
   {
+    const std::string fs = solver == "sqp" ? "sqp" : "ipopt";
     nlohmann::json so = {{"tol", 1e-2}, {"print_level", 0}};
     so.update(extra);
-    auto solver = reg.create<optim::NlpSolver>("ipopt", so);
+    auto solver = reg.create<optim::NlpSolver>(fs, so);
     Trivial tr;
     for (bool warm : {false, true}) {
       std::vector<double> w, c;
@@ -140,8 +143,8 @@ int main(int argc, char** argv) {
         w.push_back(r.wall_time);
         iters = r.iterations;
       }
-      std::printf("ipopt plugin floor: 1-variable problem, %s (%d iterations), 200 solves: wall median %.3f ms p99 %.3f ms, "
-                  "CPU median %.3f ms\n", warm ? "warm from its solution" : "cold", iters, 1e3 * pct(w, 0.5),
+      std::printf("%s plugin floor: 1-variable problem, %s (%d iterations), 200 solves: wall median %.3f ms p99 %.3f ms, "
+                  "CPU median %.3f ms\n", fs.c_str(), warm ? "warm from its solution" : "cold", iters, 1e3 * pct(w, 0.5),
                   1e3 * pct(w, 0.99), 1e3 * pct(c, 0.5));
     }
   }
@@ -207,9 +210,13 @@ int main(int argc, char** argv) {
         RomPlannerOptions opt;
         opt.fd_hessian = hm == 1;
         if (only_warm_exact && !(warm && exact)) continue;
-        if (solver != "ipopt" && hm > 0) continue;
+        if (solver == "nlopt" && hm > 0) continue;
+        if (solver == "sqp") {
+          opt.solver = "sqp";
+          opt.solver_options = {{"tol", 1e-2}, {"constr_viol_tol", 1e-4}, {"print_level", 0}, {"max_iter", 100}};
+        }
         opt.solver_options.update(extra);
-        if (solver != "ipopt") {
+        if (solver == "nlopt") {
           opt.solver = solver;
           opt.solver_options = {{"xtol_rel", 1e-6}, {"ftol_rel", 1e-8}, {"kkt_tol", 1e-4}, {"feasibility_tol", 1e-4}};
         }
@@ -220,7 +227,7 @@ int main(int argc, char** argv) {
         char name[32];
         std::snprintf(name, sizeof name, "lip o%d (%d)", order, rom.n_phi_d());
         std::printf("%-12s %-5s %-7s %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %5.1f %4d %6.3f\n", name, warm ? "warm" : "cold",
-                    hm == 0 ? "exact" : hm == 1 ? "fd-jac" : "lbfgs", s.t.size(), 1e3 * pct(s.t, 0.5), 1e3 * pct(s.t, 0.99),
+                    hm == 0 ? "exact" : hm == 1 ? "fd-jac" : solver == "sqp" ? "bfgs" : "lbfgs", s.t.size(), 1e3 * pct(s.t, 0.5), 1e3 * pct(s.t, 0.99),
                     1e3 * pct(s.t, 1.0), 1e3 * pct(s.cpu, 0.5), 1e3 * pct(s.cpu, 0.99), pct(it, 0.5), s.failures, s.speed);
         std::fflush(stdout);
       }

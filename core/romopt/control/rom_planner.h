@@ -2,7 +2,7 @@
 // The ROM MPC planner (paper §VII-A, Eq. 16): every control cycle, from the measured ROM state
 // relative to the current stance foot, plan n_s strides of the ROM and the footsteps that reach
 // the commanded velocity and heading, with the NLP of rom_planner_problem.h solved by an
-// `nlp_solver` plugin (Ipopt by default), warm-started from the previous plan shifted in time.
+// `nlp_solver` plugin (the dense `sqp` by default, `ipopt` selectable), warm-started from the previous plan shifted in time.
 //
 //   RomPlanner planner(rom, RomPlannerOptions{});        // throws InputError for a wrong ROM
 //   WalkingFsm fsm(0.4);
@@ -58,10 +58,13 @@ struct RomPlannerOptions {
   /// Turning rate used to reach a commanded heading: (ψ_d − ψ) / heading_time_constant, clamped.
   double heading_time_constant = 0.8;
   // Solver.
-  std::string solver = "ipopt";
-  /// Options of the solver plugin; the defaults: the authors' tolerance 1e-2 (FACTS.md).
-  nlohmann::json solver_options = {{"tol", 1e-2}, {"print_level", 0}, {"max_iter", 100}};
-  bool exact_hessian = true;  ///< false: the solver's quasi-Newton (Ipopt: L-BFGS)
+  /// The nlp_solver plugin: the dense SQP (plugins/solvers/sqp; 3-4x faster per warm plan than
+  /// Ipopt + MUMPS here, docs/results.md) or "ipopt" (the options below are valid for both).
+  std::string solver = "sqp";
+  /// Options of the solver plugin; the defaults: the authors' tolerance 1e-2 (FACTS.md), the
+  /// dynamics rows to 1e-4 (Ipopt's default constr_viol_tol).
+  nlohmann::json solver_options = {{"tol", 1e-2}, {"constr_viol_tol", 1e-4}, {"print_level", 0}, {"max_iter", 100}};
+  bool exact_hessian = true;  ///< false: the solver's quasi-Newton (Ipopt: L-BFGS, sqp: damped BFGS)
   /// With exact_hessian: the Hessian by forward differences of the exact Jacobian instead of the
   /// basis' exact second derivatives (cheaper for large bases; see docs/results.md).
   bool fd_hessian = true;

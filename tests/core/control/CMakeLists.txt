@@ -5,5 +5,6 @@ if(TARGET romopt_plugin_bullet)
   add_dependencies(test_control_osc romopt_plugin_bullet)
 endif()
 add_dependencies(test_control_osc romopt_plugin_cassie romopt_plugin_five_link romopt_plugin_active_set_qp)
-# The ROM MPC planner and the walking FSM. Loads the ipopt plugin: build romopt_plugin_ipopt.
+# The ROM MPC planner and the walking FSM. Loads the sqp (default) and ipopt plugins: build
+# romopt_plugin_sqp and romopt_plugin_ipopt.
 romopt_add_test(NAME test_control_planner SOURCES walking_fsm_test.cpp rom_planner_test.cpp LABELS control)

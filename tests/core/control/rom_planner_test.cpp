@@ -394,6 +394,31 @@ TEST(RomPlanner, FourthOrderBasisAndThreeStrides) {
   EXPECT_LE(r2.iterations, r.iterations);
 }
 
+// The default solver is the dense `sqp` plugin; Ipopt stays selectable and finds the same plan.
+TEST(RomPlanner, SqpDefaultAndIpoptAgree) {
+  EXPECT_EQ(RomPlannerOptions{}.solver, "sqp");
+  PlannerInput in = standing_input();
+  in.z0 << 0.0, -0.05, 0.9, 0.4, 0.1, 0.0;
+  in.time_in_stride = 0.15;
+  in.command.turning_rate = 0.3;
+  RomPlanner sqp(lip(2));
+  RomPlannerOptions io;
+  io.solver = "ipopt";
+  RomPlanner ipopt(lip(2), io);
+  const PlannerResult rs = sqp.plan(in), ri = ipopt.plan(in);
+  ASSERT_TRUE(rs.ok()) << rs.message;
+  ASSERT_TRUE(ri.ok()) << ri.message;
+  const auto fs = sqp.plan().footsteps(), fi = ipopt.plan().footsteps();
+  ASSERT_EQ(fs.size(), fi.size());
+  for (std::size_t j = 0; j < fs.size(); ++j) EXPECT_LT((fs[j] - fi[j]).norm(), 0.01) << "footstep " << j;
+  // Both hold the dynamics rows to the shared constr_viol_tol 1e-4.
+  for (const RomPlanner* p : {&sqp, &ipopt}) {
+    Eigen::VectorXd g(p->problem().num_constraints());
+    ASSERT_TRUE(p->problem().constraints(p->plan().x, g));
+    EXPECT_LE(g.cwiseAbs().maxCoeff(), 1e-4);
+  }
+}
+
 TEST(RomPlanner, ReturnedMultipliersSatisfyStationarity) {
   RomPlanner planner(lip(2));
   PlannerInput in = standing_input();
@@ -408,7 +433,7 @@ TEST(RomPlanner, ReturnedMultipliersSatisfyStationarity) {
   Eigen::Index i;
   const double worst = r.cwiseAbs().maxCoeff(&i);
   EXPECT_LT(worst, 1e-3) << "at variable " << i;
-  // Re-planning the same input from its own solution: Ipopt accepts the start at iteration 0.
+  // Re-planning the same input from its own solution: the solver accepts the start at iteration 0.
   const PlannerResult again = planner.plan(in);
   ASSERT_TRUE(again.ok());
   EXPECT_TRUE(again.warm);
