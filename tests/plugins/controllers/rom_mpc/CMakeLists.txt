@@ -2,7 +2,8 @@ romopt_add_test(NAME test_controller_rom_mpc SOURCES rom_mpc_test.cpp LABELS con
 add_dependencies(test_controller_rom_mpc romopt_plugin_rom_mpc romopt_plugin_cassie romopt_plugin_five_link
   romopt_plugin_ipopt romopt_plugin_sqp romopt_plugin_active_set_qp romopt_plugin_monomial romopt_plugin_lip_dynamics romopt_plugin_composite)
 if(TARGET romopt_plugin_bullet)
-  # 4 × 10 s of walking (about 15 s each on one core) and a quick model optimization (about 25 s)
+  # 6 × 10 s of walking (LIP and an optimized ROM: flat, turn, slope; about 6-15 s each on one core)
+  # and a quick model optimization (about 25 s)
   romopt_add_test(NAME test_controller_rom_mpc_walking SOURCES rom_mpc_walking_test.cpp LABELS control)
   add_dependencies(test_controller_rom_mpc_walking romopt romopt_plugin_rom_mpc romopt_plugin_cassie romopt_plugin_bullet
     romopt_plugin_ipopt romopt_plugin_sqp romopt_plugin_active_set_qp romopt_plugin_monomial romopt_plugin_lip_dynamics romopt_plugin_composite)

@@ -5,7 +5,8 @@
 //  * turning at 0.3 rad/s: the measured turning rate within 0.05 rad/s of the command;
 //  * up a 0.1 rad slope: no fall, moving forward at > 0.3 m/s;
 //  * with an optimized ROM: the ROM of Table I Example 5's quick model optimization (only g
-//    trained, so the embedding stays the CoM relative to the stance foot), walking on flat ground.
+//    trained, so the embedding stays the CoM relative to the stance foot), the same three runs
+//    with the same criteria (flat, turn, slope).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,23 +63,63 @@ TEST(RomMpcWalking, CassieWalksUpATenthOfARadianSlope) {
   EXPECT_GT(f.back()["position"][2].get<double>(), f.front()["position"][2].get<double>() + 0.1);
 }
 
-TEST(RomMpcWalking, CassieWalksWithAnOptimizedRom) {
-  // the ROM: one step of Example 5's model optimization (quick variant: 2 samples, 6 knots)
-  const fs::path dir = romopt::test::temp_dir("romopt_rom_mpc_walk_");
-  const fs::path mo = dir / "example5_quick";
-  fs::remove_all(mo);
-  const auto r0 = romopt::test::romopt("run " + std::string(ROMOPT_SOURCE_DIR) +
-                                       "/experiments/model_optimization_cassie_example5_quick.json --out " +
-                                       mo.string() + " --quiet");
-  ASSERT_EQ(r0.code, 0) << r0.out;
-  ASSERT_TRUE(fs::exists(mo / "rom.json"));
-  auto e = nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/simulate_cassie_walk.json"));
-  e["controller"]["options"]["rom"] = (mo / "rom.json").string();
-  const fs::path exp = dir / "walk_optimized.json";
+/// The optimized ROM: one step of Example 5's model optimization (quick variant: 2 samples, 6
+/// knots; only g trained, order-4 bases), run once for the three optimized-ROM walks. Empty when it
+/// failed (the first test that asks reports it).
+const fs::path& optimized_rom() {
+  static const fs::path rom = [] {
+    const fs::path mo = romopt::test::temp_dir("romopt_rom_mpc_walk_") / "example5_quick";
+    fs::remove_all(mo);
+    const auto r0 = romopt::test::romopt("run " + std::string(ROMOPT_SOURCE_DIR) +
+                                         "/experiments/model_optimization_cassie_example5_quick.json --out " +
+                                         mo.string() + " --quiet");
+    EXPECT_EQ(r0.code, 0) << r0.out;
+    return fs::exists(mo / "rom.json") ? mo / "rom.json" : fs::path();
+  }();
+  return rom;
+}
+
+/// `experiment` (of experiments/) with the optimized ROM instead of the LIP.
+nlohmann::json run_optimized(const std::string& experiment) {
+  const fs::path& rom = optimized_rom();
+  if (rom.empty()) {
+    ADD_FAILURE() << "the quick model optimization wrote no rom.json";
+    return nullptr;
+  }
+  auto e = nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/" + experiment + ".json"));
+  e["controller"]["options"]["rom"] = rom.string();
+  const fs::path exp = romopt::test::temp_dir("romopt_rom_mpc_walk_") / (experiment + "_optimized.json");
   std::ofstream(exp) << e.dump(2);
-  const auto r = run("walk_optimized", exp.string());
+  return run(experiment + "_optimized", exp.string());
+}
+
+TEST(RomMpcWalking, CassieWalksWithAnOptimizedRom) {
+  const auto r = run_optimized("simulate_cassie_walk");
+  ASSERT_FALSE(r.is_null());
   EXPECT_FALSE(r["fell"].get<bool>());
   EXPECT_GT(r["min_pelvis_height"].get<double>(), 0.6);
   EXPECT_NEAR(r["speed"]["forward_velocity"].get<double>(), 0.5, 0.1);
+  EXPECT_EQ(r["planner_failures"].get<long>(), 0);
+}
+
+TEST(RomMpcWalking, CassieTurnsWithAnOptimizedRom) {
+  const auto r = run_optimized("simulate_cassie_turn");
+  ASSERT_FALSE(r.is_null());
+  EXPECT_FALSE(r["fell"].get<bool>());
+  EXPECT_GT(r["min_pelvis_height"].get<double>(), 0.6);
+  EXPECT_NEAR(r["speed"]["turning_rate"].get<double>(), 0.3, 0.05);
+  EXPECT_GT(r["speed"]["forward_velocity"].get<double>(), 0.3);
+  EXPECT_EQ(r["planner_failures"].get<long>(), 0);
+}
+
+TEST(RomMpcWalking, CassieWalksUpTheSlopeWithAnOptimizedRom) {
+  const auto r = run_optimized("simulate_cassie_slope");
+  ASSERT_FALSE(r.is_null());
+  EXPECT_FALSE(r["fell"].get<bool>());
+  EXPECT_GT(r["min_pelvis_height"].get<double>(), 0.6);
+  EXPECT_GT(r["speed"]["forward_velocity"].get<double>(), 0.3);
+  const auto& f = r["footsteps"];
+  ASSERT_GE(f.size(), 10u);
+  EXPECT_GT(f.back()["position"][2].get<double>(), f.front()["position"][2].get<double>() + 0.1);
   EXPECT_EQ(r["planner_failures"].get<long>(), 0);
 }
