@@ -6,5 +6,6 @@ if(TARGET romopt_plugin_bullet)
   # and a quick model optimization (about 25 s)
   romopt_add_test(NAME test_controller_rom_mpc_walking SOURCES rom_mpc_walking_test.cpp LABELS control)
   add_dependencies(test_controller_rom_mpc_walking romopt romopt_plugin_rom_mpc romopt_plugin_cassie romopt_plugin_bullet
-    romopt_plugin_ipopt romopt_plugin_sqp romopt_plugin_active_set_qp romopt_plugin_monomial romopt_plugin_lip_dynamics romopt_plugin_composite)
+    romopt_plugin_ipopt romopt_plugin_sqp romopt_plugin_active_set_qp romopt_plugin_monomial romopt_plugin_lip_dynamics romopt_plugin_composite
+    romopt_plugin_processes romopt_plugin_serial)
 endif()
