@@ -1,5 +1,5 @@
 #pragma once
-// Running the `romopt` CLI from the study tests: exit code and output, and a per-process temp
+// Running the `romopt` CLI (or any command line) from the tests: exit code and output, and a per-process temp
 // folder.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,9 +16,9 @@ struct CliRun {
   std::string out;  ///< stdout and stderr together
 };
 
-inline CliRun romopt(const std::string& args) {
-  const std::string cmd = std::string(ROMOPT_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
+/// Runs `cmd` in a shell (stderr joined to stdout).
+inline CliRun shell(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
   size_t n;
@@ -26,6 +26,9 @@ inline CliRun romopt(const std::string& args) {
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+/// Runs `romopt args`.
+inline CliRun romopt(const std::string& args) { return shell(std::string(ROMOPT_CLI) + " " + args); }
 
 /// <tmp>/<prefix><pid>, created.
 inline std::filesystem::path temp_dir(const char* prefix) {

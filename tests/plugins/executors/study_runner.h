@@ -1,40 +1,17 @@
 #pragma once
 // Runs the `romopt` CLI on the quick five-link model_optimization experiment with a given
 // executor, for the executor tests: exit code, output, θ.
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../../core/study/cli_runner.h"
+
 namespace romopt::test {
 
-struct CliRun {
-  int code;
-  std::string out;  ///< stdout and stderr together
-};
-
-/// Runs `prefix ROMOPT_CLI args` in a shell (prefix: e.g. an mpirun command line).
-inline CliRun shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
 /// <tmp>/romopt_exec_test_<pid>, created.
-inline std::filesystem::path temp_dir() {
-  std::filesystem::path d = std::filesystem::temp_directory_path() / ("romopt_exec_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(d);
-  return d;
-}
+inline std::filesystem::path temp_dir() { return temp_dir("romopt_exec_test_"); }
 
 /// Knots of the tests' runs: the quick experiment has 6; 4 take a third of the time and exercise
 /// the same code.
