@@ -1,33 +1,22 @@
 // The romopt CLI as a user runs it: exit codes, messages, the result folder.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "../core/study/cli_runner.h"
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 namespace {
 
-struct Run {
-  int code;
-  std::string out;  // stdout and stderr together
-};
+using romopt::test::CliRun;
 
-Run romopt(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + std::string(ROMOPT_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+CliRun cli(const std::string& args, const std::string& env = "") {
+  return romopt::test::shell(env + " " + std::string(ROMOPT_CLI) + " " + args);
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
@@ -42,26 +31,26 @@ const std::string kFixtureEnv = "ROMOPT_PLUGIN_PATH=" + std::string(ROMOPT_FIXTU
 }  // namespace
 
 TEST(Cli, HelpAndVersion) {
-  auto r = romopt("--help");
+  auto r = cli("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_THAT(r.out, HasSubstr("run"));
   EXPECT_THAT(r.out, HasSubstr("validate"));
   EXPECT_THAT(r.out, HasSubstr("plugins"));
-  EXPECT_EQ(romopt("run --help").code, 0);
-  EXPECT_THAT(romopt("run --help").out, HasSubstr("usage: romopt run FILE"));
-  EXPECT_EQ(romopt("--version").code, 0);
+  EXPECT_EQ(cli("run --help").code, 0);
+  EXPECT_THAT(cli("run --help").out, HasSubstr("usage: romopt run FILE"));
+  EXPECT_EQ(cli("--version").code, 0);
 }
 
 TEST(Cli, UnknownCommandOrFlagIsBadInput) {
-  EXPECT_EQ(romopt("frobnicate").code, 2);
-  auto r = romopt("plugins --colour");
+  EXPECT_EQ(cli("frobnicate").code, 2);
+  auto r = cli("plugins --colour");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("--colour: unknown option"));
-  EXPECT_EQ(romopt("plugins --kind nope").code, 2);
+  EXPECT_EQ(cli("plugins --kind nope").code, 2);
 }
 
 TEST(Cli, PluginsJsonListsEveryBuiltPlugin) {
-  auto r = romopt("plugins --json", "");
+  auto r = cli("plugins --json", "");
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j["plugins"].is_array());
@@ -77,7 +66,7 @@ TEST(Cli, PluginsJsonListsEveryBuiltPlugin) {
 }
 
 TEST(Cli, PluginsFromThePluginPathAreListed) {
-  auto r = romopt("plugins --kind controller", kFixtureEnv);
+  auto r = cli("plugins --kind controller", kFixtureEnv);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("controller fixture_good 1.2.3"));
   EXPECT_THAT(r.out, HasSubstr("value (number, default 1.0): the input on every joint"));
@@ -85,14 +74,14 @@ TEST(Cli, PluginsFromThePluginPathAreListed) {
 
 TEST(Cli, ValidateNamesAnUnknownPlugin) {
   auto f = write_temp("unknown.json", R"({"study": "describe", "solver": {"plugin": "no_such_solver"}})");
-  auto r = romopt("validate " + f);
+  auto r = cli("validate " + f);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("/solver/plugin: unknown nlp_solver plugin 'no_such_solver'"));
 }
 
 TEST(Cli, ValidateMalformedJsonGivesLineAndColumn) {
   auto f = write_temp("bad.json", "{\n  \"study\": \"describe\"\n  \"x\": 1\n}\n");
-  auto r = romopt("validate " + f);
+  auto r = cli("validate " + f);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("bad.json:3:5"));
   EXPECT_THAT(r.out, HasSubstr("line 3, column 5"));
@@ -100,13 +89,13 @@ TEST(Cli, ValidateMalformedJsonGivesLineAndColumn) {
 
 TEST(Cli, ValidateWrongTypeGivesThePointer) {
   auto f = write_temp("type.json", R"({"study": "describe", "controller": {"plugin": "fixture_good", "options": {"value": "x"}}})");
-  auto r = romopt("validate " + f, kFixtureEnv);
+  auto r = cli("validate " + f, kFixtureEnv);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("/controller/options/value: expected a number, got \"x\""));
 }
 
 TEST(Cli, MissingFileIsBadInput) {
-  auto r = romopt("validate /no/such/file.json");
+  auto r = cli("validate /no/such/file.json");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("/no/such/file.json: cannot read file"));
 }
@@ -115,7 +104,7 @@ TEST(Cli, RunWritesAResultFolderAtomically) {
   auto f = write_temp("describe.json", R"({"study": "describe", "controller": {"plugin": "fixture_good"}})");
   const fs::path out = fs::path(f).parent_path() / "out_describe";
   fs::remove_all(out);
-  auto r = romopt("run " + f + " --out " + out.string() + " --quiet", kFixtureEnv);
+  auto r = cli("run " + f + " --out " + out.string() + " --quiet", kFixtureEnv);
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_TRUE(fs::exists(out / "result.json"));
   EXPECT_TRUE(fs::exists(out / "experiment.json"));
@@ -126,7 +115,7 @@ TEST(Cli, RunWritesAResultFolderAtomically) {
   for (const auto& e : fs::directory_iterator(out.parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
   // Running again replaces the result.
-  ASSERT_EQ(romopt("run " + f + " --out " + out.string() + " --quiet", kFixtureEnv).code, 0);
+  ASSERT_EQ(cli("run " + f + " --out " + out.string() + " --quiet", kFixtureEnv).code, 0);
   EXPECT_TRUE(fs::exists(out / "result.json"));
 }
 
@@ -136,8 +125,22 @@ TEST(Cli, AStudyThatFailsExitsOneAndLeavesNoResult) {
                                          "/throwing/romopt_fixture_throwing.so\"}}");
   const fs::path out = fs::path(f).parent_path() / "out_throws";
   fs::remove_all(out);
-  auto r = romopt("run " + f + " --out " + out.string());
+  auto r = cli("run " + f + " --out " + out.string());
   EXPECT_EQ(r.code, 2) << r.out;  // a factory refusing its options is an input problem
   EXPECT_THAT(r.out, HasSubstr("factory threw: boom"));
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Every experiment the project ships is valid as it stands (and names plugins that are built).
+TEST(Cli, EveryShippedExperimentValidates) {
+  const fs::path dir = fs::path(ROMOPT_SOURCE_DIR) / "experiments";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    ++n;
+    const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + std::string(ROMOPT_CLI) +
+                                       " validate experiments/" + e.path().filename().string());
+    EXPECT_EQ(r.code, 0) << e.path() << ":\n" << r.out;
+  }
+  EXPECT_GT(n, 10);
 }
