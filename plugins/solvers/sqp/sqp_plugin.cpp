@@ -24,7 +24,8 @@
 //   rejected (against the Maratos effect).
 //   Inconsistent QP (kInfeasible): an elastic QP (slacks v, w ≥ 0 on every row, penalty ν_e,
 //   ×10 until the linearized violation drops by 10 % or ν_e = 1e10); when it cannot reduce the
-//   linearized violation at all the point is a stationary point of the violation: kInfeasible.
+//   linearized violation at all and its step is zero, the point is a stationary point of the
+//   violation: kInfeasible.
 // Convergence (Ipopt's scaled test): max violation ≤ constr_viol_tol, ‖∇f + Jᵀλ_g + λ_x‖∞ / s_d
 // ≤ tol and complementarity / s_d ≤ tol, s_d = max(100, ‖λ‖₁ / (m + n)) / 100. An evaluation
 // failure (false, throw, NaN) anywhere is kEvaluationError naming it (no step-back recovery).
@@ -418,7 +419,12 @@ NlpResult SqpSolver::solve(const NlpProblem& problem, const NlpStart& start) {
       }
       lg_new_ = qr_el_.lambda_in;
       lx_new_ = qr_el_.lambda_x.head(n);
-      if (viol1 - lin_viol <= 1e-9 * std::max(1.0, viol1) && vmax > o_.constr_viol_tol) {
+      // No first-order reduction of the violation possible and no step of the penalty function
+      // f + ν_e·viol either: a stationary point of the violation (not merely a point where the
+      // row gradients vanish but the objective still moves x).
+      const double xs = 1.0 + (n ? x_.cwiseAbs().maxCoeff() : 0.0);
+      if (viol1 - lin_viol <= 1e-9 * std::max(1.0, viol1) && vmax > o_.constr_viol_tol &&
+          (n == 0 || d_.cwiseAbs().maxCoeff() <= 1e-9 * xs)) {
         fill();
         return finish(NlpStatus::kInfeasible,
                       "converged to a stationary point of the constraint violation (max violation " +
