@@ -129,22 +129,18 @@ void pointLike(const Model& model, DerivativeWorkspace& ws, const Eigen::VectorX
 /// Perturbing joint column s of an ancestor body k (parent p): dp = s_lin + s_ang × p,
 /// dV = s × (V − V_p), dA = s × (A − A_p) − (s × V_p) × (V − V_p) (q); dV = s,
 /// dA = s × V + (V_p + V_k) × s (v).
-void pointKinematicsDerivatives(const Model& model, const Data<double>& d, int frame,
-                                const Eigen::Vector3d& point, Eigen::Ref<Eigen::Matrix3Xd> Dp,
-                                Eigen::Ref<Eigen::Matrix3Xd> Dvq, Eigen::Ref<Eigen::Matrix3Xd> Dvv,
-                                Eigen::Ref<Eigen::Matrix3Xd> Daq,
-                                Eigen::Ref<Eigen::Matrix3Xd> Dav) {
+/// The same for the world point p fixed in body b, scaled by `weight` and ADDED to the outputs
+/// (weight 1 on zeroed outputs: pointKinematicsDerivatives; the mass-weighted sum over the
+/// bodies' centres of mass: the CoM's).
+void addBodyPointKinematicsDerivatives(const Model& model, const Data<double>& d, int b,
+                                       const Eigen::Vector3d& p, double weight,
+                                       Eigen::Ref<Eigen::Matrix3Xd> Dp, Eigen::Ref<Eigen::Matrix3Xd> Dvq,
+                                       Eigen::Ref<Eigen::Matrix3Xd> Dvv, Eigen::Ref<Eigen::Matrix3Xd> Daq,
+                                       Eigen::Ref<Eigen::Matrix3Xd> Dav) {
   using internal::crossMotion;
   using V3 = Eigen::Vector3d;
   using V6 = Vector6<double>;
-  Dp.setZero();
-  Dvq.setZero();
-  Dvv.setZero();
-  Daq.setZero();
-  Dav.setZero();
-  const int b = model.frames[frame].body;
-  if (b < 0) return;
-  const V3 p = pointPosition<double>(model, d, frame, point);
+  const bool unit = weight == 1.0;  // unscaled: the point itself
   const V6& V = d.ov[b];
   const V6& A = d.oa[b];
   const V3 w = V.tail<3>(), al = A.tail<3>();
@@ -160,20 +156,45 @@ void pointKinematicsDerivatives(const Model& model, const Data<double>& d, int f
       const V6 s = d.J.col(c);
       const V3 sl = s.head<3>(), sa = s.tail<3>();
       const V3 dp = sl + sa.cross(p);
-      Dp.col(c) = dp;
-      Dvv.col(c) = dp;
       // q
       const V6 dV = crossMotion<double>(s, Vrel);
       const V6 dA = crossMotion<double>(s, Arel) - crossMotion<double>(crossMotion<double>(s, Vp), Vrel);
       const V3 dvp = dV.head<3>() + dV.tail<3>().cross(p) + w.cross(dp);
-      Dvq.col(c) = dvp;
-      Daq.col(c) = dA.head<3>() + dA.tail<3>().cross(p) + al.cross(dp) +
-                   dV.tail<3>().cross(vp) + w.cross(dvp);
+      const V3 daq = dA.head<3>() + dA.tail<3>().cross(p) + al.cross(dp) + dV.tail<3>().cross(vp) + w.cross(dvp);
       // v
       const V6 dAv = crossMotion<double>(s, V) + crossMotion<double>(Vpk, s);
-      Dav.col(c) = dAv.head<3>() + dAv.tail<3>().cross(p) + sa.cross(vp) + w.cross(dp);
+      const V3 dav = dAv.head<3>() + dAv.tail<3>().cross(p) + sa.cross(vp) + w.cross(dp);
+      if (unit) {
+        Dp.col(c) += dp;
+        Dvv.col(c) += dp;
+        Dvq.col(c) += dvp;
+        Daq.col(c) += daq;
+        Dav.col(c) += dav;
+      } else {
+        Dp.col(c) += weight * dp;
+        Dvv.col(c) += weight * dp;
+        Dvq.col(c) += weight * dvp;
+        Daq.col(c) += weight * daq;
+        Dav.col(c) += weight * dav;
+      }
     }
   }
+}
+
+void pointKinematicsDerivatives(const Model& model, const Data<double>& d, int frame,
+                                const Eigen::Vector3d& point, Eigen::Ref<Eigen::Matrix3Xd> Dp,
+                                Eigen::Ref<Eigen::Matrix3Xd> Dvq, Eigen::Ref<Eigen::Matrix3Xd> Dvv,
+                                Eigen::Ref<Eigen::Matrix3Xd> Daq,
+                                Eigen::Ref<Eigen::Matrix3Xd> Dav) {
+  Dp.setZero();
+  Dvq.setZero();
+  Dvv.setZero();
+  Daq.setZero();
+  Dav.setZero();
+  const int b = model.frames[frame].body;
+  if (b < 0) return;
+  addBodyPointKinematicsDerivatives(model, d, b, pointPosition<double>(model, d, frame, point), 1.0, Dp, Dvq, Dvv,
+                                    Daq, Dav);
 }
 
 /// G += ∂(J_pᵀ f)/∂q for a constant world force f at a point fixed in `frame` (nv × nv).
@@ -229,6 +250,34 @@ void pointDerivatives(const Model& model, DerivativeWorkspace& ws, int frame,
 
 void comDerivatives(const Model& model, DerivativeWorkspace& ws, const Eigen::VectorXd& q,
                     const Eigen::VectorXd& v, const Eigen::VectorXd& a, PointDerivatives& out) {
+  // c = Σ m_i p_i / Σ m_i over the bodies' centres of mass p_i: the mass-weighted sum of their
+  // analytical point derivatives (the same numbers as comDerivativesAutoDiff to round-off, ~10x
+  // cheaper on Cassie).
+  Data<double>& d = ws.impl().ddata;
+  forwardKinematics<double>(model, d, q, v, a);
+  const int nv = model.nv;
+  out.dp_dq.setZero(3, nv);
+  out.dpdot_dq.setZero(3, nv);
+  out.dpdot_dv.setZero(3, nv);
+  out.dpddot_dq.setZero(3, nv);
+  out.dpddot_dv.setZero(3, nv);
+  out.p = centerOfMass<double>(model, d);
+  out.pdot = centerOfMassVelocity<double>(model, d);
+  out.pddot = centerOfMassAcceleration<double>(model, d);
+  double mtot = 0.0;
+  for (const Body& b : model.bodies) mtot += b.mass;
+  if (!(mtot > 0.0)) return;
+  for (int i = 0; i < model.nbodies(); ++i) {
+    const Body& b = model.bodies[i];
+    if (b.mass == 0.0) continue;
+    const Eigen::Vector3d p = d.op[i] + d.oR[i] * b.com;
+    addBodyPointKinematicsDerivatives(model, d, i, p, b.mass / mtot, out.dp_dq, out.dpdot_dq, out.dpdot_dv,
+                                      out.dpddot_dq, out.dpddot_dv);
+  }
+}
+
+void comDerivativesAutoDiff(const Model& model, DerivativeWorkspace& ws, const Eigen::VectorXd& q,
+                            const Eigen::VectorXd& v, const Eigen::VectorXd& a, PointDerivatives& out) {
   pointLike(model, ws, q, v, a, out, -1, nullptr);
 }
 

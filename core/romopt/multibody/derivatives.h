@@ -6,8 +6,9 @@
 //
 // Inverse/forward dynamics derivatives are analytical (world-frame recursion in the style of
 // Carpentier & Mansard 2018); point and constraint derivatives are analytical too (the same
-// rigid-subtree perturbation); comDerivatives uses forward-mode automatic differentiation
-// through the templated kinematics. No finite differences.
+// rigid-subtree perturbation), the CoM's as their mass-weighted sum over the bodies' centres
+// of mass (comDerivativesAutoDiff: the same by forward-mode automatic differentiation through the
+// templated kinematics, a reference for tests). No finite differences.
 #include <memory>
 
 #include "romopt/multibody/constraints.h"
@@ -53,9 +54,12 @@ struct PointDerivatives {
 void pointDerivatives(const Model& model, DerivativeWorkspace& ws, int frame,
                       const Eigen::Vector3d& point, const Eigen::VectorXd& q,
                       const Eigen::VectorXd& v, const Eigen::VectorXd& a, PointDerivatives& out);
-/// The same for the centre of mass.
+/// The same for the centre of mass (analytical).
 void comDerivatives(const Model& model, DerivativeWorkspace& ws, const Eigen::VectorXd& q,
                     const Eigen::VectorXd& v, const Eigen::VectorXd& a, PointDerivatives& out);
+/// The same by forward-mode AD (the former implementation; equal to round-off, slower).
+void comDerivativesAutoDiff(const Model& model, DerivativeWorkspace& ws, const Eigen::VectorXd& q,
+                            const Eigen::VectorXd& v, const Eigen::VectorXd& a, PointDerivatives& out);
 
 /// For a ConstraintSet: φ, J v, J a + J̇ v and Jᵀλ with their derivatives.
 struct ConstraintDerivatives {
