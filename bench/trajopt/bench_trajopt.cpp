@@ -1,11 +1,15 @@
 // Walking trajectory optimization: solve times of the five-link and Cassie, full model (R1) and
 // with the LIP embedded (R2), cold from the nominal gait and warm from a nearby task's solution.
 // Prints one line per solve; `bench_trajopt [--robot five_link|cassie] [--print-level N] [--ipopt JSON] [--central-differences]
-// [--solves r1c,r2c,r2w,r1w]`
+// [--solves r1c,r2c,r2w,r1w] [--threads N]`
+// (N: WalkingOptions::threads, 0 automatic (the default), 1 no threads; `cpu` is the process's CPU
+// time during the solve, all threads together)
 // (the Hessian by central instead of the default forward differences; `--ipopt '{"hessian_approximation":
 // "limited-memory"}'` for Ipopt's L-BFGS).
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <cstring>
 #include <string>
 
@@ -20,16 +24,25 @@ using namespace romopt::trajopt;
 
 namespace {
 
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+double g_cpu0 = 0;
+
 void report(const char* label, const WalkingProblem& p, const WalkingSolution& s, double ref_cost) {
-  std::printf("%-34s %-10s iters %4d  wall %8.3f s  hessian %4d x = %7.3f s  cost %.9g  ratio %6.3f  viol %.1e (%s)  drift q %.1e v %.1e\n",
-              label, optim::to_string(s.result.status), s.result.iterations, s.solve_seconds, p.hessian_calls(),
+  const double cpu = cpu_seconds() - g_cpu0;
+  std::printf("%-34s %-10s iters %4d  wall %8.3f s  cpu %8.3f s  threads %d  hessian %4d x = %7.3f s  cost %.9g  ratio %6.3f  viol %.1e (%s)  drift q %.1e v %.1e\n",
+              label, optim::to_string(s.result.status), s.result.iterations, s.solve_seconds, cpu, p.threads(), p.hessian_calls(),
               p.hessian_seconds(), s.cost, ref_cost > 0 ? s.cost / ref_cost : 1.0, s.violation.max,
               s.violation.where.c_str(), s.drift.q, s.drift.v);
   std::fflush(stdout);
 }
 
 bool g_forward = true;
-std::string g_solves = "r1c,r2c,r2w,r1w";  // which solves (a warm one needs its cold one)
+std::string g_solves = "r1c,r2c,r2w,r1w";
+int g_threads = 0;  // which solves (a warm one needs its cold one)
 bool wanted(const char* s) { return g_solves.find(s) != std::string::npos; }
 
 void run(const std::string& robot_name, int print_level, const nlohmann::json& extra) {
@@ -50,7 +63,8 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   if (cassie) task.pelvis_height = 0.95;
   Task near = task;
   near.stride_length += cassie ? 0.03 : 0.015;
-  const WalkingOptions opt = WalkingOptions::defaults_for(*robot);
+  WalkingOptions opt = WalkingOptions::defaults_for(*robot);
+  opt.threads = g_threads;
   auto lip = std::make_shared<const rom::Rom>(lip_rom(*robot, {2, 2, rom::Trainable::kBoth}));
 
   const auto tc0 = std::chrono::steady_clock::now();
@@ -88,6 +102,7 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   if (!g_forward) r1.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
   WalkingSolution s1;
   if (wanted("r1")) {
+    g_cpu0 = cpu_seconds();
     s1 = solve_walking(r1, *solver, optim::NlpStart(nominal_gait(r1)));
     report((robot_name + " R1 cold").c_str(), r1, s1, s1.cost);
   }
@@ -95,18 +110,21 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   if (!g_forward) r2.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
   WalkingSolution s2;
   if (wanted("r2")) {
+    g_cpu0 = cpu_seconds();
     s2 = solve_walking(r2, *solver, optim::NlpStart(nominal_gait(r2)));
     report((robot_name + " R2 cold").c_str(), r2, s2, s1.cost);
   }
   if (wanted("r2w")) {
     WalkingProblem r2w(robot, near, opt, lip);
     if (!g_forward) r2w.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
+    g_cpu0 = cpu_seconds();
     const WalkingSolution s3 = solve_walking(r2w, *solver, optim::NlpStart::from(s2.result));
     report((robot_name + " R2 warm (nearby task)").c_str(), r2w, s3, s1.cost);
   }
   if (wanted("r1w")) {
     WalkingProblem r1w(robot, near, opt);
     if (!g_forward) r1w.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
+    g_cpu0 = cpu_seconds();
     const WalkingSolution s4 = solve_walking(r1w, *solver, optim::NlpStart::from(s1.result));
     report((robot_name + " R1 warm (nearby task)").c_str(), r1w, s4, s4.cost);
   }
@@ -124,6 +142,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--central-differences")) g_forward = false;
     else if (!std::strcmp(argv[i], "--forward-differences")) g_forward = true;
     else if (!std::strcmp(argv[i], "--solves") && i + 1 < argc) g_solves = argv[++i];
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) g_threads = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--ipopt") && i + 1 < argc) extra = nlohmann::json::parse(argv[++i]);
   }
   try {

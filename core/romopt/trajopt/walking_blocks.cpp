@@ -1,6 +1,8 @@
 // WalkingProblem: evaluation of the constraint blocks and their exact Jacobians.
 #include <Eigen/Geometry>
+#include <atomic>
 #include <cmath>
+#include <thread>
 
 #include "romopt/control/swing_foot_spline.h"
 #include "romopt/trajopt/walking_blocks.h"
@@ -52,10 +54,9 @@ int col(const WalkingProblem::Block& b, int i) {
 
 // M(q̂)v̇ + h(q̂, v) − B u − J(q̂)ᵀλ; with `jac` also its tangent derivatives: w.data.dtau_dq holds
 // ∂/∂q (with −∂(Jᵀλ)/∂q folded in), w.data.dtau_dv ∂/∂v, w.data.M ∂/∂v̇, w.cd.J the contact Jacobian.
-void WalkingProblem::dynamics_residual(const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
-                                       const Eigen::VectorXd& u, const Eigen::VectorXd& lam, bool jac,
-                                       Eigen::VectorXd& vals) const {
-  Workspace& w = *ws_;
+void WalkingProblem::dynamics_residual(Workspace& w, const Eigen::VectorXd& qh, const Eigen::VectorXd& v,
+                                       const Eigen::VectorXd& vd, const Eigen::VectorXd& u, const Eigen::VectorXd& lam,
+                                       bool jac, Eigen::VectorXd& vals) const {
   const auto& model = robot_->model();
   const Mat& B = robot_->spec().B;
   if (jac) {
@@ -70,9 +71,8 @@ void WalkingProblem::dynamics_residual(const Eigen::VectorXd& qh, const Eigen::V
   }
 }
 
-void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals,
+void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals,
                                 Eigen::MatrixXd* Jout) const {
-  Workspace& w = *ws_;
   const auto& model = robot_->model();
   const auto& spec = robot_->spec();
   const int nq = model.nq, nv = model.nv;
@@ -94,7 +94,7 @@ void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen:
     case BlockKind::kDynamics: {
       const Vec q = in(0), v = in(1), vd = in(2), u = in(3), lam = in(4);
       const Vec qh = cmap_.normalized(q);
-      dynamics_residual(qh, v, vd, u, lam, jac, vals);
+      dynamics_residual(w, qh, v, vd, u, lam, jac, vals);
       if (jac) {
         cmap_.tangent_map(q, T);
         J.block(0, col(b, 0), nv, nq) = w.data.dtau_dq * T;
@@ -134,7 +134,7 @@ void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen:
     case BlockKind::kRom: {
       const Vec q = in(0), v = in(1), vd = in(2), tau = in(3);
       const Vec qh = cmap_.normalized(q);
-      signals_->motion(qh, v, vd, w.sm);
+      w.signals->motion(qh, v, vd, w.sm);
       rom_->embed_motion(w.sm.s, w.sm.sd, w.sm.sdd, w.em);
       const rom::RomEmbeddingMotion& em = w.em;
       const rom::RomDynamicsDerivatives dd = rom_->ydd_derivatives(em.y, em.ydot, tau);
@@ -197,7 +197,7 @@ void WalkingProblem::eval_block(const Block& b, const Eigen::VectorXd& x, Eigen:
       } else {
         const Vec ua = in(6), ub = in(7), vdc = in(8), lamc = in(9);
         const Vec uc = 0.5 * (ua + ub);
-        dynamics_residual(qch, vc, vdc, uc, lamc, jac, vals);
+        dynamics_residual(w, qch, vc, vdc, uc, lamc, jac, vals);
         if (jac) {
           const Mat Dq = w.data.dtau_dq * T;
           const Mat& Dv = w.data.dtau_dv;
@@ -347,24 +347,31 @@ void WalkingProblem::evaluate(const Eigen::VectorXd& x, bool with_jacobian) cons
     return;
   w.g.resize(m_);
   if (with_jacobian) w.jac.resize(pattern_.nnz());
-  w.ok = true;
-  Vec& vals = w.vals;
-  Mat& J = w.Jloc;
-  for (const Block& b : blocks_) {
+  // Each block writes only its own rows of g and its own Jacobian entries.
+  std::atomic<bool> ok{true};
+  Vec& g = w.g;
+  Vec& jac = w.jac;
+  for_each_block([&](Workspace& tw, int i) {
+    if (!ok.load(std::memory_order_relaxed)) return;
+    const Block& b = blocks_[i];
+    Vec& vals = tw.vals;
+    Mat& J = tw.Jloc;
     try {
-      eval_block(b, x, vals, with_jacobian ? &J : nullptr);
+      eval_block(tw, b, x, vals, with_jacobian ? &J : nullptr);
     } catch (const std::exception&) {
-      w.ok = false;
+      ok = false;
       return;
     }
     if (!vals.allFinite() || (with_jacobian && !J.allFinite())) {
-      w.ok = false;
+      ok = false;
       return;
     }
-    w.g.segment(b.row, b.rows) = vals;
+    g.segment(b.row, b.rows) = vals;
     if (with_jacobian)
-      for (size_t p = 0; p < b.pattern.size(); ++p) w.jac(b.nnz_offset + p) = J(b.pattern[p].first, b.pattern[p].second);
-  }
+      for (size_t p = 0; p < b.pattern.size(); ++p) jac(b.nnz_offset + p) = J(b.pattern[p].first, b.pattern[p].second);
+  });
+  w.ok = ok;
+  if (!w.ok) return;
   w.x_g = x;
   w.g_valid = true;
   if (with_jacobian) {
@@ -399,6 +406,40 @@ std::vector<Eigen::Triplet<double>> WalkingProblem::rom_parameter_jacobian(const
         }
   }
   return out;
+}
+
+void WalkingProblem::set_threads(int n) {
+  threads_ = std::max(1, n);
+  thread_ws_.clear();
+  for (int t = 1; t < threads_; ++t) {
+    auto w = std::make_unique<Workspace>(robot_->model(), stance_set_, impact_set_, landing_set_);
+    if (signals_) {
+      w->own_signals = std::make_unique<EmbeddingSignals>(*robot_, signals_->signals(), signals_->stance_foot(),
+                                                          "rom/embedding_signals");
+      w->signals = w->own_signals.get();
+    }
+    thread_ws_.push_back(std::move(w));
+  }
+}
+
+void WalkingProblem::for_each_block(const std::function<void(Workspace&, int)>& f) const {
+  const int nb = static_cast<int>(blocks_.size());
+  const int nt = std::min(threads_, nb);
+  if (nt <= 1) {
+    for (int i = 0; i < nb; ++i) f(*ws_, i);
+    return;
+  }
+  // Threads are started per call (none outlives it, so a later fork() is safe); which thread
+  // evaluates which block does not change any value.
+  std::atomic<int> next{0};
+  auto work = [&](Workspace& w) {
+    for (int i = next++; i < nb; i = next++) f(w, i);
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(nt - 1);
+  for (int t = 0; t + 1 < nt; ++t) pool.emplace_back(work, std::ref(*thread_ws_[t]));
+  work(*ws_);
+  for (auto& th : pool) th.join();
 }
 
 }  // namespace romopt::trajopt

@@ -1,6 +1,7 @@
 #pragma once
 // Internals of WalkingProblem: its constraint blocks and evaluation workspace.
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,6 +64,13 @@ struct WalkingProblem::Workspace {
   Eigen::VectorXd xin, vals, qhat, qdot, qdot2, tmp;
   Eigen::VectorXd xh, vh, hcol;  // Hessian: perturbed x, values, one column of ∂(Jᵀλ)/∂x
   Eigen::MatrixXd Jp, Jm, Hcols;
+  // ROM embedding signals (they keep a mutable workspace): the problem's for the first
+  // workspace, an own copy for each further thread's
+  const EmbeddingSignals* signals = nullptr;
+  std::unique_ptr<EmbeddingSignals> own_signals;
+  // hessian(): per-block λ-weighted values (b.hess order) and state (0 skip, 1 ok, −1 failed)
+  std::vector<Eigen::VectorXd> hblock;
+  std::vector<signed char> hstate;
   // caches of the last evaluation
   Eigen::VectorXd x_g, x_j, g, jac;
   bool g_valid = false, j_valid = false, ok = false;

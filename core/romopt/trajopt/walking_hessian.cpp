@@ -16,6 +16,7 @@
 // column j (bitwise); probed once per block signature (kind, rows, input sizes). Entries that vanish at random points with probability zero are thereby
 // found; a spurious entry (round-off) only costs a stored zero.
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <chrono>
 #include <cmath>
@@ -126,12 +127,12 @@ void WalkingProblem::build_hessian_pattern() {
     if (found == adjacency.end()) {
       std::vector<std::vector<char>> a(b.cols, std::vector<char>(b.cols, 0));
       for (const auto& x0 : probes) {
-        eval_block(b, x0, vals, &J0);
+        eval_block(ws, b, x0, vals, &J0);
         ws.xh = x0;
         for (int c = 0; c < b.cols; ++c) {
           const double keep = ws.xh(gcol[c]);
           ws.xh(gcol[c]) = keep + 0.3;
-          eval_block(b, ws.xh, vals, &J1);
+          eval_block(ws, b, ws.xh, vals, &J1);
           ws.xh(gcol[c]) = keep;
           for (int j = 0; j < b.cols; ++j)
             for (int r = 0; r < b.rows; ++r)
@@ -175,23 +176,25 @@ void WalkingProblem::build_hessian_pattern() {
   }
 }
 
-// Adds block b's λ-weighted Hessian at ws_->xh (restored on return) to `values`.
-bool WalkingProblem::block_hessian(const Block& b, const Eigen::VectorXd& lambda, Eigen::VectorXd& values) const {
-  if (b.hess.empty()) return true;
+// Block b's λ-weighted Hessian at w.xh (restored on return) into out (b.hess order). Returns 0
+// for a block that contributes nothing (out untouched), 1 when out is filled, −1 on failure.
+int WalkingProblem::block_hessian(Workspace& w, const Block& b, const Eigen::VectorXd& lambda,
+                                  Eigen::VectorXd& out) const {
+  if (b.hess.empty()) return 0;
   const Eigen::VectorXd lam = lambda.segment(b.row, b.rows);
-  if ((lam.array() == 0.0).all()) return true;  // the contribution is linear in λ_b: exactly zero
+  if ((lam.array() == 0.0).all()) return 0;  // the contribution is linear in λ_b: exactly zero
+  out.resize(static_cast<Eigen::Index>(b.hess.size()));
   if (b.kind == BlockKind::kQuatNorm) {
-    for (const auto& e : b.hess) values(e.nnz) += 2.0 * lam(0);
-    return true;
+    out.setConstant(2.0 * lam(0));
+    return 1;
   }
-  Workspace& w = *ws_;
   const std::vector<int> gcol = global_columns(b);
   const int nc = static_cast<int>(b.hess_cover.size());
   w.Hcols.resize(b.cols, nc);
   std::vector<int> pos(b.cols, -1);
   const bool central = hess_differences_ == HessianDifferences::kCentral;
   if (!central) {
-    eval_block(b, w.xh, w.vh, &w.Jm);
+    eval_block(w, b, w.xh, w.vh, &w.Jm);
     w.hcol.noalias() = w.Jm.transpose() * lam;
   }
   for (int k = 0; k < nc; ++k) {
@@ -202,32 +205,33 @@ bool WalkingProblem::block_hessian(const Block& b, const Eigen::VectorXd& lambda
     if (central) {
       const double h = fd_step(keep, true);
       w.xh(g) = keep + h;
-      eval_block(b, w.xh, w.vh, &w.Jp);
+      eval_block(w, b, w.xh, w.vh, &w.Jp);
       w.xh(g) = keep - h;
-      eval_block(b, w.xh, w.vh, &w.Jm);
+      eval_block(w, b, w.xh, w.vh, &w.Jm);
       w.xh(g) = keep;
       w.Hcols.col(k).noalias() = (w.Jp - w.Jm).transpose() * lam;
       w.Hcols.col(k) /= 2 * h;
     } else {
       const double h = fd_step(keep, false);
       w.xh(g) = keep + h;
-      eval_block(b, w.xh, w.vh, &w.Jp);
+      eval_block(w, b, w.xh, w.vh, &w.Jp);
       w.xh(g) = keep;
       w.Hcols.col(k).noalias() = w.Jp.transpose() * lam;
       w.Hcols.col(k) -= w.hcol;
       w.Hcols.col(k) /= h;
     }
   }
-  if (!w.Hcols.allFinite()) return false;
-  for (const auto& e : b.hess) {
+  if (!w.Hcols.allFinite()) return -1;
+  for (size_t n = 0; n < b.hess.size(); ++n) {
+    const auto& e = b.hess[n];
     // H(i, j) = ∂(Jᵀλ)_i/∂x_j (column j perturbed) = ∂(Jᵀλ)_j/∂x_i
     double v;
     if (pos[e.j] >= 0 && pos[e.i] >= 0) v = 0.5 * (w.Hcols(e.i, pos[e.j]) + w.Hcols(e.j, pos[e.i]));
     else if (pos[e.j] >= 0) v = w.Hcols(e.i, pos[e.j]);
     else v = w.Hcols(e.j, pos[e.i]);
-    values(e.nnz) += v;
+    out(static_cast<Eigen::Index>(n)) = v;
   }
-  return true;
+  return 1;
 }
 
 bool WalkingProblem::hessian(const optim::ConstVectorRef& x, double sigma, const optim::ConstVectorRef& lambda,
@@ -236,16 +240,33 @@ bool WalkingProblem::hessian(const optim::ConstVectorRef& x, double sigma, const
   Eigen::VectorXd acc = Eigen::VectorXd::Zero(hess_pattern_.nnz());
   for (const auto& e : cost_hess_) acc(e.nnz) += sigma * e.value;
   Workspace& w = *ws_;
-  w.xh = x;
   const Eigen::VectorXd lam = lambda;
-  bool ok = true;
-  for (const Block& b : blocks_) {
+  const Eigen::VectorXd xv = x;
+  w.xh = xv;
+  for (auto& tw : thread_ws_) tw->xh = xv;
+  const int nb = static_cast<int>(blocks_.size());
+  w.hblock.resize(nb);
+  w.hstate.assign(nb, 0);
+  std::atomic<bool> failed{false};
+  // Blocks in parallel, each into its own buffer; then summed in block order (the same
+  // additions in the same order for every thread count).
+  for_each_block([&](Workspace& tw, int i) {
+    if (failed.load(std::memory_order_relaxed)) return;
+    int st = -1;
     try {
-      if (!block_hessian(b, lam, acc)) ok = false;
+      st = block_hessian(tw, blocks_[i], lam, w.hblock[i]);
     } catch (const std::exception&) {
-      ok = false;
+      st = -1;
     }
-    if (!ok) break;
+    w.hstate[i] = static_cast<signed char>(st);
+    if (st < 0) failed = true;
+  });
+  bool ok = !failed;
+  for (int i = 0; ok && i < nb; ++i) {
+    if (w.hstate[i] <= 0) continue;
+    const auto& hess = blocks_[i].hess;
+    const Eigen::VectorXd& hb = w.hblock[i];
+    for (size_t n = 0; n < hess.size(); ++n) acc(hess[n].nnz) += hb(static_cast<Eigen::Index>(n));
   }
   values = acc;
   hess_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,6 +1,13 @@
 #include "romopt/trajopt/walking_options.h"
 
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <thread>
 
 #include "romopt/common/error.h"
 
@@ -86,15 +93,47 @@ void WalkingOptions::apply_json(const nlohmann::json& j, const robot::Robot& rob
         else if (w.key() == "tolerance") swing_spline.tolerance = number(*w, wat, 0, 1);
         else throw InputError(wat, "unknown swing_spline option (known: height, tolerance)");
       }
+    } else if (k == "threads") {
+      if (!v.is_number_integer() || v.get<int>() < 0 || v.get<int>() > 64)
+        throw InputError(at, "must be an integer in [0, 64] (0: automatic, 1: no threads)");
+      threads = v.get<int>();
     } else {
       throw InputError(at, "unknown trajopt option (known: knots, weights, friction, swing_clearance, cop_margin, "
-                           "periodic_q_tolerance, periodic_v_tolerance, stance_foot, swing_spline)");
+                           "periodic_q_tolerance, periodic_v_tolerance, stance_foot, swing_spline, threads)");
     }
   }
 }
 
+namespace {
+// Set in every fork()ed child of this process (pthread_atfork): the `processes` executor's workers.
+std::atomic<bool> g_forked_child{false};
+const bool g_atfork_registered = [] {
+  pthread_atfork(nullptr, nullptr, [] { g_forked_child = true; });
+  return true;
+}();
+int env_int(const char* name) {
+  const char* s = std::getenv(name);
+  return s ? std::atoi(s) : 0;
+}
+}  // namespace
+
+int WalkingOptions::resolved_threads() const {
+  if (threads > 0) return threads;
+  if (const int e = env_int("ROMOPT_TRAJOPT_THREADS"); e > 0) return e;
+  (void)g_atfork_registered;
+  if (g_forked_child) return 1;
+  if (env_int("OMPI_COMM_WORLD_LOCAL_SIZE") > 1 || env_int("MPI_LOCALNRANKS") > 1 || env_int("SLURM_NTASKS_PER_NODE") > 1)
+    return 1;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  int n = 0;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) n = CPU_COUNT(&set);
+  if (n <= 0) n = static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(n, 1, 8);
+}
+
 nlohmann::json WalkingOptions::to_json() const {
-  return {{"knots", knots},
+  nlohmann::json j = {{"knots", knots},
           {"weights",
            {{"u", weights.u}, {"v", weights.v}, {"vdot", weights.vdot}, {"lambda", weights.lambda},
             {"input_rate", weights.input_rate}, {"hip_roll_yaw", weights.hip_roll_yaw}}},
@@ -107,6 +146,8 @@ nlohmann::json WalkingOptions::to_json() const {
           {"swing_spline", swing_spline.enabled ? nlohmann::json{{"height", swing_spline.height},
                                                                  {"tolerance", swing_spline.tolerance}}
                                                 : nlohmann::json(nullptr)}};
+  if (threads != 0) j["threads"] = threads;  // only when set: the results do not depend on it
+  return j;
 }
 
 }  // namespace romopt::trajopt

@@ -43,6 +43,16 @@ struct WalkingOptions {
   /// Off by default. When on, it replaces the middle-knot clearance (the spline sets the swing
   /// height; the swing foot still stays ≥ 0 above the ground at every interior knot).
   SwingSplineOptions swing_spline;
+  /// Threads evaluating the constraint blocks, their Jacobians and the Hessian blocks inside one
+  /// solve (the solver itself stays on the calling thread). Every count gives bit-identical
+  /// numbers. 0: automatic (resolved_threads()); 1: no threads.
+  int threads = 0;
+
+  /// `threads`, or for 0: the environment variable ROMOPT_TRAJOPT_THREADS if set (> 0); 1 in a
+  /// fork()ed child process (the `processes` executor's workers: they already fill the cores) and
+  /// in an MPI launch with several ranks on the node; otherwise the CPUs this process may run on
+  /// (sched_getaffinity), at most 8.
+  int resolved_threads() const;
 
   /// The defaults for a robot: the authors' weights for Cassie (u 2e-4, v 0.1, v̇ 1e-5) or the
   /// five-link (u 0.1, v 1), and the robot spec's friction coefficient.
@@ -50,7 +60,7 @@ struct WalkingOptions {
   /// Overrides from JSON (keys: knots, weights{u,v,vdot,lambda,input_rate,hip_roll_yaw},
   /// friction, swing_clearance, cop_margin, periodic_q_tolerance, periodic_v_tolerance,
   /// stance_foot (a foot name), swing_spline ({"height": m, "tolerance": m}; true: the defaults;
-  /// false/null: off)). InputError naming `where`.
+  /// false/null: off), threads (>= 0)). InputError naming `where`.
   void apply_json(const nlohmann::json& j, const robot::Robot& robot, const std::string& where);
   nlohmann::json to_json() const;
 };

@@ -68,6 +68,8 @@ WalkingProblem::WalkingProblem(std::shared_ptr<const robot::Robot> robot, const 
   build_layout();
   build_blocks();
   ws_ = std::make_unique<Workspace>(robot_->model(), stance_set_, impact_set_, landing_set_);
+  ws_->signals = signals_.get();
+  set_threads(options_.resolved_threads());
   build_pattern();
   build_hessian_pattern();
 }
@@ -365,7 +367,7 @@ void WalkingProblem::build_pattern() {
     } else {
       Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> mask = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(b.rows, b.cols, false);
       for (const auto& x : probes) {
-        eval_block(b, x, vals, &J);
+        eval_block(*ws_, b, x, vals, &J);
         mask = mask || (J.array() != 0.0) || !J.array().isFinite();
       }
       for (int r = 0; r < b.rows; ++r)

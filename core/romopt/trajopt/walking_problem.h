@@ -23,6 +23,7 @@
 // block's by central differences of its exact local Jacobian (docs/trajopt.md).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -99,6 +100,13 @@ class WalkingProblem final : public optim::NlpProblem {
   void set_hessian_differences(HessianDifferences d) { hess_differences_ = d; }
   HessianDifferences hessian_differences() const { return hess_differences_; }
 
+  /// Threads evaluating the blocks inside constraints(), jacobian() and hessian() (from
+  /// WalkingOptions::resolved_threads() at construction). Each block is evaluated on one thread
+  /// with its own workspace and written to its own slots; the Hessian's per-block parts are
+  /// summed afterwards in block order, so every thread count gives bit-identical values.
+  int threads() const { return threads_; }
+  void set_threads(int n);
+
   /// Time spent in hessian() since construction (s) and its number of calls (for benchmarks).
   double hessian_seconds() const { return hess_seconds_; }
   int hessian_calls() const { return hess_calls_; }
@@ -142,11 +150,13 @@ class WalkingProblem final : public optim::NlpProblem {
   void build_blocks();
   void build_pattern();
   void build_hessian_pattern();
-  bool block_hessian(const Block& b, const Eigen::VectorXd& lambda, Eigen::VectorXd& values) const;
+  int block_hessian(Workspace& w, const Block& b, const Eigen::VectorXd& lambda, Eigen::VectorXd& out) const;
   void evaluate(const Eigen::VectorXd& x, bool with_jacobian) const;
-  void dynamics_residual(const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
+  /// f(workspace, block index) for every block, on threads_ threads (dynamic assignment).
+  void for_each_block(const std::function<void(Workspace&, int)>& f) const;
+  void dynamics_residual(Workspace& w, const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
                          const Eigen::VectorXd& u, const Eigen::VectorXd& lam, bool jac, Eigen::VectorXd& vals) const;
-  void eval_block(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_block(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
 
   std::shared_ptr<const robot::Robot> robot_;
   Task task_;
@@ -176,6 +186,8 @@ class WalkingProblem final : public optim::NlpProblem {
   Eigen::MatrixXd friction_stance_, friction_impact_;  // linear rows on λ (A λ ≥ 0)
   std::vector<int> hip_q_;  // q indices regularized by hip_roll_yaw
   std::unique_ptr<Workspace> ws_;
+  int threads_ = 1;
+  std::vector<std::unique_ptr<Workspace>> thread_ws_;  ///< threads_ − 1 more workspaces
 };
 
 }  // namespace romopt::trajopt
