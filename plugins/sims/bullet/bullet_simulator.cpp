@@ -36,7 +36,7 @@ void BulletSimulator::clear_world() {
   if (world_) {
     for (auto& c : constraints_) world_->removeMultiBodyConstraint(c.get());
     for (auto& c : colliders_) world_->removeCollisionObject(c.object.get());
-    if (ground_) world_->removeCollisionObject(ground_.get());
+    for (auto& g : grounds_) world_->removeCollisionObject(g.get());
     if (flywheels_) world_->removeMultiBody(flywheels_.get());
     if (robot_) world_->removeMultiBody(robot_.get());
   }
@@ -46,8 +46,8 @@ void BulletSimulator::clear_world() {
   flywheels_.reset();
   flywheel_v_.clear();
   robot_.reset();
-  ground_.reset();
-  ground_shape_.reset();
+  grounds_.clear();
+  ground_shapes_.clear();
   empty_shape_.reset();
   world_.reset();
   solver_.reset();
@@ -96,17 +96,40 @@ void BulletSimulator::do_load() {
                       SOLVER_CACHE_FRIENDLY;
   if (options_.warm_start) info.m_solverMode |= SOLVER_USE_WARMSTARTING | SOLVER_USE_ARTICULATED_WARMSTARTING;
 
-  // ground: a static plane, lowered by the contact-sphere radius so that a sphere touches it when
-  // its centre (the contact point) is on the terrain
-  const TerrainPlane& plane = terrain().planes.front();
-  ground_shape_ = std::make_unique<btStaticPlaneShape>(to_bt(plane.normal), plane.normal.dot(plane.point) - options_.contact_radius);
-  ground_ = std::make_unique<btCollisionObject>();
-  ground_->setCollisionShape(ground_shape_.get());
-  ground_->setFriction(1.0);  // Bullet multiplies the two frictions: the robot's carries μ
-  ground_->setRestitution(0.0);
-  if (options_.contact_stiffness > 0) ground_->setContactStiffnessAndDamping(2 * options_.contact_stiffness, 0.5 * options_.contact_damping);
-  world_->addCollisionObject(ground_.get(), btBroadphaseProxy::StaticFilter,
-                             btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  // ground: one plane without a region is a static plane; a course is one static convex prism per
+  // tile (its top face the tile's polygon on its plane, 1 m thick below). Either is lowered by the
+  // contact-sphere radius so that a sphere touches it when its centre (the contact point) is on the
+  // terrain.
+  auto add_ground = [&](std::unique_ptr<btCollisionShape> shape) {
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(shape.get());
+    obj->setFriction(1.0);  // Bullet multiplies the two frictions: the robot's carries μ
+    obj->setRestitution(0.0);
+    if (options_.contact_stiffness > 0) obj->setContactStiffnessAndDamping(2 * options_.contact_stiffness, 0.5 * options_.contact_damping);
+    world_->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
+                               btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    ground_shapes_.push_back(std::move(shape));
+    grounds_.push_back(std::move(obj));
+  };
+  const auto& planes = terrain().planes;
+  if (planes.size() == 1 && planes.front().region.empty()) {
+    const TerrainPlane& plane = planes.front();
+    add_ground(std::make_unique<btStaticPlaneShape>(to_bt(plane.normal), plane.normal.dot(plane.point) - options_.contact_radius));
+  } else {
+    constexpr double kThickness = 1.0, kMargin = 1e-3;  // the hull's margin surrounds it: lowered by it too
+    for (const auto& plane : planes) {
+      auto hull = std::make_unique<btConvexHullShape>();
+      const double lower = (options_.contact_radius + kMargin) / plane.normal.z();  // vertical offset of the face
+      for (const auto& v : plane.region) {
+        const double z = plane.height(v.x(), v.y()) - lower;
+        hull->addPoint(btVector3(v.x(), v.y(), z), false);
+        hull->addPoint(btVector3(v.x(), v.y(), z - kThickness), false);
+      }
+      hull->recalcLocalAabb();
+      hull->setMargin(kMargin);
+      add_ground(std::move(hull));
+    }
+  }
 
   robot_.reset(build_multibody(model, map_));
   world_->addMultiBody(robot_.get());

@@ -76,9 +76,9 @@ class BulletSimulator : public Simulator {
   std::unique_ptr<btMLCPSolverInterface> mlcp_;
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;
   std::unique_ptr<btMultiBodyDynamicsWorld> world_;
-  std::unique_ptr<btCollisionShape> ground_shape_;
+  std::vector<std::unique_ptr<btCollisionShape>> ground_shapes_;  ///< a plane, or one prism per course tile
   std::unique_ptr<btCollisionShape> empty_shape_;  ///< of the colliders that collide with nothing
-  std::unique_ptr<btCollisionObject> ground_;
+  std::vector<std::unique_ptr<btCollisionObject>> grounds_;
   std::unique_ptr<btMultiBody> robot_;
   BodyMap map_;
   std::vector<Collider> colliders_;
