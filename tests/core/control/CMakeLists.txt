@@ -7,3 +7,5 @@ endif()
 add_dependencies(test_control_osc romopt_plugin_cassie romopt_plugin_five_link romopt_plugin_active_set_qp)
 # The ROM MPC planner and the walking FSM. Loads the ipopt plugin: build romopt_plugin_ipopt.
 romopt_add_test(NAME test_control_planner SOURCES walking_fsm_test.cpp rom_planner_test.cpp LABELS control)
+# The path follower (the track study's command source), with a kinematic unicycle.
+romopt_add_test(NAME test_control_path SOURCES path_follower_test.cpp LABELS control)
