@@ -9,6 +9,7 @@
 
 #include "romopt/common/error.h"
 #include "romopt/control/controller.h"
+#include "romopt/control/path_follower.h"
 #include "romopt/io/plot.h"
 #include "romopt/io/progress.h"
 #include "romopt/multibody/multibody.h"
@@ -108,6 +109,14 @@ StudySpec simulate_study() {
       {"gait_criteria", OptionType::kObject, nlohmann::json::object(),
        "periodic-gait criteria {window, stride_length, side_step, pelvis_height, pelvis_yaw} (FACTS.md defaults)"},
       {"plot", OptionType::kBool, true, "draw simulate.png"},
+      {"path", OptionType::kObject, nlohmann::json::object(),
+       "command source instead of `commands` when not empty: a path {\"start\": [x, y], \"heading\": rad, "
+       "\"segments\": [{\"straight\": m | \"turn\": rad, \"radius\": m, \"speed\": m/s}, ...]} followed by the "
+       "path follower (docs/control.md)"},
+      {"path_follower", OptionType::kObject, nlohmann::json::object(), "PathFollowerOptions (docs/control.md)"},
+      {"off_track", OptionType::kNumber, 0.0,
+       "with a path: the run stops as off-track when the pelvis is farther from the path, m (0: never)"},
+      {"stop_at_end", OptionType::kBool, true, "with a path: the run stops when the pelvis passes the path's end"},
   };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const auto& st = exp.settings;
@@ -116,6 +125,18 @@ StudySpec simulate_study() {
     if (!(duration > 0) || !std::isfinite(duration)) throw InputError(at + "/duration", "must be a positive time");
     sim::Terrain terrain = sim::Terrain::from_json(st["terrain"], at + "/terrain");
     const auto commands = parse_commands(st["commands"], at + "/commands");
+    // the path source (empty: the timed commands)
+    std::unique_ptr<control::PathFollower> follower;
+    if (!st["path"].empty()) {
+      if (!st["commands"].empty())
+        throw InputError(at + "/commands", "give either `commands` or `path`, not both");
+      follower = std::make_unique<control::PathFollower>(
+          control::Path::from_json(st["path"], at + "/path"),
+          control::PathFollowerOptions::from_json(st["path_follower"], at + "/path_follower"));
+    }
+    const double off_track = st["off_track"].get<double>();
+    if (!(off_track >= 0)) throw InputError(at + "/off_track", "must be a distance >= 0 m (0: no check)");
+    const bool stop_at_end = st["stop_at_end"].get<bool>();
     const double fall_height = st["fall_height"].get<double>();
     const double record_rate = st["record_rate"].get<double>();
     if (!(record_rate > 0)) throw InputError(at + "/record_rate", "must be positive");
@@ -181,6 +202,9 @@ StudySpec simulate_study() {
     std::vector<double> tick_t;
     long planner_failures = 0, qp_failures = 0;
     double min_height = 1e300, fall_time = -1;
+    // path following
+    double next_follow = -1e300, max_cross = 0, off_track_time = -1, finish_time = -1;
+    std::vector<double> path_s_rec, cross_rec, lat_rec, turn_rec;
     double last_record = -1e300;
     long last_progress = 0;
     io::Progress progress("simulate " + spec.name, static_cast<long>(std::ceil(duration * 10)), ctx.quiet);
@@ -213,10 +237,24 @@ StudySpec simulate_study() {
         fall_time = s.time;
         return true;
       }
+      if (follower) {
+        if (off_track > 0 && std::abs(follower->cross_track()) > off_track) {
+          off_track_time = s.time;
+          return true;
+        }
+        if (follower->finished() && finish_time < 0) finish_time = s.time;
+        if (stop_at_end && finish_time >= 0) return true;
+      }
       return false;
     };
     auto control_fn = [&](const sim::SimState& s) -> Eigen::VectorXd {
       apply_due(s.time);
+      if (follower && s.time >= next_follow - 1e-9) {
+        next_follow = s.time + follower->options().period;
+        const auto check = controller->set_command(follower->update(s.time, s.q[0], s.q[1], yaw_of(s.q)));
+        current = check.applied;
+        max_cross = std::max(max_cross, std::abs(follower->cross_track()));
+      }
       controller->compute(s.time, s.q, s.v, u);
       const auto tick = controller->last_tick();
       planner_s.push_back(tick.planner_seconds);
@@ -232,6 +270,12 @@ StudySpec simulate_study() {
         v_rec.push_back(s.v);
         u_rec.push_back(u);
         cmd_rec.push_back(current.forward_velocity);
+        if (follower) {
+          path_s_rec.push_back(follower->progress());
+          cross_rec.push_back(follower->cross_track());
+          lat_rec.push_back(current.lateral_velocity);
+          turn_rec.push_back(current.turning_rate);
+        }
       }
       if (static_cast<long>(s.time * 10) > last_progress) {
         last_progress = static_cast<long>(s.time * 10);
@@ -243,8 +287,10 @@ StudySpec simulate_study() {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const double cpu = cpu_seconds() - cpu0;
     const double t_end = simulator->state().time;
-    const bool fell = run.stopped;
-    progress.finish(fell ? "fell at t = " + std::to_string(fall_time) + " s" : "done");
+    const bool fell = fall_time >= 0;
+    progress.finish(fell ? "fell at t = " + std::to_string(fall_time) + " s"
+                    : off_track_time >= 0 ? "off the path at t = " + std::to_string(off_track_time) + " s"
+                                          : "done");
 
     // speed over the last window, along the pelvis heading; turning rate
     nlohmann::json speed = nullptr;
@@ -294,12 +340,14 @@ StudySpec simulate_study() {
     for (const auto& n : spec.q_names) csv << ",q_" << n;
     for (const auto& n : spec.v_names) csv << ",v_" << n;
     for (const auto& a : spec.actuators) csv << ",u_" << a.name;
+    if (follower) csv << ",path_s,cross_track,command_lateral_velocity,command_turning_rate";
     csv << "\n";
     for (size_t i = 0; i < t_rec.size(); ++i) {
       csv << t_rec[i] << "," << cmd_rec[i];
       for (int k = 0; k < q_rec[i].size(); ++k) csv << "," << q_rec[i][k];
       for (int k = 0; k < v_rec[i].size(); ++k) csv << "," << v_rec[i][k];
       for (int k = 0; k < u_rec[i].size(); ++k) csv << "," << u_rec[i][k];
+      if (follower) csv << "," << path_s_rec[i] << "," << cross_rec[i] << "," << lat_rec[i] << "," << turn_rec[i];
       csv << "\n";
     }
     out.write_text("trajectory.csv", csv.str());
@@ -309,8 +357,33 @@ StudySpec simulate_study() {
     for (double x : qp_s)
       if (std::isfinite(x)) hist_qp.push_back(x);
     out.write_json("solve_times.json", {{"planner_s", hist_planner}, {"qp_s", hist_qp}});
+    nlohmann::json path_result = nullptr;
+    if (follower) {
+      const auto& p = follower->path();
+      nlohmann::json segs = nlohmann::json::array();
+      double prev = 0;
+      for (size_t i = 0; i < p.segments().size(); ++i) {
+        const double te = follower->segment_end_times()[i];
+        nlohmann::json g = {{"name", p.segments()[i].name}, {"s_end", p.segment_end(static_cast<int>(i))}};
+        g["end_time"] = std::isfinite(te) ? nlohmann::json(te) : nlohmann::json(nullptr);
+        g["duration"] = std::isfinite(te) && std::isfinite(prev) ? nlohmann::json(te - prev) : nlohmann::json(nullptr);
+        prev = te;
+        segs.push_back(std::move(g));
+      }
+      path_result = {{"path", p.to_json()},
+                     {"length", p.length()},
+                     {"progress", follower->progress()},
+                     {"completed", follower->finished()},
+                     {"completion_time", finish_time >= 0 ? nlohmann::json(finish_time) : nlohmann::json(nullptr)},
+                     {"off_track", off_track_time >= 0},
+                     {"off_track_time", off_track_time >= 0 ? nlohmann::json(off_track_time) : nlohmann::json(nullptr)},
+                     {"off_track_bound", off_track},
+                     {"max_cross_track", max_cross},
+                     {"segments", segs}};
+    }
     out.write_json("result.json",
                    {{"schema", "romopt.simulate/1"},
+                    {"path", path_result},
                     {"robot", spec.name},
                     {"engine", simulator->engine()},
                     {"controller", exp.section("controller").plugin},
@@ -342,7 +415,7 @@ StudySpec simulate_study() {
     if (st["plot"].get<bool>())
       io::run_plot("simulate.py", {out.path("result.json"), out.path("trajectory.csv"), out.path("solve_times.json"),
                                    out.path("simulate.png")});
-    return fell ? kExitStudyFailed : 0;
+    return fell || off_track_time >= 0 ? kExitStudyFailed : 0;
   };
   return s;
 }

@@ -4,6 +4,7 @@
 #include "romopt/study/model_optimization_study.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/study/standing_study.h"
+#include "romopt/study/track_study.h"
 #include "romopt/study/trajopt_study.h"
 
 namespace romopt::study {
@@ -15,6 +16,7 @@ const std::vector<StudySpec>& studies() {
       trajopt_study(),
       model_optimization_study(),
       simulate_study(),
+      track_study(),
   };
   return all;
 }
