@@ -74,6 +74,7 @@ class RomMpc final : public control::Controller {
       mallopt(M_TOP_PAD, 64 << 20);
     }
     robot_ = s.robot;
+    terrain_ = s.terrain;
     if (!robot_) throw InputError("rom_mpc", "no robot");
     const auto& spec = robot_->spec();
     if (spec.base_type != multibody::BaseType::kFloating || spec.feet.size() != 2)
@@ -301,7 +302,11 @@ class RomMpc final : public control::Controller {
     osc_->set_active(swing_idx_[stance], false);
     if (s_in >= o_.blend_time) {
       const double T = plan.touchdown_time() - stride_start_;
-      const Eigen::Vector3d target = plan.next_footstep();
+      Eigen::Vector3d target = plan.next_footstep();
+      // the planner places the footstep at the stance foot's height (flat ground): move it onto the
+      // terrain (no change on flat ground)
+      const Eigen::Vector3d sf = foot_pos(stance);
+      target.z() += terrain_.height(target.x(), target.y()) - terrain_.height(sf.x(), sf.y());
       const control::SwingFootSpline spline(liftoff_, target, Eigen::Vector3d::UnitZ(), o_.swing_height,
                                             std::max(T, 1e-3));
       const double ts = t - stride_start_;
@@ -325,8 +330,18 @@ class RomMpc final : public control::Controller {
       if (toe_idx_[f] >= 0) {
         if (f == swing) {
           const double pitch = foot_pitch(m, d, f);
+          // the ground's pitch along the foot under it (0 on flat ground): land the foot flat on a slope
+          Eigen::Vector3d dir = foot_line(m, d, f);
+          dir.z() = 0;
+          double ground_pitch = 0;
+          if (dir.norm() > 1e-9) {
+            dir.normalize();
+            const Eigen::Vector3d fp = foot_pos(f);
+            const Eigen::Vector3d n = terrain_.normal(fp.x(), fp.y());
+            ground_pitch = std::atan(-(n.x() * dir.x() + n.y() * dir.y()) / n.z());
+          }
           Eigen::VectorXd qd(1);
-          qd[0] = q[toe_q_[f]] - pitch / toe_sign_[f];
+          qd[0] = q[toe_q_[f]] - (pitch - ground_pitch) / toe_sign_[f];
           osc_->set_target(toe_idx_[f], qd, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
         } else {
           osc_->set_active(toe_idx_[f], false);
@@ -380,6 +395,7 @@ class RomMpc final : public control::Controller {
 
   MpcOptions o_;
   std::shared_ptr<const robot::Robot> robot_;
+  sim::Terrain terrain_;
   std::shared_ptr<rom::Rom> rom_;
   std::unique_ptr<control::RomPlanner> planner_;
   control::WalkingFsm fsm_{0.35};
