@@ -10,3 +10,11 @@ if(TARGET romopt_plugin_bullet)
 endif()
 romopt_add_test(NAME test_cassie_examples SOURCES cassie_examples_test.cpp LABELS modelopt)
 add_dependencies(test_cassie_examples romopt)
+# The track study (Cassie, Bullet, rom_mpc with the LIP): the quick course, ~10 s of simulation.
+romopt_add_test(NAME test_track_study SOURCES track_study_test.cpp LABELS control)
+add_dependencies(test_track_study romopt romopt_plugin_cassie romopt_plugin_rom_mpc romopt_plugin_active_set_qp
+  romopt_plugin_ipopt romopt_plugin_composite romopt_plugin_monomial romopt_plugin_lip_dynamics)
+if(TARGET romopt_plugin_bullet)
+  add_dependencies(test_track_study romopt_plugin_bullet)
+  target_compile_definitions(test_track_study PRIVATE ROMOPT_HAVE_BULLET=1)
+endif()
