@@ -15,6 +15,7 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin
   python3-matplotlib
   libdart-dev libdart-utils-urdf-dev  # robots: cross-engine dynamics check (tests/plugins/robots/cross_engine)
+  libmujoco-dev  # sims/mujoco: the mujoco simulator plugin (plugins/sims/mujoco)
 )
 
 missing=()

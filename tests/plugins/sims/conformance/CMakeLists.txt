@@ -7,3 +7,6 @@ add_dependencies(test_sim_conformance romopt_plugin_cassie romopt_plugin_five_li
 if(TARGET romopt_plugin_bullet)
   add_dependencies(test_sim_conformance romopt_plugin_bullet)
 endif()
+if(TARGET romopt_plugin_mujoco)
+  add_dependencies(test_sim_conformance romopt_plugin_mujoco)
+endif()

@@ -18,7 +18,7 @@ using namespace romopt::sim::testing;
 namespace {
 
 // Every simulator plugin the suite covers (EveryPluginIsCovered checks the registry).
-const std::vector<std::string> kSimulators = {"bullet"};
+const std::vector<std::string> kSimulators = {"bullet", "mujoco"};
 const std::vector<std::string> kRobots = {"cassie", "five_link"};
 
 struct Param {

@@ -1,0 +1,216 @@
+#include "mujoco_mjcf.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "romopt/common/error.h"
+
+namespace romopt::sim::mujoco_internal {
+
+using multibody::BaseType;
+using multibody::JointType;
+
+namespace {
+
+constexpr double kMinInertia = 1e-9;  // kg·m²
+
+struct Xml {
+  std::ostringstream s;
+  Xml() { s << std::setprecision(17); }
+};
+
+std::string vec(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v.x() << ' ' << v.y() << ' ' << v.z();
+  return s.str();
+}
+std::string quat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  std::ostringstream s;
+  s << std::setprecision(17) << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
+  return s.str();
+}
+std::string list(const std::vector<double>& v) {
+  std::ostringstream s;
+  s << std::setprecision(17);
+  for (size_t i = 0; i < v.size(); ++i) s << (i ? " " : "") << v[i];
+  return s.str();
+}
+
+/// The ground: one plane geom per terrain plane, lowered by the contact radius. One plane only
+/// for now (a terrain of several planes along the path needs each plane bounded: not yet).
+void add_ground(std::ostream& x, const Terrain& terrain, const MujocoOptions& o, const std::string& where) {
+  if (terrain.planes.size() > 1)
+    throw InputError(where + ": load: terrain", "has " + std::to_string(terrain.planes.size()) +
+                                                    " planes; the mujoco simulator supports one plane for now");
+  for (size_t i = 0; i < terrain.planes.size(); ++i) {
+    const TerrainPlane& p = terrain.planes[i];
+    const Eigen::Vector3d n = p.normal.normalized();
+    const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+    x << "    <geom name=\"ground" << i << "\" type=\"plane\" size=\"0 0 1\" pos=\"" << vec(p.point - o.contact_radius * n)
+      << "\" quat=\"" << quat(R) << "\" contype=\"0\" conaffinity=\"2\" condim=\"3\" friction=\"" << o.friction
+      << " 0 0\" solref=\"" << list(o.contact_solref) << "\" solimp=\"" << list(o.contact_solimp) << "\"/>\n";
+  }
+}
+
+}  // namespace
+
+std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& model, const Terrain& terrain,
+                      const MujocoOptions& o, const std::string& where, MjcfNames& names) {
+  const std::string w = where + ": load";
+  const int nb = model.nbodies();
+  // planar base: bodies 0 (x) and 1 (z) are romopt's massless virtual sliders; they become
+  // joints of the base body (2)
+  const bool planar = model.base == BaseType::kPlanar;
+  const int first = planar ? 2 : 0;
+  if (planar) {
+    if (nb < 3 || model.bodies[0].mass != 0.0 || model.bodies[1].mass != 0.0)
+      throw InputError(w, "robot '" + spec.name + "': unexpected planar base layout");
+    for (int b = 0; b < 3; ++b)
+      if (model.bodies[b].p_parent.norm() != 0.0 || !model.bodies[b].R_parent.isIdentity(0.0))
+        throw InputError(w, "robot '" + spec.name + "': the planar base's virtual bodies must have identity placements");
+  }
+  std::vector<std::vector<int>> children(nb);
+  for (int b = first + 1; b < nb; ++b)
+    if (model.bodies[b].parent >= first) children[model.bodies[b].parent].push_back(b);
+
+  // per body: contact geoms and loop-closure sites
+  std::vector<std::string> extras(nb);
+  auto body_point = [&](const std::string& frame, const Eigen::Vector3d& p, const std::string& what, int& body) {
+    const auto& f = model.frames[model.frameId(frame, spec.spec_file)];
+    body = f.body;
+    if (body < 0) throw InputError(w, what + " is on a link welded to the world (not supported)");
+    if (body < first) throw InputError(w, what + " is on a virtual planar-base body");
+    return Eigen::Vector3d(f.p + f.R * p);
+  };
+  const auto points = spec.contact_points();
+  names = {};
+  for (size_t i = 0; i < points.size(); ++i) {
+    int body = -1;
+    const Eigen::Vector3d p = body_point(points[i].frame, points[i].point, "contact point '" + points[i].name + "'", body);
+    const std::string name = "contact" + std::to_string(i);
+    names.contact_geoms.push_back(name);
+    std::ostringstream g;
+    g << std::setprecision(17) << "<geom name=\"" << name << "\" type=\"sphere\" size=\"" << o.contact_radius
+      << "\" pos=\"" << vec(p) << "\" contype=\"2\" conaffinity=\"0\" condim=\"3\" friction=\"" << o.friction
+      << " 0 0\" solref=\"" << list(o.contact_solref) << "\" solimp=\"" << list(o.contact_solimp) << "\"/>";
+    extras[body] += g.str();
+  }
+  for (size_t i = 0; i < spec.loop_closures.size(); ++i) {
+    const auto& l = spec.loop_closures[i];
+    int ba = -1, bb = -1;
+    const Eigen::Vector3d pa = body_point(l.frame_a, l.point_a, "loop closure '" + l.name + "'", ba);
+    const Eigen::Vector3d pb = body_point(l.frame_b, l.point_b, "loop closure '" + l.name + "'", bb);
+    const std::string name = "loop" + std::to_string(i);
+    names.loop_tendons.push_back(name);
+    names.loop_lengths.push_back(l.distance);
+    extras[ba] += "<site name=\"" + name + "_a\" pos=\"" + vec(pa) + "\" size=\"0.005\"/>";
+    extras[bb] += "<site name=\"" + name + "_b\" pos=\"" + vec(pb) + "\" size=\"0.005\"/>";
+  }
+
+  Xml x;
+  x.s << "<mujoco model=\"" << spec.name << "\">\n"
+      << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\" boundinertia=\"0\"/>\n"
+      << "  <option timestep=\"" << o.time_step << "\" gravity=\"" << vec(model.gravity) << "\" integrator=\""
+      << (o.integrator == "euler" ? "Euler" : o.integrator == "rk4" ? "RK4" : "implicit") << "\" solver=\""
+      << (o.solver == "newton" ? "Newton" : o.solver == "cg" ? "CG" : "PGS") << "\" iterations=\""
+      << o.solver_iterations << "\" tolerance=\"" << o.tolerance << "\" cone=\"" << o.cone << "\" impratio=\""
+      << o.impratio << "\">\n"
+      << "    <flag warmstart=\"" << (o.warm_start ? "enable" : "disable") << "\"/>\n"
+      << "  </option>\n"
+      << "  <size njmax=\"600\" nconmax=\"100\"/>\n"
+      << "  <worldbody>\n";
+  add_ground(x.s, terrain, o, where);
+
+  auto joint_xml = [&](int jidx, const std::string& type, const Eigen::Vector3d& axis, std::ostream& out) {
+    const multibody::Joint& j = model.joints[jidx];
+    out << "<joint name=\"" << j.name << "\" type=\"" << type << "\" axis=\"" << vec(axis) << "\"";
+    const int k = j.idx_v;
+    if (o.damping && model.v_damping[k] > 0) out << " damping=\"" << model.v_damping[k] << "\"";
+    if (o.armature && model.v_armature[k] > 0) out << " armature=\"" << model.v_armature[k] << "\"";
+    const bool base_joint = j.urdf_type.rfind("planar", 0) == 0;
+    if (o.joint_limits && !base_joint && (std::isfinite(j.lower) || std::isfinite(j.upper)))
+      out << " limited=\"true\" range=\"" << (std::isfinite(j.lower) ? j.lower : -1e10) << ' '
+          << (std::isfinite(j.upper) ? j.upper : 1e10) << "\"";
+    else
+      out << " limited=\"false\"";
+    out << "/>";
+  };
+
+  // depth-first, children in model order (keeps MuJoCo's body order = romopt's)
+  std::vector<std::pair<int, int>> stack;  // (body, 0 = open / 1 = close)
+  for (int b = nb - 1; b >= first; --b)
+    if (b == first || model.bodies[b].parent < first) stack.push_back({b, 0});
+  while (!stack.empty()) {
+    auto [b, close] = stack.back();
+    stack.pop_back();
+    if (close) {
+      x.s << "</body>\n";
+      continue;
+    }
+    const multibody::Body& body = model.bodies[b];
+    if (!(body.mass > 0.0))
+      throw InputError(w, "body '" + body.name + "' of robot '" + spec.name +
+                              "' has no mass: MuJoCo needs a positive mass for every moving body");
+    x.s << "<body name=\"" << body.name << "\" pos=\"" << vec(body.p_parent) << "\" quat=\"" << quat(body.R_parent)
+        << "\">";
+    Eigen::Matrix3d I = 0.5 * (body.inertia_com + body.inertia_com.transpose());
+    // MuJoCo needs a positive definite inertia: point masses and thin rods (the five-link's
+    // links) get kMinInertia added on the diagonal (1e-9 kg·m², vs. m·l² ≈ 1 of a link)
+    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues()[0] < kMinInertia)
+      I += kMinInertia * Eigen::Matrix3d::Identity();
+    x.s << "<inertial pos=\"" << vec(body.com) << "\" mass=\"" << body.mass << "\" fullinertia=\"" << I(0, 0) << ' '
+        << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' ' << I(1, 2) << "\"/>";
+    if (body.type == JointType::kFreeFlyer) {
+      x.s << "<freejoint name=\"" << model.joints[body.joint].name << "\"/>";
+    } else if (planar && b == first) {
+      joint_xml(model.bodies[0].joint, "slide", model.bodies[0].axis, x.s);
+      joint_xml(model.bodies[1].joint, "slide", model.bodies[1].axis, x.s);
+      joint_xml(body.joint, "hinge", body.axis, x.s);
+    } else {
+      joint_xml(body.joint, body.type == JointType::kRevolute ? "hinge" : "slide", body.axis, x.s);
+    }
+    x.s << extras[b] << "\n";
+    stack.push_back({b, 1});
+    for (auto it = children[b].rbegin(); it != children[b].rend(); ++it) stack.push_back({*it, 0});
+  }
+  x.s << "  </worldbody>\n";
+
+  if (!names.loop_tendons.empty()) {
+    x.s << "  <tendon>\n";
+    for (const auto& n : names.loop_tendons)
+      x.s << "    <spatial name=\"" << n << "\" limited=\"false\"><site site=\"" << n << "_a\"/><site site=\"" << n
+          << "_b\"/></spatial>\n";
+    x.s << "  </tendon>\n  <equality>\n";
+    for (const auto& n : names.loop_tendons)
+      x.s << "    <tendon name=\"" << n << "\" tendon1=\"" << n << "\" polycoef=\"0 0 0 0 0\" solref=\""
+          << list(o.equality_solref) << "\" solimp=\"" << list(o.equality_solimp) << "\"/>\n";
+    x.s << "  </equality>\n";
+  }
+
+  x.s << "  <actuator>\n";
+  for (int i = 0; i < spec.nu; ++i) {
+    const auto& a = spec.actuators[i];
+    int nnz = 0;
+    for (int k = 0; k < spec.nv; ++k) nnz += spec.B(k, i) != 0.0;
+    if (nnz != 1 || spec.B(a.v_index, i) == 0.0)
+      throw InputError(w, "actuator '" + a.name + "' acts on " + std::to_string(nnz) +
+                              " velocity coordinates; the mujoco simulator supports one joint per actuator");
+    const std::string name = "act_" + a.name;
+    names.actuators.push_back(name);
+    x.s << "    <motor name=\"" << name << "\" joint=\"" << spec.joints[a.joint_index].name << "\" gear=\""
+        << spec.B(a.v_index, i) << "\"";
+    if (std::isfinite(spec.torque_limit[i]))
+      x.s << " ctrllimited=\"true\" ctrlrange=\"" << -spec.torque_limit[i] << ' ' << spec.torque_limit[i] << "\"";
+    else
+      x.s << " ctrllimited=\"false\"";
+    x.s << "/>\n";
+  }
+  x.s << "  </actuator>\n</mujoco>\n";
+  return x.s.str();
+}
+
+}  // namespace romopt::sim::mujoco_internal
