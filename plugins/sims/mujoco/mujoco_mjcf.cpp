@@ -118,7 +118,7 @@ std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& mode
       << (o.integrator == "euler" ? "Euler" : o.integrator == "rk4" ? "RK4" : "implicit") << "\" solver=\""
       << (o.solver == "newton" ? "Newton" : o.solver == "cg" ? "CG" : "PGS") << "\" iterations=\""
       << o.solver_iterations << "\" tolerance=\"" << o.tolerance << "\" cone=\"" << o.cone << "\" impratio=\""
-      << o.impratio << "\">\n"
+      << o.impratio << "\" noslip_iterations=\"" << o.noslip_iterations << "\">\n"
       << "    <flag warmstart=\"" << (o.warm_start ? "enable" : "disable") << "\"/>\n"
       << "  </option>\n"
       << "  <size njmax=\"600\" nconmax=\"100\"/>\n"

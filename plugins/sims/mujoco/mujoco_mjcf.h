@@ -37,6 +37,7 @@ struct MujocoOptions {
   double tolerance = 1e-10;
   std::string cone = "pyramidal";    ///< "pyramidal" or "elliptic"
   double impratio = 1.0;
+  int noslip_iterations = 10;       ///< MuJoCo's no-slip post-pass (removes friction creep)
   double friction = 0.8;
   std::vector<double> contact_solref = {0.005, 1.0};           ///< time constant s, damping ratio
   std::vector<double> contact_solimp = {0.95, 0.99, 0.001, 0.5, 2.0};

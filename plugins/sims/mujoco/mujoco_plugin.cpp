@@ -20,6 +20,7 @@ MujocoOptions from_options(const romopt::plugin::Options& o) {
   m.tolerance = o.get<double>("tolerance");
   m.cone = o.get<std::string>("cone");
   m.impratio = o.get<double>("impratio");
+  m.noslip_iterations = o.get<int>("noslip_iterations");
   m.friction = o.get<double>("friction");
   m.contact_solref = o.get<std::vector<double>>("contact_solref");
   m.contact_solimp = o.get<std::vector<double>>("contact_solimp");
@@ -84,6 +85,9 @@ void register_mujoco(romopt::plugin::Registrar& r) {
              {"pyramidal", "elliptic"}},
             {"impratio", OptionType::kNumber, d.impratio,
              "ratio of frictional to normal constraint impedance (> 1: harder friction), > 0"},
+            {"noslip_iterations", OptionType::kInt, d.noslip_iterations,
+             "iterations of MuJoCo's no-slip post-pass on the friction forces (0: off; > 0 removes the creep of "
+             "sticking feet that soft friction constraints allow)"},
             {"friction", OptionType::kNumber, d.friction, "Coulomb friction coefficient of the contact points"},
             {"contact_solref", OptionType::kArray, d.contact_solref,
              "contact softness [time constant s (>= 2 time steps), damping ratio]"},
@@ -104,6 +108,7 @@ void register_mujoco(romopt::plugin::Registrar& r) {
              if (!(dt >= 1e-5 && dt <= 0.01)) issues.push_back({"/time_step", "must be within [1e-5, 0.01] s"});
              if (!(o.at("friction").get<double>() >= 0.0)) issues.push_back({"/friction", "must be >= 0"});
              if (o.at("solver_iterations").get<int>() < 1) issues.push_back({"/solver_iterations", "must be at least 1"});
+             if (o.at("noslip_iterations").get<int>() < 0) issues.push_back({"/noslip_iterations", "must be >= 0"});
              if (!(o.at("tolerance").get<double>() >= 0.0)) issues.push_back({"/tolerance", "must be >= 0"});
              if (!(o.at("impratio").get<double>() > 0.0)) issues.push_back({"/impratio", "must be > 0"});
              const double r = o.at("contact_radius").get<double>();
