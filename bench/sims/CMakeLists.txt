@@ -1,2 +1,2 @@
-# Real-time factor of the simulator plugins stepping a standing Cassie (prints its figures).
+# Real-time factor of the simulator plugins (bullet, mujoco) stepping a standing Cassie (prints its figures).
 romopt_add_bench(NAME bench_sims SOURCES bench_sims.cpp)

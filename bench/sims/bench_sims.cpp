@@ -3,7 +3,7 @@
 // settings. Prints steps per second of wall and of thread CPU time and the real-time factor
 // (simulated seconds per wall second) — on the shared 2-core machines compare runs side by side.
 //
-//   bench_sims [seconds=5] [plugin=bullet]
+//   bench_sims [seconds=5] [plugin=bullet|mujoco|all]
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -55,7 +55,20 @@ int main(int argc, char** argv) {
   const std::string plugin = argc > 2 ? argv[2] : "bullet";
   auto robot = romopt::plugin::Registry::global().create<romopt::robot::Robot>("cassie", {{"pelvis_height", 0.95}});
   std::printf("Cassie standing %.1f s per row (nq %d, nv %d)\n", seconds, robot->nq(), robot->nv());
-  run(plugin, nlohmann::json::object(), *robot, seconds);
+  const bool all = plugin == "all";
+  if (!all) run(plugin, nlohmann::json::object(), *robot, seconds);
+  if (all) {
+    run("bullet", nlohmann::json::object(), *robot, seconds);
+    run("mujoco", nlohmann::json::object(), *robot, seconds);
+  }
+  if (plugin == "mujoco") {
+    run(plugin, {{"noslip_iterations", 0}}, *robot, seconds);
+    run(plugin, {{"solver", "cg"}}, *robot, seconds);
+    run(plugin, {{"cone", "elliptic"}}, *robot, seconds);
+    run(plugin, {{"integrator", "implicit"}}, *robot, seconds);
+    run(plugin, {{"armature", false}}, *robot, seconds);
+    run(plugin, {{"time_step", 1e-3}}, *robot, seconds);
+  }
   if (plugin == "bullet") {
     run(plugin, {{"solver_iterations", 20}}, *robot, seconds);
     run(plugin, {{"solver_iterations", 100}}, *robot, seconds);
