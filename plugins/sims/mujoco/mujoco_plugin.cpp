@@ -42,8 +42,9 @@ void check_solref(const nlohmann::json& o, const char* key, double dt, std::vect
     return;
   }
   const double tc = a[0].get<double>(), zeta = a[1].get<double>();
-  // MuJoCo silently raises a time constant below 2 time steps to 2 time steps
-  if (!(tc >= 2.0 * dt)) issues.push_back({p + "/0", "time constant must be >= 2 * time_step (MuJoCo's minimum)"});
+  // (MuJoCo itself raises a time constant below 2 time steps to 2 time steps)
+  (void)dt;
+  if (!(tc > 0.0)) issues.push_back({p + "/0", "time constant must be > 0 s (below 2 time steps MuJoCo uses 2 time steps)"});
   if (!(zeta > 0.0)) issues.push_back({p + "/1", "damping ratio must be > 0"});
 }
 
@@ -90,7 +91,7 @@ void register_mujoco(romopt::plugin::Registrar& r) {
              "sticking feet that soft friction constraints allow)"},
             {"friction", OptionType::kNumber, d.friction, "Coulomb friction coefficient of the contact points"},
             {"contact_solref", OptionType::kArray, d.contact_solref,
-             "contact softness [time constant s (>= 2 time steps), damping ratio]"},
+             "contact softness [time constant s (MuJoCo uses at least 2 time steps), damping ratio]"},
             {"contact_solimp", OptionType::kArray, d.contact_solimp,
              "contact impedance [dmin, dmax, width m, midpoint, power]"},
             {"equality_solref", OptionType::kArray, d.equality_solref,

@@ -77,6 +77,13 @@ TEST_P(MujocoModel, MassCentreOfMassMassMatrixAndBiasAgreeWithTheMultibodyModel)
     mb::forwardKinematics<double>(model, md, q);
     const Eigen::Vector3d c = mb::centerOfMass<double>(model, md);
     worst_c = std::max(worst_c, (Eigen::Vector3d(d->subtree_com[0], d->subtree_com[1], d->subtree_com[2]) - c).norm());
+    // the state conversion round trip (romopt → qpos/qvel → romopt)
+    Eigen::VectorXd q2, v2;
+    sim.from_mujoco(d->qpos, d->qvel, q2, v2);
+    Eigen::VectorXd qn = q;
+    if (floating) qn.segment<4>(3).normalize();
+    EXPECT_LT((q2 - qn).norm(), 1e-14);
+    EXPECT_LT((v2 - v).norm(), 1e-14);
     // the contact spheres sit at the spec's contact points
     sim.set_state(q, v);
     const auto points = robot->spec().contact_points();
@@ -179,7 +186,8 @@ TEST(MujocoErrors, ADivergedStateIsARomoptErrorNotAnAbort) {
 
 TEST(MujocoErrors, BadOptionsAreInputErrorsAndTheModelIsGenerated) {
   EXPECT_THROW(make_sim("mujoco", {{"integrator", "verlet"}}), romopt::InputError);
-  EXPECT_THROW(make_sim("mujoco", {{"contact_solref", {0.0005, 1.0}}}), romopt::InputError);  // < 2 dt
+  EXPECT_THROW(make_sim("mujoco", {{"contact_solref", {0.0, 1.0}}}), romopt::InputError);
+  EXPECT_THROW(make_sim("mujoco", {{"equality_solref", {0.01}}}), romopt::InputError);
   EXPECT_THROW(make_sim("mujoco", {{"contact_solimp", {0.9, 0.95}}}), romopt::InputError);
   EXPECT_THROW(make_sim("mujoco", {{"time_step", 0.1}}), romopt::InputError);
   auto robot = make_robot("cassie");
@@ -190,4 +198,7 @@ TEST(MujocoErrors, BadOptionsAreInputErrorsAndTheModelIsGenerated) {
   EXPECT_EQ(sim.mj_model()->nu, robot->nu());
   EXPECT_EQ(sim.mj_model()->ngeom, 1 + static_cast<int>(robot->spec().contact_points().size()));
   EXPECT_EQ(sim.engine().rfind("mujoco 2.", 0), 0u) << sim.engine();
+  romopt::sim::Terrain two = Terrain::flat();
+  two.planes.push_back(two.planes.front());
+  EXPECT_THROW(sim.load(*robot, two), romopt::InputError);  // one plane for now
 }
