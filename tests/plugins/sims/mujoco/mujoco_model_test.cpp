@@ -184,6 +184,13 @@ TEST(MujocoErrors, ADivergedStateIsARomoptErrorNotAnAbort) {
   EXPECT_TRUE(sim.state().q.allFinite());
 }
 
+TEST(MujocoErrors, MujocosErrorHandlerThrowsInsteadOfExiting) {
+  // MuJoCo's default mju_error exit()s the process; the plugin's handler throws through the engine
+  MujocoSimulator sim(MujocoOptions{});  // installs the handlers
+  EXPECT_THROW(mju_error("a test error"), romopt::StudyError);
+  mju_warning("a test warning");  // remembered, not printed or logged to MUJOCO_LOG.TXT
+}
+
 TEST(MujocoErrors, BadOptionsAreInputErrorsAndTheModelIsGenerated) {
   EXPECT_THROW(make_sim("mujoco", {{"integrator", "verlet"}}), romopt::InputError);
   EXPECT_THROW(make_sim("mujoco", {{"contact_solref", {0.0, 1.0}}}), romopt::InputError);
