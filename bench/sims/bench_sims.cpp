@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   if (plugin == "mujoco") {
     run(plugin, {{"noslip_iterations", 0}}, *robot, seconds);
     run(plugin, {{"solver", "cg"}}, *robot, seconds);
-    run(plugin, {{"cone", "elliptic"}}, *robot, seconds);
+    run(plugin, {{"cone", "pyramidal"}}, *robot, seconds);
     run(plugin, {{"integrator", "implicit"}}, *robot, seconds);
     run(plugin, {{"armature", false}}, *robot, seconds);
     run(plugin, {{"time_step", 1e-3}}, *robot, seconds);

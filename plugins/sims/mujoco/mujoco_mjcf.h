@@ -35,7 +35,7 @@ struct MujocoOptions {
   std::string solver = "newton";     ///< "newton", "cg", "pgs"
   int solver_iterations = 100;
   double tolerance = 1e-10;
-  std::string cone = "pyramidal";    ///< "pyramidal" or "elliptic"
+  std::string cone = "elliptic";     ///< "elliptic" or "pyramidal"
   double impratio = 1.0;
   int noslip_iterations = 10;       ///< MuJoCo's no-slip post-pass (removes friction creep)
   double friction = 0.8;
