@@ -69,10 +69,11 @@ TEST(CrossSim, OpenLoopTorquesGiveCloseTrajectoriesInBulletAndMujoco) {
     std::printf("[ open loop 0.2 s, sinusoid %.0f %% of the torque limits ] max |Δq_joint| %.2e rad (%s), max |Δp_base| "
                 "%.2e m; joints moved up to %.2e rad (bullet); lowest contact point: bullet %.2e m, mujoco %.2e m\n",
                 100 * amplitude, dq, worst_joint.c_str(), dp, moved, b.min_contact_z, m.min_contact_z);
-    // Bound (measured 2026-12-14: 2.6e-3 rad and 6e-5 m with the sinusoid, whose torques move the
-    // joints by 0.17 rad; 2.7e-4 rad and 1e-5 m without): joint angles within 1e-2 rad, i.e. 6 %
-    // of the motion the torques cause, and the base within 1 mm, about 10x how deep MuJoCo's
-    // soft contact sinks in under the robot's weight (0.12 mm; Bullet's rigid contact: < 1e-6 m).
+    // Bound (measured 2026-12-14: 7.4e-4 rad and 1.7e-5 m with the sinusoid, whose torques move
+    // the joints by 0.17 rad; 3.9e-4 rad and 1.4e-5 m without; MuJoCo's pyramidal cone: 2.6e-3 rad,
+    // 6e-5 m): joint angles within 1e-2 rad, i.e. 6 % of the motion the torques cause, and the
+    // base within 1 mm, about 7x how deep MuJoCo's soft contact sinks in under the robot's weight
+    // (0.14 mm; Bullet's rigid contact: < 1e-6 m).
     // A modelling error (mass, armature, rod length, a joint axis, the free joint's velocity
     // convention) shows up at the size of the motion itself within 0.2 s.
     EXPECT_LT(dp, 1e-3);
