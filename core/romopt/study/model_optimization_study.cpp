@@ -107,10 +107,12 @@ struct State {
 
 /// What must match for a resumed run to continue this one (everything but the iteration
 /// budget, the stopping tolerance and plotting).
-json fingerprint(const experiment::Experiment& exp) {
+json fingerprint(const experiment::Experiment& exp, const rom::Rom* initial_rom) {
   json s = exp.settings;
   for (const char* k : {"iterations", "gradient_tolerance", "plot"}) s.erase(k);
-  return {{"robot", exp.raw.value("robot", json())}, {"solver", exp.raw.value("solver", json())}, {"settings", s}};
+  json fp = {{"robot", exp.raw.value("robot", json())}, {"solver", exp.raw.value("solver", json())}, {"settings", s}};
+  if (initial_rom) fp["initial_rom"] = initial_rom->to_json();
+  return fp;
 }
 
 double task_distance(const Task& a, const Task& b) {
@@ -223,16 +225,9 @@ std::string history_csv(const json& history, int samples) {
 
 }  // namespace
 
-StudySpec model_optimization_study() {
+const plugin::OptionSpecs& model_optimization_settings() {
   using plugin::OptionType;
-  StudySpec s;
-  s.name = "model_optimization";
-  s.description = "Algorithm 1: optimize the ROM's parameters over a task distribution by the Envelope-Theorem gradient";
-  s.sections = {{"robot", "robot", true, "the robot that walks"},
-                {"solver", "nlp_solver", true, "the NLP solver of the inner trajectory optimizations (e.g. ipopt)"},
-                {"executor", "executor", false,
-                 "where the N inner solves of an iteration run: processes (default, one worker per core), mpi, serial"}};
-  s.settings = {
+  static const plugin::OptionSpecs specs = {
       {"tasks", OptionType::kObject, json::object(),
        "task distribution: per parameter (stride_length, pelvis_height, ground_incline, turning_rate, duration) "
        "a value, {\"uniform\": [lo, hi]} or {\"grid\": [...]}"},
@@ -251,7 +246,11 @@ StudySpec model_optimization_study() {
        "full-model (R1) solutions kept to warm-start the R1 solve of a new task from the nearest one (0: always "
        "from the nominal gait)"},
   };
-  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
+  return specs;
+}
+
+int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx,
+                           const rom::Rom* initial_rom) {
     const std::string at = exp.file + ":/settings";
     // The executor first: under mpirun it initializes MPI. Every rank runs this whole function
     // with the same state; only the root writes files and prints.
@@ -271,9 +270,9 @@ StudySpec model_optimization_study() {
     if (r1_warm_starts < 0) throw InputError(at + "/r1_warm_starts", "must be >= 0");
     if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
     const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
-    rom::Rom rom = lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
+    rom::Rom rom = initial_rom ? *initial_rom : lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
     rom.origin = "model_optimization of " + exp.file;
-    const json fp = fingerprint(exp);
+    const json fp = fingerprint(exp, initial_rom);
 
     // The live checkpoint survives a killed run (the result folder appears only at the end).
     // A killed run leaves it beside the result: `--resume <out>.checkpoint --out <out>`.
@@ -436,7 +435,7 @@ StudySpec model_optimization_study() {
       progress.update(st.iteration - first_iteration, msg.str());
     }
     progress.finish();
-    if (st.history.empty()) write_outputs();
+    if (st.iteration == first_iteration) write_outputs();  // nothing ran (e.g. resumed at the budget)
     if (!root) return 0;
     if (exp.settings["plot"].get<bool>() && !st.history.empty())
       io::run_plot("model_optimization.py", {out.path("iterations.csv"), out.path("model_optimization.png")});
@@ -444,6 +443,19 @@ StudySpec model_optimization_study() {
     fs::remove_all(live_dir, ec);  // the result folder (committed next) holds the checkpoint now
     (void)total_failures;  // failed samples are part of Algorithm 1 (left out, recorded): not an error
     return 0;
+}
+
+StudySpec model_optimization_study() {
+  StudySpec s;
+  s.name = "model_optimization";
+  s.description = "Algorithm 1: optimize the ROM's parameters over a task distribution by the Envelope-Theorem gradient";
+  s.sections = {{"robot", "robot", true, "the robot that walks"},
+                {"solver", "nlp_solver", true, "the NLP solver of the inner trajectory optimizations (e.g. ipopt)"},
+                {"executor", "executor", false,
+                 "where the N inner solves of an iteration run: processes (default, one worker per core), mpi, serial"}};
+  s.settings = model_optimization_settings();
+  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
+    return run_model_optimization(exp, out, ctx);
   };
   return s;
 }

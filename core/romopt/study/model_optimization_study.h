@@ -1,4 +1,5 @@
 #pragma once
+#include "romopt/rom/rom.h"
 #include "romopt/study/study.h"
 
 namespace romopt::study {
@@ -11,4 +12,17 @@ namespace romopt::study {
 /// one map() of the experiment's executor (processes by default, mpi, serial; docs/modelopt.md);
 /// the result does not depend on the executor or the worker count.
 StudySpec model_optimization_study();
+
+/// The study's settings (what `settings` of a model_optimization experiment may hold), for
+/// studies that run model optimizations themselves (compare_bases).
+const plugin::OptionSpecs& model_optimization_settings();
+
+/// The study's run: `exp` has the sections robot, solver (and optionally executor) and
+/// model_optimization_settings() validated in `exp.settings`. `initial_rom`, if given, replaces
+/// the LIP of `settings.lip` as iteration 0 (and is part of the resume fingerprint). Writes
+/// result.json (romopt.model_optimization/1), iterations.csv, rom.json, checkpoint.json into
+/// `out` and keeps the live checkpoint in `<out.out()>.checkpoint` until it ends;
+/// `ctx.resume_dir` resumes, `ctx.executor` (if set) runs the inner solves.
+int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx,
+                           const rom::Rom* initial_rom = nullptr);
 }  // namespace romopt::study

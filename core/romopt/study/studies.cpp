@@ -1,10 +1,12 @@
 #include "romopt/study/study.h"
 
+#include "romopt/study/compare_bases_study.h"
 #include "romopt/study/describe_study.h"
 #include "romopt/study/model_optimization_study.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/study/standing_study.h"
 #include "romopt/study/trajopt_study.h"
+#include "romopt/study/vector_field_study.h"
 
 namespace romopt::study {
 
@@ -15,6 +17,8 @@ const std::vector<StudySpec>& studies() {
       trajopt_study(),
       model_optimization_study(),
       simulate_study(),
+      vector_field_study(),
+      compare_bases_study(),
   };
   return all;
 }
