@@ -107,7 +107,8 @@ json zero_crossings(const std::vector<std::vector<Eigen::Vector3d>>& g, const st
 
 json grid_json(const std::vector<std::vector<Eigen::Vector3d>>& g) {
   json gx = json::array(), gy = json::array(), gz = json::array(), m = json::array();
-  double max_m = 0;
+  double max_m = 0, sum_m = 0;
+  int n_m = 0;
   for (const auto& row : g) {
     json rx = json::array(), ry = json::array(), rz = json::array(), rm = json::array();
     for (const auto& v : row) {
@@ -115,14 +116,19 @@ json grid_json(const std::vector<std::vector<Eigen::Vector3d>>& g) {
       ry.push_back(num(v.y()));
       rz.push_back(num(v.z()));
       rm.push_back(num(v.norm()));
-      if (std::isfinite(v.norm())) max_m = std::max(max_m, v.norm());
+      if (std::isfinite(v.norm())) {
+        max_m = std::max(max_m, v.norm());
+        sum_m += v.norm();
+        ++n_m;
+      }
     }
     gx.push_back(rx);
     gy.push_back(ry);
     gz.push_back(rz);
     m.push_back(rm);
   }
-  return {{"gx", gx}, {"gy", gy}, {"gz", gz}, {"magnitude", m}, {"max_magnitude", max_m}};
+  return {{"gx", gx}, {"gy", gy}, {"gz", gz}, {"magnitude", m}, {"max_magnitude", max_m},
+          {"mean_magnitude", n_m ? json(sum_m / n_m) : json(nullptr)}};
 }
 
 std::vector<double> linspace(double a, double b, int n) {
