@@ -49,10 +49,13 @@ for i, r in enumerate(rows):
     if not r["planner"]["available"]:
         a.text(i, 0, "n/a", ha="center", va="bottom", fontsize=8)
 a.set_ylabel("ms per solve")
+if all(np.isnan(m) for m in med):
+    a.set_ylim(0, 1)
 a.set_title("ROM planner solve time")
 a.legend(fontsize=8)
 for row in ax:
     for a in row:
+        a.set_xlim(-0.6, len(rows) - 0.4)
         a.set_xticks(idx)
         a.set_xticklabels(names, rotation=20, ha="right", fontsize=8)
         a.grid(True, axis="y", alpha=0.3)
