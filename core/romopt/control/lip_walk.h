@@ -27,4 +27,12 @@ struct LipWalkStep {
 std::vector<LipWalkStep> walk_lip(RomPlanner& planner, const PlannerCommand& command, double duration, double dt,
                                   const LipWalkStart& start = {});
 
+/// The same closed loop with the planner's own ROM as the plant instead of the LIP: between
+/// re-plans the CoM relative to the stance foot, in the foot's frame, follows ÿ = g(y, ẏ) of
+/// planner.rom() (left-support coordinates; during right support mirrored, y → (x, −y, z), as the
+/// planner does), integrated by RK4 with `substeps` steps per tick. For the LIP ROM it is walk_lip
+/// up to the integration error. For timing the planner along states its own ROM produces.
+std::vector<LipWalkStep> walk_rom(RomPlanner& planner, const PlannerCommand& command, double duration, double dt,
+                                  const LipWalkStart& start = {}, int substeps = 10);
+
 }  // namespace romopt::control

@@ -102,8 +102,9 @@ std::string csv_text(std::string s) {
   return o + "\"";
 }
 
-/// The planner's solve times over a ROM-only closed-loop walk (the LIP as the plant, re-planning
-/// every tick with `rom`), or {"available": false, "reason"}.
+/// The planner's solve times over a ROM-only closed-loop walk (re-planning every tick with `rom`;
+/// the plant: `rom` itself, control::walk_rom, or the LIP, control::walk_lip), or
+/// {"available": false, "reason"}.
 json planner_times(const rom::Rom& rom, const json& ps, const std::string& at) {
   if (rom.n_y() != 3)
     return {{"available", false},
@@ -121,7 +122,9 @@ json planner_times(const rom::Rom& rom, const json& ps, const std::string& at) {
   cmd.turning_rate = ps["turning_rate"].get<double>();
   control::LipWalkStart start;
   start.com.z() = ps["com_height"].get<double>();
-  const auto steps = control::walk_lip(*planner, cmd, ps["duration"].get<double>(), ps["tick"].get<double>(), start);
+  const double duration = ps["duration"].get<double>(), tick = ps["tick"].get<double>();
+  const auto steps = ps["plant"] == "lip" ? control::walk_lip(*planner, cmd, duration, tick, start)
+                                          : control::walk_rom(*planner, cmd, duration, tick, start);
   std::vector<double> solve, total;
   int failures = 0;
   double iters = 0;
@@ -133,6 +136,7 @@ json planner_times(const rom::Rom& rom, const json& ps, const std::string& at) {
   }
   const double dist = steps.empty() ? 0.0 : (steps.back().com - start.com).head<2>().norm();
   return {{"available", true},
+          {"plant", ps["plant"]},
           {"plans", steps.size()},
           {"failures", failures},
           {"solve_median_s", num(percentile(solve, 0.5))},
@@ -168,7 +172,7 @@ StudySpec compare_bases_study() {
        "\"trigonometric\" | another basis plugin, \"dynamics_basis\": ...}, ...]: the initial ROMs"},
       {"planner", OptionType::kObject, json::object(),
        "the planner timing run: {\"enabled\": true, \"duration\": 2.0, \"tick\": 0.05, \"vx\": 0.4, \"turning_rate\": 0, "
-       "\"com_height\": 0.9, \"options\": {RomPlannerOptions}}"},
+       "\"com_height\": 0.9, \"plant\": \"rom\" | \"lip\", \"options\": {RomPlannerOptions}}"},
       {"plot", OptionType::kBool, true, "draw compare_bases.png"},
   };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
@@ -185,16 +189,21 @@ StudySpec compare_bases_study() {
     json ps = exp.settings["planner"];
     {
       const json defaults = {{"enabled", true}, {"duration", 2.0}, {"tick", 0.05}, {"vx", 0.4},
-                             {"turning_rate", 0.0}, {"com_height", 0.9}, {"options", json::object()}};
+                             {"turning_rate", 0.0}, {"com_height", 0.9}, {"plant", "rom"},
+                             {"options", json::object()}};
       for (auto it = ps.begin(); it != ps.end(); ++it)
         if (!defaults.contains(it.key()))
-          throw InputError(at + "/planner/" + it.key(), "unknown (known: enabled, duration, tick, vx, turning_rate, com_height, options)");
+          throw InputError(at + "/planner/" + it.key(), "unknown (known: enabled, duration, tick, vx, turning_rate, com_height, plant, options)");
       for (auto it = defaults.begin(); it != defaults.end(); ++it) {
         if (!ps.contains(it.key())) ps[it.key()] = *it;
-        const bool ok = it->is_boolean() ? ps[it.key()].is_boolean()
-                        : it->is_object() ? ps[it.key()].is_object() : ps[it.key()].is_number();
+        const bool ok = it->is_boolean()  ? ps[it.key()].is_boolean()
+                        : it->is_object() ? ps[it.key()].is_object()
+                        : it->is_string() ? ps[it.key()].is_string()
+                                          : ps[it.key()].is_number();
         if (!ok) throw InputError(at + "/planner/" + it.key(), std::string("must be ") + it->type_name());
       }
+      if (ps["plant"] != "rom" && ps["plant"] != "lip")
+        throw InputError(at + "/planner/plant", "must be \"rom\" (the ROM itself walks) or \"lip\" (the LIP walks)");
       if (ps["duration"].get<double>() <= 0 || ps["tick"].get<double>() <= 0)
         throw InputError(at + "/planner", "duration and tick must be > 0");
       control::RomPlannerOptions::from_json(ps["options"], at + "/planner/options");  // fail before running

@@ -124,4 +124,10 @@ TEST(CompareBasesStudy, BadConfigurationIsAnInputErrorAtItsPointer) {
   r = cli("run " + write(e, "bad4.json") + " --quiet --out " + (temp_dir() / "bad4").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("/settings/model_optimization/sampels"), std::string::npos) << r.out;
+
+  e = experiment();
+  e["settings"]["planner"]["plant"] = "bullet";
+  r = cli("run " + write(e, "bad5.json") + " --quiet --out " + (temp_dir() / "bad5").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/settings/planner/plant"), std::string::npos) << r.out;
 }
