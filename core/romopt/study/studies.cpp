@@ -1,11 +1,13 @@
 #include "romopt/study/study.h"
 
+#include "romopt/study/compare_bases_study.h"
 #include "romopt/study/describe_study.h"
 #include "romopt/study/model_optimization_study.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/study/standing_study.h"
 #include "romopt/study/track_study.h"
 #include "romopt/study/trajopt_study.h"
+#include "romopt/study/vector_field_study.h"
 
 namespace romopt::study {
 
@@ -17,6 +19,8 @@ const std::vector<StudySpec>& studies() {
       model_optimization_study(),
       simulate_study(),
       track_study(),
+      vector_field_study(),
+      compare_bases_study(),
   };
   return all;
 }
