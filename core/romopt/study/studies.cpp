@@ -1,6 +1,7 @@
 #include "romopt/study/study.h"
 
 #include "romopt/study/describe_study.h"
+#include "romopt/study/evaluate_study.h"
 #include "romopt/study/model_optimization_study.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/study/standing_study.h"
@@ -15,6 +16,7 @@ const std::vector<StudySpec>& studies() {
       trajopt_study(),
       model_optimization_study(),
       simulate_study(),
+      evaluate_study(),
   };
   return all;
 }

@@ -1,0 +1,665 @@
+#include "romopt/study/evaluate_study.h"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <set>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "romopt/common/error.h"
+#include "romopt/exec/create_executor.h"
+#include "romopt/exec/executor.h"
+#include "romopt/io/atomic_file.h"
+#include "romopt/io/json_file.h"
+#include "romopt/io/plot.h"
+#include "romopt/io/progress.h"
+#include "romopt/optim/nlp_solver.h"
+#include "romopt/robot/robot.h"
+#include "romopt/study/simulate_study.h"
+#include "romopt/trajopt/lip_rom.h"
+#include "romopt/trajopt/nominal_gait.h"
+#include "romopt/trajopt/walking_solution.h"
+
+namespace romopt::study {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace romopt::trajopt;
+using nlohmann::json;
+
+constexpr const char* kCheckpointSchema = "romopt.evaluate.checkpoint/1";
+constexpr const char* kTrajopt = "trajopt";
+constexpr const char* kClosedLoop = "closed_loop";
+
+json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+Eigen::VectorXd json_vec(const json& j) {
+  const auto v = j.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+/// FNV-1a of a file's bytes (the fingerprint of a ROM file: a resumed run must use the same model).
+std::string file_hash(const std::string& path) {
+  const std::string text = io::read_text_file(path);
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  std::ostringstream o;
+  o << std::hex << std::setw(16) << std::setfill('0') << h;
+  return o.str();
+}
+
+struct Axis {
+  int parameter = 0;  ///< index into Task::parameter_names()
+  std::vector<double> values;
+  std::string name() const { return Task::parameter_names()[parameter]; }
+  json to_json() const { return {{"parameter", name()}, {"values", values}}; }
+};
+
+Axis parse_axis(const json& j, const std::string& at) {
+  if (!j.is_object()) throw InputError(at, "give {\"parameter\": name, \"range\": [lo, hi], \"points\": n} or {\"parameter\": name, \"values\": [...]}");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "parameter" && it.key() != "range" && it.key() != "points" && it.key() != "values")
+      throw InputError(at + "/" + it.key(), "unknown key (known: parameter, range, points, values)");
+  Axis a;
+  if (!j.contains("parameter") || !j["parameter"].is_string())
+    throw InputError(at + "/parameter", "give the task parameter of this axis (stride_length, pelvis_height, ground_incline, turning_rate, duration)");
+  const std::string p = j["parameter"].get<std::string>();
+  a.parameter = -1;
+  for (int i = 0; i < Task::kNumParameters; ++i)
+    if (p == Task::parameter_names()[i]) a.parameter = i;
+  if (a.parameter < 0)
+    throw InputError(at + "/parameter", "unknown task parameter '" + p + "' (known: stride_length, pelvis_height, ground_incline, turning_rate, duration)");
+  if (j.contains("values")) {
+    if (j.contains("range") || j.contains("points")) throw InputError(at, "give either values or range and points");
+    if (!j["values"].is_array() || j["values"].empty()) throw InputError(at + "/values", "give a non-empty list of numbers");
+    for (size_t i = 0; i < j["values"].size(); ++i) {
+      if (!j["values"][i].is_number()) throw InputError(at + "/values/" + std::to_string(i), "must be a number");
+      a.values.push_back(j["values"][i].get<double>());
+    }
+  } else {
+    if (!j.contains("range") || !j["range"].is_array() || j["range"].size() != 2 || !j["range"][0].is_number() ||
+        !j["range"][1].is_number())
+      throw InputError(at + "/range", "give [lo, hi] (or values instead)");
+    const double lo = j["range"][0].get<double>(), hi = j["range"][1].get<double>();
+    if (!(lo <= hi)) throw InputError(at + "/range", "must be [lo, hi] with lo <= hi");
+    if (!j.contains("points") || !j["points"].is_number_integer() || j["points"].get<int>() < 1)
+      throw InputError(at + "/points", "give the number of grid points (>= 1)");
+    const int n = j["points"].get<int>();
+    if (n == 1 && lo != hi) throw InputError(at + "/points", "one point needs lo == hi");
+    for (int i = 0; i < n; ++i) a.values.push_back(n == 1 ? lo : lo + (hi - lo) * i / (n - 1));
+  }
+  return a;
+}
+
+struct RomEntry {
+  std::string name;   ///< "none", "lip" or the file as given
+  std::string label;  ///< R1 / R2 / R3
+  std::string path;   ///< the ROM file, absolute (R3)
+  std::shared_ptr<const rom::Rom> rom;
+};
+
+/// A solution to warm-start a neighbour from.
+struct Warm {
+  int i = -1;  ///< its grid column
+  Eigen::VectorXd x, lambda_g, lambda_x;
+  json to_json() const { return {{"i", i}, {"x", vec_json(x)}, {"lambda_g", vec_json(lambda_g)}, {"lambda_x", vec_json(lambda_x)}}; }
+  static Warm from_json(const json& w) {
+    return {w.at("i").get<int>(), json_vec(w.at("x")), json_vec(w.at("lambda_g")), json_vec(w.at("lambda_x"))};
+  }
+};
+
+/// C1 job: one constrained trajectory optimization.
+///   in:  {rom, task, start: Warm | null}
+///   out: {status, solved, cost, iterations, solve_seconds, start, reason?, solution?}
+json trajopt_job(const json& in, const std::shared_ptr<const robot::Robot>& robot, optim::NlpSolver& solver,
+                 const WalkingOptions& options, const std::vector<RomEntry>& roms) {
+  const Task t = Task::from_json(in.at("task"), "job");
+  const auto& r = roms.at(in.at("rom").get<size_t>());
+  WalkingProblem problem(robot, t, options, r.rom);
+  WalkingSolution sol;
+  std::string start = "nominal gait";
+  double seconds = 0;
+  int iterations = 0;
+  bool tried_warm = false;
+  if (!in.at("start").is_null()) {
+    const Warm w = Warm::from_json(in.at("start"));
+    if (w.x.size() == problem.num_variables()) {
+      optim::NlpStart s(w.x);
+      s.lambda_g = w.lambda_g;
+      s.lambda_x = w.lambda_x;
+      sol = solve_walking(problem, solver, s);
+      seconds += sol.solve_seconds;
+      iterations += sol.result.iterations;
+      tried_warm = true;
+      start = "column ";
+      start += std::to_string(w.i);
+      start += " of this row";
+    }
+  }
+  if (!tried_warm || !sol.solved) {
+    if (tried_warm) {
+      std::string m = "nominal gait (the warm start from ";
+      m += start;
+      m += " ended ";
+      m += optim::to_string(sol.result.status);
+      m += ")";
+      start = m;
+    }
+    sol = solve_walking(problem, solver, optim::NlpStart(nominal_gait(problem)));
+    seconds += sol.solve_seconds;
+    iterations += sol.result.iterations;
+  }
+  json out = {{"status", sol.solved ? "ok" : "failed"},
+              {"solver_status", optim::to_string(sol.result.status)},
+              {"solved", sol.solved},
+              {"cost", sol.solved ? json(sol.cost) : json(nullptr)},
+              {"iterations", iterations},
+              {"solve_seconds", seconds},
+              {"start", start},
+              {"constraint_violation", sol.violation.max}};
+  if (!sol.solved) {
+    std::string why = "trajectory optimization ";
+    why += optim::to_string(sol.result.status);
+    if (!sol.result.message.empty()) why += ": " + sol.result.message;
+    out["reason"] = why;
+  } else {
+    out["solution"] = Warm{0, sol.result.x, sol.result.lambda_g, sol.result.lambda_x}.to_json();
+  }
+  return out;
+}
+
+struct ClosedLoopSettings {
+  double duration = 12.0, command_start = 1.5, record_rate = 20.0;
+  bool keep_runs = true;
+  json pass = json::object();  ///< settings handed to simulate unchanged
+};
+
+ClosedLoopSettings parse_closed_loop(const json& j, const std::string& at) {
+  ClosedLoopSettings c;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string k = it.key(), where = at + "/" + k;
+    if (k == "duration" || k == "command_start" || k == "record_rate") {
+      if (!it.value().is_number() || !(it.value().get<double>() > 0)) throw InputError(where, "must be a positive number");
+      const double x = it.value().get<double>();
+      (k == "duration" ? c.duration : k == "command_start" ? c.command_start : c.record_rate) = x;
+    } else if (k == "keep_runs") {
+      if (!it.value().is_boolean()) throw InputError(where, "must be true or false");
+      c.keep_runs = it.value().get<bool>();
+    } else if (k == "fall_height" || k == "speed_window" || k == "pelvis_height" || k == "gait_criteria") {
+      c.pass[k] = it.value();  // simulate checks these (its messages name the sub-run)
+    } else {
+      throw InputError(where, "unknown (known: duration, command_start, record_rate, keep_runs, fall_height, "
+                              "speed_window, pelvis_height, gait_criteria)");
+    }
+  }
+  if (!(c.duration > 2 * c.command_start)) throw InputError(at + "/duration", "must be longer than 2 × command_start");
+  return c;
+}
+
+/// The `simulate` experiment of one grid point and ROM (C2).
+json closed_loop_experiment(const experiment::Experiment& exp, const ClosedLoopSettings& cl, const RomEntry& r,
+                            const LipRomConfig& lip, const Task& t) {
+  json controller = {{"plugin", exp.section("controller").plugin}, {"options", exp.section("controller").options}};
+  controller["options"]["rom"] = r.name == "lip" ? std::string("lip") : r.path;
+  if (r.name == "lip") {
+    controller["options"]["lip_embedding_order"] = lip.embedding_order;
+    controller["options"]["lip_dynamics_order"] = lip.dynamics_order;
+  }
+  const double v = t.stride_length / t.duration;
+  json settings = cl.pass;
+  settings["duration"] = cl.duration;
+  settings["record_rate"] = cl.record_rate;
+  settings["plot"] = false;
+  settings["terrain"] = t.ground_incline == 0.0 ? json{{"flat", 0.0}} : json{{"incline", t.ground_incline}};
+  // stand, half the command from command_start, the whole command from 2 × command_start
+  settings["commands"] = json::array({json{{"t", 0.0}},
+                                      json{{"t", cl.command_start}, {"forward_velocity", 0.5 * v}, {"turning_rate", 0.5 * t.turning_rate}},
+                                      json{{"t", 2 * cl.command_start}, {"forward_velocity", v}, {"turning_rate", t.turning_rate}}});
+  return {{"study", "simulate"},
+          {"description", "evaluate: closed loop with " + r.label + " (" + r.name + ") at " + t.to_json().dump()},
+          {"robot", exp.raw.at("robot")},
+          {"simulator", exp.raw.at("simulator")},
+          {"controller", controller},
+          {"settings", settings}};
+}
+
+/// C2 job: one closed-loop `simulate` run, written to in["dir"].
+///   out: {status, cost, torque_cost, fell, fall_time, reason?, speed, periodic_gait, wall_seconds, dir?}
+json closed_loop_job(const json& in, bool keep) {
+  const std::string text = in.at("experiment").dump(2);
+  const std::string dir = in.at("dir").get<std::string>();
+  const auto sub = experiment::parse_experiment(text, in.at("name").get<std::string>());
+  const auto t0 = std::chrono::steady_clock::now();
+  json r;
+  {
+    fs::create_directories(fs::path(dir).parent_path());
+    io::ResultDir rd(dir);
+    rd.write_text("experiment.json", text);
+    RunContext ctx;
+    ctx.quiet = true;
+    simulate_study().run(sub, rd, ctx);
+    r = io::read_json_file(rd.path("result.json"));
+    rd.commit();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!keep) fs::remove_all(dir);
+  json out = {{"fell", r.at("fell")}, {"fall_time", r.at("fall_time")}, {"speed", r.at("speed")},
+              {"periodic_gait", r.at("periodic_gait")}, {"commands", r.at("commands")},
+              {"planner_failures", r.at("planner_failures")}, {"wall_seconds", wall}};
+  if (keep) out["dir"] = in.at("rel_dir");
+  if (r.at("fell").get<bool>()) {
+    out["status"] = "failed";
+    std::string why = "fell at t = ";
+    why += r.at("fall_time").dump();
+    why += " s";
+    out["reason"] = why;
+    out["cost"] = nullptr;
+  } else if (r.at("periodic_gait").is_null()) {
+    out["status"] = "failed";
+    out["reason"] = "no periodic gait found";
+    out["cost"] = nullptr;
+  } else {
+    out["status"] = "ok";
+    out["cost"] = r["periodic_gait"]["torque_cost_per_second"];
+    out["torque_cost"] = r["periodic_gait"]["torque_cost"];
+  }
+  return out;
+}
+
+std::string key(const std::string& eval, size_t rom, int i, int j) {
+  std::string k = eval;
+  k += "|";
+  k += std::to_string(rom);
+  k += "|";
+  k += std::to_string(i);
+  k += "|";
+  k += std::to_string(j);
+  return k;
+}
+
+/// A CSV field's text without double quotes (the field is quoted).
+std::string quoted(std::string s) {
+  for (char& c : s)
+    if (c == '"' || c == '\n') c = '\'';
+  return s;
+}
+
+std::string csv_number(const json& v) {
+  if (!v.is_number()) return "";
+  std::ostringstream o;
+  o << std::setprecision(10) << v.get<double>();
+  return o.str();
+}
+
+}  // namespace
+
+StudySpec evaluate_study() {
+  using plugin::OptionType;
+  StudySpec s;
+  s.name = "evaluate";
+  s.description = "cost landscapes over a task grid: ROM-constrained trajectory optimization (C1) and closed-loop "
+                  "simulation (C2), ratios R3/R2, tasks gained and lost (paper Fig. 7)";
+  s.sections = {{"robot", "robot", true, "the robot"},
+                {"solver", "nlp_solver", false, "the NLP solver of the trajectory optimizations (for \"trajopt\")"},
+                {"simulator", "simulator", false, "the physics engine (for \"closed_loop\")"},
+                {"controller", "controller", false,
+                 "the ROM controller (for \"closed_loop\"; e.g. rom_mpc; its \"rom\" option is set per ROM)"},
+                {"executor", "executor", false,
+                 "where the grid's solves run: processes (default, one worker per core), mpi, serial"}};
+  s.settings = {
+      {"grid", OptionType::kObject, json::object(),
+       "the two task axes {\"x\": axis, \"y\": axis}; an axis is {\"parameter\": name, \"range\": [lo, hi], "
+       "\"points\": n} or {\"parameter\": name, \"values\": [...]}"},
+      {"task", OptionType::kObject, json::object(),
+       "the other task entries (stride_length, pelvis_height, ground_incline, turning_rate, duration; missing: "
+       "0, free, 0, 0, 0.35 s)"},
+      {"rom", OptionType::kArray, json::array({"lip"}),
+       "the ROMs: \"lip\" (R2, required), one or more ROM files (R3), optionally \"none\" (R1, C1 only)"},
+      {"lip", OptionType::kObject, json::object(),
+       "bases of the LIP ROM: {\"embedding_order\": 2, \"dynamics_order\": 2}"},
+      {"evaluations", OptionType::kArray, json::array({kTrajopt}), "\"trajopt\" (C1) and/or \"closed_loop\" (C2)"},
+      {"trajopt", OptionType::kObject, json::object(), "transcription and cost options (docs/trajopt.md)"},
+      {"warm_start", OptionType::kBool, true,
+       "C1: start each solve from the same ROM's solution at the previous column of its row (x axis)"},
+      {"closed_loop", OptionType::kObject, json::object(),
+       "C2: {duration: 12, command_start: 1.5, record_rate: 20, keep_runs: true, fall_height, speed_window, "
+       "pelvis_height, gait_criteria} (docs/evaluation.md)"},
+      {"plot", OptionType::kBool, true, "draw the heat maps"},
+  };
+  s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
+    const std::string at = exp.file + ":/settings";
+    const auto& st = exp.settings;
+    const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : exec::create_executor(exp);
+    const bool root = executor->is_root();
+    const bool quiet = ctx.quiet || !root;
+
+    // --- settings
+    const json& g = st["grid"];
+    for (auto it = g.begin(); it != g.end(); ++it)
+      if (it.key() != "x" && it.key() != "y") throw InputError(at + "/grid/" + it.key(), "unknown (known: x, y)");
+    if (!g.contains("x") || !g.contains("y")) throw InputError(at + "/grid", "give both axes, x and y");
+    const Axis ax = parse_axis(g["x"], at + "/grid/x"), ay = parse_axis(g["y"], at + "/grid/y");
+    if (ax.parameter == ay.parameter) throw InputError(at + "/grid/y/parameter", "the two axes must vary different parameters");
+    const Task fixed = Task::from_json(st["task"], at + "/task");
+    std::set<std::string> evals;
+    for (size_t k = 0; k < st["evaluations"].size(); ++k) {
+      const auto& e = st["evaluations"][k];
+      if (!e.is_string() || (e != kTrajopt && e != kClosedLoop))
+        throw InputError(at + "/evaluations/" + std::to_string(k), "must be \"trajopt\" or \"closed_loop\"");
+      evals.insert(e.get<std::string>());
+    }
+    if (evals.empty()) throw InputError(at + "/evaluations", "give \"trajopt\" and/or \"closed_loop\"");
+    const bool do_c1 = evals.count(kTrajopt) > 0, do_c2 = evals.count(kClosedLoop) > 0;
+    if (do_c1 && !exp.has("solver")) throw InputError(exp.file + ":/solver", "\"trajopt\" needs a solver section (e.g. ipopt)");
+    if (do_c2 && !exp.has("simulator")) throw InputError(exp.file + ":/simulator", "\"closed_loop\" needs a simulator section (e.g. bullet)");
+    if (do_c2 && !exp.has("controller")) throw InputError(exp.file + ":/controller", "\"closed_loop\" needs a controller section (rom_mpc)");
+    if (do_c2 && !exp.section("controller").options.contains("rom"))
+      throw InputError(exp.file + ":/controller", "the controller has no \"rom\" option (use rom_mpc)");
+    const LipRomConfig lip = LipRomConfig::from_json(st["lip"], at + "/lip");
+    const ClosedLoopSettings cl = parse_closed_loop(st["closed_loop"], at + "/closed_loop");
+    const bool warm = st["warm_start"].get<bool>();
+
+    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
+    std::vector<RomEntry> roms;
+    json rom_hashes = json::array();
+    int r2 = -1;
+    for (size_t k = 0; k < st["rom"].size(); ++k) {
+      const std::string where = at + "/rom/" + std::to_string(k);
+      if (!st["rom"][k].is_string()) throw InputError(where, "must be \"none\", \"lip\" or a ROM file");
+      const std::string n = st["rom"][k].get<std::string>();
+      RomEntry e{n, "", "", nullptr};
+      if (n == "none") {
+        e.label = "R1";
+      } else if (n == "lip") {
+        if (r2 >= 0) throw InputError(where, "\"lip\" is given twice");
+        r2 = static_cast<int>(k);
+        e.label = "R2";
+        e.rom = std::make_shared<const rom::Rom>(lip_rom(*robot, lip));
+      } else {
+        // relative to the working directory, else to the experiment's folder
+        fs::path p(n);
+        if (p.is_relative() && !fs::exists(p)) p = fs::path(exp.file).parent_path() / p;
+        if (!fs::exists(p)) throw InputError(where, "ROM file '" + n + "' not found (relative paths: from the working directory or the experiment's folder)");
+        e.path = fs::absolute(p).lexically_normal().string();
+        e.label = "R3";
+        auto r = std::make_shared<const rom::Rom>(rom::Rom::load(e.path));
+        if (!r->robot.empty() && r->robot != robot->spec().name)
+          throw InputError(e.path, "this ROM is for robot '" + r->robot + "', the experiment's robot is '" + robot->spec().name + "'");
+        e.rom = r;
+        rom_hashes.push_back({{"file", n}, {"fnv1a", file_hash(e.path)}});
+      }
+      roms.push_back(std::move(e));
+    }
+    if (r2 < 0) throw InputError(at + "/rom", "include \"lip\" (R2): the ratios are R3/R2");
+    std::vector<size_t> r3s;
+    for (size_t k = 0; k < roms.size(); ++k)
+      if (roms[k].label == "R3") r3s.push_back(k);
+    if (r3s.empty()) throw InputError(at + "/rom", "give at least one ROM file (R3) to compare with the LIP");
+
+    std::shared_ptr<optim::NlpSolver> solver;
+    WalkingOptions options = WalkingOptions::defaults_for(*robot);
+    if (do_c1) {
+      solver = exp.create<optim::NlpSolver>("solver");
+      options.apply_json(st["trajopt"], *robot, at + "/trajopt");
+    }
+    const int nx = static_cast<int>(ax.values.size()), ny = static_cast<int>(ay.values.size());
+    auto task_at = [&](int i, int j) {
+      Task t = fixed;
+      t.set_parameter(ax.parameter, ax.values[i]);
+      t.set_parameter(ay.parameter, ay.values[j]);
+      return t;
+    };
+
+    // --- checkpoint (the live one beside the result survives a killed run)
+    json fp_settings = st;
+    fp_settings.erase("plot");
+    const json fp = {{"robot", exp.raw.value("robot", json())},         {"solver", exp.raw.value("solver", json())},
+                     {"simulator", exp.raw.value("simulator", json())}, {"controller", exp.raw.value("controller", json())},
+                     {"settings", fp_settings},                          {"rom_files", rom_hashes}};
+    const std::string live_dir = fs::absolute(out.out()).string() + ".checkpoint";
+    const std::string live = live_dir + "/checkpoint.json";
+    json done = json::object();  // key(eval, rom, i, j) -> entry
+    json warm_pool = json::object();  // "rom|j" -> Warm (the row's latest solution)
+    if (!ctx.resume_dir.empty()) {
+      json best;
+      for (const std::string& c : {ctx.resume_dir + "/checkpoint.json", fs::absolute(ctx.resume_dir).string() + ".checkpoint/checkpoint.json"})
+        if (fs::exists(c)) {
+          json j = io::read_json_file(c);
+          if (j.value("schema", "") != kCheckpointSchema) throw InputError(c, "not an evaluate checkpoint");
+          if (best.is_null() || j["done"].size() > best["done"].size()) best = j;
+        }
+      if (best.is_null()) throw InputError("--resume " + ctx.resume_dir, "no checkpoint.json there (nor in " + ctx.resume_dir + ".checkpoint)");
+      if (best["fingerprint"] != fp)
+        throw InputError("--resume " + ctx.resume_dir,
+                         "the checkpoint was made with other settings, plugins or ROM files (only plot may change)");
+      done = best["done"];
+      warm_pool = best["warm"];
+      if (!quiet) std::cerr << "evaluate: resuming with " << done.size() << " grid results done\n";
+    }
+    // the kept closed-loop runs of the resumed run (a finished result, or another live checkpoint)
+    if (root && !ctx.resume_dir.empty())
+      for (const std::string& c : {ctx.resume_dir + "/closed_loop", fs::absolute(ctx.resume_dir).string() + ".checkpoint/closed_loop"})
+        if (fs::exists(c) && fs::weakly_canonical(c) != fs::weakly_canonical(live_dir + "/closed_loop")) {
+          fs::create_directories(live_dir + "/closed_loop");
+          fs::copy(c, live_dir + "/closed_loop", fs::copy_options::recursive | fs::copy_options::skip_existing);
+        }
+    auto checkpoint = [&]() {
+      if (!root) return;
+      fs::create_directories(live_dir);
+      io::write_json_atomic(live, {{"schema", kCheckpointSchema}, {"fingerprint", fp}, {"done", done}, {"warm", warm_pool}}, -1);
+    };
+
+    long n_r1 = 0;
+    for (const auto& r : roms) n_r1 += r.label == "R1";
+    const long cells = static_cast<long>(nx) * ny;
+    const long total = (do_c1 ? cells * static_cast<long>(roms.size()) : 0) +
+                       (do_c2 ? cells * (static_cast<long>(roms.size()) - n_r1) : 0);
+    io::Progress progress("evaluate " + robot->spec().name, total, quiet);
+    long job_errors = 0;
+    auto count_done = [&]() { return static_cast<long>(done.size()); };
+    const int batch = std::max(1, executor->workers());
+
+    // Runs `inputs` in batches of one job per worker; `finish(k, result)` stores each.
+    auto run_batches = [&](const std::vector<json>& inputs, const exec::Job& job,
+                           const std::function<void(size_t, const exec::JobResult&)>& finish) {
+      for (size_t b = 0; b < inputs.size(); b += batch) {
+        const size_t e = std::min(inputs.size(), b + batch);
+        const std::vector<json> part(inputs.begin() + static_cast<long>(b), inputs.begin() + static_cast<long>(e));
+        const auto results = executor->map(part, job);
+        for (size_t k = 0; k < results.size(); ++k) finish(b + k, results[k]);
+        checkpoint();
+      }
+    };
+    auto progress_line = [&](const std::string& eval, const json& in, const json& res) {
+      std::ostringstream m;
+      m << eval << " (" << in.at("i").get<int>() << "," << in.at("j").get<int>() << ") " << roms[in.at("rom").get<size_t>()].label
+        << ": " << res.value("status", "?");
+      if (res.contains("cost") && res["cost"].is_number()) m << ", cost " << std::setprecision(6) << res["cost"].get<double>();
+      progress.update(count_done(), m.str());
+    };
+
+    // --- C1: waves along x; in wave i every (row, ROM) warm-starts from its row's latest solution
+    if (do_c1) {
+      const exec::Job job = [&robot, &solver, &options, &roms](const json& in) {
+        return trajopt_job(in, robot, *solver, options, roms);
+      };
+      for (int i = 0; i < nx; ++i) {
+        std::vector<json> inputs;
+        for (int j = 0; j < ny; ++j)
+          for (size_t r = 0; r < roms.size(); ++r) {
+            if (done.contains(key(kTrajopt, r, i, j))) continue;
+            const std::string wk = std::to_string(r) + "|" + std::to_string(j);
+            json start = warm && warm_pool.contains(wk) ? warm_pool[wk] : json(nullptr);
+            inputs.push_back({{"i", i}, {"j", j}, {"rom", r}, {"task", task_at(i, j).to_json()}, {"start", start}});
+          }
+        run_batches(inputs, job, [&](size_t k, const exec::JobResult& res) {
+          const json& in = inputs[k];
+          const size_t r = in["rom"].get<size_t>();
+          const int j = in["j"].get<int>();
+          json entry;
+          if (!res.ok) {
+            ++job_errors;
+            entry = {{"status", "failed"}, {"reason", "the job failed: " + res.error}, {"cost", nullptr}};
+          } else {
+            entry = res.output;
+            if (entry.contains("solution")) {
+              json w = entry["solution"];
+              w["i"] = in["i"];
+              warm_pool[std::to_string(r) + "|" + std::to_string(j)] = w;
+              entry.erase("solution");
+            }
+          }
+          done[key(kTrajopt, r, in["i"].get<int>(), j)] = entry;
+          progress_line(kTrajopt, in, entry);
+        });
+      }
+    }
+
+    // --- C2: independent runs
+    if (do_c2) {
+      std::vector<json> inputs;
+      for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j)
+          for (size_t r = 0; r < roms.size(); ++r) {
+            if (roms[r].label == "R1" || done.contains(key(kClosedLoop, r, i, j))) continue;
+            std::string rel = "closed_loop/";
+            rel += roms[r].label;
+            rel += '_';
+            rel += std::to_string(r);
+            rel += "_x";
+            rel += std::to_string(i);
+            rel += "_y";
+            rel += std::to_string(j);
+            inputs.push_back({{"i", i}, {"j", j}, {"rom", r},
+                              {"experiment", closed_loop_experiment(exp, cl, roms[r], lip, task_at(i, j))},
+                              {"name", exp.file + " (closed_loop " + rel + ")"},
+                              {"dir", live_dir + "/" + rel},
+                              {"rel_dir", rel}});
+          }
+      const bool keep = cl.keep_runs;
+      const exec::Job job = [keep](const json& in) { return closed_loop_job(in, keep); };
+      run_batches(inputs, job, [&](size_t k, const exec::JobResult& res) {
+        const json& in = inputs[k];
+        json entry;
+        if (!res.ok) {
+          ++job_errors;
+          entry = {{"status", "failed"}, {"reason", "the job failed: " + res.error}, {"cost", nullptr}};
+        } else {
+          entry = res.output;
+        }
+        done[key(kClosedLoop, in["rom"].get<size_t>(), in["i"].get<int>(), in["j"].get<int>())] = entry;
+        progress_line(kClosedLoop, in, entry);
+      });
+    }
+    progress.finish();
+    if (!root) return 0;
+
+    // --- results: per evaluation the grid, ratios, gained / lost, the largest reduction
+    json evaluations = json::object();
+    for (const std::string eval : {kTrajopt, kClosedLoop}) {
+      if (!evals.count(eval)) continue;
+      json points = json::array();
+      json summary = json::object();
+      std::map<size_t, json> best;  // per R3: {ratio, i, j}
+      std::map<size_t, std::array<int, 4>> counts;  // both, gained, lost, neither
+      std::ostringstream csv;
+      csv << "i,j," << ax.name() << "," << ay.name() << ",rom,setting,status,cost,iterations,solve_seconds,ratio_to_lip,gained,lost,reason\n";
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          json p = {{"i", i}, {"j", j}, {"task", task_at(i, j).to_json()}};
+          json res = json::object(), ratios = json::object(), gained = json::object(), lost = json::object();
+          const json& e2 = done.at(key(eval, static_cast<size_t>(r2), i, j));
+          const bool ok2 = e2.value("status", "") == "ok";
+          for (size_t r = 0; r < roms.size(); ++r) {
+            if (eval == kClosedLoop && roms[r].label == "R1") continue;
+            const json& e = done.at(key(eval, r, i, j));
+            res[roms[r].name] = e;
+            const bool ok = e.value("status", "") == "ok";
+            json ratio = nullptr;
+            bool gain = false, loss = false;
+            if (roms[r].label == "R3") {
+              if (ok && ok2) ratio = e["cost"].get<double>() / e2["cost"].get<double>();
+              gain = ok && !ok2;
+              loss = !ok && ok2;
+              ratios[roms[r].name] = ratio;
+              gained[roms[r].name] = gain;
+              lost[roms[r].name] = loss;
+              auto& c = counts[r];
+              ++c[ok && ok2 ? 0 : gain ? 1 : loss ? 2 : 3];
+              if (ratio.is_number() && (best[r].is_null() || ratio.get<double>() < best[r]["ratio"].get<double>()))
+                best[r] = {{"ratio", ratio}, {"i", i}, {"j", j}, {"task", task_at(i, j).to_json()}};
+            }
+            csv << i << "," << j << "," << ax.values[i] << "," << ay.values[j] << "," << roms[r].name << "," << roms[r].label
+                << "," << e.value("status", "") << "," << csv_number(e.value("cost", json())) << ","
+                << (e.contains("iterations") ? e["iterations"].dump() : "") << ","
+                << csv_number(e.value("solve_seconds", e.value("wall_seconds", json()))) << ","
+                << csv_number(ratio) << "," << (roms[r].label == "R3" ? (gain ? "1" : "0") : "") << ","
+                << (roms[r].label == "R3" ? (loss ? "1" : "0") : "") << ",\"" << quoted(e.value("reason", "")) << "\"\n";
+          }
+          p["results"] = res;
+          p["ratio"] = ratios;
+          p["gained"] = gained;
+          p["lost"] = lost;
+          points.push_back(std::move(p));
+        }
+      for (size_t r : r3s) {
+        const auto& c = counts[r];
+        json sm = {{"label", roms[r].label}, {"both_succeed", c[0]}, {"gained", c[1]}, {"lost", c[2]}, {"neither", c[3]}};
+        if (!best[r].is_null()) {
+          sm["min_ratio"] = best[r]["ratio"];
+          sm["max_reduction"] = 1.0 - best[r]["ratio"].get<double>();
+          sm["max_reduction_at"] = {{"i", best[r]["i"]}, {"j", best[r]["j"]}, {"task", best[r]["task"]}};
+          double sum = 0;
+          int n = 0;
+          for (const auto& p : points)
+            if (p["ratio"][roms[r].name].is_number()) {
+              sum += p["ratio"][roms[r].name].get<double>();
+              ++n;
+            }
+          sm["mean_ratio"] = sum / n;
+        } else {
+          sm["max_reduction"] = nullptr;
+        }
+        summary[roms[r].name] = sm;
+      }
+      evaluations[eval] = {{"points", points}, {"summary", summary}};
+      out.write_text(eval + ".csv", csv.str());
+    }
+    json rom_list = json::array();
+    for (const auto& r : roms) rom_list.push_back({{"name", r.name}, {"label", r.label}, {"path", r.path.empty() ? json(nullptr) : json(r.path)}});
+    json result = {{"schema", "romopt.evaluate/1"},
+                   {"robot", robot->spec().name},
+                   {"grid", {{"x", ax.to_json()}, {"y", ay.to_json()}, {"fixed_task", fixed.to_json()}}},
+                   {"roms", rom_list},
+                   {"reference", roms[r2].name},
+                   {"evaluations", evaluations},
+                   {"executor", {{"plugin", exp.has("executor") ? exp.section("executor").plugin : exec::kDefaultExecutor},
+                                 {"workers", executor->workers()}}},
+                   {"warm_start", warm ? "C1: each (row, ROM) from the same ROM's latest solved column of its row; "
+                                         "the first column, and a failed warm start, from the nominal gait"
+                                       : "none (nominal gait)"},
+                   {"job_errors", job_errors}};
+    if (do_c1) result["trajopt_options"] = options.to_json();
+    out.write_json("result.json", result);
+    io::write_json_atomic(out.path("checkpoint.json"), {{"schema", kCheckpointSchema}, {"fingerprint", fp}, {"done", done}, {"warm", warm_pool}}, -1);
+    if (do_c2 && cl.keep_runs && fs::exists(live_dir + "/closed_loop"))
+      fs::copy(live_dir + "/closed_loop", out.path("closed_loop"), fs::copy_options::recursive);
+    if (st["plot"].get<bool>()) io::run_plot("evaluate.py", {out.path("result.json"), out.path("")});
+    std::error_code ec;
+    fs::remove_all(live_dir, ec);
+    return job_errors > 0 ? kExitStudyFailed : 0;
+  };
+  return s;
+}
+
+}  // namespace romopt::study
