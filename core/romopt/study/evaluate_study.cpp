@@ -573,7 +573,7 @@ StudySpec evaluate_study() {
       std::map<size_t, json> best;  // per R3: {ratio, i, j}
       std::map<size_t, std::array<int, 4>> counts;  // both, gained, lost, neither
       std::ostringstream csv;
-      csv << "i,j," << ax.name() << "," << ay.name() << ",rom,setting,status,cost,iterations,solve_seconds,ratio_to_lip,gained,lost,reason\n";
+      csv << "i,j," << ax.name() << "," << ay.name() << ",rom,setting,status,cost,iterations,seconds,ratio_to_lip,gained,lost,reason\n";
       for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
           json p = {{"i", i}, {"j", j}, {"task", task_at(i, j).to_json()}};

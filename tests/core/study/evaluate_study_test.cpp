@@ -208,7 +208,7 @@ TEST(EvaluateStudy, BadSettingsAreNamed) {
 #ifdef ROMOPT_HAVE_BULLET
 TEST(EvaluateStudy, OneClosedLoopPoint) {
   // R3 = the Example 5 LIP (order-4 bases) saved as a ROM file (0 iterations): the same model
-  // as R2, so the ratio is near 1
+  // as R2, so the ratio is 1
   const std::string rom = trained_rom("experiments/model_optimization_cassie_example5_quick.json", 0, "rom_lip4");
   json e = source("experiments/evaluate_cassie_turning.json");
   e.erase("solver");
@@ -238,8 +238,9 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
       EXPECT_EQ(res["cost"], sim["periodic_gait"]["torque_cost_per_second"]);
     }
   }
-  if (p["ratio"][rom].is_number()) {
-    EXPECT_NEAR(p["ratio"][rom].get<double>(), 1.0, 0.05);
-  }
+  // the same model, deterministic simulation: the same periodic gait (measured: ratio exactly 1)
+  ASSERT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
+  ASSERT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
+  EXPECT_NEAR(p["ratio"][rom].get<double>(), 1.0, 1e-6);
 }
 #endif
