@@ -2,6 +2,7 @@
 
 #include "romopt/study/compare_bases_study.h"
 #include "romopt/study/describe_study.h"
+#include "romopt/study/evaluate_study.h"
 #include "romopt/study/model_optimization_study.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/study/standing_study.h"
@@ -21,6 +22,7 @@ const std::vector<StudySpec>& studies() {
       track_study(),
       vector_field_study(),
       compare_bases_study(),
+      evaluate_study(),
   };
   return all;
 }
