@@ -32,12 +32,20 @@ struct ControllerSetup {
   double t0 = 0.0;
 };
 
+/// One tracked output's position error in a compute() call: ‖y_d − y‖ (m, or rad for joints);
+/// for an orientation output the rotation angle between desired and measured, rad.
+struct TrackingError {
+  std::string output;  ///< the output's name, e.g. "pelvis orientation"
+  double error = 0;
+};
+
 /// Timing and health of one compute() call.
 struct ControllerTick {
   double planner_seconds = std::numeric_limits<double>::quiet_NaN();  ///< NaN: no planner ran
   double qp_seconds = std::numeric_limits<double>::quiet_NaN();       ///< NaN: no QP ran
   bool planner_failed = false;  ///< the planner failed and the previous plan was used
   bool qp_failed = false;       ///< the QP failed and the previous input was held
+  std::vector<TrackingError> tracking;  ///< the outputs tracked in this call (empty: not reported)
 };
 
 class Controller {

@@ -151,10 +151,12 @@ const OscTick& OperationalSpaceController::compute(const Eigen::VectorXd& q, con
   multibody::forwardKinematics(model, data_, q, v);
   multibody::centerOfMass(model, data_);
   multibody::centerOfMassJacobian(model, data_);
+  tick_.tracking.clear();
   for (auto& t : outputs_) {
     t.output->evaluate(model, data_, q, v, t.value);
     if (!t.active) continue;
     const Eigen::VectorXd e = t.output->error(t.y_d, t.value);
+    tick_.tracking.push_back({t.output->name(), e.norm()});
     const Eigen::VectorXd a_cmd = t.yddot_d + t.gains.Kp.cwiseProduct(e) + t.gains.Kd.cwiseProduct(t.ydot_d - t.value.ydot);
     const Eigen::MatrixXd WJ = t.gains.W.asDiagonal() * t.value.J;
     P.H.topLeftCorner(nv, nv).noalias() += t.value.J.transpose() * WJ;

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "romopt/control/controller.h"
 #include "romopt/control/osc_output.h"
 #include "romopt/multibody/constraints.h"
 #include "romopt/multibody/data.h"
@@ -58,6 +59,7 @@ struct OscTick {
   int qp_iterations = 0;
   Eigen::VectorXd vdot;      ///< nv
   Eigen::VectorXd lambda;    ///< contact forces (3 per active point, world) then loop forces
+  std::vector<TrackingError> tracking;  ///< ‖error‖ of each active output, before this tick's input
   std::string message;
 };
 

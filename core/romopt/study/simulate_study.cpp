@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <map>
 #include <sstream>
 
 #include "romopt/common/error.h"
@@ -58,6 +59,20 @@ double percentile(std::vector<double> x, double p) {
   std::sort(x.begin(), x.end());
   return x[std::min(x.size() - 1, static_cast<size_t>(p * static_cast<double>(x.size() - 1) + 0.5))];
 }
+
+/// RMS and maximum of one output's tracking error over the ticks that tracked it.
+struct ErrorStats {
+  double sum2 = 0, max = 0;
+  long ticks = 0;
+  void add(double e) {
+    sum2 += e * e;
+    max = std::max(max, e);
+    ++ticks;
+  }
+  nlohmann::json to_json() const {
+    return {{"rms", std::sqrt(sum2 / static_cast<double>(std::max(ticks, 1L)))}, {"max", max}, {"ticks", ticks}};
+  }
+};
 
 nlohmann::json timing(const std::vector<double>& x) {
   const double med = percentile(x, 0.5);
@@ -195,6 +210,7 @@ StudySpec simulate_study() {
     const auto points = spec.contact_points();
     const int nfeet = static_cast<int>(spec.feet.size());
     std::vector<double> planner_s, qp_s, t_rec;
+    std::map<std::string, ErrorStats> tracking;  // per output name
     std::vector<Eigen::VectorXd> q_rec, v_rec, u_rec;
     std::vector<double> cmd_rec;
     std::vector<sim::GaitSample> gait;
@@ -261,6 +277,7 @@ StudySpec simulate_study() {
       qp_s.push_back(tick.qp_seconds);
       planner_failures += tick.planner_failed;
       qp_failures += tick.qp_failed;
+      for (const auto& e : tick.tracking) tracking[e.output].add(e.error);
       u2.push_back(u.squaredNorm());
       tick_t.push_back(s.time);
       if (s.time - last_record >= 1.0 / record_rate - 1e-9) {
@@ -400,6 +417,11 @@ StudySpec simulate_study() {
                     {"qp_time", timing(qp_s)},
                     {"planner_failures", planner_failures},
                     {"qp_failures", qp_failures},
+                    {"tracking_errors", [&] {
+                       nlohmann::json j = nlohmann::json::object();
+                       for (const auto& [name, e] : tracking) j[name] = e.to_json();
+                       return j;
+                     }()},
                     {"controller_calls", run.controller_calls},
                     {"clamped_steps", run.clamped_steps},
                     {"real_time_factor_wall", t_end / std::max(wall, 1e-9)},

@@ -118,6 +118,7 @@ class OscBalance final : public control::Controller {
     tick_ = {};
     tick_.qp_seconds = tick.qp_seconds;
     tick_.qp_failed = tick.fallback;
+    tick_.tracking = tick.tracking;
   }
 
   control::ControllerTick last_tick() const override { return tick_; }

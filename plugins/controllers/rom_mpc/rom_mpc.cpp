@@ -368,6 +368,7 @@ class RomMpc final : public control::Controller {
     u = u_;
     tick_.qp_seconds = k.qp_seconds;
     tick_.qp_failed = k.fallback;
+    tick_.tracking = k.tracking;
   }
   /// CoM height above the stance foot to hold: the initial one, moved with a commanded pelvis height.
   double com_height_target() const {

@@ -58,6 +58,12 @@ TEST(SimulateStudy, SquatsAndRefusesToWalk) {
   EXPECT_LT(res["min_pelvis_height"].get<double>(), 0.93);
   EXPECT_GT(res["min_pelvis_height"].get<double>(), 0.85);
   EXPECT_EQ(res["qp_failures"].get<long>(), 0);
+  // every OSC tick reports the CoM and pelvis errors: small while squatting slowly
+  ASSERT_TRUE(res["tracking_errors"].contains("com")) << res["tracking_errors"].dump();
+  EXPECT_EQ(res["tracking_errors"]["com"]["ticks"].get<long>(), res["qp_time"]["count"].get<long>());
+  EXPECT_LT(res["tracking_errors"]["com"]["rms"].get<double>(), 0.02);
+  EXPECT_GE(res["tracking_errors"]["com"]["max"].get<double>(), res["tracking_errors"]["com"]["rms"].get<double>());
+  EXPECT_EQ(res["tracking_errors"].size(), 2u);
   EXPECT_TRUE(res["planner_time"].is_null());
   EXPECT_GT(res["qp_time"]["count"].get<long>(), 2000);
   EXPECT_TRUE(res["footsteps"].empty());
