@@ -38,6 +38,7 @@ int OperationalSpaceController::add_output(std::unique_ptr<OscOutput> output, co
   const int d = output->dim();
   Tracked t;
   t.output = std::move(output);
+  t.name = t.output->name();
   t.y_d = Eigen::VectorXd::Zero(t.output->desired_size());
   if (t.output->desired_size() == 4) t.y_d[3] = 1.0;
   t.ydot_d = Eigen::VectorXd::Zero(d);
@@ -109,11 +110,14 @@ const OscTick& OperationalSpaceController::compute(const Eigen::VectorXd& q, con
   const int mc = contacts_.dim(), ml = loops_.dim();
   const int iu = nv, il = nv + nu, ill = nv + nu + mc;
   u.resize(nu);
+  std::vector<TrackingError> tracking = std::move(tick_.tracking);  // keeps its capacity and names
   tick_ = OscTick{};
+  tick_.tracking = std::move(tracking);
   ++ticks_;
   if (q.size() != robot_->nq() || v.size() != nv || !q.allFinite() || !v.allFinite()) {
     tick_.status = optim::QpStatus::kInvalidProblem;
     tick_.message = "state of the wrong size or not finite";
+    tick_.tracking.clear();
     tick_.fallback = true;
     ++fallbacks_;
     u = u_prev_;
@@ -151,17 +155,21 @@ const OscTick& OperationalSpaceController::compute(const Eigen::VectorXd& q, con
   multibody::forwardKinematics(model, data_, q, v);
   multibody::centerOfMass(model, data_);
   multibody::centerOfMassJacobian(model, data_);
-  tick_.tracking.clear();
+  size_t n_tracked = 0;
   for (auto& t : outputs_) {
     t.output->evaluate(model, data_, q, v, t.value);
     if (!t.active) continue;
     const Eigen::VectorXd e = t.output->error(t.y_d, t.value);
-    tick_.tracking.push_back({t.output->name(), e.norm()});
+    if (n_tracked == tick_.tracking.size()) tick_.tracking.emplace_back();
+    auto& te = tick_.tracking[n_tracked++];
+    if (te.output != t.name) te.output = t.name;
+    te.error = e.norm();
     const Eigen::VectorXd a_cmd = t.yddot_d + t.gains.Kp.cwiseProduct(e) + t.gains.Kd.cwiseProduct(t.ydot_d - t.value.ydot);
     const Eigen::MatrixXd WJ = t.gains.W.asDiagonal() * t.value.J;
     P.H.topLeftCorner(nv, nv).noalias() += t.value.J.transpose() * WJ;
     P.g.head(nv).noalias() += WJ.transpose() * (t.value.Jdotv - a_cmd);
   }
+  tick_.tracking.resize(n_tracked);
   P.H.topLeftCorner(nv, nv).diagonal().array() += options_.vdot_regularization;
   P.H.block(iu, iu, nu, nu).diagonal().array() += options_.input_weight;
   if (mc + ml > 0) P.H.block(il, il, mc + ml, mc + ml).diagonal().array() += options_.force_regularization;

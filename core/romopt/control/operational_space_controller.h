@@ -90,6 +90,7 @@ class OperationalSpaceController {
  private:
   struct Tracked {
     std::unique_ptr<OscOutput> output;
+    std::string name;  ///< output->name(), once
     OscGains gains;
     Eigen::VectorXd y_d, ydot_d, yddot_d;
     bool active = false;
