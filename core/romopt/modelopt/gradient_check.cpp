@@ -5,6 +5,7 @@
 #include <random>
 
 #include "romopt/common/error.h"
+#include "romopt/io/json_values.h"
 #include "romopt/modelopt/envelope_gradient.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
@@ -16,7 +17,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+constexpr auto num = io::number_or_null;
 nlohmann::json vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 rom::Rom with_theta(const rom::Rom& rom, const Eigen::VectorXd& theta) {

@@ -232,7 +232,6 @@ void addJtForceDerivative(const Model& model, const Data<double>& d, int frame,
 void pointDerivatives(const Model& model, DerivativeWorkspace& ws, int frame,
                       const Eigen::Vector3d& point, const Eigen::VectorXd& q,
                       const Eigen::VectorXd& v, const Eigen::VectorXd& a, PointDerivatives& out) {
-  (void)ws;
   Data<double>& d = ws.impl().ddata;
   forwardKinematics<double>(model, d, q, v, a);
   const int nv = model.nv;

@@ -17,6 +17,7 @@
 #include "romopt/exec/create_executor.h"
 #include "romopt/exec/executor.h"
 #include "romopt/io/json_file.h"
+#include "romopt/io/json_values.h"
 #include "romopt/io/plot.h"
 #include "romopt/robot/robot.h"
 #include "romopt/rom/rom.h"
@@ -82,7 +83,7 @@ double percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+constexpr auto num = io::number_or_null;
 double get(const json& j) { return j.is_number() ? j.get<double>() : kNaN; }
 
 std::string csv_number(double v) {

@@ -18,6 +18,7 @@
 #include "romopt/exec/executor.h"
 #include "romopt/io/atomic_file.h"
 #include "romopt/io/json_file.h"
+#include "romopt/io/json_values.h"
 #include "romopt/io/plot.h"
 #include "romopt/io/progress.h"
 #include "romopt/optim/nlp_solver.h"
@@ -39,11 +40,8 @@ constexpr const char* kCheckpointSchema = "romopt.evaluate.checkpoint/1";
 constexpr const char* kTrajopt = "trajopt";
 constexpr const char* kClosedLoop = "closed_loop";
 
-json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
-Eigen::VectorXd json_vec(const json& j) {
-  const auto v = j.get<std::vector<double>>();
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
+constexpr auto vec_json = io::vector_to_json;
+constexpr auto json_vec = io::vector_from_json;
 
 /// FNV-1a of a file's bytes (the fingerprint of a ROM file: a resumed run must use the same model).
 std::string file_hash(const std::string& path) {

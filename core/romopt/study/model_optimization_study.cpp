@@ -15,6 +15,7 @@
 #include "romopt/exec/executor.h"
 #include "romopt/io/atomic_file.h"
 #include "romopt/io/json_file.h"
+#include "romopt/io/json_values.h"
 #include "romopt/io/plot.h"
 #include "romopt/io/progress.h"
 #include "romopt/modelopt/envelope_gradient.h"
@@ -36,12 +37,9 @@ using nlohmann::json;
 constexpr const char* kCheckpointSchema = "romopt.model_optimization.checkpoint/1";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
-Eigen::VectorXd json_vec(const json& j) {
-  const auto v = j.get<std::vector<double>>();
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-json num(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
+constexpr auto vec_json = io::vector_to_json;
+constexpr auto json_vec = io::vector_from_json;
+constexpr auto num = io::number_or_null;
 
 /// A previous solution, the warm start of the nearest task.
 struct WarmStart {

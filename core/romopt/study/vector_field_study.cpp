@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "romopt/common/error.h"
+#include "romopt/io/json_values.h"
 #include "romopt/io/plot.h"
 #include "romopt/robot/robot.h"
 #include "romopt/rom/rom.h"
@@ -77,7 +78,7 @@ Eigen::Vector3d eval(const Field& f, const Coords& c, const Eigen::VectorXd& ydo
   return {ydd[c.x], c.y >= 0 ? ydd[c.y] : 0.0, ydd[c.z]};
 }
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+constexpr auto num = io::number_or_null;
 
 std::string csv_number(double v) {
   if (!std::isfinite(v)) return "";
