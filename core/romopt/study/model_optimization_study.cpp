@@ -265,6 +265,10 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     const double gtol = exp.settings["gradient_tolerance"].get<double>();
     const int r1_warm_starts = exp.settings["r1_warm_starts"].get<int>();
     if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
+    if (samples % dist.strata() != 0)
+      throw InputError(at + "/samples", "must be a multiple of the tasks' " + std::to_string(dist.strata()) +
+                                            " strata (the product of the \"cells\" given), so that every iteration "
+                                            "draws the same number of samples from each");
     if (r1_warm_starts < 0) throw InputError(at + "/r1_warm_starts", "must be >= 0");
     if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
     const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
@@ -336,7 +340,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       const int k = st.iteration;
       auto current = std::make_shared<const rom::Rom>(rom);
       std::vector<Task> tasks;
-      for (int i = 0; i < samples; ++i) tasks.push_back(dist.sample(st.rng));
+      for (int i = 0; i < samples; ++i) tasks.push_back(dist.sample(st.rng, i % dist.strata()));
       Eigen::VectorXd grad_sum = Eigen::VectorXd::Zero(rom.n_theta());
       json costs = json::array(), raw = json::array(), failures = json::array(), task_json = json::array();
       // One map() over the N samples: the jobs' inputs fix everything they depend on (the

@@ -1,6 +1,8 @@
 #include "romopt/trajopt/task.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "romopt/common/error.h"
 
@@ -104,7 +106,7 @@ TaskDistribution TaskDistribution::from_json(const nlohmann::json& j, const std:
     if (v.is_number() || (v.is_null() && i == 1)) {
       p.kind = Kind::kFixed;
       p.value = v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
-    } else if (v.is_object() && v.size() == 1 && v.contains("uniform")) {
+    } else if (v.is_object() && v.contains("uniform") && (v.size() == 1 || (v.size() == 2 && v.contains("cells")))) {
       const auto& u = v["uniform"];
       if (!u.is_array() || u.size() != 2 || !u[0].is_number() || !u[1].is_number() || u[0].get<double>() > u[1].get<double>())
         throw InputError(at + "/uniform", "must be [lo, hi] with lo ≤ hi");
@@ -112,6 +114,12 @@ TaskDistribution TaskDistribution::from_json(const nlohmann::json& j, const std:
       p.lo = u[0].get<double>();
       p.hi = u[1].get<double>();
       p.value = 0.5 * (p.lo + p.hi);
+      if (v.contains("cells")) {
+        const auto& c = v["cells"];
+        if (!c.is_number_integer() || c.get<long>() < 1 || c.get<long>() > 1000)
+          throw InputError(at + "/cells", "must be an integer in [1, 1000] (equal cells of [lo, hi] for stratified sampling)");
+        p.cells = c.get<int>();
+      }
     } else if (v.is_object() && v.size() == 1 && v.contains("grid")) {
       const auto& g = v["grid"];
       if (!g.is_array() || g.empty()) throw InputError(at + "/grid", "must be a non-empty array of numbers");
@@ -122,15 +130,26 @@ TaskDistribution TaskDistribution::from_json(const nlohmann::json& j, const std:
       p.kind = Kind::kGrid;
       p.value = p.grid[p.grid.size() / 2];
     } else {
-      throw InputError(at, "must be a number, {\"uniform\": [lo, hi]} or {\"grid\": [values...]}");
+      throw InputError(at, "must be a number, {\"uniform\": [lo, hi]} (optionally with \"cells\": k) or {\"grid\": [values...]}");
     }
   }
   check_task(d.center(), where);
   return d;
 }
 
-Task TaskDistribution::sample(std::mt19937_64& rng) const {
+int TaskDistribution::strata() const {
+  int n = 1;
+  for (const Parameter& p : params_)
+    if (p.kind == Kind::kUniform) n *= p.cells;
+  return n;
+}
+
+Task TaskDistribution::sample(std::mt19937_64& rng, int stratum) const {
+  if (stratum < 0 || stratum >= strata())
+    throw std::out_of_range("TaskDistribution::sample: stratum " + std::to_string(stratum) + " of " +
+                            std::to_string(strata()));
   Task t;
+  int rest = stratum;  // mixed radix over the uniform parameters' cells, first parameter fastest
   for (int i = 0; i < Task::kNumParameters; ++i) {
     const Parameter& p = params_[i];
     switch (p.kind) {
@@ -138,7 +157,11 @@ Task TaskDistribution::sample(std::mt19937_64& rng) const {
       case Kind::kUniform: {
         // Portable (not std::uniform_real_distribution, whose algorithm is implementation-defined).
         const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-        t.set_parameter(i, p.lo + u * (p.hi - p.lo));
+        const int cell = rest % p.cells;
+        rest /= p.cells;
+        // cells == 1: lo + u·(hi − lo), the unstratified draw, bit for bit
+        const double f = p.cells == 1 ? u : (cell + u) / p.cells;
+        t.set_parameter(i, p.lo + f * (p.hi - p.lo));
         break;
       }
       case Kind::kGrid: t.set_parameter(i, p.grid[rng() % p.grid.size()]); break;
@@ -176,7 +199,10 @@ nlohmann::json TaskDistribution::to_json() const {
     const char* n = Task::parameter_names()[i];
     switch (p.kind) {
       case Kind::kFixed: j[n] = std::isnan(p.value) ? nlohmann::json(nullptr) : nlohmann::json(p.value); break;
-      case Kind::kUniform: j[n] = {{"uniform", {p.lo, p.hi}}}; break;
+      case Kind::kUniform:
+        j[n] = {{"uniform", {p.lo, p.hi}}};
+        if (p.cells > 1) j[n]["cells"] = p.cells;
+        break;
       case Kind::kGrid: j[n] = {{"grid", p.grid}}; break;
     }
   }

@@ -36,18 +36,31 @@ struct Task {
 /// A distribution over tasks: each parameter fixed, uniform in [lo, hi], or on a grid.
 ///   {"stride_length": 0.2}                       fixed
 ///   {"stride_length": {"uniform": [-0.4, 0.4]}}
+///   {"stride_length": {"uniform": [-0.4, 0.4], "cells": 4}}   stratified (below)
 ///   {"stride_length": {"grid": [0.1, 0.2, 0.3]}}   (values; sample() picks one uniformly)
 /// Parameters not given are fixed at `defaults`.
+///
+/// Stratified sampling (the authors' grid with jitter, FACTS.md "Task grids"): a uniform
+/// parameter with `cells` = k splits [lo, hi] into k equal cells; the strata are the
+/// combinations of cells over all such parameters (strata() of them), and sample(rng, s) draws
+/// uniformly within stratum s. N samples cycling over the strata cover the box evenly, so
+/// the mean cost of one iteration is comparable with the next one's (the step rule's shrink
+/// test compares them). Each sample is still uniform over the box when s is uniform.
 class TaskDistribution {
  public:
   enum class Kind { kFixed, kUniform, kGrid };
   struct Parameter {
     Kind kind = Kind::kFixed;
     double value = 0, lo = 0, hi = 0;
+    int cells = 1;  ///< kUniform: equal cells of [lo, hi] for stratified sampling
     std::vector<double> grid;
   };
   static TaskDistribution from_json(const nlohmann::json& j, const std::string& where, const Task& defaults);
-  Task sample(std::mt19937_64& rng) const;
+  /// A task drawn within stratum `stratum` (0 ≤ stratum < strata()); with no `cells` given
+  /// there is one stratum, the whole box.
+  Task sample(std::mt19937_64& rng, int stratum = 0) const;
+  /// The number of strata: the product of the uniform parameters' `cells` (1 without).
+  int strata() const;
   /// The centre task (each parameter's value, box centre or middle grid value).
   Task center() const;
   /// Every combination of grid values (fixed/uniform parameters at their centres).

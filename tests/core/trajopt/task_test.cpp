@@ -39,4 +39,38 @@ TEST(TaskDistribution, SamplesAreSeededAndInRange) {
   EXPECT_THROW(TaskDistribution::from_json({{"stride_length", {{"uniform", {1, 0}}}}}, "d", Task{}), romopt::InputError);
 }
 
+TEST(TaskDistribution, StratifiedSamplesFallInTheirCells) {
+  const auto d = TaskDistribution::from_json({{"stride_length", {{"uniform", {-0.4, 0.4}}, {"cells", 4}}},
+                                              {"pelvis_height", {{"uniform", {0.87, 1.03}}, {"cells", 2}}}},
+                                             "d", Task{});
+  ASSERT_EQ(d.strata(), 8);
+  std::mt19937_64 rng(5);
+  std::vector<int> hits(8, 0);
+  for (int rep = 0; rep < 50; ++rep)
+    for (int s = 0; s < 8; ++s) {
+      const Task t = d.sample(rng, s);
+      const int cx = s % 4, cz = s / 4;  // first parameter fastest
+      EXPECT_GE(t.stride_length, -0.4 + 0.2 * cx - 1e-12);
+      EXPECT_LE(t.stride_length, -0.4 + 0.2 * (cx + 1) + 1e-12);
+      EXPECT_GE(t.pelvis_height, 0.87 + 0.08 * cz - 1e-12);
+      EXPECT_LE(t.pelvis_height, 0.87 + 0.08 * (cz + 1) + 1e-12);
+      ++hits[s];
+    }
+  EXPECT_THROW(d.sample(rng, 8), std::out_of_range);
+  // The JSON round trip keeps the cells; without cells the draw is the unstratified one, bit for bit.
+  EXPECT_EQ(TaskDistribution::from_json(d.to_json(), "d", Task{}).strata(), 8);
+  const auto plain = TaskDistribution::from_json({{"stride_length", {{"uniform", {-0.4, 0.4}}}}}, "d", Task{});
+  const auto one = TaskDistribution::from_json({{"stride_length", {{"uniform", {-0.4, 0.4}}, {"cells", 1}}}}, "d", Task{});
+  std::mt19937_64 a(9), b(9);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(plain.sample(a).stride_length, one.sample(b, 0).stride_length);
+  for (const nlohmann::json bad : {nlohmann::json(0), nlohmann::json(2.5), nlohmann::json("4")}) {
+    try {
+      TaskDistribution::from_json({{"stride_length", {{"uniform", {-0.4, 0.4}}, {"cells", bad}}}}, "exp.json:/tasks", Task{});
+      FAIL() << bad;
+    } catch (const romopt::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("exp.json:/tasks/stride_length/cells"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
