@@ -129,6 +129,15 @@ TEST(ModelOptimizationStudy, BadInputIsNamed) {
   CliRun r = romopt("run " + p.string() + " --quiet --out " + (temp_dir() / "bad_out").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("/settings/step/momentum"), std::string::npos) << r.out;
+  // stratified tasks: N must be a multiple of the strata
+  e["settings"]["step"]["momentum"] = 0.8;
+  e["settings"]["tasks"]["stride_length"] = {{"uniform", {0.24, 0.26}}, {"cells", 3}};
+  e["settings"]["samples"] = 2;
+  std::ofstream(p) << e.dump();
+  r = romopt("run " + p.string() + " --quiet --out " + (temp_dir() / "bad_out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/settings/samples"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3 strata"), std::string::npos) << r.out;
   // resuming with other settings is refused
   const fs::path two = temp_dir() / "two_other";
   fs::remove_all(two);
@@ -140,6 +149,25 @@ TEST(ModelOptimizationStudy, BadInputIsNamed) {
   r = romopt("run " + q.string() + " --quiet --resume " + two.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("checkpoint was made with other settings"), std::string::npos) << r.out;
+}
+
+TEST(ModelOptimizationStudy, StratifiedSamplesCoverTheCells) {
+  json e = json::parse(std::ifstream(quick(1, "strat_base.json")));
+  e["settings"]["tasks"]["stride_length"] = {{"uniform", {0.2425, 0.2575}}, {"cells", 2}};
+  const fs::path p = temp_dir() / "strat.json";
+  std::ofstream(p) << e.dump();
+  const fs::path out = temp_dir() / "strat_out";
+  fs::remove_all(out);
+  CliRun r = romopt("run " + p.string() + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json res = result(out);
+  EXPECT_EQ(res["tasks"]["stride_length"]["cells"], 2);
+  const json& tasks = res["history"][0]["tasks"];
+  ASSERT_EQ(tasks.size(), 2u);  // samples 2 = one per cell
+  EXPECT_LT(tasks[0]["stride_length"].get<double>(), 0.25);
+  EXPECT_GE(tasks[0]["stride_length"].get<double>(), 0.2425);
+  EXPECT_GE(tasks[1]["stride_length"].get<double>(), 0.25);
+  EXPECT_LE(tasks[1]["stride_length"].get<double>(), 0.2575);
 }
 
 }  // namespace
