@@ -40,20 +40,46 @@ std::string list(const std::vector<double>& v) {
   return s.str();
 }
 
-/// The ground: one plane geom per terrain plane, lowered by the contact radius. One plane only
-/// for now (a terrain of several planes along the path needs each plane bounded: not yet).
-void add_ground(std::ostream& x, const Terrain& terrain, const MujocoOptions& o, const std::string& where) {
-  if (terrain.planes.size() > 1)
-    throw InputError(where + ": load: terrain", "has " + std::to_string(terrain.planes.size()) +
-                                                    " planes; the mujoco simulator supports one plane for now");
+bool is_course(const Terrain& terrain) { return terrain.planes.size() > 1 || !terrain.planes.front().region.empty(); }
+
+/// A course's tiles as mesh assets: per tile a convex prism, its top face the tile's polygon on its
+/// plane lowered by the contact-sphere radius (a sphere touches it when its centre, the contact
+/// point, is on the terrain), 1 m thick below (as the bullet plugin's hulls). MuJoCo collides
+/// meshes as their convex hulls, which these prisms are.
+void add_ground_assets(std::ostream& x, const Terrain& terrain, const MujocoOptions& o) {
+  if (!is_course(terrain)) return;
+  constexpr double kThickness = 1.0;
+  x << "  <asset>\n";
   for (size_t i = 0; i < terrain.planes.size(); ++i) {
     const TerrainPlane& p = terrain.planes[i];
-    const Eigen::Vector3d n = p.normal.normalized();
-    const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
-    x << "    <geom name=\"ground" << i << "\" type=\"plane\" size=\"0 0 1\" pos=\"" << vec(p.point - o.contact_radius * n)
-      << "\" quat=\"" << quat(R) << "\" contype=\"0\" conaffinity=\"2\" condim=\"3\" friction=\"" << o.friction
-      << " 0 0\" solref=\"" << list(o.contact_solref) << "\" solimp=\"" << list(o.contact_solimp) << "\"/>\n";
+    const double lower = o.contact_radius / p.normal.normalized().z();  // vertical offset of the face
+    std::vector<double> v;
+    for (const auto& c : p.region) {
+      const double z = p.height(c.x(), c.y()) - lower;
+      v.insert(v.end(), {c.x(), c.y(), z, c.x(), c.y(), z - kThickness});
+    }
+    x << "    <mesh name=\"tile" << i << "\" vertex=\"" << list(v) << "\"/>\n";
   }
+  x << "  </asset>\n";
+}
+
+/// The ground: one plane geom for a terrain of one plane, lowered by the contact radius; a course
+/// is one mesh geom per tile (add_ground_assets).
+void add_ground(std::ostream& x, const Terrain& terrain, const MujocoOptions& o) {
+  std::ostringstream c;
+  c << std::setprecision(17) << "contype=\"0\" conaffinity=\"2\" condim=\"3\" friction=\"" << o.friction
+    << " 0 0\" solref=\"" << list(o.contact_solref) << "\" solimp=\"" << list(o.contact_solimp) << "\"";
+  const std::string contact = c.str();
+  if (is_course(terrain)) {
+    for (size_t i = 0; i < terrain.planes.size(); ++i)
+      x << "    <geom name=\"ground" << i << "\" type=\"mesh\" mesh=\"tile" << i << "\" " << contact << "/>\n";
+    return;
+  }
+  const TerrainPlane& p = terrain.planes.front();
+  const Eigen::Vector3d n = p.normal.normalized();
+  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+  x << "    <geom name=\"ground0\" type=\"plane\" size=\"0 0 1\" pos=\"" << vec(p.point - o.contact_radius * n)
+    << "\" quat=\"" << quat(R) << "\" " << contact << "/>\n";
 }
 
 }  // namespace
@@ -121,9 +147,10 @@ std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& mode
       << o.impratio << "\" noslip_iterations=\"" << o.noslip_iterations << "\">\n"
       << "    <flag warmstart=\"" << (o.warm_start ? "enable" : "disable") << "\"/>\n"
       << "  </option>\n"
-      << "  <size njmax=\"600\" nconmax=\"100\"/>\n"
-      << "  <worldbody>\n";
-  add_ground(x.s, terrain, o, where);
+      << "  <size njmax=\"600\" nconmax=\"100\"/>\n";
+  add_ground_assets(x.s, terrain, o);
+  x.s << "  <worldbody>\n";
+  add_ground(x.s, terrain, o);
 
   auto joint_xml = [&](int jidx, const std::string& type, const Eigen::Vector3d& axis, std::ostream& out) {
     const multibody::Joint& j = model.joints[jidx];

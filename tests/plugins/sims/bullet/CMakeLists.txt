@@ -1,5 +1,5 @@
 if(TARGET romopt_plugin_bullet)
-  romopt_add_test(NAME test_sim_bullet SOURCES bullet_dynamics_test.cpp bullet_standing_test.cpp bullet_course_test.cpp LABELS sims)
+  romopt_add_test(NAME test_sim_bullet SOURCES bullet_dynamics_test.cpp bullet_standing_test.cpp LABELS sims)
   target_include_directories(test_sim_bullet PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   add_dependencies(test_sim_bullet romopt_plugin_bullet romopt_plugin_cassie romopt_plugin_five_link)
 endif()

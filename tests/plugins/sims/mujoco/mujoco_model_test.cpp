@@ -207,5 +207,11 @@ TEST(MujocoErrors, BadOptionsAreInputErrorsAndTheModelIsGenerated) {
   EXPECT_EQ(sim.engine().rfind("mujoco 2.", 0), 0u) << sim.engine();
   romopt::sim::Terrain two = Terrain::flat();
   two.planes.push_back(two.planes.front());
-  EXPECT_THROW(sim.load(*robot, two), romopt::InputError);  // one plane for now
+  EXPECT_THROW(sim.load(*robot, two), romopt::InputError);  // two planes without regions
+  // a course: one mesh (convex prism) per tile
+  two.planes[0].region = {{-1, 0}, {1, 0}, {1, 1}, {-1, 1}};
+  two.planes[1].region = {{-1, -1}, {1, -1}, {1, 0}, {-1, 0}};
+  sim.load(*robot, two);
+  EXPECT_EQ(sim.mj_model()->nmesh, 2);
+  EXPECT_EQ(sim.mj_model()->ngeom, 2 + static_cast<int>(robot->spec().contact_points().size()));
 }

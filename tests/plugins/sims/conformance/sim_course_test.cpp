@@ -1,0 +1,117 @@
+// Every simulator plugin's ground for a course of tiles (terrain.h regions): Cassie stands with
+// each foot on its own raised tile (the seam between them under the pelvis) exactly as on a plane
+// of the same height, and on a sloped tile as on the inclined plane; a point beyond every tile
+// finds no ground.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "romopt/sim/simulate.h"
+#include "sim_test_util.h"
+
+using romopt::sim::SimState;
+using romopt::sim::Terrain;
+using namespace romopt::sim::testing;
+
+namespace {
+
+// The simulators with courses (sim_conformance_test.cpp's kSimulators: all of them).
+std::vector<std::string> simulators() {
+  std::vector<std::string> out;
+  const auto have = romopt::plugin::Registry::global().names(romopt::sim::Simulator::kKind);
+  for (const char* s : {"bullet", "mujoco"})
+    if (std::find(have.begin(), have.end(), s) != have.end()) out.push_back(s);
+  return out;
+}
+
+class SimCourse : public ::testing::TestWithParam<std::string> {};
+
+Terrain raised_course(double h) {
+  Terrain t;
+  t.planes.clear();
+  // split at y = 0: the left foot on one tile, the right foot on the other
+  t.planes.push_back({Eigen::Vector3d(0, 0, h), Eigen::Vector3d::UnitZ(), {{-1, 0}, {1, 0}, {1, 1}, {-1, 1}}});
+  t.planes.push_back({Eigen::Vector3d(0, 0, h), Eigen::Vector3d::UnitZ(), {{-1, -1}, {1, -1}, {1, 0}, {-1, 0}}});
+  t.validate();
+  return t;
+}
+
+/// Stands 1.5 s with a PD hold; returns the final pelvis height above `h` and the final normal force total.
+std::pair<double, double> stand_on(const std::string& engine, const Terrain& terrain, double h) {
+  auto robot = make_robot("cassie");
+  auto sim = make_sim(engine);
+  sim->load(*robot, terrain);
+  Eigen::VectorXd q0 = robot->standing_pose();
+  q0[2] += h;
+  sim->set_state(q0, Eigen::VectorXd::Zero(robot->nv()));
+  StandingController pd(*robot, q0, 1000.0, 40.0);
+  romopt::sim::SimulateOptions opt;
+  opt.record_every = 0;
+  romopt::sim::simulate(*sim, [&](const SimState& s) { return pd(s); }, 1.0 / sim->time_step(), 1.5, opt);
+  double fz = 0;
+  for (const auto& c : sim->state().contacts) {
+    fz += c.force.z();
+    if (c.in_contact) {
+      EXPECT_NEAR(c.position.z(), h, 2e-3) << c.name;
+    }
+  }
+  return {sim->state().q[2] - h, fz};
+}
+}  // namespace
+
+TEST_P(SimCourse, StandsOnTwoTilesAsOnAPlane) {
+  const auto plane = stand_on(GetParam(), Terrain::flat(0.3), 0.3);
+  const auto tiles = stand_on(GetParam(), raised_course(0.3), 0.3);
+  std::printf("pelvis above the ground: plane %.5f m, tiles %.5f m; normal force %.1f / %.1f N\n", plane.first,
+              tiles.first, plane.second, tiles.second);
+  EXPECT_NEAR(tiles.first, plane.first, 2e-3);
+  EXPECT_NEAR(tiles.second, plane.second, 0.02 * plane.second);
+  EXPECT_GT(tiles.second, 200.0);  // the robot's weight is carried
+}
+
+TEST_P(SimCourse, ContactsSitOnASlopedTile) {
+  // flat for x < 0, rising 0.1 rad for x > 0 (they meet at x = 0); Cassie stands on the slope
+  Terrain t;
+  t.planes.clear();
+  const double a = 0.1;
+  t.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), {{-2, -1}, {0, -1}, {0, 1}, {-2, 1}}});
+  t.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d(-std::sin(a), 0, std::cos(a)), {{0, -1}, {2, -1}, {2, 1}, {0, 1}}});
+  t.validate();
+  auto robot = make_robot("cassie");
+  auto sim = make_sim(GetParam());
+  sim->load(*robot, t);
+  Eigen::VectorXd q0 = robot->standing_pose();
+  q0[0] = 0.5;
+  q0[2] += t.height(0.5, 0.0) + 0.01;
+  sim->set_state(q0, Eigen::VectorXd::Zero(robot->nv()));
+  StandingController pd(*robot, q0, 1000.0, 40.0);
+  romopt::sim::SimulateOptions opt;
+  opt.record_every = 0;
+  romopt::sim::simulate(*sim, [&](const SimState& s) { return pd(s); }, 1.0 / sim->time_step(), 0.5, opt);
+  int touching = 0;
+  for (const auto& c : sim->state().contacts)
+    if (c.in_contact) {
+      ++touching;
+      EXPECT_GT(c.position.x(), 0.0) << c.name;
+      EXPECT_NEAR(c.position.z(), t.height(c.position.x(), c.position.y()), 3e-3) << c.name;
+      EXPECT_GT(c.force.dot(t.normal(c.position.x(), c.position.y())), 0.0) << c.name;
+    }
+  EXPECT_GE(touching, 2);
+}
+
+TEST_P(SimCourse, NoGroundBeyondTheTiles) {
+  auto robot = make_robot("cassie");
+  auto sim = make_sim(GetParam());
+  sim->load(*robot, raised_course(0.0));
+  Eigen::VectorXd q0 = robot->standing_pose();
+  q0[0] = 3.0;  // beyond the tiles: falls through
+  sim->set_state(q0, Eigen::VectorXd::Zero(robot->nv()));
+  for (int i = 0; i < 400; ++i) sim->step(Eigen::VectorXd::Zero(robot->nu()));
+  EXPECT_LT(sim->state().q[2], q0[2] - 0.1);
+  for (const auto& c : sim->state().contacts) EXPECT_FALSE(c.in_contact) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Sims, SimCourse, ::testing::ValuesIn(simulators()),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SimCourse);
