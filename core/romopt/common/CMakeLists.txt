@@ -1,1 +1,1 @@
-target_sources(romopt_core PRIVATE error.cpp)
+target_sources(romopt_core PRIVATE error.cpp signed_permutation.cpp)

@@ -22,20 +22,6 @@ const char* to_string(BaseType t) {
   return "?";
 }
 
-Eigen::MatrixXd SignedPermutation::matrix() const {
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(size(), size());
-  for (int i = 0; i < size(); ++i) P(i, index[i]) = sign[i];
-  return P;
-}
-
-bool SignedPermutation::is_involution() const {
-  for (int i = 0; i < size(); ++i) {
-    int j = index[i];
-    if (j < 0 || j >= size() || index[j] != i || sign[i] * sign[j] != 1.0) return false;
-  }
-  return true;
-}
-
 Eigen::VectorXd RobotSpec::neutral_q() const {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
   if (base_type == BaseType::kFloating) q[6] = 1.0;

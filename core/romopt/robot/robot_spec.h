@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "romopt/common/signed_permutation.h"
 #include "romopt/multibody/model.h"
 
 namespace romopt::robot {
@@ -29,23 +30,8 @@ namespace romopt::robot {
 using multibody::BaseType;
 const char* to_string(BaseType t);
 
-/// y = P x with y[i] = sign[i] * x[index[i]].
-struct SignedPermutation {
-  std::vector<int> index;
-  std::vector<double> sign;
-
-  int size() const { return static_cast<int>(index.size()); }
-  template <class Vec>
-  Vec apply(const Vec& x) const {
-    Vec y(x.size());
-    for (int i = 0; i < size(); ++i) y[i] = sign[i] * x[index[i]];
-    return y;
-  }
-  /// The matrix P (y = P x).
-  Eigen::MatrixXd matrix() const;
-  /// True when P·P = I (a mirror must be its own inverse).
-  bool is_involution() const;
-};
+/// The mirror maps (q, v, u) are signed permutations (common/signed_permutation.h).
+using romopt::SignedPermutation;
 
 /// One moving (1-dof) joint of the model, in v order.
 struct JointSpec {

@@ -597,33 +597,7 @@ nlohmann::json CompositeBasis::description() const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// SignedPermutation / MirroredBasis
-Eigen::VectorXd SignedPermutation::apply(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  assert(x.size() == size());
-  Eigen::VectorXd y(size());
-  for (int i = 0; i < size(); ++i) y[i] = sign[i] * x[source[i]];
-  return y;
-}
-
-Eigen::MatrixXd SignedPermutation::matrix() const {
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(size(), size());
-  for (int i = 0; i < size(); ++i) m(i, source[i]) = sign[i];
-  return m;
-}
-
-void SignedPermutation::check(const std::string& where) const {
-  if (sign.size() != source.size())
-    throw InputError(where, "mirror map has " + std::to_string(source.size()) + " sources but " +
-                                std::to_string(sign.size()) + " signs");
-  std::vector<char> seen(source.size(), 0);
-  for (std::size_t i = 0; i < source.size(); ++i) {
-    if (source[i] < 0 || source[i] >= size() || seen[source[i]])
-      throw InputError(where + "/source/" + std::to_string(i), "is not a permutation of 0..n-1");
-    seen[source[i]] = 1;
-    if (sign[i] != 1.0 && sign[i] != -1.0) throw InputError(where + "/sign/" + std::to_string(i), "must be +1 or -1");
-  }
-}
-
+// MirroredBasis
 MirroredBasis::MirroredBasis(std::shared_ptr<const Basis> basis, SignedPermutation mirror)
     : basis_(std::move(basis)), mirror_(std::move(mirror)) {
   assert(basis_);
@@ -639,8 +613,8 @@ void MirroredBasis::eval(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<
 
 void MirroredBasis::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dphi) const {
   const Eigen::MatrixXd j = basis_->jacobian_matrix(mirror_.apply(x));
-  // (J M)[:, source[i]] = sign[i] J[:, i].
-  for (int i = 0; i < mirror_.size(); ++i) dphi.col(mirror_.source[i]) = mirror_.sign[i] * j.col(i);
+  // (J M)[:, index[i]] = sign[i] J[:, i].
+  for (int i = 0; i < mirror_.size(); ++i) dphi.col(mirror_.index[i]) = mirror_.sign[i] * j.col(i);
 }
 
 void MirroredBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -660,9 +634,9 @@ void MirroredBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eig
   s.xdot.resize(n);
   s.xddot.resize(n);
   for (int i = 0; i < n; ++i) {
-    s.x[i] = mirror_.sign[i] * x[mirror_.source[i]];
-    s.xdot[i] = mirror_.sign[i] * xdot[mirror_.source[i]];
-    s.xddot[i] = mirror_.sign[i] * xddot[mirror_.source[i]];
+    s.x[i] = mirror_.sign[i] * x[mirror_.index[i]];
+    s.xdot[i] = mirror_.sign[i] * xdot[mirror_.index[i]];
+    s.xddot[i] = mirror_.sign[i] * xddot[mirror_.index[i]];
   }
   const BasisMotion& m = s.parts[0];
   basis_->motion(s.x, s.xdot, s.xddot, s.parts[0]);
@@ -670,9 +644,9 @@ void MirroredBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eig
   out.phi = m.phi;
   out.phidot = m.phidot;
   out.phiddot = m.phiddot;
-  // (A M)[:, source[i]] = sign[i] A[:, i] for each derivative matrix A.
+  // (A M)[:, index[i]] = sign[i] A[:, i] for each derivative matrix A.
   for (int i = 0; i < n; ++i) {
-    const int c = mirror_.source[i];
+    const int c = mirror_.index[i];
     const double sg = mirror_.sign[i];
     out.J.col(c) = sg * m.J.col(i);
     out.dphidot_dx.col(c) = sg * m.dphidot_dx.col(i);
@@ -683,7 +657,7 @@ void MirroredBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eig
 
 nlohmann::json MirroredBasis::description() const {
   const auto d = basis_->description();
-  return {{"type", "mirrored"}, {"input_size", input_size()}, {"size", size()}, {"source", mirror_.source},
+  return {{"type", "mirrored"}, {"input_size", input_size()}, {"size", size()}, {"index", mirror_.index},
           {"sign", mirror_.sign}, {"basis", d}, {"features", d.at("features")}};
 }
 

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "romopt/common/signed_permutation.h"
 #include "romopt/rom/basis.h"
 
 namespace romopt::rom {
@@ -174,18 +175,9 @@ class CompositeBasis final : public Basis {
   int input_size_ = 0, size_ = 0;
 };
 
-/// A signed permutation M of ℝⁿ: (M x)[i] = sign[i] · x[source[i]] (the robot's mirror map about
-/// its sagittal plane, paper Appendix B; ∂M/∂q has only 0, ±1 entries).
-struct SignedPermutation {
-  std::vector<int> source;
-  std::vector<double> sign;  ///< each +1 or −1
-  int size() const { return static_cast<int>(source.size()); }
-  Eigen::VectorXd apply(const Eigen::Ref<const Eigen::VectorXd>& x) const;
-  /// The dense matrix ∂(M x)/∂x.
-  Eigen::MatrixXd matrix() const;
-  /// Throws InputError unless `source` is a permutation of 0..n-1 and every sign is ±1.
-  void check(const std::string& where) const;
-};
+/// The robot's mirror map about its sagittal plane (paper Appendix B) on a basis' input: a signed
+/// permutation M, (M x)[i] = sign[i] · x[index[i]] (common/signed_permutation.h).
+using romopt::SignedPermutation;
 
 /// φ_m(x) = φ(M x): J_m = J(M x) M, and the second-order term is (∂²φ)(M x)[M ẋ, M ẋ]. With φ the
 /// embedding basis of a left-support ROM, this is the mirrored ROM's embedding (same Θ, same g).
@@ -202,7 +194,7 @@ class MirroredBasis final : public Basis {
   /// The original's motion at (M x, M ẋ, M ẍ), each derivative matrix times M on the right.
   void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
               const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
-  /// {"type": "mirrored", "source", "sign", "basis": <the original's description>, "features"}.
+  /// {"type": "mirrored", "index", "sign", "basis": <the original's description>, "features"}.
   nlohmann::json description() const override;
   const SignedPermutation& mirror() const { return mirror_; }
 

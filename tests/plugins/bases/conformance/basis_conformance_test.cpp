@@ -97,10 +97,10 @@ TEST_P(BasisConformance, MirroredMotionDerivativesMatchCentralDifferences) {
   const int n = basis->input_size();
   romopt::rom::SignedPermutation M;
   for (int i = 0; i < n; ++i) {
-    M.source.push_back(cfg.positive_inputs ? i : n - 1 - i);
+    M.index.push_back(cfg.positive_inputs ? i : n - 1 - i);
     M.sign.push_back(cfg.positive_inputs || i % 2 == 0 ? 1.0 : -1.0);
   }
-  if (cfg.positive_inputs && n >= 2) std::swap(M.source[0], M.source[1]);  // still a permutation
+  if (cfg.positive_inputs && n >= 2) std::swap(M.index[0], M.index[1]);  // still a permutation
   const romopt::rom::MirroredBasis mb(basis, M);
   std::mt19937 rng(700 + GetParam());
   for (int t = 0; t < 2; ++t)
