@@ -1,5 +1,6 @@
 """Plot of the `model_optimization` study: the mean normalized cost (task cost / full-model cost)
-per iteration, each sample's normalized cost as dots, and the mean gradient's norm.
+per iteration, each sample's normalized cost as dots, rejected iterations (step rule
+"backtrack") as red crosses, and the mean gradient's norm.
 usage: model_optimization.py iterations.csv out.png"""
 import csv
 import sys
@@ -18,6 +19,9 @@ for r, k in zip(rows, it):
     ys = [float(v) for key, v in r.items() if key.startswith("cost_") and v]
     ax[0].plot([k] * len(ys), ys, ".", color="0.7", markersize=3)
 ax[0].plot(it, mean, "-o", markersize=3, label="mean over the samples")
+rej = [(k, m) for r, k, m in zip(rows, it, mean) if r.get("rejected") == "1"]
+if rej:  # step rule "backtrack": iterations whose θ was rejected (the cost rose)
+    ax[0].plot([k for k, _ in rej], [m for _, m in rej], "x", color="tab:red", label="rejected (backtracked)")
 ax[0].set_ylabel("cost / full-model cost")
 ax[0].set_title("model optimization: normalized cost (iteration 0 = LIP)")
 ax[0].legend()

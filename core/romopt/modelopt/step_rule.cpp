@@ -10,7 +10,8 @@ namespace romopt::modelopt {
 StepRule StepRule::from_json(const nlohmann::json& j, const std::string& where) {
   StepRule r;
   if (j.is_null()) return r;
-  if (!j.is_object()) throw InputError(where, "must be an object {\"h\", \"momentum\", \"normalize\", \"shrink\"}");
+  if (!j.is_object())
+    throw InputError(where, "must be an object {\"h\", \"momentum\", \"normalize\", \"shrink\", \"on_rise\", \"max_backtracks\"}");
   std::vector<Issue> issues;
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string at = where + "/" + it.key();
@@ -20,8 +21,20 @@ StepRule StepRule::from_json(const nlohmann::json& j, const std::string& where) 
       else r.normalize = v.get<bool>();
       continue;
     }
+    if (it.key() == "on_rise") {
+      if (!v.is_string() || (v.get<std::string>() != "shrink" && v.get<std::string>() != "backtrack"))
+        issues.push_back({at, "must be \"shrink\" (h shrinks for the rest of the run) or \"backtrack\" (the iteration is redone with a shorter step)"});
+      else
+        r.on_rise = v.get<std::string>();
+      continue;
+    }
+    if (it.key() == "max_backtracks") {
+      if (!v.is_number_integer() || v.get<int>() < 1) issues.push_back({at, "must be an integer >= 1"});
+      else r.max_backtracks = v.get<int>();
+      continue;
+    }
     if (it.key() != "h" && it.key() != "momentum" && it.key() != "shrink") {
-      issues.push_back({at, "unknown (known: h, momentum, normalize, shrink)"});
+      issues.push_back({at, "unknown (known: h, momentum, normalize, shrink, on_rise, max_backtracks)"});
       continue;
     }
     if (!v.is_number()) {
@@ -45,13 +58,17 @@ StepRule StepRule::from_json(const nlohmann::json& j, const std::string& where) 
 }
 
 nlohmann::json StepRule::to_json() const {
-  return {{"h", h}, {"momentum", momentum}, {"normalize", normalize}, {"shrink", shrink}};
+  nlohmann::json j = {{"h", h}, {"momentum", momentum}, {"normalize", normalize}, {"shrink", shrink}, {"on_rise", on_rise}};
+  if (on_rise == "backtrack") j["max_backtracks"] = max_backtracks;
+  return j;
 }
 
 nlohmann::json StepState::to_json() const {
   return {{"direction", std::vector<double>(direction.data(), direction.data() + direction.size())},
           {"h", h},
-          {"last_cost", std::isnan(last_cost) ? nlohmann::json(nullptr) : nlohmann::json(last_cost)}};
+          {"last_cost", std::isnan(last_cost) ? nlohmann::json(nullptr) : nlohmann::json(last_cost)},
+          {"last_delta", std::vector<double>(last_delta.data(), last_delta.data() + last_delta.size())},
+          {"rejections", rejections}};
 }
 
 StepState StepState::from_json(const nlohmann::json& j) {
@@ -60,13 +77,31 @@ StepState StepState::from_json(const nlohmann::json& j) {
   s.direction = Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
   s.h = j.at("h").get<double>();
   s.last_cost = j.at("last_cost").is_null() ? std::numeric_limits<double>::quiet_NaN() : j.at("last_cost").get<double>();
+  if (j.contains("last_delta")) {  // absent in checkpoints written before "backtrack" existed
+    const auto l = j.at("last_delta").get<std::vector<double>>();
+    s.last_delta = Eigen::Map<const Eigen::VectorXd>(l.data(), static_cast<Eigen::Index>(l.size()));
+  }
+  s.rejections = j.value("rejections", 0);
   return s;
 }
 
 Step take_step(const StepRule& rule, StepState& state, const Eigen::VectorXd& g, double cost) {
   Step s;
   if (state.h < 0) state.h = rule.h;
-  if (!std::isnan(state.last_cost) && cost > state.last_cost && rule.shrink < 1) {
+  const bool rose = !std::isnan(state.last_cost) && cost > state.last_cost && rule.shrink < 1;
+  if (rule.on_rise == "backtrack") {
+    if (rose && state.rejections < rule.max_backtracks && state.last_delta.size() == g.size()) {
+      // reject: back from θ_prev + Δ to θ_prev + shrink·Δ; direction and last cost unchanged
+      s.delta = -(1 - rule.shrink) * state.last_delta;
+      state.last_delta *= rule.shrink;
+      ++state.rejections;
+      s.rejected = s.shrunk = true;
+      s.h = state.h;
+      s.alpha = 0;
+      return s;
+    }
+    state.rejections = 0;
+  } else if (rose) {
     state.h *= rule.shrink;
     s.shrunk = true;
   }
@@ -78,6 +113,7 @@ Step take_step(const StepRule& rule, StepState& state, const Eigen::VectorXd& g,
   s.h = state.h;
   s.alpha = (rule.normalize && n > 1) ? state.h / n : state.h;
   s.delta = s.alpha * d;
+  state.last_delta = s.delta;
   return s;
 }
 

@@ -207,14 +207,14 @@ std::string csv_number(double v) {
 
 std::string history_csv(const json& history, int samples) {
   std::ostringstream o;
-  o << "iteration,mean_normalized_cost,gradient_norm,step_norm,step_length,h,failures";
+  o << "iteration,mean_normalized_cost,gradient_norm,step_norm,step_length,h,failures,rejected";
   for (int i = 0; i < samples; ++i) o << ",cost_" << i;
   o << "\n";
   for (const auto& r : history) {
     o << r["iteration"].get<int>() << "," << csv_number(r["mean_normalized_cost"].is_null() ? kNaN : r["mean_normalized_cost"].get<double>())
       << "," << csv_number(r["gradient_norm"].get<double>()) << "," << csv_number(r["step_norm"].get<double>()) << ","
       << csv_number(r["step_length"].get<double>()) << "," << csv_number(r["h"].get<double>()) << ","
-      << r["failures"].size();
+      << r["failures"].size() << "," << (r.value("rejected", false) ? 1 : 0);
     for (const auto& c : r["normalized_costs"]) o << "," << (c.is_null() ? "" : csv_number(c.get<double>()));
     o << "\n";
   }
@@ -424,6 +424,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
                             {"step_length", step.alpha},
                             {"h", step.h},
                             {"shrunk", step.shrunk},
+                            {"rejected", step.rejected},
                             {"failures", failures},
                             {"solve_seconds", solve_seconds},
                             {"gradient_seconds", grad_seconds},
@@ -434,6 +435,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       std::ostringstream msg;
       msg << "iter " << k << ": cost " << std::setprecision(5) << mean << " | failures " << failures.size() << "/"
           << samples << " | |g| " << std::setprecision(3) << g.norm();
+      if (step.rejected) msg << " | rejected: cost rose, back along the last step";
       progress.update(st.iteration - first_iteration, msg.str());
     }
     progress.finish();

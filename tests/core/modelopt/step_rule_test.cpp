@@ -50,4 +50,49 @@ TEST(StepRule, StateRoundTripsAndBadInputIsNamed) {
   EXPECT_EQ(StepRule::from_json(nullptr, "x").momentum, 0.8);
 }
 
+TEST(StepRule, BacktrackRedoesTheIterationWithAShorterStep) {
+  StepRule rule{.h = 1e-3, .momentum = 0.8, .normalize = true, .shrink = 0.5};
+  rule.on_rise = "backtrack";
+  rule.max_backtracks = 2;
+  StepState st;
+  const Eigen::Vector2d g(3, 4);
+  Eigen::Vector2d theta(0, 0);
+  Step s = take_step(rule, st, g, 1.0);
+  theta += s.delta;
+  const Eigen::Vector2d before = theta - s.delta, first = s.delta;
+  const Eigen::VectorXd dir = st.direction;
+  // the cost rose: rejected, θ goes back to θ_prev + Δ/2; direction and last cost unchanged
+  s = take_step(rule, st, g, 1.5);
+  theta += s.delta;
+  EXPECT_TRUE(s.rejected);
+  EXPECT_TRUE(theta.isApprox(before + 0.5 * first));
+  EXPECT_EQ(st.direction, dir);
+  EXPECT_EQ(st.last_cost, 1.0);
+  // again: Δ/4
+  s = take_step(rule, st, g, 1.2);
+  theta += s.delta;
+  EXPECT_TRUE(s.rejected);
+  EXPECT_TRUE(theta.isApprox(before + 0.25 * first));
+  // max_backtracks reached: accepted anyway, with the full h (never shrunk for good)
+  s = take_step(rule, st, g, 1.3);
+  EXPECT_FALSE(s.rejected);
+  EXPECT_NEAR(s.delta.norm(), 1e-3, 1e-15);
+  EXPECT_EQ(st.rejections, 0);
+  EXPECT_EQ(st.h, 1e-3);
+  // a fall is accepted at once
+  s = take_step(rule, st, g, 1.0);
+  EXPECT_FALSE(s.rejected);
+  // the state (with the last step) round-trips; old checkpoints without it still load
+  const StepState back = StepState::from_json(nlohmann::json::parse(st.to_json().dump()));
+  EXPECT_EQ(back.last_delta, st.last_delta);
+  EXPECT_EQ(back.rejections, st.rejections);
+  nlohmann::json old = st.to_json();
+  old.erase("last_delta");
+  old.erase("rejections");
+  EXPECT_EQ(StepState::from_json(old).last_delta.size(), 0);
+  EXPECT_THROW(StepRule::from_json({{"on_rise", "retry"}}, "/settings/step"), romopt::InputError);
+  EXPECT_THROW(StepRule::from_json({{"max_backtracks", 0}}, "/settings/step"), romopt::InputError);
+  EXPECT_EQ(StepRule::from_json({{"on_rise", "backtrack"}}, "x").on_rise, "backtrack");
+}
+
 }  // namespace
