@@ -228,14 +228,14 @@ const plugin::OptionSpecs& model_optimization_settings() {
   static const plugin::OptionSpecs specs = {
       {"tasks", OptionType::kObject, json::object(),
        "task distribution: per parameter (stride_length, pelvis_height, ground_incline, turning_rate, duration) "
-       "a value, {\"uniform\": [lo, hi]} or {\"grid\": [...]}"},
-      {"samples", OptionType::kInt, 8, "tasks sampled per iteration (N)"},
+       "a value, {\"uniform\": [lo, hi]}, {\"uniform\": [lo, hi], \"cells\": k} (stratified) or {\"grid\": [...]}"},
+      {"samples", OptionType::kInt, 8, "tasks sampled per iteration (N; with cells, a multiple of their product)"},
       {"iterations", OptionType::kInt, 300, "iteration budget (counting the ones of a resumed run)"},
       {"seed", OptionType::kInt, 0, "seed of the task sampling"},
       {"gradient_tolerance", OptionType::kNumber, 0.0, "stop when the mean gradient's norm is below this (0: never)"},
       {"step", OptionType::kObject, json::object(),
-       "step rule {\"h\": 1e-3, \"momentum\": 0.8, \"normalize\": true, \"shrink\": 0.5} (plain: momentum 0, "
-       "normalize false, shrink 1)"},
+       "step rule {\"h\": 1e-3, \"momentum\": 0.8, \"normalize\": true, \"shrink\": 0.5, \"on_rise\": \"shrink\" or "
+       "\"backtrack\", \"max_backtracks\": 3} (plain: momentum 0, normalize false, shrink 1)"},
       {"lip", OptionType::kObject, json::object(),
        "bases of the initial LIP ROM: {\"embedding_order\": 2, \"dynamics_order\": 2, \"trainable\": \"both\"}"},
       {"trajopt", OptionType::kObject, json::object(), "transcription and cost options (docs/trajopt.md)"},
