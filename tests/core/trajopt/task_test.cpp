@@ -63,7 +63,7 @@ TEST(TaskDistribution, StratifiedSamplesFallInTheirCells) {
   const auto one = TaskDistribution::from_json({{"stride_length", {{"uniform", {-0.4, 0.4}}, {"cells", 1}}}}, "d", Task{});
   std::mt19937_64 a(9), b(9);
   for (int i = 0; i < 20; ++i) EXPECT_EQ(plain.sample(a).stride_length, one.sample(b, 0).stride_length);
-  for (const nlohmann::json bad : {nlohmann::json(0), nlohmann::json(2.5), nlohmann::json("4")}) {
+  for (const nlohmann::json& bad : {nlohmann::json(0), nlohmann::json(2.5), nlohmann::json("4")}) {
     try {
       TaskDistribution::from_json({{"stride_length", {{"uniform", {-0.4, 0.4}}, {"cells", bad}}}}, "exp.json:/tasks", Task{});
       FAIL() << bad;
