@@ -45,7 +45,6 @@ TEST(TaskDistribution, StratifiedSamplesFallInTheirCells) {
                                              "d", Task{});
   ASSERT_EQ(d.strata(), 8);
   std::mt19937_64 rng(5);
-  std::vector<int> hits(8, 0);
   for (int rep = 0; rep < 50; ++rep)
     for (int s = 0; s < 8; ++s) {
       const Task t = d.sample(rng, s);
@@ -54,7 +53,6 @@ TEST(TaskDistribution, StratifiedSamplesFallInTheirCells) {
       EXPECT_LE(t.stride_length, -0.4 + 0.2 * (cx + 1) + 1e-12);
       EXPECT_GE(t.pelvis_height, 0.87 + 0.08 * cz - 1e-12);
       EXPECT_LE(t.pelvis_height, 0.87 + 0.08 * (cz + 1) + 1e-12);
-      ++hits[s];
     }
   EXPECT_THROW(d.sample(rng, 8), std::out_of_range);
   // The JSON round trip keeps the cells; without cells the draw is the unstratified one, bit for bit.

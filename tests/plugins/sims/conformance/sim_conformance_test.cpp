@@ -7,6 +7,7 @@
 
 #include "romopt/common/error.h"
 #include "romopt/sim/simulate.h"
+#include "conformance_simulators.h"
 #include "sim_test_util.h"
 
 using romopt::InputError;
@@ -17,8 +18,6 @@ using namespace romopt::sim::testing;
 
 namespace {
 
-// Every simulator plugin the suite covers (EveryPluginIsCovered checks the registry).
-const std::vector<std::string> kSimulators = {"bullet", "mujoco"};
 const std::vector<std::string> kRobots = {"cassie", "five_link"};
 
 struct Param {
@@ -28,10 +27,8 @@ void PrintTo(const Param& p, std::ostream* os) { *os << p.sim << " / " << p.robo
 std::string name(const ::testing::TestParamInfo<Param>& p) { return p.param.sim + "_" + p.param.robot; }
 std::vector<Param> params() {
   std::vector<Param> ps;
-  const auto have = romopt::plugin::Registry::global().names(Simulator::kKind);
-  for (const auto& s : kSimulators)
-    if (std::find(have.begin(), have.end(), s) != have.end())
-      for (const auto& r : kRobots) ps.push_back({s, r});
+  for (const auto& s : available_simulators())
+    for (const auto& r : kRobots) ps.push_back({s, r});
   return ps;
 }
 

@@ -1,13 +1,14 @@
 // Every simulator plugin's ground for a course of tiles (terrain.h regions): Cassie stands with
 // each foot on its own raised tile (the seam between them under the pelvis) exactly as on a plane
-// of the same height, and on a sloped tile as on the inclined plane; a point beyond every tile
-// finds no ground.
+// of the same height; on a sloped tile its contacts sit at the tile's height and push along its
+// normal; a point beyond every tile finds no ground.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "romopt/sim/simulate.h"
+#include "conformance_simulators.h"
 #include "sim_test_util.h"
 
 using romopt::sim::SimState;
@@ -15,15 +16,6 @@ using romopt::sim::Terrain;
 using namespace romopt::sim::testing;
 
 namespace {
-
-// The simulators with courses (sim_conformance_test.cpp's kSimulators: all of them).
-std::vector<std::string> simulators() {
-  std::vector<std::string> out;
-  const auto have = romopt::plugin::Registry::global().names(romopt::sim::Simulator::kKind);
-  for (const char* s : {"bullet", "mujoco"})
-    if (std::find(have.begin(), have.end(), s) != have.end()) out.push_back(s);
-  return out;
-}
 
 class SimCourse : public ::testing::TestWithParam<std::string> {};
 
@@ -37,18 +29,27 @@ Terrain raised_course(double h) {
   return t;
 }
 
-/// Stands 1.5 s with a PD hold; returns the final pelvis height above `h` and the final normal force total.
-std::pair<double, double> stand_on(const std::string& engine, const Terrain& terrain, double h) {
+/// Cassie in `engine` on `terrain`, started at its standing pose moved by (dx, 0, dz) and held
+/// there `seconds` by a PD around that pose; returns the simulator at the end.
+std::shared_ptr<romopt::sim::Simulator> hold_standing(const std::string& engine, const Terrain& terrain, double dx,
+                                                      double dz, double seconds) {
   auto robot = make_robot("cassie");
   auto sim = make_sim(engine);
   sim->load(*robot, terrain);
   Eigen::VectorXd q0 = robot->standing_pose();
-  q0[2] += h;
+  q0[0] += dx;
+  q0[2] += dz;
   sim->set_state(q0, Eigen::VectorXd::Zero(robot->nv()));
   StandingController pd(*robot, q0, 1000.0, 40.0);
   romopt::sim::SimulateOptions opt;
   opt.record_every = 0;
-  romopt::sim::simulate(*sim, [&](const SimState& s) { return pd(s); }, 1.0 / sim->time_step(), 1.5, opt);
+  romopt::sim::simulate(*sim, [&](const SimState& s) { return pd(s); }, 1.0 / sim->time_step(), seconds, opt);
+  return sim;
+}
+
+/// Stands 1.5 s with a PD hold; returns the final pelvis height above `h` and the final normal force total.
+std::pair<double, double> stand_on(const std::string& engine, const Terrain& terrain, double h) {
+  const auto sim = hold_standing(engine, terrain, 0.0, h, 1.5);
   double fz = 0;
   for (const auto& c : sim->state().contacts) {
     fz += c.force.z();
@@ -78,17 +79,7 @@ TEST_P(SimCourse, ContactsSitOnASlopedTile) {
   t.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), {{-2, -1}, {0, -1}, {0, 1}, {-2, 1}}});
   t.planes.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d(-std::sin(a), 0, std::cos(a)), {{0, -1}, {2, -1}, {2, 1}, {0, 1}}});
   t.validate();
-  auto robot = make_robot("cassie");
-  auto sim = make_sim(GetParam());
-  sim->load(*robot, t);
-  Eigen::VectorXd q0 = robot->standing_pose();
-  q0[0] = 0.5;
-  q0[2] += t.height(0.5, 0.0) + 0.01;
-  sim->set_state(q0, Eigen::VectorXd::Zero(robot->nv()));
-  StandingController pd(*robot, q0, 1000.0, 40.0);
-  romopt::sim::SimulateOptions opt;
-  opt.record_every = 0;
-  romopt::sim::simulate(*sim, [&](const SimState& s) { return pd(s); }, 1.0 / sim->time_step(), 0.5, opt);
+  const auto sim = hold_standing(GetParam(), t, 0.5, t.height(0.5, 0.0) + 0.01, 0.5);
   int touching = 0;
   for (const auto& c : sim->state().contacts)
     if (c.in_contact) {
@@ -112,6 +103,6 @@ TEST_P(SimCourse, NoGroundBeyondTheTiles) {
   for (const auto& c : sim->state().contacts) EXPECT_FALSE(c.in_contact) << c.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(Sims, SimCourse, ::testing::ValuesIn(simulators()),
+INSTANTIATE_TEST_SUITE_P(Sims, SimCourse, ::testing::ValuesIn(available_simulators()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SimCourse);
