@@ -195,11 +195,11 @@ PathFollowerOptions PathFollowerOptions::from_json(const nlohmann::json& j, cons
               : k == "deceleration" ? &o.deceleration : k == "preview" ? &o.preview
               : k == "stop_heading_error" ? &o.stop_heading_error : k == "min_speed_fraction" ? &o.min_speed_fraction
               : k == "lateral_gain" ? &o.lateral_gain : k == "search_back" ? &o.search_back
-              : k == "search_ahead" ? &o.search_ahead : nullptr;
+              : k == "search_ahead" ? &o.search_ahead : k == "pelvis_height" ? &o.pelvis_height : nullptr;
     if (!f)
       throw InputError(w, "unknown option (known: period, lookahead, heading_gain, turning_acceleration, acceleration, "
                           "deceleration, preview, stop_heading_error, min_speed_fraction, lateral_gain, search_back, "
-                          "search_ahead, limits)");
+                          "search_ahead, pelvis_height, limits)");
     *f = number(*it, w);
     if (*f < 0) throw InputError(w, "must be >= 0");
   }
@@ -207,6 +207,8 @@ PathFollowerOptions PathFollowerOptions::from_json(const nlohmann::json& j, cons
   if (!(o.lookahead > 0)) throw InputError(where + "/lookahead", "must be positive");
   if (!(o.stop_heading_error > 0)) throw InputError(where + "/stop_heading_error", "must be positive");
   if (o.min_speed_fraction > 1) throw InputError(where + "/min_speed_fraction", "must be within [0, 1]");
+  if (o.pelvis_height != 0 && o.pelvis_height < 0.3)
+    throw InputError(where + "/pelvis_height", "must be 0 (the controller's default) or a pelvis height in m");
   return o;
 }
 
@@ -226,6 +228,7 @@ WalkingCommand PathFollower::update(double t, double x, double y, double yaw) {
 
   WalkingCommand c;
   const auto& lim = o_.limits;
+  if (o_.pelvis_height > 0) c.pelvis_height = o_.pelvis_height;
   if (finished()) {
     heading_error_ = wrap(path_.heading(path_.length()) - yaw);
   } else {

@@ -85,8 +85,9 @@ struct PathFollowerOptions {
   double min_speed_fraction = 0.2;
   double lateral_gain = 1.0;         ///< lateral velocity per m of cross-track error, 1/s
   double search_back = 0.5, search_ahead = 1.5;  ///< m around the last progress for the projection
+  double pelvis_height = 0.0;        ///< m: the pelvis height every command asks for (0: the controller's default)
   CommandLimits limits;
-  /// Keys: the field names (all optional); "limits": {forward_velocity, lateral_velocity,
+  /// Keys: the field names (all optional; pelvis_height 0 or > 0.3); "limits": {forward_velocity, lateral_velocity,
   /// turning_rate}. InputError naming `where` for unknown keys and bad values.
   static PathFollowerOptions from_json(const nlohmann::json& j, const std::string& where);
 };

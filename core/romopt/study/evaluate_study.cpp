@@ -223,6 +223,11 @@ json closed_loop_experiment(const experiment::Experiment& exp, const ClosedLoopS
   settings["commands"] = json::array({json{{"t", 0.0}},
                                       json{{"t", cl.command_start}, {"forward_velocity", 0.5 * v}, {"turning_rate", 0.5 * t.turning_rate}},
                                       json{{"t", 2 * cl.command_start}, {"forward_velocity", v}, {"turning_rate", t.turning_rate}}});
+  // at the task's pelvis height, the height the ROM was trained and C1 solved at: stand there and keep it
+  if (t.has_pelvis_height()) {
+    if (!settings.contains("pelvis_height")) settings["pelvis_height"] = t.pelvis_height;
+    for (auto& c : settings["commands"]) c["pelvis_height"] = t.pelvis_height;
+  }
   return {{"study", "simulate"},
           {"description", "evaluate: closed loop with " + r.label + " (" + r.name + ") at " + t.to_json().dump()},
           {"robot", exp.raw.at("robot")},

@@ -145,6 +145,9 @@ StudySpec track_study() {
       {"off_track", OptionType::kNumber, 0.6, "a run stops as off-track when the pelvis is farther from the path, m"},
       {"fall_height", OptionType::kNumber, 0.6, "a run stops as a fall when the pelvis is lower above the ground, m"},
       {"record_rate", OptionType::kNumber, 50.0, "trajectory samples per second"},
+      {"pelvis_height", OptionType::kNumber, 0.0,
+       "m: stand at it and ask for it in every command (0: the robot's standing height and the controller's default); "
+       "use the height the optimized ROM was trained at"},
       {"plot", OptionType::kBool, true, "draw track.png"},
   };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
@@ -171,6 +174,9 @@ StudySpec track_study() {
       nlohmann::json path = course.path;
       for (auto& g : path["segments"]) g["speed"] = g["speed"].get<double>() * scale;
       nlohmann::json follower = st["path_follower"];
+      const double height = st["pelvis_height"].get<double>();
+      if (height != 0 && !(height > 0.3)) throw InputError(at + "/pelvis_height", "must be 0 (the robot's) or a pelvis height in m");
+      if (height > 0) follower["pelvis_height"] = height;
       if (rj.contains("path_follower")) follower.merge_patch(rj["path_follower"]);
       nlohmann::json controller = exp.raw.at("controller");
       if (!controller.contains("options")) controller["options"] = nlohmann::json::object();
@@ -190,6 +196,7 @@ StudySpec track_study() {
                             {"fall_height", st["fall_height"]},
                             {"record_rate", st["record_rate"]},
                             {"speed_window", 2.0},
+                            {"pelvis_height", height},
                             {"plot", false}}}};
       const auto sub_exp = experiment::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
       const std::string dir = slug(name);

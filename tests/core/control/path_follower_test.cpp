@@ -164,3 +164,14 @@ TEST(PathFollower, BadInputIsAnInputError) {
   EXPECT_THROW(PathFollowerOptions::from_json({{"lookahead", 0.0}}, "o"), InputError);
   EXPECT_NO_THROW(PathFollowerOptions::from_json({{"lookahead", 0.8}, {"limits", {{"turning_rate", 0.5}}}}, "o"));
 }
+
+TEST(PathFollower, AsksForThePelvisHeightWhenGiven) {
+  const Path p = Path::from_json({{"segments", {{{"straight", 10.0}, {"speed", 1.0}}}}}, "p");
+  PathFollower by_default(p, PathFollowerOptions{});
+  EXPECT_TRUE(std::isnan(by_default.update(0, 1, 0, 0).pelvis_height));  // the controller's default
+  const PathFollowerOptions o = PathFollowerOptions::from_json({{"pelvis_height", 0.8}}, "o");
+  PathFollower low(p, o);
+  EXPECT_DOUBLE_EQ(low.update(0, 1, 0, 0).pelvis_height, 0.8);
+  EXPECT_DOUBLE_EQ(low.update(o.period, 1, 0.1, 0.2).pelvis_height, 0.8);  // every command, moving or not
+  EXPECT_THROW(PathFollowerOptions::from_json({{"pelvis_height", 0.1}}, "o"), romopt::InputError);
+}
