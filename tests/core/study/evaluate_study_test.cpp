@@ -233,6 +233,9 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
     const json sim = read(out / res["dir"].get<std::string>() / "result.json");  // the kept simulate run
     EXPECT_EQ(sim["schema"], "romopt.simulate/1");
     EXPECT_DOUBLE_EQ(sim["commands"].back()["requested"]["forward_velocity"].get<double>(), 0.14 / 0.35);
+    // walks at the task's pelvis height (0.8 m in evaluate_cassie_turning.json), not the controller's default
+    for (const auto& c : sim["commands"]) EXPECT_DOUBLE_EQ(c["requested"]["pelvis_height"].get<double>(), 0.8);
+    EXPECT_DOUBLE_EQ(sim["commands"].back()["applied"]["pelvis_height"].get<double>(), 0.8);
     EXPECT_EQ(res["fell"], sim["fell"]);
     if (res["status"] == "ok") {
       EXPECT_EQ(res["cost"], sim["periodic_gait"]["torque_cost_per_second"]);

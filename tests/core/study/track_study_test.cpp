@@ -105,6 +105,14 @@ TEST(TrackStudy, BadInputNamesTheJsonPointer) {
   const auto r = romopt::test::romopt("run " + exp.string() + " --out " + (d / "bad_out").string() + " --quiet");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("/settings/course/segments/1/radius"), std::string::npos) << r.out;
+
+  // a pelvis height that is no height
+  e = nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/track_cassie_quick.json"));
+  e["settings"]["pelvis_height"] = 0.1;
+  std::ofstream(exp) << e.dump(2);
+  const auto h = romopt::test::romopt("run " + exp.string() + " --out " + (d / "bad_out").string() + " --quiet");
+  EXPECT_EQ(h.code, 2) << h.out;
+  EXPECT_NE(h.out.find("/settings/pelvis_height"), std::string::npos) << h.out;
 }
 
 #endif
