@@ -80,4 +80,29 @@ std::optional<PeriodicWindow> find_periodic_window(const std::vector<Footstep>& 
   return std::nullopt;
 }
 
+std::optional<WindowSpeed> window_speed(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& position,
+                                        const std::vector<double>& yaw, double window) {
+  if (t.size() < 2) return std::nullopt;
+  const double t1 = t.back(), t0 = std::max(t.front(), t1 - window);
+  size_t i0 = 0;
+  while (i0 + 1 < t.size() && t[i0] < t0) ++i0;
+  const double dt = t.back() - t[i0];
+  if (!(dt > 0)) return std::nullopt;
+  double fwd = 0, lat = 0, dyaw = 0;
+  for (size_t i = i0 + 1; i < t.size(); ++i) {
+    const Eigen::Vector3d d = position[i] - position[i - 1];
+    const double dy = std::remainder(yaw[i] - yaw[i - 1], 2.0 * M_PI);
+    const double y = yaw[i - 1] + 0.5 * dy;  // the heading in the middle of the step
+    fwd += std::cos(y) * d.x() + std::sin(y) * d.y();
+    lat += -std::sin(y) * d.x() + std::cos(y) * d.y();
+    dyaw += dy;
+  }
+  WindowSpeed w;
+  w.window_s = dt;
+  w.forward_velocity = fwd / dt;
+  w.lateral_velocity = lat / dt;
+  w.turning_rate = dyaw / dt;
+  return w;
+}
+
 }  // namespace romopt::sim

@@ -49,4 +49,17 @@ struct PeriodicWindow {
 /// outer foot's steps are longer than the inner's by design. The pelvis height compares all.
 std::optional<PeriodicWindow> find_periodic_window(const std::vector<Footstep>& steps, const GaitCriteria& criteria);
 
+/// Mean velocity over the last `window` seconds of a recorded base path: forward and lateral in
+/// the heading frame (at the middle of each sample step), summed sample by sample (a turning
+/// path's chord is shorter than the path),
+/// and the turning rate from the summed, wrapped yaw changes (so a total turn beyond ±π counts in
+/// full; the samples must be dense enough that one step turns less than π).
+struct WindowSpeed {
+  double window_s = 0;  ///< the span actually covered (from the first sample in the window)
+  double forward_velocity = 0, lateral_velocity = 0, turning_rate = 0;
+};
+/// Empty when fewer than 2 samples or a zero span. `t`, `position` and `yaw` have equal sizes.
+std::optional<WindowSpeed> window_speed(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& position,
+                                        const std::vector<double>& yaw, double window);
+
 }  // namespace romopt::sim

@@ -311,24 +311,17 @@ StudySpec simulate_study() {
 
     // speed over the last window, along the pelvis heading; turning rate
     nlohmann::json speed = nullptr;
-    if (t_rec.size() >= 2) {
-      const double t1 = t_rec.back(), t0 = std::max(t_rec.front(), t1 - speed_window);
-      size_t i0 = 0;
-      while (i0 + 1 < t_rec.size() && t_rec[i0] < t0) ++i0;
-      const double yaw0 = yaw_of(q_rec[i0]), yaw1 = yaw_of(q_rec.back());
-      const double dt = t_rec.back() - t_rec[i0];
-      double dyaw = std::atan2(std::sin(yaw1 - yaw0), std::cos(yaw1 - yaw0));
-      // heading-frame displacement, summed over the samples (a turning path's chord is shorter)
-      double fwd = 0, lat = 0;
-      for (size_t i = i0 + 1; i < t_rec.size(); ++i) {
-        const Eigen::Vector3d di = q_rec[i].head<3>() - q_rec[i - 1].head<3>();
-        const double y = yaw_of(q_rec[i - 1]);
-        fwd += std::cos(y) * di.x() + std::sin(y) * di.y();
-        lat += -std::sin(y) * di.x() + std::cos(y) * di.y();
+    {
+      std::vector<Eigen::Vector3d> p_rec;
+      std::vector<double> yaw_rec;
+      for (const auto& q : q_rec) {
+        p_rec.push_back(q.head<3>());
+        yaw_rec.push_back(yaw_of(q));
       }
-      if (dt > 0)
-        speed = {{"window_s", dt}, {"forward_velocity", fwd / dt}, {"lateral_velocity", lat / dt},
-                 {"turning_rate", dyaw / dt}, {"command_forward_velocity", current.forward_velocity},
+      if (const auto w = sim::window_speed(t_rec, p_rec, yaw_rec, speed_window))
+        speed = {{"window_s", w->window_s}, {"forward_velocity", w->forward_velocity},
+                 {"lateral_velocity", w->lateral_velocity}, {"turning_rate", w->turning_rate},
+                 {"command_forward_velocity", current.forward_velocity},
                  {"command_turning_rate", current.turning_rate}};
     }
 

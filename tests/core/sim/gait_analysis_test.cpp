@@ -85,3 +85,30 @@ TEST(GaitAnalysis, StandingHasNoFootsteps) {
   EXPECT_TRUE(detect_footsteps(s).empty());
   EXPECT_FALSE(find_periodic_window({}, {}).has_value());
 }
+
+TEST(GaitAnalysis, WindowSpeedCountsTurnsBeyondPi) {
+  // a circle of radius 0.4 m at 1.5 rad/s for 5 s (7.5 rad, more than a full turn), heading along
+  // the path, sampled at 20 Hz, with a 0.05 m/s drift to the left of the heading
+  const double rate = 1.5, r = 0.4, drift = 0.05;
+  std::vector<double> t, yaw;
+  std::vector<Eigen::Vector3d> p;
+  Eigen::Vector3d pos(r, 0, 0.9);
+  for (int i = 0; i <= 100; ++i) {
+    const double ti = 0.05 * i, psi = M_PI / 2 + rate * ti;
+    if (i > 0) {
+      const double ym = psi - 0.5 * 0.05 * rate;  // the heading at the middle of the step
+      pos += 0.05 * Eigen::Vector3d(rate * r * std::cos(ym) - drift * std::sin(ym),
+                                    rate * r * std::sin(ym) + drift * std::cos(ym), 0);
+    }
+    t.push_back(ti);
+    yaw.push_back(std::atan2(std::sin(psi), std::cos(psi)));  // wrapped, as from a quaternion
+    p.push_back(pos);
+  }
+  const auto w = window_speed(t, p, yaw, 4.0);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_NEAR(w->window_s, 4.0, 1e-9);
+  EXPECT_NEAR(w->turning_rate, rate, 1e-9);  // 6 rad in the window, not 6 − 2π
+  EXPECT_NEAR(w->forward_velocity, rate * r, 1e-9);  // the steps were built along the mid-step heading
+  EXPECT_NEAR(w->lateral_velocity, drift, 1e-9);
+  EXPECT_FALSE(window_speed({0.0}, {Eigen::Vector3d::Zero()}, {0.0}, 4.0).has_value());
+}
