@@ -7,6 +7,7 @@
 
 #include "romopt/common/error.h"
 #include "romopt/plugin/registry.h"
+#include "romopt/rom/bases.h"
 
 namespace romopt::control {
 
@@ -142,7 +143,8 @@ RomPlannerOptions RomPlannerOptions::from_json(const nlohmann::json& j, const st
       "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "com_min", "com_max",
       "max_step_x", "min_step_width", "max_step_width", "max_speed", "w_vx", "w_vy", "w_vz", "w_height",
       "w_step", "w_goal", "w_terminal", "max_forward_speed", "max_lateral_speed", "max_turning_rate", "min_height",
-      "max_height", "heading_time_constant", "solver", "solver_options", "exact_hessian", "fd_hessian", "warm_start"};
+      "max_height", "heading_time_constant", "solver", "solver_options", "exact_hessian", "fd_hessian", "warm_start",
+      "lateral_dynamics"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       issues.push_back({where + "/" + it.key(), "unknown planner option (known: n_strides, knots_per_stride, "
@@ -176,6 +178,12 @@ RomPlannerOptions RomPlannerOptions::from_json(const nlohmann::json& j, const st
     else
       o.solver = j["solver"].get<std::string>();
   }
+  if (j.contains("lateral_dynamics")) {
+    if (!j["lateral_dynamics"].is_string())
+      issues.push_back({where + "/lateral_dynamics", "must be \"rom\" or \"lip\""});
+    else
+      o.lateral_dynamics = j["lateral_dynamics"].get<std::string>();
+  }
   if (j.contains("solver_options")) {
     if (!j["solver_options"].is_object())
       issues.push_back({where + "/solver_options", "must be a JSON object"});
@@ -191,6 +199,30 @@ RomPlannerOptions RomPlannerOptions::from_json(const nlohmann::json& j, const st
 
 // ---------------------------------------------------------------------------------------------
 // RomPlanner
+
+rom::Rom RomPlanner::with_lip_lateral_dynamics(const rom::Rom& rom) {
+  const rom::BasisRef& d = rom.dynamics_basis();
+  const nlohmann::json lip_options = {{"dimension", 3}};
+  std::vector<rom::CompositeBasis::Part> parts{{d.basis, d.plugin, d.options},
+                                               {std::make_shared<rom::LipDynamicsBasis>(3), "lip_dynamics", lip_options}};
+  const nlohmann::json options = {{"parts", {{{"plugin", d.plugin}, {"options", d.options}},
+                                             {{"plugin", "lip_dynamics"}, {"options", lip_options}}}}};
+  rom::Rom out(rom.n_y(), rom.n_tau(), rom.embedding_basis(),
+               rom::BasisRef{"composite", options, std::make_shared<rom::CompositeBasis>(std::move(parts))},
+               rom.trainable());
+  out.set_theta_e(rom.theta_e());
+  out.set_B(rom.B());
+  Eigen::MatrixXd td = Eigen::MatrixXd::Zero(rom.n_y(), out.n_phi_d());
+  td.leftCols(rom.n_phi_d()) = rom.theta_d();
+  td.row(1).setZero();
+  td(1, out.n_phi_d() - 1) = 1.0;  // the appended lip_dynamics part is [g y1/y3, g y2/y3]
+  out.set_theta_d(td);
+  out.robot = rom.robot;
+  out.origin = rom.origin + " (planner: LIP lateral dynamics)";
+  out.embedding_signals = rom.embedding_signals;
+  out.metadata = rom.metadata;
+  return out;
+}
 
 void RomPlanner::check_rom(const rom::Rom& rom) {
   const std::string where = "rom_planner: ROM '" + rom.origin + "'";
@@ -235,6 +267,10 @@ RomPlanner::RomPlanner(const rom::Rom& rom, RomPlannerOptions options, std::shar
     : rom_(std::make_shared<rom::Rom>(rom)), opt_(std::move(options)), solver_(std::move(solver)) {
   check_rom(*rom_);
   std::vector<Issue> issues;
+  if (opt_.lateral_dynamics == "lip")
+    rom_ = std::make_shared<rom::Rom>(with_lip_lateral_dynamics(*rom_));
+  else if (opt_.lateral_dynamics != "rom")
+    issues.push_back({"rom_planner/lateral_dynamics", "must be \"rom\" or \"lip\""});
   auto need = [&](bool ok, const char* key, const char* what) {
     if (!ok) issues.push_back({std::string("rom_planner/") + key, what});
   };

@@ -69,6 +69,13 @@ struct RomPlannerOptions {
   /// basis' exact second derivatives (cheaper for large bases; see docs/results.md).
   bool fd_hessian = true;
   bool warm_start = true;     ///< primal + dual from the previous plan shifted in time
+  /// What predicts the lateral output y₂ (the CoM's lateral offset from the stance foot): "rom",
+  /// the ROM's own row of g, or "lip", the LIP's g·y₂/y₃. The OSC does not track y₂ (paper
+  /// §VIII-B: it competes with the pelvis roll), so y₂ follows the robot's own, pendulum-like
+  /// lateral dynamics rather than a trained row, and a planner that predicts it with the trained
+  /// row places the feet for a motion that does not happen (docs/results.md, "Closed loop with
+  /// a trained ROM"). Identical for the LIP itself.
+  std::string lateral_dynamics = "rom";
 
   /// Reads the keys above (snake_case, vectors as 3-arrays) from a JSON object; unknown keys and
   /// wrong types throw InputError naming `where` and the key.
@@ -184,6 +191,9 @@ class RomPlanner {
 
   /// Throws InputError unless the embedding of `rom` is the CoM relative to the stance foot.
   static void check_rom(const rom::Rom& rom);
+  /// `rom` with its lateral row of g replaced by the LIP's g·y₂/y₃: the dynamics basis becomes
+  /// composite(its basis, lip_dynamics), Θd gets two zero columns and row 1 picks g·y₂/y₃.
+  static rom::Rom with_lip_lateral_dynamics(const rom::Rom& rom);
 
  private:
   RomPlannerParameters parameters(const PlannerInput& in, const PlannerCommand& cmd) const;

@@ -372,6 +372,52 @@ TEST(RomPlanner, OptionsFromJson) {
   EXPECT_THROW(RomPlanner(lip(0), bad), InputError);
 }
 
+// lateral_dynamics "lip": the planner's ROM keeps the trained x and z rows of g and predicts the
+// untracked lateral output with the LIP's g·y2/y3; "rom" (the default) keeps the ROM as it is.
+TEST(RomPlanner, LipLateralDynamicsReplacesOnlyTheLateralRow) {
+  const rom::Rom trained = lip(2, 0.3, 7);
+  const rom::Rom r = RomPlanner::with_lip_lateral_dynamics(trained);
+  EXPECT_EQ(r.n_phi_d(), trained.n_phi_d() + 2);
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> U(-0.4, 0.4);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd y(3), yd(3);
+    y << U(gen), U(gen), 0.9 + U(gen);
+    yd << U(gen), U(gen), U(gen);
+    const Eigen::VectorXd a = trained.ydd(y, yd, Eigen::VectorXd()), b = r.ydd(y, yd, Eigen::VectorXd());
+    EXPECT_NEAR(b[0], a[0], 1e-12);
+    EXPECT_NEAR(b[2], a[2], 1e-12);
+    EXPECT_NEAR(b[1], kG * y[1] / y[2], 1e-12);
+    EXPECT_GT(std::abs(a[1] - b[1]), 1e-6);  // the trained row was not the LIP's
+  }
+  // the planner's problem sees the replaced row; the option is parsed and checked
+  RomPlannerOptions o = RomPlannerOptions::from_json({{"lateral_dynamics", "lip"}});
+  EXPECT_EQ(o.lateral_dynamics, "lip");
+  EXPECT_EQ(RomPlannerOptions{}.lateral_dynamics, "rom");
+  RomPlanner with_lip(trained, o), as_trained(trained);
+  Eigen::VectorXd z(6);
+  z << 0.05, -0.08, 0.85, 0.3, 0.2, -0.1;
+  EXPECT_NEAR(with_lip.problem().dynamics(z)[1], kG * z[1] / z[2], 1e-12);
+  EXPECT_NEAR(with_lip.problem().dynamics(z)[0], as_trained.problem().dynamics(z)[0], 1e-12);
+  EXPECT_NEAR(as_trained.problem().dynamics(z)[1], trained.ydd(z.head(3), z.tail(3), Eigen::VectorXd())[1], 1e-12);
+  const PlannerResult res = with_lip.plan(standing_input());
+  EXPECT_TRUE(res.ok()) << res.message;
+  try {
+    RomPlannerOptions::from_json({{"lateral_dynamics", 1}}, "rom_mpc/planner");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rom_mpc/planner/lateral_dynamics"), std::string::npos) << e.what();
+  }
+  RomPlannerOptions bad;
+  bad.lateral_dynamics = "pendulum";
+  try {
+    RomPlanner p(trained, bad);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lateral_dynamics"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RomPlanner, FourthOrderBasisAndThreeStrides) {
   RomPlannerOptions o;
   o.n_strides = 3;
