@@ -81,7 +81,12 @@ Eigen::VectorXd Robot::standing_pose(double pelvis_height) const {
   return r.q;
 }
 
-IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkOptions& options) {
+namespace {
+
+/// The standing IK in the ground frame G (the ground is z = 0 there): the pelvis at p_base with
+/// orientation R_base, and the CoM `com_offset` from the support's centre on G's x, y.
+IkResult standing_ik(const Robot& robot, double pelvis_height, const Eigen::Vector3d& p_base,
+                     const Eigen::Matrix3d& R_base, const Eigen::Vector2d& com_offset, const IkOptions& options) {
   const auto& s = robot.spec();
   const auto& m = robot.model();
   if (!(pelvis_height > 0))
@@ -92,9 +97,11 @@ IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkO
   const bool floating = s.base_type == BaseType::kFloating;
   const int base = m.frameId(s.base_link, s.spec_file);
   if (floating) {
-    q0.head<3>() << 0, 0, pelvis_height;
-    ik.add_point_position(base, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, pelvis_height), kXYZ, kHard);
-    ik.add_frame_orientation(base, Eigen::Matrix3d::Identity(), kXYZ, kHard);
+    q0.head<3>() = p_base;
+    const Eigen::Quaterniond r(R_base);
+    q0.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
+    ik.add_point_position(base, Eigen::Vector3d::Zero(), p_base, kXYZ, kHard);
+    ik.add_frame_orientation(base, R_base, kXYZ, kHard);
   } else if (planar) {
     q0.head<3>() << 0, pelvis_height, 0;
     ik.add_point_position(base, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, pelvis_height), {true, false, true}, kHard);
@@ -113,9 +120,11 @@ IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkO
       support.emplace_back(fid, p.point);
     }
     if (foot.flat_axis && !planar) ik.add_frame_axis(fid, *foot.flat_axis, Eigen::Vector3d::UnitZ(), 0.0, kHard);
-    if (s.base_type != BaseType::kFixed) ik.add_com_over_points(pts, {true, false, false}, kHard);
+    if (s.base_type != BaseType::kFixed)
+      ik.add_com_over_points(pts, {true, false, false}, kHard, Eigen::Vector3d(com_offset.x(), 0, 0));
   }
-  if (floating && !support.empty()) ik.add_com_over_points(support, {false, true, false}, kHard);
+  if (floating && !support.empty())
+    ik.add_com_over_points(support, {false, true, false}, kHard, Eigen::Vector3d(0, com_offset.y(), 0));
   for (const auto& l : s.loop_closures)
     ik.add_distance(m.frameId(l.frame_a, s.spec_file), l.point_a, m.frameId(l.frame_b, s.spec_file), l.point_b,
                     l.distance, kHard);
@@ -124,6 +133,57 @@ IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkO
   w.tail(m.nv - s.base_nv).setConstant(0.1);
   ik.add_posture(q0, w);
   return ik.solve(q0);
+}
+
+}  // namespace
+
+IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkOptions& options) {
+  if (!(pelvis_height > 0))
+    throw InputError(robot.spec().spec_file + ":/standing/pelvis_height", "the pelvis height must be > 0");
+  const bool planar = robot.spec().base_type == BaseType::kPlanar;
+  const Eigen::Vector3d p = planar ? Eigen::Vector3d(0, pelvis_height, 0) : Eigen::Vector3d(0, 0, pelvis_height);
+  return standing_ik(robot, pelvis_height, p, Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero(), options);
+}
+
+IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const Eigen::Matrix3d& ground_rotation,
+                             const IkOptions& options) {
+  const auto& s = robot.spec();
+  if ((ground_rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-15)
+    return solve_standing_pose(robot, pelvis_height, options);
+  if (s.base_type != BaseType::kFloating)
+    throw InputError(s.spec_file, "a standing pose on an incline needs a floating base");
+  if (!(pelvis_height > 0)) throw InputError(s.spec_file + ":/standing/pelvis_height", "the pelvis height must be > 0");
+  // Solved in the ground frame G: the pelvis at Rᵀ (0, 0, h) turned by Rᵀ (upright in the world),
+  // the CoM − support centre along the world vertical, Rᵀ e_z · d, with d its vertical distance,
+  // found by fixed-point iteration (d changes by millimetres between passes).
+  const Eigen::Matrix3d& R = ground_rotation;
+  const Eigen::Vector3d up = R.transpose() * Eigen::Vector3d::UnitZ();  // world vertical in G
+  const Eigen::Vector3d p_base = R.transpose() * Eigen::Vector3d(0, 0, pelvis_height);
+  const auto& m = robot.model();
+  std::vector<std::pair<int, Eigen::Vector3d>> support;
+  for (int f : s.standing.stance_feet)
+    for (const auto& pt : s.feet[f].points) support.emplace_back(m.frameId(s.feet[f].frame, s.spec_file), pt.point);
+  double d = pelvis_height;
+  IkResult r;
+  for (int pass = 0; pass < 6; ++pass) {
+    r = standing_ik(robot, pelvis_height, p_base, R.transpose(), d * up.head<2>(), options);
+    if (!r.success) break;
+    multibody::Data<double> data(m);
+    multibody::forwardKinematics<double>(m, data, r.q);
+    const Eigen::Vector3d com = multibody::centerOfMass<double>(m, data);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& [frame, pt] : support) centre += multibody::pointPosition<double>(m, data, frame, pt);
+    centre /= static_cast<double>(support.size());
+    const double d_new = (com - centre).dot(up);  // the CoM's height above the support along the vertical
+    const bool done = std::abs(d_new - d) < 1e-9;
+    d = d_new;
+    if (done) break;
+  }
+  // to the world: q_world = R ⊕ q_G (base position and orientation turned by R)
+  r.q.head<3>() = R * r.q.head<3>();
+  const Eigen::Quaterniond qb(R * Eigen::Quaterniond(r.q[6], r.q[3], r.q[4], r.q[5]).toRotationMatrix());
+  r.q.segment<4>(3) << qb.x(), qb.y(), qb.z(), qb.w();
+  return r;
 }
 
 mb::Model build_model(const RobotSpec& spec) {

@@ -66,6 +66,16 @@ class Robot {
 /// The IK behind Robot::standing_pose, with its diagnostics (does not throw when it fails).
 IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkOptions& options = {});
 
+/// A floating-base robot standing on an inclined plane through the world origin whose normal is
+/// `ground_rotation`·e_z (`ground_rotation`: ground frame → world): the feet flat on the plane
+/// (every contact point on it, each foot's flat axis in it), the pelvis upright (identity
+/// orientation) at `pelvis_height` above the origin, and the CoM vertically above the support's
+/// centre — a statically balanced pose, unlike the flat pose turned with the ground. World
+/// coordinates. For the identity it is solve_standing_pose. InputError for other base types
+/// unless the rotation is the identity.
+IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const Eigen::Matrix3d& ground_rotation,
+                             const IkOptions& options = {});
+
 /// Builds the multibody model a spec describes (base type, armature, damping).
 multibody::Model build_model(const RobotSpec& spec);
 

@@ -86,16 +86,26 @@ double yaw_of(const Eigen::VectorXd& q) {
   return std::atan2(R(1, 0), R(0, 0));
 }
 
-/// The standing pose at `height`, turned with the ground under it (feet flat on an incline).
+/// The standing pose at `height` on the ground under the origin: for a floating base on an
+/// incline, feet flat on it, pelvis upright and the CoM above the feet (robot::solve_standing_pose
+/// on the plane); otherwise the flat pose turned with the ground. Shifted to the ground's height.
 Eigen::VectorXd initial_pose(const robot::Robot& robot, double height, const sim::Terrain& terrain) {
-  Eigen::VectorXd q = robot.standing_pose(height);
   const Eigen::Vector3d n = terrain.normal(0, 0);
   const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
-  Eigen::Vector3d p = R * q.head<3>();
-  p.z() += terrain.height(0, 0);
-  q.head<3>() = p;
-  const Eigen::Quaterniond r(R * Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix());
-  q.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
+  Eigen::VectorXd q;
+  if (robot.spec().base_type == robot::BaseType::kFloating && (n - Eigen::Vector3d::UnitZ()).norm() > 1e-12) {
+    const auto r = robot::solve_standing_pose(robot, height, R);
+    if (!r.success)
+      throw StudyError("standing pose of robot '" + robot.spec().name + "' at pelvis height " + std::to_string(height) +
+                       " m on the incline not found: " + r.message);
+    q = r.q;
+  } else {
+    q = robot.standing_pose(height);
+    q.head<3>() = R * q.head<3>();
+    const Eigen::Quaterniond r(R * Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix());
+    q.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
+  }
+  q[2] += terrain.height(0, 0);
   return q;
 }
 

@@ -3,6 +3,8 @@
 
 #include <tuple>
 
+#include <Eigen/Geometry>
+
 #include "robot_test_util.h"
 #include "romopt/common/error.h"
 #include "romopt/multibody/multibody.h"
@@ -128,6 +130,65 @@ TEST(Cassie, StandingPosesAcrossTheTaskHeights) {
     for (int row : {2, 5, 8, 11}) fz += st.lambda[row];
     EXPECT_NEAR(fz, m.totalMass() * 9.80665, 1e-6);
   }
+}
+
+// Standing on a 20-degree incline (evaluate's C2 on slopes): feet flat on the plane, pelvis upright
+// above the origin, the CoM vertically over the support, loop closures held, and the pose
+// statically balanced within friction and torque limits.
+TEST(Cassie, StandingPoseOnAnIncline) {
+  const auto r = cassie({{"torque_limits", "motor"}});
+  const auto& s = r->spec();
+  const auto& m = r->model();
+  for (double slope : {0.35, -0.35}) {
+    const Eigen::Vector3d n(-std::sin(slope), 0, std::cos(slope));  // rising along +x for slope > 0
+    const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+    const auto res = romopt::robot::solve_standing_pose(*r, 0.8, R);
+    ASSERT_TRUE(res.success) << res.message;
+    const Eigen::VectorXd& q = res.q;
+    mb::Data<double> d(m);
+    mb::forwardKinematics<double>(m, d, q);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (const auto& foot : s.feet)
+      for (const auto& pt : foot.points) {
+        const Eigen::Vector3d p = mb::pointPosition<double>(m, d, m.frameId(foot.frame), pt.point);
+        EXPECT_NEAR(n.dot(p), 0.0, 1e-9) << "slope " << slope;  // on the plane
+        centre += p;
+        ++count;
+      }
+    centre /= count;
+    const Eigen::Vector3d com = mb::centerOfMass<double>(m, d);
+    EXPECT_NEAR(com.x(), centre.x(), 1e-6) << "slope " << slope;
+    EXPECT_NEAR(com.y(), centre.y(), 1e-6);
+    EXPECT_NEAR(q[0], 0.0, 1e-9);
+    EXPECT_NEAR(q[1], 0.0, 1e-9);
+    EXPECT_NEAR(q[2], 0.8, 1e-9);
+    const Eigen::Matrix3d Rb = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
+    EXPECT_LT((Rb - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-9);  // upright
+    for (const auto& l : s.loop_closures) {
+      const Eigen::Vector3d pa = mb::pointPosition<double>(m, d, m.frameId(l.frame_a), l.point_a);
+      const Eigen::Vector3d pb = mb::pointPosition<double>(m, d, m.frameId(l.frame_b), l.point_b);
+      EXPECT_NEAR((pa - pb).norm(), l.distance, 1e-9);
+    }
+    // held by the motors within their limits, every contact force inside the friction cone
+    const auto st = romopt::robot::static_torques(*r, q, {0, 1});
+    EXPECT_LT(st.residual, 1e-8);
+    EXPECT_TRUE(st.within_limits) << "slope " << slope << ": max |u|/limit " << st.max_limit_ratio;
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector3d f = st.lambda.segment<3>(3 * c);
+      const double fn = f.dot(n), ft = (f - fn * n).norm();
+      EXPECT_GT(fn, 0.0) << "slope " << slope << " point " << c;
+      EXPECT_LT(ft, s.friction_coefficient * fn) << "slope " << slope << " point " << c;
+    }
+  }
+  // the identity is the flat pose; a planar robot cannot stand on an incline this way
+  EXPECT_LT((romopt::robot::solve_standing_pose(*r, 0.9, Eigen::Matrix3d::Identity()).q - r->standing_pose(0.9))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+  const auto five = romopt::plugin::Registry::global().create<Robot>("five_link", nlohmann::json::object());
+  EXPECT_THROW(romopt::robot::solve_standing_pose(*five, 0.8, Eigen::Matrix3d(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()))),
+               romopt::InputError);
 }
 
 TEST(Cassie, RejectsBadOptions) {
