@@ -179,10 +179,11 @@ RomPlannerOptions RomPlannerOptions::from_json(const nlohmann::json& j, const st
       o.solver = j["solver"].get<std::string>();
   }
   if (j.contains("lateral_dynamics")) {
-    if (!j["lateral_dynamics"].is_string())
+    const auto& v = j["lateral_dynamics"];
+    if (!v.is_string() || (v.get<std::string>() != "rom" && v.get<std::string>() != "lip"))
       issues.push_back({where + "/lateral_dynamics", "must be \"rom\" or \"lip\""});
     else
-      o.lateral_dynamics = j["lateral_dynamics"].get<std::string>();
+      o.lateral_dynamics = v.get<std::string>();
   }
   if (j.contains("solver_options")) {
     if (!j["solver_options"].is_object())

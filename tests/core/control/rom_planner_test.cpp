@@ -402,12 +402,13 @@ TEST(RomPlanner, LipLateralDynamicsReplacesOnlyTheLateralRow) {
   EXPECT_NEAR(as_trained.problem().dynamics(z)[1], trained.ydd(z.head(3), z.tail(3), Eigen::VectorXd())[1], 1e-12);
   const PlannerResult res = with_lip.plan(standing_input());
   EXPECT_TRUE(res.ok()) << res.message;
-  try {
-    RomPlannerOptions::from_json({{"lateral_dynamics", 1}}, "rom_mpc/planner");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("rom_mpc/planner/lateral_dynamics"), std::string::npos) << e.what();
-  }
+  for (const nlohmann::json& bad_value : {nlohmann::json(1), nlohmann::json("pendulum")})
+    try {
+      RomPlannerOptions::from_json({{"lateral_dynamics", bad_value}}, "rom_mpc/planner");
+      ADD_FAILURE() << "no error for " << bad_value;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("rom_mpc/planner/lateral_dynamics"), std::string::npos) << e.what();
+    }
   RomPlannerOptions bad;
   bad.lateral_dynamics = "pendulum";
   try {
