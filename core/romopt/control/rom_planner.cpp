@@ -382,6 +382,12 @@ RomPlannerParameters RomPlanner::parameters(const PlannerInput& in, const Planne
   p.min_step_width = opt_.min_step_width;
   p.max_step_width = opt_.max_step_width;
   p.max_speed = opt_.max_speed;
+  if (!in.ground_gradient.isZero()) {
+    p.ground_slope.resize(S);
+    for (int j = 0; j < S; ++j)  // into stride j's frame, then its ROM coordinates
+      p.ground_slope[j] = RomPlannerProblem::mirror(p.stance[j]).head<2>().cwiseProduct(
+          rot2(p.heading[j]).transpose() * in.ground_gradient);
+  }
   return p;
 }
 
@@ -518,6 +524,7 @@ PlannerResult RomPlanner::plan(const PlannerInput& in) {
   if (!std::isfinite(in.time) || !std::isfinite(in.time_in_stride)) return refuse("time or time_in_stride is not finite");
   if (!in.stance_foot.allFinite() || !std::isfinite(in.stance_heading))
     return refuse("the stance foot position or heading is not finite");
+  if (!in.ground_gradient.allFinite()) return refuse("the ground gradient is not finite");
   if (!(in.z0[2] > 0.0)) return refuse("the measured CoM is not above the stance foot (z0[2] <= 0)");
   const PlannerCommand cmd = sanitize(in.command, in.z0[2], in.stance_heading, res.warnings);
   const RomPlannerParameters p = parameters(in, cmd);

@@ -103,6 +103,10 @@ struct PlannerInput {
   /// heading, y left, z up), physical coordinates (the planner mirrors right support itself).
   Eigen::VectorXd z0 = Eigen::VectorXd::Zero(6);
   PlannerCommand command;
+  /// The ground's height gradient (∂z/∂x, ∂z/∂y) in world axes, one plane under the whole
+  /// horizon (zero: flat). On an incline the planned footsteps land on it: the touchdown lowers
+  /// the CoM's height above the new stance foot by the step's rise. Non-finite: refused.
+  Eigen::Vector2d ground_gradient = Eigen::Vector2d::Zero();
 };
 
 /// Desired ROM output at one time.

@@ -57,6 +57,10 @@ RomPlannerProblem::RomPlannerProblem(std::shared_ptr<const rom::Rom> rom, int n_
   build_patterns();
 }
 
+Eigen::Vector2d RomPlannerProblem::slope(int j) const {
+  return j < static_cast<int>(p_.ground_slope.size()) ? p_.ground_slope[j] : Eigen::Vector2d::Zero();
+}
+
 void RomPlannerProblem::touchdown_matrix(int j, Eigen::Matrix3d& A) const {
   const Eigen::Vector3d Pj = mirror(p_.stance[j]), Pn = mirror(p_.stance[j + 1]);
   Eigen::Matrix3d Rt = Eigen::Matrix3d::Identity();
@@ -214,7 +218,9 @@ bool RomPlannerProblem::constraints(const optim::ConstVectorRef& x, optim::Vecto
     touchdown_matrix(j, A);
     const int pre = knot(j, K_ - 1), post = j + 1 < S_ ? knot(j + 1, 0) : final_knot();
     const int r = j * stride_rows_ + 12 * (K_ - 1);
-    const Eigen::Vector3d ym(x[pre] - x[step(j)], x[pre + 1] - x[step(j) + 1], x[pre + 2]);
+    const Eigen::Vector2d sj = slope(j);
+    const Eigen::Vector3d ym(x[pre] - x[step(j)], x[pre + 1] - x[step(j) + 1],
+                             x[pre + 2] - sj.dot(x.segment<2>(step(j))));
     const Eigen::Vector3d vm = x.segment<3>(pre + 3);
     c.segment<3>(r) = x.segment<3>(post) - A * ym;
     c.segment<3>(r + 3) = x.segment<3>(post + 3) - A * vm;
@@ -266,6 +272,7 @@ void RomPlannerProblem::jacobian_entries(Emit&& emit) const {
     touchdown_matrix(j, A);
     const int pre = knot(j, K_ - 1), post = j + 1 < S_ ? knot(j + 1, 0) : final_knot();
     const int r = j * stride_rows_ + 12 * (K_ - 1);
+    const Eigen::Vector2d sj = slope(j);
     for (int d = 0; d < 3; ++d) {
       emit(r + d, post + d, 1.0);
       emit(r + 3 + d, post + 3 + d, 1.0);
@@ -276,6 +283,7 @@ void RomPlannerProblem::jacobian_entries(Emit&& emit) const {
         emit(r + 3 + d, pre + 3 + e, -A(d, e));
       }
     }
+    for (int e = 0; e < 2; ++e) emit(r + 2, step(j) + e, A(2, 2) * sj[e]);  // the new foot's height (0 when flat)
   }
 }
 

@@ -20,9 +20,10 @@
 //   y_{i+1} − y_i − h/6 (ẏ_i + 4 ẏ_c + ẏ_{i+1}) = 0,  ẏ_{i+1} − ẏ_i − h/6 (g_i + 4 g_c + g_{i+1}) = 0;
 // then the touchdown (6 rows), with P_j the mirror of stride j (I or diag(1, −1, 1)) and
 // R = Rz(ψ_{j+1} − ψ_j):
-//   y⁺ − P_{j+1} Rᵀ P_j (y⁻ − [τ_j; 0]) = 0,   ẏ⁺ − P_{j+1} Rᵀ P_j ẏ⁻ = 0
+//   y⁺ − P_{j+1} Rᵀ P_j (y⁻ − [τ_j; s_j·τ_j]) = 0,   ẏ⁺ − P_{j+1} Rᵀ P_j ẏ⁻ = 0
 // (Eq. 15 with the CoM re-expressed relative to the new stance foot in the new frame; velocity
-// unchanged). y⁺ is z_{j+1,0} (z_f after the last stride), y⁻ is z_{j,K−1}.
+// unchanged; s_j the ground's height gradient in stride j's frame, so on an incline the new foot
+// is s_j·τ_j higher; zero on flat ground). y⁺ is z_{j+1,0} (z_f after the last stride), y⁻ is z_{j,K−1}.
 // z_{0,0} is fixed to the measured state (equal bounds).
 //
 // Cost Σ_r w_r (a_rᵀ x − b_r)², r over: the velocity error ẏ − v_d and the height error y_z − h_d
@@ -65,6 +66,9 @@ struct RomPlannerParameters {
   Eigen::Vector3d com_min{-0.4, -0.5, 0.5}, com_max{0.4, 0.5, 1.3};
   double max_step_x = 0.6, min_step_width = 0.1, max_step_width = 0.6;
   double max_speed = 3.0;  ///< |ẏ_i| bound at every free knot (keeps Ipopt out of wild regions)
+  /// n_s ground height gradients (∂z/∂x, ∂z/∂y) in each stride's frame, ROM coordinates (empty:
+  /// flat): the footstep τ_j lands s_j·τ_j above the stance foot, so the touchdown lowers y_z by it.
+  std::vector<Eigen::Vector2d> ground_slope;
 };
 
 class RomPlannerProblem final : public optim::NlpProblem {
@@ -126,6 +130,7 @@ class RomPlannerProblem final : public optim::NlpProblem {
   template <class Emit>
   void jacobian_entries(Emit&& emit) const;
   void touchdown_matrix(int j, Eigen::Matrix3d& A) const;
+  Eigen::Vector2d slope(int j) const;  // p_.ground_slope[j], zero when not given
 
   std::shared_ptr<const rom::Rom> rom_;
   int S_, K_;

@@ -249,6 +249,10 @@ class RomMpc final : public control::Controller {
       in.command.vy = command_.lateral_velocity;
       in.command.turning_rate = command_.turning_rate;
       in.command.com_height = com_height_target();
+      {  // the ground's slope under the stance foot: the planned footsteps land on it
+        const Eigen::Vector3d n = terrain_.normal(in.stance_foot.x(), in.stance_foot.y());
+        in.ground_gradient = Eigen::Vector2d(-n.x() / n.z(), -n.y() / n.z());
+      }
       const auto r = planner_->plan(in);
       tick_.planner_seconds = r.total_seconds;
       tick_.planner_failed = !r.ok();

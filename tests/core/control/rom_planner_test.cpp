@@ -74,6 +74,7 @@ RomPlannerParameters generic_parameters(const RomPlannerProblem& pr) {
   p.vy = 0.1;
   p.height = 0.95;
   p.goal = Eigen::Vector2d(0.3, 0.1);
+  for (int j = 0; j < S; ++j) p.ground_slope.push_back(Eigen::Vector2d(0.2 - 0.05 * j, -0.1));  // an incline
   return p;
 }
 
@@ -417,6 +418,35 @@ TEST(RomPlanner, LipLateralDynamicsReplacesOnlyTheLateralRow) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("lateral_dynamics"), std::string::npos) << e.what();
   }
+}
+
+// On an incline the footsteps land on the ground: after each touchdown the CoM is lower above
+// the new stance foot by the step's rise (uphill) — on flat ground the height carries over.
+TEST(RomPlanner, TouchdownOnAnInclineLowersTheCoMByTheStepsRise) {
+  for (double heading : {0.0, 0.6}) {
+    RomPlanner planner(lip(0));
+    PlannerInput in = standing_input();
+    in.stance_heading = heading;
+    in.time_in_stride = 0.1;
+    in.z0 << -0.05, -0.05, 0.9, 0.4, 0.05, 0.0;
+    const Eigen::Vector2d grad(0.3 * std::cos(heading), 0.3 * std::sin(heading));  // rising along the heading
+    in.ground_gradient = grad;
+    const PlannerResult r = planner.plan(in);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const RomPlan& plan = planner.plan();
+    for (size_t j = 0; j + 1 < plan.strides.size(); ++j) {
+      const auto& a = plan.strides[j];
+      const auto& b = plan.strides[j + 1];
+      const Eigen::Vector2d step_world = (b.foot - a.foot).head<2>();  // footsteps at the stance height
+      const double rise = grad.dot(step_world);
+      EXPECT_GT(step_world.dot(grad.normalized()), 0.05);  // walking uphill
+      EXPECT_NEAR(b.z(2, 0), a.z(2, a.z.cols() - 1) - rise, 1e-3) << "heading " << heading << " stride " << j;
+    }
+  }
+  PlannerInput bad = standing_input();
+  bad.ground_gradient = Eigen::Vector2d(NAN, 0);
+  RomPlanner p(lip(0));
+  EXPECT_EQ(p.plan(bad).status, PlanStatus::kBadInput);
 }
 
 TEST(RomPlanner, FourthOrderBasisAndThreeStrides) {
