@@ -83,14 +83,13 @@ Eigen::VectorXd Robot::standing_pose(double pelvis_height) const {
 
 namespace {
 
-/// The standing IK in the ground frame G (the ground is z = 0 there): the pelvis at p_base with
-/// orientation R_base, and the CoM `com_offset` from the support's centre on G's x, y.
+/// The standing IK in the ground frame G (the ground is z = 0 there): a floating base at p_base
+/// with orientation R_base (a planar one upright at `pelvis_height`), and the CoM `com_offset`
+/// from the support's centre on G's x, y. The callers check `pelvis_height`.
 IkResult standing_ik(const Robot& robot, double pelvis_height, const Eigen::Vector3d& p_base,
                      const Eigen::Matrix3d& R_base, const Eigen::Vector2d& com_offset, const IkOptions& options) {
   const auto& s = robot.spec();
   const auto& m = robot.model();
-  if (!(pelvis_height > 0))
-    throw InputError(s.spec_file + ":/standing/pelvis_height", "the pelvis height must be > 0");
   InverseKinematics ik(robot, options);
   Eigen::VectorXd q0 = s.standing.guess.empty() ? s.neutral_q() : robot.pose(s.standing.guess);
   const bool planar = s.base_type == BaseType::kPlanar;
@@ -140,15 +139,14 @@ IkResult standing_ik(const Robot& robot, double pelvis_height, const Eigen::Vect
 IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const IkOptions& options) {
   if (!(pelvis_height > 0))
     throw InputError(robot.spec().spec_file + ":/standing/pelvis_height", "the pelvis height must be > 0");
-  const bool planar = robot.spec().base_type == BaseType::kPlanar;
-  const Eigen::Vector3d p = planar ? Eigen::Vector3d(0, pelvis_height, 0) : Eigen::Vector3d(0, 0, pelvis_height);
-  return standing_ik(robot, pelvis_height, p, Eigen::Matrix3d::Identity(), Eigen::Vector2d::Zero(), options);
+  return standing_ik(robot, pelvis_height, Eigen::Vector3d(0, 0, pelvis_height), Eigen::Matrix3d::Identity(),
+                     Eigen::Vector2d::Zero(), options);
 }
 
 IkResult solve_standing_pose(const Robot& robot, double pelvis_height, const Eigen::Matrix3d& ground_rotation,
                              const IkOptions& options) {
   const auto& s = robot.spec();
-  if ((ground_rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-15)
+  if ((ground_rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-12)  // flat
     return solve_standing_pose(robot, pelvis_height, options);
   if (s.base_type != BaseType::kFloating)
     throw InputError(s.spec_file, "a standing pose on an incline needs a floating base");
