@@ -155,63 +155,28 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
     }
     case BlockKind::kColQ:
     case BlockKind::kColDynamics: {
-      const Vec qa = in(0), va = in(1), vda = in(2), qb = in(3), vb = in(4), vdb = in(5);
-      const double h = h_;
-      cmap_.rate(qa, va, w.qdot, jac ? &w.Dq : nullptr, jac ? &w.Dv : nullptr);
-      cmap_.rate(qb, vb, w.qdot2, jac ? &w.Dq2 : nullptr, jac ? &w.Dv2 : nullptr);
-      const Vec qc = 0.5 * (qa + qb) + h / 8 * (w.qdot - w.qdot2);
-      const Vec vc = 0.5 * (va + vb) + h / 8 * (vda - vdb);
-      const Vec qch = cmap_.normalized(qc);
-      Mat dqc[4];  // ∂q_c/∂(q_a, v_a, q_b, v_b)
+      // g(x) = F(z(x)): F at the collocation point, ∂g/∂x = ∂F/∂z · ∂z/∂x
+      collocation_point(w, b, x, w.z, jac ? &w.A : nullptr);
+      eval_block(w, inner_blocks_[b.inner], w.z, vals, jac ? &w.Jz : nullptr);
+      if (jac) J.noalias() = w.Jz * w.A;
+      break;
+    }
+    case BlockKind::kColVelocity: {
+      const Vec q = in(0), qd = in(1), v = in(2), gamma = in(3);
+      Vec V;
+      cmap_.velocity_from_rate(q, qd, V, jac ? &w.dV_dq : nullptr, jac ? &w.dV_dqd : nullptr);
+      const Vec qh = cmap_.normalized(q);
       if (jac) {
-        const Mat I = Mat::Identity(nq, nq);
-        dqc[0] = 0.5 * I + h / 8 * w.Dq;
-        dqc[1] = h / 8 * w.Dv;
-        dqc[2] = 0.5 * I - h / 8 * w.Dq2;
-        dqc[3] = -h / 8 * w.Dv2;
-        cmap_.tangent_map(qc, T);
-      }
-      const Mat Iv = Mat::Identity(nv, nv);
-      if (b.kind == BlockKind::kColQ) {
-        const Vec gamma = in(6);
-        const Vec qd_int = -1.5 / h * (qa - qb) - 0.25 * (w.qdot + w.qdot2);
-        Vec V;
-        cmap_.velocity_from_rate(qc, qd_int, V, jac ? &w.dV_dq : nullptr, jac ? &w.dV_dqd : nullptr);
-        if (jac) {
-          mb::constraintDerivatives(model, w.dws, stance_set_, qch, Vec::Zero(nv), Vec::Zero(nv), gamma, w.cd);
-          vals = V - vc - w.cd.J.transpose() * gamma;
-          const Mat Aq = w.dV_dq - w.cd.dJtlambda_dq * T;
-          const Mat I = Mat::Identity(nq, nq);
-          const Mat dint[4] = {-1.5 / h * I - 0.25 * w.Dq, -0.25 * w.Dv, 1.5 / h * I - 0.25 * w.Dq2, -0.25 * w.Dv2};
-          J.block(0, col(b, 0), nv, nq) = Aq * dqc[0] + w.dV_dqd * dint[0];
-          J.block(0, col(b, 1), nv, nv) = Aq * dqc[1] + w.dV_dqd * dint[1] - 0.5 * Iv;
-          J.block(0, col(b, 2), nv, nv) = -h / 8 * Iv;
-          J.block(0, col(b, 3), nv, nq) = Aq * dqc[2] + w.dV_dqd * dint[2];
-          J.block(0, col(b, 4), nv, nv) = Aq * dqc[3] + w.dV_dqd * dint[3] - 0.5 * Iv;
-          J.block(0, col(b, 5), nv, nv) = h / 8 * Iv;
-          J.block(0, col(b, 6), nv, m_stance_) = -w.cd.J.transpose();
-        } else {
-          mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qch);
-          vals = V - vc - w.cstance.J.transpose() * gamma;
-        }
+        mb::constraintDerivatives(model, w.dws, stance_set_, qh, Vec::Zero(nv), Vec::Zero(nv), gamma, w.cd);
+        vals = V - v - w.cd.J.transpose() * gamma;
+        cmap_.tangent_map(q, T);
+        J.block(0, col(b, 0), nv, nq) = w.dV_dq - w.cd.dJtlambda_dq * T;
+        J.block(0, col(b, 1), nv, nq) = w.dV_dqd;
+        J.block(0, col(b, 2), nv, nv) = -Mat::Identity(nv, nv);
+        J.block(0, col(b, 3), nv, m_stance_) = -w.cd.J.transpose();
       } else {
-        const Vec ua = in(6), ub = in(7), vdc = in(8), lamc = in(9);
-        const Vec uc = 0.5 * (ua + ub);
-        dynamics_residual(w, qch, vc, vdc, uc, lamc, jac, vals);
-        if (jac) {
-          const Mat Dq = w.data.dtau_dq * T;
-          const Mat& Dv = w.data.dtau_dv;
-          J.block(0, col(b, 0), nv, nq) = Dq * dqc[0];
-          J.block(0, col(b, 1), nv, nv) = Dq * dqc[1] + 0.5 * Dv;
-          J.block(0, col(b, 2), nv, nv) = h / 8 * Dv;
-          J.block(0, col(b, 3), nv, nq) = Dq * dqc[2];
-          J.block(0, col(b, 4), nv, nv) = Dq * dqc[3] + 0.5 * Dv;
-          J.block(0, col(b, 5), nv, nv) = -h / 8 * Dv;
-          J.block(0, col(b, 6), nv, B.cols()) = -0.5 * B;
-          J.block(0, col(b, 7), nv, B.cols()) = -0.5 * B;
-          J.block(0, col(b, 8), nv, nv) = w.data.M;
-          J.block(0, col(b, 9), nv, m_stance_) = -w.cd.J.transpose();
-          }
+        mb::computeConstraints<double>(model, w.data, stance_set_, w.cstance, qh);
+        vals = V - v - w.cstance.J.transpose() * gamma;
       }
       break;
     }
@@ -338,6 +303,75 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
       break;
     }
   }
+}
+
+// Hermite–Simpson collocation point of interval [k, k+1] (inputs [q v v̇ q' v' v̇' ...]):
+//   q_c = (q + q')/2 + h/8 (q̇ − q̇'),  q̇ = N(q) v (ConfigurationMap::rate),
+//   v_c = (v + v')/2 + h/8 (v̇ − v̇'),
+// kColQ:        z = [q_c, q̇_c, v_c, γ],  q̇_c = −3/(2h) (q − q') − (q̇ + q̇')/4 (the interpolant's rate)
+// kColDynamics: z = [q_c, v_c, v̇_c, u_c, λ_c], u_c = (u + u')/2.
+// A = ∂z/∂x: z is linear in x but for q̇ = N(q) v (bilinear in the base quaternion and v).
+void WalkingProblem::collocation_point(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& z,
+                                       Eigen::SparseMatrix<double>* A) const {
+  const int nq = cmap_.nq(), nv = cmap_.nv();
+  auto in = [&](int i) { return b.inputs[i].of(x); };
+  const double h = h_;
+  const bool jac = A != nullptr;
+  cmap_.rate(in(0), in(1), w.qdot, jac ? &w.Dq : nullptr, jac ? &w.Dv : nullptr);
+  cmap_.rate(in(3), in(4), w.qdot2, jac ? &w.Dq2 : nullptr, jac ? &w.Dv2 : nullptr);
+  const Block& f = inner_blocks_[b.inner];
+  z.resize(f.cols);
+  z.head(nq) = 0.5 * (in(0) + in(3)) + h / 8 * (w.qdot - w.qdot2);
+  const bool colq = b.kind == BlockKind::kColQ;
+  const int vrow = colq ? 2 * nq : nq;  // v_c's first row in z
+  z.segment(vrow, nv) = 0.5 * (in(1) + in(4)) + h / 8 * (in(2) - in(5));
+  if (colq) {
+    z.segment(nq, nq) = -1.5 / h * (in(0) - in(3)) - 0.25 * (w.qdot + w.qdot2);
+    z.segment(2 * nq + nv, b.inputs[6].size) = in(6);
+  } else {
+    const int nu = b.inputs[6].size;
+    z.segment(nq + nv, nv) = in(8);
+    z.segment(nq + 2 * nv, nu) = 0.5 * (in(6) + in(7));
+    z.segment(nq + 2 * nv + nu, b.inputs[9].size) = in(9);
+  }
+  if (!jac) return;
+  auto& t = w.triplets;
+  t.clear();
+  auto dense = [&](int zr, int input, const Eigen::MatrixXd& M, double s, double diag) {
+    const int c0 = col(b, input);
+    for (int j = 0; j < M.cols(); ++j)
+      for (int i = 0; i < M.rows(); ++i) {
+        const double v = s * M(i, j) + (i == j ? diag : 0.0);
+        if (v != 0.0) t.emplace_back(zr + i, c0 + j, v);
+      }
+  };
+  auto identity = [&](int zr, int input, double s) {
+    const int c0 = col(b, input);
+    for (int i = 0; i < b.inputs[input].size; ++i) t.emplace_back(zr + i, c0 + i, s);
+  };
+  dense(0, 0, w.Dq, h / 8, 0.5);
+  dense(0, 1, w.Dv, h / 8, 0.0);
+  dense(0, 3, w.Dq2, -h / 8, 0.5);
+  dense(0, 4, w.Dv2, -h / 8, 0.0);
+  identity(vrow, 1, 0.5);
+  identity(vrow, 2, h / 8);
+  identity(vrow, 4, 0.5);
+  identity(vrow, 5, -h / 8);
+  if (colq) {
+    dense(nq, 0, w.Dq, -0.25, -1.5 / h);
+    dense(nq, 1, w.Dv, -0.25, 0.0);
+    dense(nq, 3, w.Dq2, -0.25, 1.5 / h);
+    dense(nq, 4, w.Dv2, -0.25, 0.0);
+    identity(2 * nq + nv, 6, 1.0);
+  } else {
+    const int nu = b.inputs[6].size;
+    identity(nq + nv, 8, 1.0);
+    identity(nq + 2 * nv, 6, 0.5);
+    identity(nq + 2 * nv, 7, 0.5);
+    identity(nq + 2 * nv + nu, 9, 1.0);
+  }
+  A->resize(f.cols, b.cols);
+  A->setFromTriplets(t.begin(), t.end());
 }
 
 void WalkingProblem::evaluate(const Eigen::VectorXd& x, bool with_jacobian) const {

@@ -1,6 +1,7 @@
 #pragma once
 // Internals of WalkingProblem: its constraint blocks and evaluation workspace.
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <memory>
 #include <string>
 #include <utility>
@@ -20,6 +21,7 @@ enum class BlockKind {
   kRom,         ///< knot: J_r v̇ + J̇_r v − Θd φd − B τ               [q v v̇ τ]
   kColQ,        ///< interval: V(q_c, q̇_c) − v_c − J(q_c)ᵀγ          [q v v̇ q' v' v̇' γ]
   kColDynamics, ///< interval: dynamics at the collocation point     [q v v̇ q' v' v̇' u u' v̇_c λ_c]
+  kColVelocity, ///< kColQ's F on its collocation point z: V(q, q̇) − v − J(q̂)ᵀγ  [q q̇ v γ]
   kImpact,      ///< M(v⁺ − v⁻) − J_impᵀΛ ; J_imp v⁺                 [q v v⁺ Λ]
   kLanding,     ///< swing foot points − landing anchors             [q]
   kPeriodicQ,   ///< floating base: q₀ ⊖ mirror(T⁻¹ q_{N−1})         [q₀ q_{N−1}]
@@ -46,8 +48,13 @@ struct WalkingProblem::Block {
     int nnz;   ///< index into the problem's Hessian values
   };
   std::vector<int> hess_cover;
-  std::vector<char> in_cover;  ///< per local column
   std::vector<HessianEntry> hess;
+  // The collocation blocks are compositions g(x) = F(z(x)) of the collocation point z(x)
+  // (collocation_point()) and a function F of it (inner_blocks_[inner]: kColVelocity for kColQ,
+  // kDynamics for kColDynamics), which the Hessian uses by the chain rule. map_cover: the local
+  // columns in which z(x) is not linear (a vertex cover of its curvature graph).
+  int inner = -1;
+  std::vector<int> map_cover;
 };
 
 struct WalkingProblem::Workspace {
@@ -64,6 +71,12 @@ struct WalkingProblem::Workspace {
   Eigen::VectorXd xin, vals, qhat, qdot, qdot2, tmp;
   Eigen::VectorXd xh, vh, hcol;  // Hessian: perturbed x, values, one column of ∂(Jᵀλ)/∂x
   Eigen::MatrixXd Jp, Jm, Hcols;
+  // the collocation point z(x), its Jacobian A = ∂z/∂x (sparse) and F's Jacobian ∂F/∂z; for the
+  // Hessian by the chain rule: F's λ-weighted Hessian over z, the block's over x, ∂F/∂zᵀλ
+  Eigen::VectorXd z, z2, zgrad, xloc;
+  Eigen::SparseMatrix<double> A, A2;
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::MatrixXd Jz, Hz, Hx, HzA;
   // ROM embedding signals (they keep a mutable workspace): the problem's for the first
   // workspace, an own copy for each further thread's
   const EmbeddingSignals* signals = nullptr;

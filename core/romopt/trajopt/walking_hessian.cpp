@@ -2,25 +2,31 @@
 //
 // - The cost is quadratic: its Hessian is constant and exact.
 // - Linear blocks contribute nothing; the unit-quaternion row ‖quat‖² − 1 contributes 2λ·I, exact.
-// - Every other block (dynamics, kinematics, ROM, collocation, impact, landing, periodicity,
-//   clearance, and any block kind added later) is handled by ONE generic code path: its
-//   λ-weighted Hessian over its own local inputs, H_b = ∂(J_b(x)ᵀλ_b)/∂x_b, by forward (default)
-//   or central differences of the block's exact local Jacobian (eval_block), then symmetrized. Only the
-//   columns of a vertex cover of the block's second-derivative graph are perturbed (a column
-//   that enters the block linearly and only multiplies covered columns, e.g. u, λ or v̇ in the
-//   dynamics, needs no perturbation: its entries come from the other side by symmetry).
-//   A block whose multipliers are all exactly zero contributes exactly zero and is skipped.
+// - Every other block (dynamics, kinematics, ROM, impact, landing, periodicity, clearance, and any
+//   block kind added later) is handled by ONE generic code path: its λ-weighted Hessian over its
+//   own local inputs, H_b = ∂(J_b(x)ᵀλ_b)/∂x_b, by forward (default) or central differences of
+//   the block's exact local Jacobian (eval_block), then symmetrized. Only the columns of a vertex
+//   cover of the block's second-derivative graph are perturbed (a column that enters the block
+//   linearly and only multiplies covered columns, e.g. u, λ or v̇ in the dynamics, needs no
+//   perturbation: its entries come from the other side by symmetry).
+// - The collocation blocks are compositions F(z(x)) of the collocation point z (Hermite–Simpson
+//   interpolation of the two knots) and a function F of it; their Hessian is the chain rule's
+//   Aᵀ ∇²_z(λᵀF) A + Σ μ_k ∇²z_k, the same differences applied to F over z and to z(x)
+//   (composite_hessian): about a third of the Jacobian evaluations of differencing over x.
+// - A block whose multipliers are all exactly zero contributes exactly zero and is skipped.
 //
 // The pattern is fixed at construction: at two random points (as for the Jacobian pattern), local
 // column j is joined to column c when perturbing x_c changes any entry of the exact Jacobian's
-// column j (bitwise); probed once per block signature (kind, rows, input sizes). Entries that vanish at random points with probability zero are thereby
-// found; a spurious entry (round-off) only costs a stored zero.
+// column j (bitwise); probed once per block signature (kind, rows, input sizes), and so are the
+// covers of the inner functions F and of the maps z(x). Entries that vanish at random points with
+// probability zero are thereby found; a spurious entry (round-off) only costs a stored zero.
 #include <algorithm>
 #include <atomic>
 #include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <map>
 #include <random>
@@ -35,6 +41,14 @@ namespace romopt::trajopt {
 namespace mb = romopt::multibody;
 
 namespace {
+
+using Vec = Eigen::VectorXd;
+using Mat = Eigen::MatrixXd;
+using Adjacency = std::vector<std::vector<char>>;
+/// jac(x, J): a function's exact Jacobian at the local point x.
+using JacobianFn = std::function<void(const Vec&, Mat&)>;
+/// grad(x, g): g = J(x)ᵀλ, the gradient of a λ-weighted function at the local point x.
+using GradientFn = std::function<void(const Vec&, Vec&)>;
 
 std::vector<int> global_columns(const WalkingProblem::Block& b) {
   std::vector<int> g;
@@ -51,6 +65,109 @@ double fd_step(double x, bool central) {
   const double h = (central ? std::cbrt(eps) : std::sqrt(eps)) * std::max(1.0, std::abs(x));
   volatile double t = x + h;
   return t - x;
+}
+
+/// Adds to `a` (n × n, symmetric, with self-loops) the second-derivative graph of a function at
+/// x0: column j is joined to c when moving x_c by 0.3 changes any entry of the exact Jacobian's
+/// column j (bitwise; a NaN also marks the entry).
+void add_curvature_graph(const JacobianFn& jac, const Vec& x0, Adjacency& a) {
+  Mat J0, J1;
+  Vec x = x0;
+  jac(x, J0);
+  for (int c = 0; c < x.size(); ++c) {
+    x(c) = x0(c) + 0.3;
+    jac(x, J1);
+    x(c) = x0(c);
+    for (int j = 0; j < J0.cols(); ++j)
+      for (int r = 0; r < J0.rows(); ++r)
+        if (!(J1(r, j) == J0(r, j))) {
+          a[j][c] = a[c][j] = 1;
+          break;
+        }
+  }
+}
+
+/// A greedy vertex cover of a graph: self-loops first, then the column covering most open edges.
+std::vector<int> vertex_cover(const Adjacency& adj) {
+  const int n = static_cast<int>(adj.size());
+  Adjacency open = adj;
+  std::vector<char> in(n, 0);
+  auto take = [&](int c) {
+    in[c] = 1;
+    for (int j = 0; j < n; ++j) open[c][j] = open[j][c] = 0;
+  };
+  for (int c = 0; c < n; ++c)
+    if (adj[c][c]) take(c);
+  for (;;) {
+    int best = -1, best_deg = 0;
+    for (int c = 0; c < n; ++c) {
+      int deg = 0;
+      for (int j = 0; j < n; ++j) deg += open[c][j];
+      if (deg > best_deg) best = c, best_deg = deg;
+    }
+    if (best < 0) break;
+    take(best);
+  }
+  std::vector<int> cover;
+  for (int c = 0; c < n; ++c)
+    if (in[c]) cover.push_back(c);
+  return cover;
+}
+
+/// Columns k of a λ-weighted Hessian ∇²(λᵀf) at x, for c = cover[k], by differences of its exact
+/// gradient (x is restored): forward (∇(x + h e_c) − ∇(x)) / h, central (∇(x + h e_c) − ∇(x − h e_c)) / 2h.
+/// g0 = ∇(x) (always computed for forward differences, for central ones when want_g0).
+void hessian_columns(const GradientFn& grad, Vec& x, const std::vector<int>& cover, bool central, bool want_g0,
+                     Mat& Hcols, Vec& g0) {
+  if (!central || want_g0) grad(x, g0);
+  Vec gp, gm;
+  Hcols.resize(x.size(), static_cast<Eigen::Index>(cover.size()));
+  for (size_t k = 0; k < cover.size(); ++k) {
+    const int c = cover[k];
+    const double keep = x(c);
+    const double h = fd_step(keep, central);
+    x(c) = keep + h;
+    grad(x, gp);
+    if (central) {
+      x(c) = keep - h;
+      grad(x, gm);
+      Hcols.col(static_cast<Eigen::Index>(k)) = (gp - gm) / (2 * h);
+    } else {
+      Hcols.col(static_cast<Eigen::Index>(k)) = (gp - g0) / h;
+    }
+    x(c) = keep;
+  }
+}
+
+/// H(i, j) from the cover's columns (pos[c] = k for c = cover[k], −1 outside the cover): the mean
+/// of both estimates where both columns were perturbed, the one estimate otherwise, 0 where
+/// neither was (no edge joins two columns outside a vertex cover).
+double symmetric_entry(const Mat& Hcols, const std::vector<int>& pos, int i, int j) {
+  if (pos[i] >= 0 && pos[j] >= 0) return 0.5 * (Hcols(i, pos[j]) + Hcols(j, pos[i]));
+  if (pos[j] >= 0) return Hcols(i, pos[j]);
+  if (pos[i] >= 0) return Hcols(j, pos[i]);
+  return 0.0;
+}
+
+std::vector<int> positions(const std::vector<int>& cover, int n) {
+  std::vector<int> pos(n, -1);
+  for (size_t k = 0; k < cover.size(); ++k) pos[cover[k]] = static_cast<int>(k);
+  return pos;
+}
+
+/// H += the dense symmetric matrix (n × n) of the cover's columns.
+void add_dense(const Mat& Hcols, const std::vector<int>& cover, Mat& H) {
+  const int n = static_cast<int>(H.rows());
+  const std::vector<int> pos = positions(cover, n);
+  for (size_t k = 0; k < cover.size(); ++k) {
+    const int c = cover[k];
+    for (int i = 0; i < n; ++i) {
+      if (pos[i] >= 0 && pos[i] < static_cast<int>(k)) continue;  // that pair was set from column i
+      const double v = symmetric_entry(Hcols, pos, i, c);
+      H(i, c) += v;
+      if (i != c) H(c, i) += v;
+    }
+  }
 }
 
 }  // namespace
@@ -106,65 +223,64 @@ void WalkingProblem::build_hessian_pattern() {
 
   Workspace& ws = *ws_;
   Eigen::VectorXd vals;
-  Eigen::MatrixXd J0, J1;
-  std::map<std::vector<int>, std::vector<std::vector<char>>> adjacency;
+  // A block's function of its local inputs (the rest of ws.xh stays at the probe).
+  auto local = [&](const Block& b, const std::vector<int>& gcol, bool map) -> JacobianFn {
+    return [&, gcol, map](const Vec& xl, Mat& J) {
+      for (size_t i = 0; i < gcol.size(); ++i) ws.xh(gcol[i]) = xl(static_cast<Eigen::Index>(i));
+      if (!map) return eval_block(ws, b, ws.xh, vals, &J);
+      collocation_point(ws, b, ws.xh, ws.z, &ws.A);
+      J = Mat(ws.A);
+    };
+  };
+  auto gather = [](const Vec& x, const std::vector<int>& gcol) {
+    Vec xl(static_cast<Eigen::Index>(gcol.size()));
+    for (size_t i = 0; i < gcol.size(); ++i) xl(static_cast<Eigen::Index>(i)) = x(gcol[i]);
+    return xl;
+  };
+  // Graphs and covers are probed once per block signature: eval_block is a function of the
+  // block's kind and input values only (not of its knot index), so blocks of one kind with the
+  // same input sizes share them.
+  std::map<std::vector<int>, Adjacency> graphs;
+  auto graph_of = [&](const Block& b, bool map) -> const Adjacency& {
+    std::vector<int> sig = {static_cast<int>(b.kind), b.rows, map ? 1 : 0};
+    for (const auto& r : b.inputs) sig.push_back(r.size);
+    auto found = graphs.find(sig);
+    if (found != graphs.end()) return found->second;
+    Adjacency a(b.cols, std::vector<char>(b.cols, 0));
+    const std::vector<int> gcol = global_columns(b);
+    for (const auto& x0 : probes) {
+      ws.xh = x0;
+      add_curvature_graph(local(b, gcol, map), gather(x0, gcol), a);
+    }
+    return graphs.emplace(sig, std::move(a)).first->second;
+  };
+  // The collocation blocks' inner functions over z: probed at random collocation points.
+  for (auto& f : inner_blocks_) {
+    Adjacency a(f.cols, std::vector<char>(f.cols, 0));
+    for (unsigned seed = 11; seed <= 12; ++seed) {
+      std::mt19937 rng(seed * 6007u);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      Vec z(f.cols);
+      for (int i = 0; i < z.size(); ++i) z(i) = u(rng);
+      z.segment(f.inputs[0].offset, f.inputs[0].size) = mb::randomConfiguration(model, seed);
+      add_curvature_graph([&](const Vec& zz, Mat& J) { eval_block(ws, f, zz, vals, &J); }, z, a);
+    }
+    f.hess_cover = vertex_cover(a);
+  }
+
   for (auto& b : blocks_) {
     b.hess.clear();
     b.hess_cover.clear();
-    b.in_cover.assign(b.cols, 0);
+    b.map_cover.clear();
     if (b.kind == BlockKind::kLinear) continue;
     const std::vector<int> gcol = global_columns(b);
     if (b.kind == BlockKind::kQuatNorm) {  // analytic: 2λ on the quaternion's diagonal
       for (int i = 3; i < 7; ++i) b.hess.push_back({i, i, entry(gcol[i], gcol[i])});
       continue;
     }
-    // Adjacency of the second-derivative graph (symmetric, with self-loops), probed once per
-    // block signature: eval_block is a function of the block's kind and input values only (not
-    // of its knot index), so blocks of one kind with the same input sizes share it.
-    std::vector<int> sig = {static_cast<int>(b.kind), b.rows};
-    for (const auto& r : b.inputs) sig.push_back(r.size);
-    auto found = adjacency.find(sig);
-    if (found == adjacency.end()) {
-      std::vector<std::vector<char>> a(b.cols, std::vector<char>(b.cols, 0));
-      for (const auto& x0 : probes) {
-        eval_block(ws, b, x0, vals, &J0);
-        ws.xh = x0;
-        for (int c = 0; c < b.cols; ++c) {
-          const double keep = ws.xh(gcol[c]);
-          ws.xh(gcol[c]) = keep + 0.3;
-          eval_block(ws, b, ws.xh, vals, &J1);
-          ws.xh(gcol[c]) = keep;
-          for (int j = 0; j < b.cols; ++j)
-            for (int r = 0; r < b.rows; ++r)
-              if (!(J1(r, j) == J0(r, j))) {  // NaN-safe: a NaN also marks the entry
-                a[j][c] = a[c][j] = 1;
-                break;
-              }
-        }
-      }
-      found = adjacency.emplace(sig, std::move(a)).first;
-    }
-    const std::vector<std::vector<char>>& adj = found->second;
-    // Greedy vertex cover: self-loops first, then the column covering most open edges.
-    std::vector<std::vector<char>> open = adj;
-    auto take = [&](int c) {
-      b.in_cover[c] = 1;
-      for (int j = 0; j < b.cols; ++j) open[c][j] = open[j][c] = 0;
-    };
-    for (int c = 0; c < b.cols; ++c)
-      if (adj[c][c]) take(c);
-    for (;;) {
-      int best = -1, best_deg = 0;
-      for (int c = 0; c < b.cols; ++c) {
-        int deg = 0;
-        for (int j = 0; j < b.cols; ++j) deg += open[c][j];
-        if (deg > best_deg) best = c, best_deg = deg;
-      }
-      if (best < 0) break;
-      take(best);
-    }
-    for (int c = 0; c < b.cols; ++c)
-      if (b.in_cover[c]) b.hess_cover.push_back(c);
+    const Adjacency& adj = graph_of(b, false);
+    if (b.inner >= 0) b.map_cover = vertex_cover(graph_of(b, true));
+    else b.hess_cover = vertex_cover(adj);
     for (int i = 0; i < b.cols; ++i)
       for (int j = 0; j <= i; ++j)
         if (adj[i][j]) {
@@ -188,49 +304,60 @@ int WalkingProblem::block_hessian(Workspace& w, const Block& b, const Eigen::Vec
     out.setConstant(2.0 * lam(0));
     return 1;
   }
+  if (b.inner >= 0) return composite_hessian(w, b, lam, out);
   const std::vector<int> gcol = global_columns(b);
-  const int nc = static_cast<int>(b.hess_cover.size());
-  w.Hcols.resize(b.cols, nc);
-  std::vector<int> pos(b.cols, -1);
-  const bool central = hess_differences_ == HessianDifferences::kCentral;
-  if (!central) {
-    eval_block(w, b, w.xh, w.vh, &w.Jm);
-    w.hcol.noalias() = w.Jm.transpose() * lam;
-  }
-  for (int k = 0; k < nc; ++k) {
-    const int c = b.hess_cover[k];
-    pos[c] = k;
-    const int g = gcol[c];
-    const double keep = w.xh(g);
-    if (central) {
-      const double h = fd_step(keep, true);
-      w.xh(g) = keep + h;
-      eval_block(w, b, w.xh, w.vh, &w.Jp);
-      w.xh(g) = keep - h;
-      eval_block(w, b, w.xh, w.vh, &w.Jm);
-      w.xh(g) = keep;
-      w.Hcols.col(k).noalias() = (w.Jp - w.Jm).transpose() * lam;
-      w.Hcols.col(k) /= 2 * h;
-    } else {
-      const double h = fd_step(keep, false);
-      w.xh(g) = keep + h;
-      eval_block(w, b, w.xh, w.vh, &w.Jp);
-      w.xh(g) = keep;
-      w.Hcols.col(k).noalias() = w.Jp.transpose() * lam;
-      w.Hcols.col(k) -= w.hcol;
-      w.Hcols.col(k) /= h;
-    }
-  }
+  w.xloc.resize(b.cols);
+  for (int i = 0; i < b.cols; ++i) w.xloc(i) = w.xh(gcol[i]);
+  const GradientFn grad = [&](const Vec& xl, Vec& g) {
+    for (int i = 0; i < b.cols; ++i) w.xh(gcol[i]) = xl(i);
+    eval_block(w, b, w.xh, w.vh, &w.Jp);
+    g.noalias() = w.Jp.transpose() * lam;
+  };
+  hessian_columns(grad, w.xloc, b.hess_cover, hess_differences_ == HessianDifferences::kCentral, false, w.Hcols,
+                  w.hcol);
+  for (int i = 0; i < b.cols; ++i) w.xh(gcol[i]) = w.xloc(i);
   if (!w.Hcols.allFinite()) return -1;
-  for (size_t n = 0; n < b.hess.size(); ++n) {
-    const auto& e = b.hess[n];
-    // H(i, j) = ∂(Jᵀλ)_i/∂x_j (column j perturbed) = ∂(Jᵀλ)_j/∂x_i
-    double v;
-    if (pos[e.j] >= 0 && pos[e.i] >= 0) v = 0.5 * (w.Hcols(e.i, pos[e.j]) + w.Hcols(e.j, pos[e.i]));
-    else if (pos[e.j] >= 0) v = w.Hcols(e.i, pos[e.j]);
-    else v = w.Hcols(e.j, pos[e.i]);
-    out(static_cast<Eigen::Index>(n)) = v;
+  const std::vector<int> pos = positions(b.hess_cover, b.cols);
+  for (size_t n = 0; n < b.hess.size(); ++n)
+    out(static_cast<Eigen::Index>(n)) = symmetric_entry(w.Hcols, pos, b.hess[n].i, b.hess[n].j);
+  return 1;
+}
+
+// A collocation block g(x) = F(z(x)) (Block::inner) by the chain rule:
+//   ∇²(λᵀg) = Aᵀ ∇²_z(λᵀF) A + Σ_k μ_k ∇²z_k(x),   A = ∂z/∂x,  μ = (∂F/∂z)ᵀλ,
+// the first from differences of F's exact Jacobian over F's own cover (a collocation point's
+// configuration and velocity: 37 columns on Cassie instead of the block's 110), the second from
+// differences of Aᵀμ over the columns where z(x) is curved (the base quaternions).
+int WalkingProblem::composite_hessian(Workspace& w, const Block& b, const Eigen::VectorXd& lam,
+                                      Eigen::VectorXd& out) const {
+  const Block& f = inner_blocks_[b.inner];
+  const bool central = hess_differences_ == HessianDifferences::kCentral;
+  collocation_point(w, b, w.xh, w.z, &w.A);
+  const GradientFn fgrad = [&](const Vec& z, Vec& g) {
+    eval_block(w, f, z, w.vh, &w.Jp);
+    g.noalias() = w.Jp.transpose() * lam;
+  };
+  hessian_columns(fgrad, w.z, f.hess_cover, central, true, w.Hcols, w.zgrad);
+  if (!w.Hcols.allFinite()) return -1;
+  w.Hz.setZero(f.cols, f.cols);
+  add_dense(w.Hcols, f.hess_cover, w.Hz);
+  w.HzA.noalias() = w.Hz * w.A;
+  w.Hx.noalias() = w.A.transpose() * w.HzA;
+  if (!b.map_cover.empty()) {
+    const std::vector<int> gcol = global_columns(b);
+    w.xloc.resize(b.cols);
+    for (int i = 0; i < b.cols; ++i) w.xloc(i) = w.xh(gcol[i]);
+    const GradientFn mgrad = [&](const Vec& xl, Vec& g) {
+      for (int i = 0; i < b.cols; ++i) w.xh(gcol[i]) = xl(i);
+      collocation_point(w, b, w.xh, w.z2, &w.A2);
+      g.noalias() = w.A2.transpose() * w.zgrad;
+    };
+    hessian_columns(mgrad, w.xloc, b.map_cover, central, false, w.Hcols, w.hcol);
+    for (int i = 0; i < b.cols; ++i) w.xh(gcol[i]) = w.xloc(i);
+    if (!w.Hcols.allFinite()) return -1;
+    add_dense(w.Hcols, b.map_cover, w.Hx);
   }
+  for (size_t n = 0; n < b.hess.size(); ++n) out(static_cast<Eigen::Index>(n)) = w.Hx(b.hess[n].i, b.hess[n].j);
   return 1;
 }
 

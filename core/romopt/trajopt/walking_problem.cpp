@@ -328,6 +328,27 @@ void WalkingProblem::build_blocks() {
       add(BlockKind::kSwingSpline, indexed("swing spline", k), k, planar ? 2 : 3, {first.q, L.knots[k].q}, -tol, tol);
   }
 
+  // The collocation blocks' inner functions F over the collocation point z (Block::inner): one
+  // block over z's own coordinates (offsets from 0) per kind, shared by every interval.
+  inner_blocks_.clear();
+  auto inner = [&](BlockKind kind, std::vector<int> sizes) {
+    Block f;
+    f.kind = kind;
+    f.name = kind == BlockKind::kDynamics ? "collocation point dynamics" : "collocation point velocity";
+    f.rows = nv;
+    for (int s : sizes) {
+      f.inputs.push_back({f.cols, s});
+      f.cols += s;
+    }
+    inner_blocks_.push_back(std::move(f));
+    return static_cast<int>(inner_blocks_.size()) - 1;
+  };
+  const int colq = inner(BlockKind::kColVelocity, {nq, nq, nv, m_stance_});
+  const int coldyn = inner(BlockKind::kDynamics, {nq, nv, nv, robot_->nu(), m_stance_});
+  for (auto& b : blocks_)
+    if (b.kind == BlockKind::kColQ) b.inner = colq;
+    else if (b.kind == BlockKind::kColDynamics) b.inner = coldyn;
+
   m_ = row;
   g_lb_.resize(m_);
   g_ub_.resize(m_);

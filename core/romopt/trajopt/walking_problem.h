@@ -157,6 +157,11 @@ class WalkingProblem final : public optim::NlpProblem {
   void dynamics_residual(Workspace& w, const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
                          const Eigen::VectorXd& u, const Eigen::VectorXd& lam, bool jac, Eigen::VectorXd& vals) const;
   void eval_block(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  /// A collocation block's collocation point z(x) (its inner block's inputs) and A = ∂z/∂x over
+  /// the block's local columns.
+  void collocation_point(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& z,
+                         Eigen::SparseMatrix<double>* A) const;
+  int composite_hessian(Workspace& w, const Block& b, const Eigen::VectorXd& lambda, Eigen::VectorXd& out) const;
 
   std::shared_ptr<const robot::Robot> robot_;
   Task task_;
@@ -171,6 +176,7 @@ class WalkingProblem final : public optim::NlpProblem {
   int m_stance_ = 0, m_impact_ = 0, n_stance_contact_rows_ = 0;
   WalkingLayout layout_;
   std::vector<Block> blocks_;
+  std::vector<Block> inner_blocks_;  ///< the collocation blocks' F, over z (Block::inner)
   int m_ = 0;
   optim::SparsityPattern pattern_;
   optim::SparsityPattern hess_pattern_;
