@@ -363,6 +363,54 @@ void constraintDerivatives(const Model& model, DerivativeWorkspace& ws, const Co
   }
 }
 
+void constraintForceDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,
+                                const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
+                                ConstraintDerivatives& out) {
+  // constraintDerivatives' position-level rows only: point Jacobians instead of the point
+  // kinematics' velocity and acceleration derivatives.
+  auto& w = ws.impl();
+  Data<double>& d = w.ddata;
+  const int nv = model.nv, m = set.dim();
+  forwardKinematics<double>(model, d, q);
+  out.phi.resize(m);
+  out.J.resize(m, nv);
+  out.dJtlambda_dq.setZero(nv, nv);
+  Eigen::Matrix3Xd P[2];
+  for (auto& p : P) p.resize(3, nv);
+  int row = 0;
+  for (const PointContact& c : set.contacts) {
+    const Eigen::Vector3d pt = c.point;
+    pointJacobian<double>(model, d, c.frame, pt, P[0]);
+    const Eigen::Vector3d p = pointPosition<double>(model, d, c.frame, pt);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      if (!c.axes[k]) continue;
+      out.phi(row) = p(k) - c.anchor(k);
+      out.J.row(row) = P[0].row(k);
+      f(k) = lambda(row);
+      ++row;
+    }
+    addJtForceDerivative(model, d, c.frame, c.point, f, out.dJtlambda_dq);
+  }
+  for (const DistanceConstraint& dc : set.distances) {
+    const Eigen::Vector3d pa = dc.point_a, pb = dc.point_b;
+    pointJacobian<double>(model, d, dc.frame_a, pa, P[0]);
+    pointJacobian<double>(model, d, dc.frame_b, pb, P[1]);
+    const Eigen::Vector3d r = pointPosition<double>(model, d, dc.frame_a, pa) - pointPosition<double>(model, d, dc.frame_b, pb);
+    const double n = r.norm();
+    const Eigen::Vector3d e = r / n;
+    out.phi(row) = n - dc.distance;
+    const Eigen::Matrix3Xd Dr = P[0] - P[1];
+    const Eigen::Matrix3Xd De = (Eigen::Matrix3d::Identity() - e * e.transpose()) / n * Dr;
+    out.J.row(row) = e.transpose() * Dr;
+    const double l = lambda(row);
+    addJtForceDerivative(model, d, dc.frame_a, dc.point_a, l * e, out.dJtlambda_dq);
+    addJtForceDerivative(model, d, dc.frame_b, dc.point_b, -l * e, out.dJtlambda_dq);
+    out.dJtlambda_dq.noalias() += l * Dr.transpose() * De;
+    ++row;
+  }
+}
+
 void constrainedForwardDynamicsDerivatives(const Model& model, Data<double>& data,
                                            const ConstraintSet& set,
                                            ConstraintData<double>& cdata, DerivativeWorkspace& ws,

@@ -74,6 +74,12 @@ void constraintDerivatives(const Model& model, DerivativeWorkspace& ws, const Co
                            const Eigen::VectorXd& a, const Eigen::VectorXd& lambda,
                            ConstraintDerivatives& out);
 
+/// The position-level part of constraintDerivatives only: φ, J and ∂(J(q)ᵀλ)/∂q (out's other
+/// members are left as they are). What the dynamics rows need, at a fraction of the cost.
+void constraintForceDerivatives(const Model& model, DerivativeWorkspace& ws, const ConstraintSet& set,
+                                const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
+                                ConstraintDerivatives& out);
+
 /// Derivatives of constrained forward dynamics (v̇, λ) = CFD(q, v, τ): differentiates the KKT
 /// system (valid where J has full row rank; with redundant rows the λ derivatives are those of
 /// the solution the LDLT picks). ∂/∂u = ∂/∂τ · B.

@@ -61,7 +61,7 @@ void WalkingProblem::dynamics_residual(Workspace& w, const Eigen::VectorXd& qh, 
   const Mat& B = robot_->spec().B;
   if (jac) {
     mb::rneaDerivatives<double>(model, w.data, qh, v, vd);
-    mb::constraintDerivatives(model, w.dws, stance_set_, qh, v, vd, lam, w.cd);
+    mb::constraintForceDerivatives(model, w.dws, stance_set_, qh, lam, w.cd);
     vals = w.data.tau - B * u - w.cd.J.transpose() * lam;
     w.data.dtau_dq -= w.cd.dJtlambda_dq;
   } else {
@@ -167,7 +167,7 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
       cmap_.velocity_from_rate(q, qd, V, jac ? &w.dV_dq : nullptr, jac ? &w.dV_dqd : nullptr);
       const Vec qh = cmap_.normalized(q);
       if (jac) {
-        mb::constraintDerivatives(model, w.dws, stance_set_, qh, Vec::Zero(nv), Vec::Zero(nv), gamma, w.cd);
+        mb::constraintForceDerivatives(model, w.dws, stance_set_, qh, gamma, w.cd);
         vals = V - v - w.cd.J.transpose() * gamma;
         cmap_.tangent_map(q, T);
         J.block(0, col(b, 0), nv, nq) = w.dV_dq - w.cd.dJtlambda_dq * T;

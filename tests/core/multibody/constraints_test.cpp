@@ -164,7 +164,7 @@ TEST(MultibodyDerivatives, PointAndComDerivativesMatchFiniteDifferences) {
   }
 }
 
-TEST(MultibodyDerivatives, ConstraintAndConstrainedDynamicsDerivativesMatchFiniteDifferences) {
+TEST(MultibodyDerivatives, ConstraintAndConstrainedDynamicsDerivativesMatchFiniteDifferences) {  // and constraintForceDerivatives
   for (auto& c : cases()) {
     const Model& m = c.model;
     Data<double> d(m);
@@ -195,6 +195,13 @@ TEST(MultibodyDerivatives, ConstraintAndConstrainedDynamicsDerivativesMatchFinit
       EXPECT_LT(relErr(k.dacc_dq, Dq.middleRows(2 * mm, mm)), kTol) << c.name;
       EXPECT_LT(relErr(k.dacc_dv, Dv.middleRows(2 * mm, mm)), kTol) << c.name;
       EXPECT_LT(relErr(k.dJtlambda_dq, Dq.bottomRows(m.nv)), kTol) << c.name;
+      // The position-level variant: the same φ, J and ∂(Jᵀλ)/∂q (to round-off).
+      ConstraintDerivatives kp;
+      constraintForceDerivatives(m, ws, c.set, q, lam, kp);
+      EXPECT_LT(relErr(kp.phi, k.phi), 1e-12) << c.name;
+      EXPECT_LT(relErr(kp.J, k.J), 1e-12) << c.name;
+      EXPECT_LT(relErr(kp.dJtlambda_dq, k.dJtlambda_dq), 1e-12) << c.name;
+      EXPECT_LT(relErr(kp.dJtlambda_dq, Dq.bottomRows(m.nv)), kTol) << c.name;
 
       if (!c.full_rank) continue;
       ConstrainedDynamicsDerivatives cdd;
