@@ -10,6 +10,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev nlohmann-json3-dev
   coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libsuitesparse-dev
+  libopenblas0-serial  # BLAS/LAPACK for MUMPS and SuiteSparse (replaces generic ATLAS via alternatives)
   liburdfdom-dev libbullet-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin

@@ -240,6 +240,10 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
   ol->SetStringValue("sb", "yes");  // no banner
   ol->SetIntegerValue("print_level", 0);
   if (!problem.has_hessian()) ol->SetStringValue("hessian_approximation", "limited-memory");
+  // MUMPS's extra workspace: Ipopt's default, 1000 %, has MUMPS allocate and clear 11x its estimate
+  // at every factorization (a fifth of a Cassie walking solve went into memset and page faults);
+  // 100 % is MUMPS's own default scale, and Ipopt still raises it when a factorization runs out.
+  ol->SetIntegerValue("mumps_mem_percent", 100);
   if (start.has_duals()) {
     // Start close to the given primal-dual point (Ipopt's recommended warm-start settings).
     ol->SetStringValue("warm_start_init_point", "yes");

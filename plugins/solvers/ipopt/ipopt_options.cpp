@@ -12,6 +12,8 @@ using romopt::plugin::OptionType;
 romopt::plugin::OptionSpecs declared_options() {
   return {
       {"print_level", OptionType::kInt, 0, "Ipopt output verbosity 0..12 (default quiet)", {}},
+      {"mumps_mem_percent", OptionType::kInt, 100,
+       "MUMPS workspace beyond its estimate, % (Ipopt's default 1000 costs ~20 % of a Cassie solve)", {}},
       {"time_limit", OptionType::kNumber, 0.0,
        "wall-clock limit in seconds, checked every iteration (0: none); see also max_cpu_time",
        {}},
