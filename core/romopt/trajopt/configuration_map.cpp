@@ -54,6 +54,22 @@ void ConfigurationMap::tangent_map(const Eigen::VectorXd& q, Eigen::MatrixXd& T)
   for (int i = 6; i < nv_; ++i) T(i, i + 1) = 1.0;
 }
 
+void ConfigurationMap::apply_tangent_map(const Eigen::VectorXd& q, const Eigen::MatrixXd& D,
+                                         Eigen::Ref<Eigen::MatrixXd> out) const {
+  if (!floating_) {
+    out = D;
+    return;
+  }
+  const Eigen::Vector4d quat = q.segment<4>(3);
+  const double n = quat.norm();
+  const Eigen::Vector4d qhat = quat / n;
+  const Eigen::Matrix3d Rt = rotation(qhat).transpose();
+  const Eigen::Matrix<double, 3, 4> Gt = 2.0 / n * G(qhat).transpose();
+  out.leftCols<3>().noalias() = D.leftCols<3>() * Rt;
+  out.middleCols<4>(3).noalias() = D.middleCols<3>(3) * Gt;
+  out.rightCols(nq_ - 7) = D.rightCols(nv_ - 6);
+}
+
 void ConfigurationMap::rate(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& qdot,
                             Eigen::MatrixXd* dq, Eigen::MatrixXd* dv) const {
   if (!floating_) {

@@ -32,6 +32,9 @@ class ConfigurationMap {
   /// T(q), nv × nq (see the file comment).
   void tangent_map(const Eigen::VectorXd& q, Eigen::MatrixXd& T) const;
 
+  /// out = D · T(q) for D with nv columns (out: D.rows() × nq), using T's block structure.
+  void apply_tangent_map(const Eigen::VectorXd& q, const Eigen::MatrixXd& D, Eigen::Ref<Eigen::MatrixXd> out) const;
+
   /// q̇ = N(q) v, with ∂q̇/∂q (nq × nq) and ∂q̇/∂v (nq × nv) when the pointers are given.
   void rate(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& qdot,
             Eigen::MatrixXd* dq = nullptr, Eigen::MatrixXd* dv = nullptr) const;

@@ -96,8 +96,7 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
       const Vec qh = cmap_.normalized(q);
       dynamics_residual(w, qh, v, vd, u, lam, jac, vals);
       if (jac) {
-        cmap_.tangent_map(q, T);
-        J.block(0, col(b, 0), nv, nq) = w.data.dtau_dq * T;
+        cmap_.apply_tangent_map(q, w.data.dtau_dq, J.block(0, col(b, 0), nv, nq));
         J.block(0, col(b, 1), nv, nv) = w.data.dtau_dv;
         J.block(0, col(b, 2), nv, nv) = w.data.M;
         J.block(0, col(b, 3), nv, B.cols()) = -B;
@@ -112,11 +111,10 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
       if (jac) {
         mb::constraintDerivatives(model, w.dws, stance_set_, qh, v, vd, Vec::Zero(m), w.cd);
         vals << w.cd.phi, w.cd.Jv, w.cd.acc;
-        cmap_.tangent_map(q, T);
-        J.block(0, 0, m, nq) = w.cd.J * T;
-        J.block(m, 0, m, nq) = w.cd.dJv_dq * T;
+        cmap_.apply_tangent_map(q, w.cd.J, J.block(0, 0, m, nq));
+        cmap_.apply_tangent_map(q, w.cd.dJv_dq, J.block(m, 0, m, nq));
         J.block(m, nq, m, nv) = w.cd.J;
-        J.block(2 * m, 0, m, nq) = w.cd.dacc_dq * T;
+        cmap_.apply_tangent_map(q, w.cd.dacc_dq, J.block(2 * m, 0, m, nq));
         J.block(2 * m, nq, m, nv) = w.cd.dacc_dv;
         J.block(2 * m, nq + nv, m, nv) = w.cd.J;
       } else {
@@ -145,8 +143,7 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
         const Mat dyd_dq = em.dydot_ds * s.ds_dq + em.J * s.dsd_dq;
         const Mat dydd_dq = em.dyddot_ds * s.ds_dq + em.dyddot_dsdot * s.dsd_dq + em.J * s.dsdd_dq;
         const Mat dydd_dv = em.dyddot_dsdot * s.ds_dq + em.J * s.dsdd_dv;
-        cmap_.tangent_map(q, T);
-        J.block(0, col(b, 0), b.rows, nq) = (dydd_dq - dd.d_y * dy_dq - dd.d_ydot * dyd_dq) * T;
+        cmap_.apply_tangent_map(q, dydd_dq - dd.d_y * dy_dq - dd.d_ydot * dyd_dq, J.block(0, col(b, 0), b.rows, nq));
         J.block(0, col(b, 1), b.rows, nv) = dydd_dv - dd.d_ydot * dy_dq;
         J.block(0, col(b, 2), b.rows, nv) = dy_dq;
         if (b.inputs[3].size > 0) J.block(0, col(b, 3), b.rows, b.inputs[3].size) = -dd.d_tau;
@@ -169,8 +166,8 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
       if (jac) {
         mb::constraintForceDerivatives(model, w.dws, stance_set_, qh, gamma, w.cd);
         vals = V - v - w.cd.J.transpose() * gamma;
-        cmap_.tangent_map(q, T);
-        J.block(0, col(b, 0), nv, nq) = w.dV_dq - w.cd.dJtlambda_dq * T;
+        cmap_.apply_tangent_map(q, -w.cd.dJtlambda_dq, J.block(0, col(b, 0), nv, nq));
+        J.block(0, col(b, 0), nv, nq) += w.dV_dq;
         J.block(0, col(b, 1), nv, nq) = w.dV_dqd;
         J.block(0, col(b, 2), nv, nv) = -Mat::Identity(nv, nv);
         J.block(0, col(b, 3), nv, m_stance_) = -w.cd.J.transpose();
@@ -193,12 +190,11 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
         mb::constraintDerivatives(model, w.dws, impact_set_, qh, vp, Vec::Zero(nv), Lam, w.cd);
         vals.head(nv) = (w.data.tau - g0) - w.cd.J.transpose() * Lam;
         vals.tail(m) = w.cd.Jv;
-        cmap_.tangent_map(q, T);
-        J.block(0, col(b, 0), nv, nq) = (w.data.dtau_dq - dg - w.cd.dJtlambda_dq) * T;
+        cmap_.apply_tangent_map(q, w.data.dtau_dq - dg - w.cd.dJtlambda_dq, J.block(0, col(b, 0), nv, nq));
         J.block(0, col(b, 1), nv, nv) = -w.data.M;
         J.block(0, col(b, 2), nv, nv) = w.data.M;
         J.block(0, col(b, 3), nv, m) = -w.cd.J.transpose();
-        J.block(nv, col(b, 0), m, nq) = w.cd.dJv_dq * T;
+        cmap_.apply_tangent_map(q, w.cd.dJv_dq, J.block(nv, col(b, 0), m, nq));
         J.block(nv, col(b, 2), m, nv) = w.cd.J;
       } else {
         mb::crba<double>(model, w.data, qh);
@@ -214,8 +210,8 @@ void WalkingProblem::eval_block(Workspace& w, const Block& b, const Eigen::Vecto
       mb::computeConstraints<double>(model, w.data, landing_set_, w.clanding, qh);
       vals = w.clanding.phi;
       if (jac) {
-        cmap_.tangent_map(q, T);
-        J = w.clanding.J * T;
+        J.resize(w.clanding.J.rows(), nq);
+        cmap_.apply_tangent_map(q, w.clanding.J, J);
       }
       break;
     }

@@ -1,4 +1,5 @@
-// ConfigurationMap: rate, velocity_from_rate and the tangent map against central differences.
+// ConfigurationMap: rate, velocity_from_rate and the tangent map against central differences
+// (apply_tangent_map against the product with tangent_map).
 #include <gtest/gtest.h>
 
 #include "romopt/multibody/multibody.h"
@@ -63,6 +64,11 @@ TEST(ConfigurationMap, TangentMapChainsModelJacobians) {
     Eigen::MatrixXd T;
     cm.tangent_map(q, T);
     EXPECT_LT(rel(Jt * T, fd(pos, q)), 1e-7) << "seed " << seed;
+    // apply_tangent_map is the product with T, by blocks
+    const Eigen::MatrixXd D = Eigen::MatrixXd::Random(5, model.nv);
+    Eigen::MatrixXd DT(5, model.nq);
+    cm.apply_tangent_map(q, D, DT);
+    EXPECT_LT((DT - D * T).norm(), 1e-13 * (D * T).norm()) << "seed " << seed;
   }
 }
 
