@@ -151,11 +151,12 @@ struct FactorMotion {
 // d2 Q0 + 2 d1 Q1 + d0 Q2 (∂φ̈/∂x). Q_a comes from prefix and suffix products of the jets.
 void MonomialSet::motion(std::span<const std::array<double, 4>> w, std::span<const int> col,
                          const Eigen::Ref<const Eigen::VectorXd>& xdot, const Eigen::Ref<const Eigen::VectorXd>& xddot,
-                         BasisMotion& out) const {
+                         BasisMotion& out, const std::vector<int>* features) const {
   assert(static_cast<int>(w.size()) == nvars_ && static_cast<int>(col.size()) == nvars_);
   assert(xddot.size() == xdot.size());
   const int n_in = static_cast<int>(xdot.size());
-  out.resize(size(), n_in);
+  const int rows = features ? static_cast<int>(features->size()) : size();
+  out.resize(rows, n_in);
   out.J.setZero();
   out.dphidot_dx.setZero();
   out.dphiddot_dx.setZero();
@@ -186,23 +187,25 @@ void MonomialSet::motion(std::span<const std::array<double, 4>> w, std::span<con
     }
   }
 
-  for (int k = 0; k < size(); ++k) {
+  for (int row = 0; row < rows; ++row) {
+    const int k = features ? (*features)[row] : row;
+    assert(k >= 0 && k < size());
     const auto& t = terms_[k];
     const std::size_t r = t.size();
     pre[0] = {1.0, 0.0, 0.0};
     for (std::size_t a = 0; a < r; ++a) pre[a + 1] = mul(pre[a], table[t[a].first * max_exp_ + t[a].second - 1].F);
     suf[r] = {1.0, 0.0, 0.0};
     for (std::size_t a = r; a-- > 0;) suf[a] = mul(table[t[a].first * max_exp_ + t[a].second - 1].F, suf[a + 1]);
-    out.phi[k] = pre[r].v0;
-    out.phidot[k] = pre[r].v1;
-    out.phiddot[k] = pre[r].v2;
+    out.phi[row] = pre[r].v0;
+    out.phidot[row] = pre[r].v1;
+    out.phiddot[row] = pre[r].v2;
     for (std::size_t a = 0; a < r; ++a) {
       const FactorMotion& f = table[t[a].first * max_exp_ + t[a].second - 1];
       const Jet q = mul(pre[a], suf[a + 1]);
       const int c = col[t[a].first];
-      out.J(k, c) += f.d0 * q.v0;
-      out.dphidot_dx(k, c) += f.d1 * q.v0 + f.d0 * q.v1;
-      out.dphiddot_dx(k, c) += f.d2 * q.v0 + 2.0 * f.d1 * q.v1 + f.d0 * q.v2;
+      out.J(row, c) += f.d0 * q.v0;
+      out.dphidot_dx(row, c) += f.d1 * q.v0 + f.d0 * q.v1;
+      out.dphiddot_dx(row, c) += f.d2 * q.v0 + 2.0 * f.d1 * q.v1 + f.d0 * q.v2;
     }
   }
   out.dphiddot_dxdot = 2.0 * out.dphidot_dx;
@@ -304,11 +307,24 @@ void MonomialBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x,
 
 void MonomialBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
                            const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const {
+  motion_rows(x, xdot, xddot, out, nullptr);
+}
+
+void MonomialBasis::motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                  const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                  const Eigen::Ref<const Eigen::VectorXd>& xddot, const std::vector<int>& features,
+                                  BasisMotion& out) const {
+  motion_rows(x, xdot, xddot, out, &features);
+}
+
+void MonomialBasis::motion_rows(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out,
+                                const std::vector<int>* features) const {
   assert(x.size() == input_size_ && xdot.size() == input_size_ && xddot.size() == input_size_);
   thread_local std::vector<std::array<double, 4>> w;
   w.resize(indices_.size());
   for (std::size_t k = 0; k < indices_.size(); ++k) w[k] = {x[indices_[k]], 1.0, 0.0, 0.0};
-  set_.motion(w, indices_, xdot, xddot, out);
+  set_.motion(w, indices_, xdot, xddot, out, features);
 }
 
 nlohmann::json MonomialBasis::description() const {
@@ -387,6 +403,20 @@ void TrigonometricBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x
 void TrigonometricBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x,
                                 const Eigen::Ref<const Eigen::VectorXd>& xdot,
                                 const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const {
+  motion_rows(x, xdot, xddot, out, nullptr);
+}
+
+void TrigonometricBasis::motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                       const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                       const Eigen::Ref<const Eigen::VectorXd>& xddot,
+                                       const std::vector<int>& features, BasisMotion& out) const {
+  motion_rows(x, xdot, xddot, out, &features);
+}
+
+void TrigonometricBasis::motion_rows(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                     const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                     const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out,
+                                     const std::vector<int>* features) const {
   assert(x.size() == input_size_ && xdot.size() == input_size_ && xddot.size() == input_size_);
   // Variables sin v and cos v with their derivatives in v up to the third.
   thread_local std::vector<std::array<double, 4>> w;
@@ -396,7 +426,7 @@ void TrigonometricBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x,
     w[2 * k] = {s, c, -s, -c};
     w[2 * k + 1] = {c, -s, -c, s};
   }
-  set_.motion(w, cols_, xdot, xddot, out);
+  set_.motion(w, cols_, xdot, xddot, out, features);
 }
 
 nlohmann::json TrigonometricBasis::description() const {
@@ -497,6 +527,7 @@ namespace {
 struct MotionScratch {
   std::vector<BasisMotion> parts;
   Eigen::VectorXd x, xdot, xddot;
+  std::vector<int> features;
 };
 class ScratchLevel {
  public:
@@ -576,6 +607,36 @@ void CompositeBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Ei
   }
 }
 
+void CompositeBasis::motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                   const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                   const Eigen::Ref<const Eigen::VectorXd>& xddot, const std::vector<int>& features,
+                                   BasisMotion& out) const {
+  ScratchLevel level;
+  MotionScratch& sc = level.get();
+  if (sc.parts.size() < parts_.size()) sc.parts.resize(parts_.size());
+  out.resize(static_cast<int>(features.size()), input_size_);
+  std::vector<int>& mine = sc.features;  // the listed features of part i, in its own numbering
+  std::size_t r = 0;
+  for (std::size_t i = 0; i < parts_.size() && r < features.size(); ++i) {
+    const int o = offsets_[i], n = parts_[i].basis->size();
+    mine.clear();
+    const std::size_t r0 = r;
+    while (r < features.size() && features[r] < o + n) mine.push_back(features[r++] - o);
+    if (mine.empty()) continue;
+    BasisMotion& m = sc.parts[i];
+    parts_[i].basis->motion_subset(x, xdot, xddot, mine, m);
+    const int k = static_cast<int>(mine.size()), at = static_cast<int>(r0);
+    out.phi.segment(at, k) = m.phi;
+    out.phidot.segment(at, k) = m.phidot;
+    out.phiddot.segment(at, k) = m.phiddot;
+    out.J.middleRows(at, k) = m.J;
+    out.dphidot_dx.middleRows(at, k) = m.dphidot_dx;
+    out.dphiddot_dx.middleRows(at, k) = m.dphiddot_dx;
+    out.dphiddot_dxdot.middleRows(at, k) = m.dphiddot_dxdot;
+  }
+  assert(r == features.size());
+}
+
 nlohmann::json CompositeBasis::description() const {
   std::map<std::string, int> type_count;
   std::vector<nlohmann::json> descs;
@@ -625,6 +686,19 @@ void MirroredBasis::second_order(const Eigen::Ref<const Eigen::VectorXd>& x,
 
 void MirroredBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
                            const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const {
+  motion_rows(x, xdot, xddot, out, nullptr);
+}
+
+void MirroredBasis::motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                  const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                  const Eigen::Ref<const Eigen::VectorXd>& xddot, const std::vector<int>& features,
+                                  BasisMotion& out) const {
+  motion_rows(x, xdot, xddot, out, &features);
+}
+
+void MirroredBasis::motion_rows(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                                const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out,
+                                const std::vector<int>* features) const {
   const int n = mirror_.size();
   assert(x.size() == n && xdot.size() == n && xddot.size() == n);
   ScratchLevel level;
@@ -639,8 +713,9 @@ void MirroredBasis::motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eig
     s.xddot[i] = mirror_.sign[i] * xddot[mirror_.index[i]];
   }
   const BasisMotion& m = s.parts[0];
-  basis_->motion(s.x, s.xdot, s.xddot, s.parts[0]);
-  out.resize(size(), n);
+  if (features) basis_->motion_subset(s.x, s.xdot, s.xddot, *features, s.parts[0]);
+  else basis_->motion(s.x, s.xdot, s.xddot, s.parts[0]);
+  out.resize(static_cast<int>(m.phi.size()), n);
   out.phi = m.phi;
   out.phidot = m.phidot;
   out.phiddot = m.phiddot;

@@ -41,9 +41,10 @@ class MonomialSet {
   /// x[col[i]] (a plain monomial of x[col[i]]: (x[col[i]], 1, 0, 0)). Several variables may share
   /// an input (sin and cos of one angle). Sizes out to size() × xdot.size(); ẋ, ẍ are the full
   /// input's. Powers are computed once per call; no heap allocation after a thread's first call.
+  /// `features` (ascending; null: all): only those monomials, one row each (Basis::motion_subset).
   void motion(std::span<const std::array<double, 4>> w, std::span<const int> col,
               const Eigen::Ref<const Eigen::VectorXd>& xdot, const Eigen::Ref<const Eigen::VectorXd>& xddot,
-              BasisMotion& out) const;
+              BasisMotion& out, const std::vector<int>* features = nullptr) const;
   /// "a^2*b" from variable names; "1" for the constant.
   std::string name(int k, const std::vector<std::string>& var_names) const;
 
@@ -76,12 +77,18 @@ class MonomialBasis final : public Basis {
                     Eigen::Ref<Eigen::VectorXd> out) const override;
   void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
               const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
+  void motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                     const Eigen::Ref<const Eigen::VectorXd>& xddot, const std::vector<int>& features,
+                     BasisMotion& out) const override;
   nlohmann::json description() const override;
   int order() const { return order_; }
   const std::vector<int>& indices() const { return indices_; }
   const std::vector<std::vector<int>>& exponents() const { return set_.exponents(); }
 
  private:
+  void motion_rows(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                   const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out,
+                   const std::vector<int>* features) const;
   Eigen::VectorXd select(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   int input_size_, order_;
   std::vector<int> indices_;
@@ -107,9 +114,15 @@ class TrigonometricBasis final : public Basis {
                     Eigen::Ref<Eigen::VectorXd> out) const override;
   void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
               const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
+  void motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                     const Eigen::Ref<const Eigen::VectorXd>& xddot, const std::vector<int>& features,
+                     BasisMotion& out) const override;
   nlohmann::json description() const override;
 
  private:
+  void motion_rows(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                   const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out,
+                   const std::vector<int>* features) const;
   Eigen::VectorXd trig(const Eigen::Ref<const Eigen::VectorXd>& x) const;  // (s0, c0, s1, c1, ...)
   int input_size_, order_;
   bool independent_;
@@ -161,6 +174,9 @@ class CompositeBasis final : public Basis {
   /// The parts' motions stacked.
   void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
               const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
+  void motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                     const Eigen::Ref<const Eigen::VectorXd>& xddot, const std::vector<int>& features,
+                     BasisMotion& out) const override;
   /// {"type": "composite", "parts": [{"plugin", "options", "offset", "size", "description"}...],
   ///  "features": [...]} where each part's features are prefixed "<type>:" (its description's
   ///  "type", e.g. "lip_dynamics:g*y1/y3"), or "<type>#<part index>:" when that type occurs twice.
@@ -194,11 +210,17 @@ class MirroredBasis final : public Basis {
   /// The original's motion at (M x, M ẋ, M ẍ), each derivative matrix times M on the right.
   void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
               const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const override;
+  void motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                     const Eigen::Ref<const Eigen::VectorXd>& xddot, const std::vector<int>& features,
+                     BasisMotion& out) const override;
   /// {"type": "mirrored", "index", "sign", "basis": <the original's description>, "features"}.
   nlohmann::json description() const override;
   const SignedPermutation& mirror() const { return mirror_; }
 
  private:
+  void motion_rows(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                   const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out,
+                   const std::vector<int>* features) const;
   std::shared_ptr<const Basis> basis_;
   SignedPermutation mirror_;
 };

@@ -80,6 +80,14 @@ class Basis {
   virtual void motion(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
                       const Eigen::Ref<const Eigen::VectorXd>& xddot, BasisMotion& out) const;
 
+  /// motion() of the listed features only (`features`: ascending indices into φ): row r of every
+  /// member of `out` is feature features[r]'s, so out has features.size() rows. A ROM whose Θe
+  /// uses few of its embedding features evaluates only those (rom.h). Default: motion() of all
+  /// features, then those rows; the standard bases compute only the listed features.
+  virtual void motion_subset(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                             const Eigen::Ref<const Eigen::VectorXd>& xddot, const std::vector<int>& features,
+                             BasisMotion& out) const;
+
   // Allocating conveniences.
   Eigen::VectorXd values(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     Eigen::VectorXd p(size());

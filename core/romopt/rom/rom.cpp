@@ -35,11 +35,21 @@ Rom::Rom(int n_y, int n_tau, BasisRef embedding, BasisRef dynamics, Trainable tr
   theta_e_ = Eigen::MatrixXd::Zero(n_y, n_phi_e());
   theta_d_ = Eigen::MatrixXd::Zero(n_y, n_phi_d());
   B_ = Eigen::MatrixXd::Zero(n_y, n_tau);
+  update_active_embedding();
+}
+
+void Rom::update_active_embedding() {
+  active_e_.clear();
+  for (int j = 0; j < n_phi_e(); ++j)
+    if ((theta_e_.col(j).array() != 0.0).any()) active_e_.push_back(j);
+  theta_e_active_.resize(n_y_, static_cast<Eigen::Index>(active_e_.size()));
+  for (std::size_t k = 0; k < active_e_.size(); ++k) theta_e_active_.col(static_cast<Eigen::Index>(k)) = theta_e_.col(active_e_[k]);
 }
 
 void Rom::set_theta_e(const Eigen::MatrixXd& m) {
   assert(m.rows() == n_y_ && m.cols() == n_phi_e());
   theta_e_ = m;
+  update_active_embedding();
 }
 void Rom::set_theta_d(const Eigen::MatrixXd& m) {
   assert(m.rows() == n_y_ && m.cols() == n_phi_d());
@@ -73,6 +83,7 @@ void Rom::set_theta(const Eigen::Ref<const Eigen::VectorXd>& t) {
       for (int j = 0; j < n_phi_e(); ++j) theta_e_(i, j) = t[k++];
   for (int i = 0; i < n_y_; ++i)
     for (int j = 0; j < n_phi_d(); ++j) theta_d_(i, j) = t[k++];
+  if (trainable_ == Trainable::kBoth) update_active_embedding();
 }
 
 int Rom::theta_e_index(int i, int j) const {
@@ -114,7 +125,11 @@ RomEmbedding Rom::embed(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
 void Rom::embed_motion(const Eigen::Ref<const Eigen::VectorXd>& s, const Eigen::Ref<const Eigen::VectorXd>& sdot,
                        const Eigen::Ref<const Eigen::VectorXd>& sddot, RomEmbeddingMotion& out) const {
   assert(s.size() == n_q() && sdot.size() == n_q() && sddot.size() == n_q());
-  embedding_.basis->motion(s, sdot, sddot, out.phi);
+  // Only the features Θe uses (all of them for a dense Θe).
+  const bool all = static_cast<int>(active_e_.size()) == n_phi_e();
+  if (all) embedding_.basis->motion(s, sdot, sddot, out.phi);
+  else embedding_.basis->motion_subset(s, sdot, sddot, active_e_, out.phi);
+  const Eigen::MatrixXd& theta_e = all ? theta_e_ : theta_e_active_;
   const BasisMotion& m = out.phi;
   out.y.resize(n_y_);
   out.ydot.resize(n_y_);
@@ -123,13 +138,13 @@ void Rom::embed_motion(const Eigen::Ref<const Eigen::VectorXd>& s, const Eigen::
   out.dydot_ds.resize(n_y_, n_q());
   out.dyddot_ds.resize(n_y_, n_q());
   out.dyddot_dsdot.resize(n_y_, n_q());
-  out.y.noalias() = theta_e_ * m.phi;
-  out.ydot.noalias() = theta_e_ * m.phidot;
-  out.yddot.noalias() = theta_e_ * m.phiddot;
-  out.J.noalias() = theta_e_ * m.J;
-  out.dydot_ds.noalias() = theta_e_ * m.dphidot_dx;
-  out.dyddot_ds.noalias() = theta_e_ * m.dphiddot_dx;
-  out.dyddot_dsdot.noalias() = theta_e_ * m.dphiddot_dxdot;
+  out.y.noalias() = theta_e * m.phi;
+  out.ydot.noalias() = theta_e * m.phidot;
+  out.yddot.noalias() = theta_e * m.phiddot;
+  out.J.noalias() = theta_e * m.J;
+  out.dydot_ds.noalias() = theta_e * m.dphidot_dx;
+  out.dyddot_ds.noalias() = theta_e * m.dphiddot_dx;
+  out.dyddot_dsdot.noalias() = theta_e * m.dphiddot_dxdot;
 }
 
 RomEmbeddingMotion Rom::embed_motion(const Eigen::Ref<const Eigen::VectorXd>& s,
@@ -310,6 +325,7 @@ Rom Rom::from_json(const nlohmann::json& j, const std::string& source, const Bas
                             " inputs but (y, ẏ) has 2·n_y = " + std::to_string(2 * n_y));
   Rom rom(n_y, n_tau, std::move(emb), std::move(dyn), trainable);
   rom.theta_e_ = r.matrix(j, "theta_e", n_y, rom.n_phi_e());
+  rom.update_active_embedding();
   rom.theta_d_ = r.matrix(j, "theta_d", n_y, rom.n_phi_d());
   if (n_tau > 0 || j.contains("B")) rom.B_ = r.matrix(j, "B", n_y, n_tau);
   rom.robot = r.get_string(j, "", "robot", false);

@@ -69,7 +69,7 @@ struct RomEmbedding {
 /// and their exact derivatives (each Θe times the basis' BasisMotion matrix). Not listed:
 /// ∂ẏ/∂ṡ = ∂ÿ_kin/∂s̈ = J, and ∂y/∂ṡ = ∂y/∂s̈ = ∂ẏ/∂s̈ = 0.
 struct RomEmbeddingMotion {
-  BasisMotion phi;               ///< φe's motion at (s, ṡ, s̈)
+  BasisMotion phi;               ///< φe's motion at (s, ṡ, s̈), of Rom::active_embedding_features() only
   Eigen::VectorXd y, ydot, yddot;  ///< Θe φe, Θe φ̇e, Θe φ̈e (ÿ_kin: ÿ from the kinematics)
   Eigen::MatrixXd J;             ///< ∂y/∂s = ∂ẏ/∂ṡ = ∂ÿ_kin/∂s̈ = Θe ∂φe/∂s   (n_y × n_s)
   Eigen::MatrixXd dydot_ds;      ///< ∂ẏ/∂s = Θe phi.dphidot_dx
@@ -108,6 +108,11 @@ class Rom {
   int theta_e_index(int i, int j) const;
   /// Index of Θd(i, j) in θ.
   int theta_d_index(int i, int j) const;
+
+  /// The embedding features with a nonzero column in Θe, ascending: the only ones y depends on,
+  /// and the only ones embed_motion() evaluates (an Example 5 ROM keeps the LIP's Θe, which uses 3
+  /// of its 2384 order-4 features). Kept current by every setter of Θe.
+  const std::vector<int>& active_embedding_features() const { return active_e_; }
 
   /// Index of the feature named `name` (Basis::feature_names) in φe / φd; -1 if none.
   int embedding_feature(const std::string& name) const;
@@ -168,6 +173,9 @@ class Rom {
   BasisRef embedding_, dynamics_;
   Trainable trainable_;
   Eigen::MatrixXd theta_e_, theta_d_, B_;
+  std::vector<int> active_e_;        ///< active_embedding_features()
+  Eigen::MatrixXd theta_e_active_;   ///< Θe's columns active_e_
+  void update_active_embedding();
 };
 
 }  // namespace romopt::rom

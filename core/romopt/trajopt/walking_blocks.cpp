@@ -421,13 +421,15 @@ std::vector<Eigen::Triplet<double>> WalkingProblem::rom_parameter_jacobian(const
     const Vec q = b.inputs[0].of(x), v = b.inputs[1].of(x), vd = b.inputs[2].of(x), tau = b.inputs[3].of(x);
     signals_->motion(cmap_.normalized(q), v, vd, w.sm);
     r.embed_motion(w.sm.s, w.sm.sd, w.sm.sdd, w.em);
-    const rom::BasisMotion& bm = w.em.phi;
     const rom::RomDynamicsDerivatives dd = r.ydd_derivatives(w.em.y, w.em.ydot, tau);
     const int ny = r.n_y();
     for (int i = 0; i < ny; ++i)
       for (int j = 0; j < r.n_phi_d(); ++j)
         if (dd.phi_d(j) != 0.0) out.emplace_back(b.row + i, r.theta_d_index(i, j), -dd.phi_d(j));
     if (!train_e) continue;
+    // ∂g/∂Θe needs every embedding feature's motion, not only the active ones embed_motion uses
+    r.embedding_basis().basis->motion(w.sm.s, w.sm.sd, w.sm.sdd, w.em.phi);
+    const rom::BasisMotion& bm = w.em.phi;
     for (int i = 0; i < ny; ++i)
       for (int j = 0; j < r.n_phi_e(); ++j)
         for (int l = 0; l < ny; ++l) {

@@ -263,6 +263,39 @@ TEST(Rom, MirroredRomUsesMirroredConfiguration) {
   EXPECT_THROW(rom.mirrored(SignedPermutation{{1, 0, 2, 3, 4, 5, 6}, {1, 2, 1, 1, 1, 1, 1}}), romopt::InputError);
 }
 
+TEST(Rom, EmbedMotionWithASparseThetaEUsesOnlyItsFeatures) {
+  // Θe with a few nonzero columns (as the LIP's): embed_motion evaluates only those features
+  // and equals Θe times the full basis motion; setting Θe, θ or loading keeps the list current.
+  Rom rom(3, 0, ref("monomial", {{"input_size", 7}, {"order", 4}, {"indices", {6, 1, 3, 4}}}), ref("composite", kDynOptions));
+  EXPECT_TRUE(rom.active_embedding_features().empty());
+  std::mt19937 rng(23);
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(3, rom.n_phi_e());
+  T(0, 2) = 0.7;
+  T(1, 5) = -1.3;
+  T(2, 5) = 0.4;
+  T(2, 40) = 2.1;
+  rom.set_theta_e(T);
+  EXPECT_EQ(rom.active_embedding_features(), (std::vector<int>{2, 5, 40}));
+  const Eigen::VectorXd s = random_vector(7, rng), sd = random_vector(7, rng), sdd = random_vector(7, rng);
+  RomEmbeddingMotion m;
+  rom.embed_motion(s, sd, sdd, m);
+  EXPECT_EQ(m.phi.phi.size(), 3);
+  const BasisMotion b = rom.embedding_basis().basis->motion_at(s, sd, sdd);
+  EXPECT_LT(rel_err(m.y, T * b.phi), 1e-15);
+  EXPECT_LT(rel_err(m.yddot, T * b.phiddot), 1e-15);
+  EXPECT_LT(rel_err(m.J, T * b.J), 1e-15);
+  EXPECT_LT(rel_err(m.dydot_ds, T * b.dphidot_dx), 1e-15);
+  EXPECT_LT(rel_err(m.dyddot_ds, T * b.dphiddot_dx), 1e-15);
+  EXPECT_LT(rel_err(m.dyddot_dsdot, T * b.dphiddot_dxdot), 1e-15);
+  rom.set_trainable(romopt::rom::Trainable::kBoth);
+  Eigen::VectorXd th = rom.theta();
+  th(rom.theta_e_index(1, 7)) = 0.5;
+  rom.set_theta(th);
+  EXPECT_EQ(rom.active_embedding_features(), (std::vector<int>{2, 5, 7, 40}));
+  const Rom back = Rom::from_json(rom.to_json());
+  EXPECT_EQ(back.active_embedding_features(), rom.active_embedding_features());
+}
+
 TEST(Rom, EmbedMotionIsThetaTimesBasisMotionAndExact) {
   // Order-4 monomial embedding of chosen inputs (the paper's Cassie family, smaller).
   Rom rom(3, 0, ref("monomial", {{"input_size", 7}, {"order", 4}, {"indices", {6, 1, 3, 4}}}), ref("composite", kDynOptions));

@@ -18,6 +18,7 @@ using romopt::rom::Basis;
 using romopt::rom::testing::check_basis_at;
 using romopt::rom::testing::check_motion_at;
 using romopt::rom::testing::random_vector;
+using romopt::rom::BasisMotion;
 
 namespace {
 
@@ -105,6 +106,45 @@ TEST_P(BasisConformance, MirroredMotionDerivativesMatchCentralDifferences) {
   std::mt19937 rng(700 + GetParam());
   for (int t = 0; t < 2; ++t)
     check_motion_at(mb, sample(rng), random_vector(n, rng, -2, 2), random_vector(n, rng, -2, 2));
+}
+
+TEST_P(BasisConformance, MotionSubsetIsTheListedRowsOfMotion) {
+  // Random ascending subsets (empty, one, about half, all), plain and mirrored: every member of
+  // motion_subset() equals motion()'s rows, bit for bit.
+  const int n = basis->input_size(), m = basis->size();
+  std::mt19937 rng(800 + GetParam());
+  std::vector<std::vector<int>> subsets = {{}, {m - 1}, {}};
+  for (int k = 0; k < m; ++k)
+    if (rng() % 2) subsets[2].push_back(k);
+  subsets.emplace_back();
+  for (int k = 0; k < m; ++k) subsets.back().push_back(k);
+  romopt::rom::SignedPermutation M;
+  for (int i = 0; i < n; ++i) {
+    M.index.push_back(i);
+    M.sign.push_back(cfg.positive_inputs || i % 2 == 0 ? 1.0 : -1.0);
+  }
+  const romopt::rom::MirroredBasis mb(basis, M);
+  for (const Basis* b : {static_cast<const Basis*>(basis.get()), static_cast<const Basis*>(&mb)}) {
+    const Eigen::VectorXd x = sample(rng), xd = random_vector(n, rng, -2, 2), xdd = random_vector(n, rng, -2, 2);
+    const BasisMotion all = b->motion_at(x, xd, xdd);
+    for (const auto& f : subsets) {
+      BasisMotion sub;
+      b->motion_subset(x, xd, xdd, f, sub);
+      ASSERT_EQ(sub.phi.size(), static_cast<Eigen::Index>(f.size()));
+      ASSERT_EQ(sub.J.rows(), static_cast<Eigen::Index>(f.size()));
+      ASSERT_EQ(sub.J.cols(), n);
+      for (std::size_t r = 0; r < f.size(); ++r) {
+        const int k = f[r];
+        EXPECT_EQ(sub.phi[r], all.phi[k]) << "feature " << k;
+        EXPECT_EQ(sub.phidot[r], all.phidot[k]) << "feature " << k;
+        EXPECT_EQ(sub.phiddot[r], all.phiddot[k]) << "feature " << k;
+        EXPECT_EQ(sub.J.row(r), all.J.row(k)) << "feature " << k;
+        EXPECT_EQ(sub.dphidot_dx.row(r), all.dphidot_dx.row(k)) << "feature " << k;
+        EXPECT_EQ(sub.dphiddot_dx.row(r), all.dphiddot_dx.row(k)) << "feature " << k;
+        EXPECT_EQ(sub.dphiddot_dxdot.row(r), all.dphiddot_dxdot.row(k)) << "feature " << k;
+      }
+    }
+  }
 }
 
 TEST_P(BasisConformance, ZeroVelocityGivesZeroSecondOrderTerm) {
