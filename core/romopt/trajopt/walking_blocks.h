@@ -67,10 +67,10 @@ struct WalkingProblem::Workspace {
   multibody::PointDerivatives pd;
   SignalMotion sm;
   rom::RomEmbeddingMotion em;
-  Eigen::MatrixXd T, T2, Jloc, Dq, Dv, Dq2, Dv2, dV_dq, dV_dqd;
+  Eigen::MatrixXd T, Jloc, Dq, Dv, Dq2, Dv2, dV_dq, dV_dqd;
   Eigen::VectorXd xin, vals, qhat, qdot, qdot2, tmp;
-  Eigen::VectorXd xh, vh, hcol;  // Hessian: perturbed x, values, one column of ∂(Jᵀλ)/∂x
-  Eigen::MatrixXd Jp, Jm, Hcols;
+  Eigen::VectorXd xh, vh, hcol;  // Hessian: perturbed x, values, Jᵀλ at the unperturbed point
+  Eigen::MatrixXd Jp, Hcols;
   // the collocation point z(x), its Jacobian A = ∂z/∂x (sparse) and F's Jacobian ∂F/∂z; for the
   // Hessian by the chain rule: F's λ-weighted Hessian over z, the block's over x, ∂F/∂zᵀλ
   Eigen::VectorXd z, z2, zgrad, xloc;
