@@ -139,6 +139,21 @@ void hessian_columns(const GradientFn& grad, Vec& x, const std::vector<int>& cov
   }
 }
 
+/// hessian_columns over a block's own inputs (global columns gcol of xh), perturbing xh in place
+/// and restoring it: grad_at_xh(g) evaluates the λ-weighted gradient at the current xh.
+void block_hessian_columns(Vec& xh, const std::vector<int>& gcol, const std::function<void(Vec&)>& grad_at_xh,
+                           const std::vector<int>& cover, bool central, Vec& xloc, Mat& Hcols, Vec& g0) {
+  const int n = static_cast<int>(gcol.size());
+  xloc.resize(n);
+  for (int i = 0; i < n; ++i) xloc(i) = xh(gcol[i]);
+  const GradientFn grad = [&](const Vec& xl, Vec& g) {
+    for (int i = 0; i < n; ++i) xh(gcol[i]) = xl(i);
+    grad_at_xh(g);
+  };
+  hessian_columns(grad, xloc, cover, central, false, Hcols, g0);
+  for (int i = 0; i < n; ++i) xh(gcol[i]) = xloc(i);
+}
+
 /// H(i, j) from the cover's columns (pos[c] = k for c = cover[k], −1 outside the cover): the mean
 /// of both estimates where both columns were perturbed, the one estimate otherwise, 0 where
 /// neither was (no edge joins two columns outside a vertex cover).
@@ -305,17 +320,13 @@ int WalkingProblem::block_hessian(Workspace& w, const Block& b, const Eigen::Vec
     return 1;
   }
   if (b.inner >= 0) return composite_hessian(w, b, lam, out);
-  const std::vector<int> gcol = global_columns(b);
-  w.xloc.resize(b.cols);
-  for (int i = 0; i < b.cols; ++i) w.xloc(i) = w.xh(gcol[i]);
-  const GradientFn grad = [&](const Vec& xl, Vec& g) {
-    for (int i = 0; i < b.cols; ++i) w.xh(gcol[i]) = xl(i);
-    eval_block(w, b, w.xh, w.vh, &w.Jp);
-    g.noalias() = w.Jp.transpose() * lam;
-  };
-  hessian_columns(grad, w.xloc, b.hess_cover, hess_differences_ == HessianDifferences::kCentral, false, w.Hcols,
-                  w.hcol);
-  for (int i = 0; i < b.cols; ++i) w.xh(gcol[i]) = w.xloc(i);
+  block_hessian_columns(
+      w.xh, global_columns(b),
+      [&](Vec& g) {
+        eval_block(w, b, w.xh, w.vh, &w.Jp);
+        g.noalias() = w.Jp.transpose() * lam;
+      },
+      b.hess_cover, hess_differences_ == HessianDifferences::kCentral, w.xloc, w.Hcols, w.hcol);
   if (!w.Hcols.allFinite()) return -1;
   const std::vector<int> pos = positions(b.hess_cover, b.cols);
   for (size_t n = 0; n < b.hess.size(); ++n)
@@ -344,16 +355,13 @@ int WalkingProblem::composite_hessian(Workspace& w, const Block& b, const Eigen:
   w.HzA.noalias() = w.Hz * w.A;
   w.Hx.noalias() = w.A.transpose() * w.HzA;
   if (!b.map_cover.empty()) {
-    const std::vector<int> gcol = global_columns(b);
-    w.xloc.resize(b.cols);
-    for (int i = 0; i < b.cols; ++i) w.xloc(i) = w.xh(gcol[i]);
-    const GradientFn mgrad = [&](const Vec& xl, Vec& g) {
-      for (int i = 0; i < b.cols; ++i) w.xh(gcol[i]) = xl(i);
-      collocation_point(w, b, w.xh, w.z2, &w.A2);
-      g.noalias() = w.A2.transpose() * w.zgrad;
-    };
-    hessian_columns(mgrad, w.xloc, b.map_cover, central, false, w.Hcols, w.hcol);
-    for (int i = 0; i < b.cols; ++i) w.xh(gcol[i]) = w.xloc(i);
+    block_hessian_columns(
+        w.xh, global_columns(b),
+        [&](Vec& g) {
+          collocation_point(w, b, w.xh, w.z2, &w.A2);
+          g.noalias() = w.A2.transpose() * w.zgrad;
+        },
+        b.map_cover, central, w.xloc, w.Hcols, w.hcol);
     if (!w.Hcols.allFinite()) return -1;
     add_dense(w.Hcols, b.map_cover, w.Hx);
   }
