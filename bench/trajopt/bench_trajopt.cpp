@@ -1,12 +1,17 @@
 // Walking trajectory optimization: solve times of the five-link and Cassie, full model (R1) and
-// with the LIP embedded (R2), cold from the nominal gait and warm from a nearby task's solution.
+// with the LIP embedded (R2), cold from the nominal gait and warm from a nearby task's solution
+// (r2w, r1w: moved by the nominal gait's change, as the studies do; r2p: the same point unmoved).
 // Prints one line per solve; `bench_trajopt [--robot five_link|cassie] [--print-level N] [--ipopt JSON] [--central-differences]
-// [--solves r1c,r2c,r2w,r1w] [--threads N]`
+// [--solves r1c,r2c,r2w,r2p,r1w] [--threads N] [--near JSON]`
+// (--near: the nearby task's offsets from the centre task, e.g. '{"stride_length": 0.07}';
+// default: stride +3 cm on Cassie, +1.5 cm on the five-link; a warm line's `start` is the time to
+// move the start, the new task's nominal gait, not included in `wall`)
 // (N: WalkingOptions::threads, 0 automatic (the default), 1 no threads; `cpu` is the process's CPU
 // time during the solve, all threads together)
 // (the Hessian by central instead of the default forward differences; `--ipopt '{"hessian_approximation":
 // "limited-memory"}'` for Ipopt's L-BFGS).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -18,6 +23,7 @@
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
+#include "romopt/trajopt/warm_start.h"
 
 using namespace romopt;
 using namespace romopt::trajopt;
@@ -42,6 +48,7 @@ void report(const char* label, const WalkingProblem& p, const WalkingSolution& s
 
 bool g_forward = true;
 std::string g_solves = "r1c,r2c,r2w,r1w";
+nlohmann::json g_near = nullptr;
 int g_threads = 0;  // which solves (a warm one needs its cold one)
 bool wanted(const char* s) { return g_solves.find(s) != std::string::npos; }
 
@@ -63,6 +70,15 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   if (cassie) task.pelvis_height = 0.95;
   Task near = task;
   near.stride_length += cassie ? 0.03 : 0.015;
+  if (!g_near.is_null()) {
+    near = task;
+    for (int i = 0; i < Task::kNumParameters; ++i) {
+      const char* name = Task::parameter_names()[i];
+      if (!g_near.contains(name)) continue;
+      const double base = std::isnan(task.parameter(i)) ? 0.0 : task.parameter(i);
+      near.set_parameter(i, base + g_near[name].get<double>());
+    }
+  }
   WalkingOptions opt = WalkingOptions::defaults_for(*robot);
   opt.threads = g_threads;
   auto lip = std::make_shared<const rom::Rom>(lip_rom(*robot, {2, 2, rom::Trainable::kBoth}));
@@ -114,19 +130,36 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
     s2 = solve_walking(r2, *solver, optim::NlpStart(nominal_gait(r2)));
     report((robot_name + " R2 cold").c_str(), r2, s2, s1.cost);
   }
-  if (wanted("r2w")) {
+  // A warm start from `from` (solved for `task`) to `p`: moved (as the studies do) or not.
+  auto warm_start = [&](const WalkingProblem& from_problem, const WalkingSolution& from, const WalkingProblem& p,
+                        bool moved, double& start_seconds) {
+    const WarmStart w = WarmStart::of(task, from.result, moved ? nominal_configurations(from_problem) : Eigen::VectorXd());
+    const auto t1 = std::chrono::steady_clock::now();  // (the studies keep the old task's with its solution)
+    const optim::NlpStart s = w.start_for(p, moved ? nominal_configurations(p) : Eigen::VectorXd());
+    start_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    return s;
+  };
+  for (const char* kind : {"r2w", "r2p"}) {
+    if (!wanted(kind)) continue;
+    const bool moved = std::string(kind) == "r2w";
     WalkingProblem r2w(robot, near, opt, lip);
     if (!g_forward) r2w.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
+    double start_s = 0;
+    const optim::NlpStart st = warm_start(r2, s2, r2w, moved, start_s);
     g_cpu0 = cpu_seconds();
-    const WalkingSolution s3 = solve_walking(r2w, *solver, optim::NlpStart::from(s2.result));
-    report((robot_name + " R2 warm (nearby task)").c_str(), r2w, s3, s1.cost);
+    const WalkingSolution s3 = solve_walking(r2w, *solver, st);
+    report((robot_name + (moved ? " R2 warm (nearby task)" : " R2 warm, unmoved")).c_str(), r2w, s3, s1.cost);
+    std::printf("%-34s start %.3f s\n", "", start_s);
   }
   if (wanted("r1w")) {
     WalkingProblem r1w(robot, near, opt);
     if (!g_forward) r1w.set_hessian_differences(WalkingProblem::HessianDifferences::kCentral);
+    double start_s = 0;
+    const optim::NlpStart st = warm_start(r1, s1, r1w, true, start_s);
     g_cpu0 = cpu_seconds();
-    const WalkingSolution s4 = solve_walking(r1w, *solver, optim::NlpStart::from(s1.result));
+    const WalkingSolution s4 = solve_walking(r1w, *solver, st);
     report((robot_name + " R1 warm (nearby task)").c_str(), r1w, s4, s4.cost);
+    std::printf("%-34s start %.3f s\n", "", start_s);
   }
 }
 
@@ -144,6 +177,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--solves") && i + 1 < argc) g_solves = argv[++i];
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) g_threads = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--ipopt") && i + 1 < argc) extra = nlohmann::json::parse(argv[++i]);
+    else if (!std::strcmp(argv[i], "--near") && i + 1 < argc) g_near = nlohmann::json::parse(argv[++i]);
   }
   try {
     for (const char* r : {"five_link", "cassie"})

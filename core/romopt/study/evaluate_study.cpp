@@ -27,6 +27,7 @@
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
+#include "romopt/trajopt/warm_start.h"
 
 namespace romopt::study {
 
@@ -40,8 +41,6 @@ constexpr const char* kCheckpointSchema = "romopt.evaluate.checkpoint/1";
 constexpr const char* kTrajopt = "trajopt";
 constexpr const char* kClosedLoop = "closed_loop";
 
-constexpr auto vec_json = io::vector_to_json;
-constexpr auto json_vec = io::vector_from_json;
 
 /// FNV-1a of a file's bytes (the fingerprint of a ROM file: a resumed run must use the same model).
 std::string file_hash(const std::string& path) {
@@ -106,41 +105,29 @@ struct RomEntry {
   std::shared_ptr<const rom::Rom> rom;
 };
 
-/// A solution to warm-start a neighbour from.
-struct Warm {
-  int i = -1;  ///< its grid column
-  Eigen::VectorXd x, lambda_g, lambda_x;
-  json to_json() const { return {{"i", i}, {"x", vec_json(x)}, {"lambda_g", vec_json(lambda_g)}, {"lambda_x", vec_json(lambda_x)}}; }
-  static Warm from_json(const json& w) {
-    return {w.at("i").get<int>(), json_vec(w.at("x")), json_vec(w.at("lambda_g")), json_vec(w.at("lambda_x"))};
-  }
-};
-
 /// C1 job: one constrained trajectory optimization.
-///   in:  {rom, task, start: Warm | null}
+///   in:  {rom, task, start: WarmStart with its grid column "i" | null}
 ///   out: {status, solved, cost, iterations, solve_seconds, start, reason?, solution?}
 json trajopt_job(const json& in, const std::shared_ptr<const robot::Robot>& robot, optim::NlpSolver& solver,
-                 const WalkingOptions& options, const std::vector<RomEntry>& roms) {
+                 const WalkingOptions& options, const std::vector<RomEntry>& roms, bool shift) {
   const Task t = Task::from_json(in.at("task"), "job");
   const auto& r = roms.at(in.at("rom").get<size_t>());
   WalkingProblem problem(robot, t, options, r.rom);
+  const Eigen::VectorXd nominal_q = shift ? nominal_configurations(problem) : Eigen::VectorXd();
   WalkingSolution sol;
   std::string start = "nominal gait";
   double seconds = 0;
   int iterations = 0;
   bool tried_warm = false;
   if (!in.at("start").is_null()) {
-    const Warm w = Warm::from_json(in.at("start"));
-    if (w.x.size() == problem.num_variables()) {
-      optim::NlpStart s(w.x);
-      s.lambda_g = w.lambda_g;
-      s.lambda_x = w.lambda_x;
-      sol = solve_walking(problem, solver, s);
+    const WarmStart w = WarmStart::from_json(in.at("start"), "job/start");
+    if (w.fits(problem)) {
+      sol = solve_walking(problem, solver, w.start_for(problem, nominal_q));
       seconds += sol.solve_seconds;
       iterations += sol.result.iterations;
       tried_warm = true;
       start = "column ";
-      start += std::to_string(w.i);
+      start += std::to_string(in.at("start").at("i").get<int>());
       start += " of this row";
     }
   }
@@ -171,7 +158,7 @@ json trajopt_job(const json& in, const std::shared_ptr<const robot::Robot>& robo
     if (!sol.result.message.empty()) why += ": " + sol.result.message;
     out["reason"] = why;
   } else {
-    out["solution"] = Warm{0, sol.result.x, sol.result.lambda_g, sol.result.lambda_x}.to_json();
+    out["solution"] = WarmStart::of(t, sol.result, nominal_q).to_json();
   }
   return out;
 }
@@ -334,6 +321,9 @@ StudySpec evaluate_study() {
       {"trajopt", OptionType::kObject, json::object(), "transcription and cost options (docs/trajopt.md)"},
       {"warm_start", OptionType::kBool, true,
        "C1: start each solve from the same ROM's solution at the previous column of its row (x axis)"},
+      {"warm_start_shift", OptionType::kBool, true,
+       "C1: move a warm start's knot configurations by the nominal gait's change between the two tasks "
+       "(docs/trajopt.md)"},
       {"closed_loop", OptionType::kObject, json::object(),
        "C2: {duration: 12, command_start: 1.5, record_rate: 20, keep_runs: true, fall_height, speed_window, "
        "pelvis_height, gait_criteria} (docs/evaluation.md)"},
@@ -371,6 +361,7 @@ StudySpec evaluate_study() {
     const LipRomConfig lip = LipRomConfig::from_json(st["lip"], at + "/lip");
     const ClosedLoopSettings cl = parse_closed_loop(st["closed_loop"], at + "/closed_loop");
     const bool warm = st["warm_start"].get<bool>();
+    const bool shift = st["warm_start_shift"].get<bool>();
 
     std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
     std::vector<RomEntry> roms;
@@ -493,8 +484,8 @@ StudySpec evaluate_study() {
 
     // --- C1: waves along x; in wave i every (row, ROM) warm-starts from its row's latest solution
     if (do_c1) {
-      const exec::Job job = [&robot, &solver, &options, &roms](const json& in) {
-        return trajopt_job(in, robot, *solver, options, roms);
+      const exec::Job job = [&robot, &solver, &options, &roms, shift](const json& in) {
+        return trajopt_job(in, robot, *solver, options, roms, shift);
       };
       for (int i = 0; i < nx; ++i) {
         std::vector<json> inputs;

@@ -25,6 +25,7 @@
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
+#include "romopt/trajopt/warm_start.h"
 
 namespace romopt::study {
 
@@ -40,25 +41,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr auto vec_json = io::vector_to_json;
 constexpr auto json_vec = io::vector_from_json;
 constexpr auto num = io::number_or_null;
-
-/// A previous solution, the warm start of the nearest task.
-struct WarmStart {
-  Task task;
-  Eigen::VectorXd x, lambda_g, lambda_x;
-  json to_json() const {
-    return {{"task", task.to_json()}, {"x", vec_json(x)}, {"lambda_g", vec_json(lambda_g)}, {"lambda_x", vec_json(lambda_x)}};
-  }
-  static WarmStart from_json(const json& w) {
-    return {Task::from_json(w.at("task"), "checkpoint"), json_vec(w.at("x")), json_vec(w.at("lambda_g")),
-            json_vec(w.at("lambda_x"))};
-  }
-  optim::NlpStart start() const {
-    optim::NlpStart s(x);
-    s.lambda_g = lambda_g;
-    s.lambda_x = lambda_x;
-    return s;
-  }
-};
 
 /// Everything the run needs to continue exactly where it stopped.
 struct State {
@@ -92,9 +74,9 @@ struct State {
     s.step = modelopt::StepState::from_json(j.at("step_state"));
     std::istringstream r(j.at("rng").get<std::string>());
     r >> s.rng;
-    for (const auto& w : j.at("warm_starts")) s.pool.push_back(WarmStart::from_json(w));
+    for (const auto& w : j.at("warm_starts")) s.pool.push_back(WarmStart::from_json(w, "checkpoint/warm_starts"));
     if (j.contains("r1_warm_starts"))
-      for (const auto& w : j.at("r1_warm_starts")) s.r1_pool.push_back(WarmStart::from_json(w));
+      for (const auto& w : j.at("r1_warm_starts")) s.r1_pool.push_back(WarmStart::from_json(w, "checkpoint/r1_warm_starts"));
     for (const auto& c : j.at("r1_costs"))
       s.r1_cost[c.at("task").dump()] = c.at("cost").is_null() ? kNaN : c.at("cost").get<double>();
     s.history = j.at("history");
@@ -148,11 +130,15 @@ json start_json(const WarmStart* w) { return w ? w->to_json() : json(nullptr); }
 ///   out: {r1: {solved, cost, solution?, seconds}?, r1_cost, solved, status, cost, gradient,
 ///         solution, solve_seconds, gradient_seconds}
 json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot, optim::NlpSolver& solver,
-               const WalkingOptions& options, const std::shared_ptr<const rom::Rom>& rom) {
+               const WalkingOptions& options, const std::shared_ptr<const rom::Rom>& rom, bool shift) {
   const Task t = Task::from_json(in.at("task"), "job");
   json out = json::object();
   double solve_seconds = 0;
   double r1 = kNaN;
+  WalkingProblem problem(robot, t, options, rom);
+  // The task's nominal configurations: what the warm starts below are moved to, and kept with the
+  // solutions for the tasks after (the same for R1 and the ROM: the nominal gait ignores the ROM).
+  const Eigen::VectorXd nominal_q = shift ? nominal_configurations(problem) : Eigen::VectorXd();
   const json& r1_in = in.at("r1");
   if (r1_in.at("cached").get<bool>()) {
     r1 = r1_in.at("cost").is_null() ? kNaN : r1_in.at("cost").get<double>();
@@ -161,7 +147,7 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
     WalkingSolution s1;
     bool warm = false;
     if (!r1_in.at("start").is_null()) {  // from the nearest R1 solution of an earlier iteration
-      s1 = solve_walking(full, solver, WarmStart::from_json(r1_in.at("start")).start());
+      s1 = solve_walking(full, solver, WarmStart::from_json(r1_in.at("start"), "job/r1/start").start_for(full, nominal_q));
       solve_seconds += s1.solve_seconds;
       warm = true;
     }
@@ -172,13 +158,13 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
     const bool ok = s1.solved && s1.cost > 0;
     r1 = ok ? s1.cost : kNaN;
     json r = {{"solved", ok}, {"cost", num(r1)}};
-    if (ok) r["solution"] = WarmStart{t, s1.result.x, s1.result.lambda_g, s1.result.lambda_x}.to_json();
+    if (ok) r["solution"] = WarmStart::of(t, s1.result, nominal_q).to_json();
     out["r1"] = r;
   }
   out["r1_cost"] = num(r1);
-  WalkingProblem problem(robot, t, options, rom);
-  const optim::NlpStart start = in.at("start").is_null() ? optim::NlpStart(nominal_gait(problem))
-                                                          : WarmStart::from_json(in.at("start")).start();
+  const optim::NlpStart start = in.at("start").is_null()
+                                    ? optim::NlpStart(nominal_gait(problem))
+                                    : WarmStart::from_json(in.at("start"), "job/start").start_for(problem, nominal_q);
   const WalkingSolution sol = solve_walking(problem, solver, start);
   solve_seconds += sol.solve_seconds;
   out["solved"] = sol.solved;
@@ -190,7 +176,7 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
     const Eigen::VectorXd g = modelopt::envelope_gradient(problem, sol) / r1;
     grad_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
     out["gradient"] = vec_json(g);
-    out["solution"] = WarmStart{t, sol.result.x, sol.result.lambda_g, sol.result.lambda_x}.to_json();
+    out["solution"] = WarmStart::of(t, sol.result, nominal_q).to_json();
   }
   out["solve_seconds"] = solve_seconds;
   out["gradient_seconds"] = grad_seconds;
@@ -243,6 +229,9 @@ const plugin::OptionSpecs& model_optimization_settings() {
       {"r1_warm_starts", OptionType::kInt, 16,
        "full-model (R1) solutions kept to warm-start the R1 solve of a new task from the nearest one (0: always "
        "from the nominal gait)"},
+      {"warm_start_shift", OptionType::kBool, true,
+       "move a warm start's knot configurations by the nominal gait's change between the two tasks "
+       "(docs/trajopt.md)"},
   };
   return specs;
 }
@@ -264,6 +253,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     const int iterations = exp.settings["iterations"].get<int>();
     const double gtol = exp.settings["gradient_tolerance"].get<double>();
     const int r1_warm_starts = exp.settings["r1_warm_starts"].get<int>();
+    const bool shift = exp.settings["warm_start_shift"].get<bool>();
     if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
     if (samples % dist.strata() != 0)
       throw InputError(at + "/samples", "must be a multiple of the tasks' " + std::to_string(dist.strata()) +
@@ -361,7 +351,9 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       }
       const auto m0 = std::chrono::steady_clock::now();
       const std::vector<exec::JobResult> results = executor->map(
-          inputs, [&robot, &solver, &options, current](const json& in) { return inner_job(in, robot, *solver, options, current); });
+          inputs, [&robot, &solver, &options, current, shift](const json& in) {
+            return inner_job(in, robot, *solver, options, current, shift);
+          });
       const double map_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
       std::vector<WarmStart> pool;
       double cost_sum = 0;
@@ -383,7 +375,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
           const json& r1 = o.at("r1");
           st.r1_cost.emplace(t.to_json().dump(), r1.at("cost").is_null() ? kNaN : r1.at("cost").get<double>());
           if (r1.contains("solution") && r1_warm_starts > 0) {
-            st.r1_pool.push_back(WarmStart::from_json(r1.at("solution")));
+            st.r1_pool.push_back(WarmStart::from_json(r1.at("solution"), "job/r1/solution"));
             if (st.r1_pool.size() > static_cast<std::size_t>(r1_warm_starts)) st.r1_pool.erase(st.r1_pool.begin());
           }
         }
@@ -400,7 +392,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
         const double c = o.at("cost").get<double>() / r1;
         cost_sum += c;
         costs.push_back(c);
-        pool.push_back(WarmStart::from_json(o.at("solution")));
+        pool.push_back(WarmStart::from_json(o.at("solution"), "job/solution"));
         ++ok;
       }
       total_failures += static_cast<int>(failures.size());

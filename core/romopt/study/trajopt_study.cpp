@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "romopt/common/error.h"
@@ -13,6 +14,7 @@
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
+#include "romopt/trajopt/warm_start.h"
 
 namespace romopt::study {
 
@@ -108,6 +110,9 @@ StudySpec trajopt_study() {
        "swing_clearance, cop_margin, periodic_q_tolerance, periodic_v_tolerance, stance_foot"},
       {"warm_start", OptionType::kBool, true,
        "start each task from the previous task's solution of the same ROM setting"},
+      {"warm_start_shift", OptionType::kBool, true,
+       "move a warm start's knot configurations by the nominal gait's change between the two tasks "
+       "(docs/trajopt.md)"},
       {"plot", OptionType::kBool, true, "draw a figure per solve"},
   };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
@@ -122,10 +127,11 @@ StudySpec trajopt_study() {
     if (tasks.empty()) throw InputError(exp.file + ":/settings/tasks", "give at least one task");
     const auto roms = rom_settings(exp, *robot);
     const bool warm = exp.settings["warm_start"].get<bool>();
+    const bool shift = exp.settings["warm_start_shift"].get<bool>();
 
     io::Progress progress("trajopt " + robot->spec().name, static_cast<long>(tasks.size() * roms.size()), ctx.quiet);
     nlohmann::json solves = nlohmann::json::array();
-    std::vector<optim::NlpResult> previous(roms.size());
+    std::vector<std::optional<WarmStart>> previous(roms.size());
     int failed = 0;
     long done = 0;
     for (size_t t = 0; t < tasks.size(); ++t) {
@@ -134,11 +140,15 @@ StudySpec trajopt_study() {
         WalkingProblem problem(robot, tasks[t], options, roms[r].rom);
         optim::NlpStart start;
         std::string start_kind = "nominal gait";
-        if (warm && previous[r].x.size() == problem.num_variables()) {
-          start = optim::NlpStart::from(previous[r]);
-          start_kind = "previous task";
+        Eigen::VectorXd nominal_q;  // this task's nominal configurations, for the next task's shift
+        if (warm && previous[r] && previous[r]->fits(problem)) {
+          if (shift) nominal_q = nominal_configurations(problem);
+          start = previous[r]->start_for(problem, nominal_q);
+          start_kind = shift && nominal_q.size() > 0 && previous[r]->nominal_q.size() > 0 ? "previous task, shifted"
+                                                                                          : "previous task";
         } else {
           start = optim::NlpStart(nominal_gait(problem));
+          if (shift) nominal_q = knot_configurations(problem, start.x0);
         }
         const WalkingSolution sol = solve_walking(problem, *solver, start);
         nlohmann::json j = sol.to_json(problem);
@@ -148,7 +158,7 @@ StudySpec trajopt_study() {
         j["setting"] = roms[r].label;
         j["start"] = start_kind;
         if (sol.solved) {
-          previous[r] = sol.result;
+          previous[r] = WarmStart::of(tasks[t], sol.result, nominal_q);
           if (!roms[r].rom) full_cost = sol.cost;
           j["paths"] = paths(problem, sol.result.x);
         } else {

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
@@ -64,6 +65,31 @@ TEST(TrajoptStudy, FiveLinkFullModelAndLip) {
   // y = CoM − stance foot: its height stays constant under the LIP (ÿ_z = 0, ẏ_z periodic)
   const double z0 = r2["trajectory"]["y"][0][1], z9 = r2["trajectory"]["y"][9][1];
   EXPECT_NEAR(z0, z9, 1e-3);
+}
+
+TEST(TrajoptStudy, WarmStartsAreMovedUnlessTurnedOff) {
+  // the second task starts from the first's solution, moved by the nominal gait's change (or not,
+  // with warm_start_shift false); both end at the same stride
+  std::map<bool, nlohmann::json> solves;
+  for (bool shift : {true, false}) {
+    const std::string file = write("chain.json", experiment({{"tasks", {{{"stride_length", 0.25}, {"duration", 0.4}},
+                                                                       {{"stride_length", 0.3}, {"duration", 0.4}}}},
+                                                            {"rom", "lip"},
+                                                            {"trajopt", {{"knots", 10}}},
+                                                            {"warm_start_shift", shift},
+                                                            {"plot", false}}));
+    const fs::path out = temp_dir() / "chain_out";
+    fs::remove_all(out);
+    const CliRun r = romopt("run " + file + " --quiet --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    solves[shift] = nlohmann::json::parse(std::ifstream(out / "result.json"))["solves"];
+    ASSERT_EQ(solves[shift].size(), 2u);
+    EXPECT_EQ(solves[shift][0]["start"], "nominal gait");
+    EXPECT_EQ(solves[shift][1]["start"], shift ? "previous task, shifted" : "previous task");
+    EXPECT_EQ(solves[shift][1]["status"], "solved");
+  }
+  EXPECT_NEAR(solves[true][1]["cost"].get<double>(), solves[false][1]["cost"].get<double>(),
+              1e-6 * solves[false][1]["cost"].get<double>());
 }
 
 TEST(TrajoptStudy, UnknownOptionIsAnInputError) {

@@ -1,0 +1,152 @@
+// WarmStart: the move of a nearby task's solution by the nominal gait's change (on the
+// configuration manifold), its JSON form, size checks, and that a moved start solves to the
+// same stride as a cold one.
+#include <gtest/gtest.h>
+
+#include "romopt/common/error.h"
+#include "romopt/multibody/multibody.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/trajopt/lip_rom.h"
+#include "romopt/trajopt/nominal_gait.h"
+#include "romopt/trajopt/walking_solution.h"
+#include "romopt/trajopt/warm_start.h"
+
+namespace {
+
+using namespace romopt;
+using namespace romopt::trajopt;
+
+std::shared_ptr<const robot::Robot> make_robot(const std::string& name) {
+  return plugin::Registry::global().create<robot::Robot>(name);
+}
+
+Task cassie_task(double stride) {
+  Task t;
+  t.stride_length = stride;
+  t.pelvis_height = 0.95;
+  t.duration = 0.35;
+  return t;
+}
+
+WalkingOptions few_knots(const robot::Robot& r, int knots) {
+  WalkingOptions o = WalkingOptions::defaults_for(r);
+  o.knots = knots;
+  return o;
+}
+
+optim::NlpResult result_of(const Eigen::VectorXd& x, int m) {
+  optim::NlpResult r;
+  r.x = x;
+  r.lambda_g = Eigen::VectorXd::LinSpaced(m, -1.0, 1.0);
+  r.lambda_x = Eigen::VectorXd::Constant(x.size(), 0.25);
+  return r;
+}
+
+TEST(WarmStart, MovesEachKnotConfigurationByTheNominalChangeOnTheManifold) {
+  auto robot = make_robot("cassie");
+  const WalkingOptions opt = few_knots(*robot, 6);
+  WalkingProblem a(robot, cassie_task(0.1), opt), b(robot, cassie_task(0.16), opt);
+  const Eigen::VectorXd qa = nominal_configurations(a), qb = nominal_configurations(b);
+  const auto& model = robot->model();
+  ASSERT_EQ(qa.size(), 6 * model.nq);
+  ASSERT_EQ(qb.size(), 6 * model.nq);
+  ASSERT_GT((qb - qa).norm(), 1e-3);  // the tasks' nominal gaits differ
+  // a point that is not a's nominal gait: its knots turned about z by 0.3 rad and raised 2 cm
+  Eigen::VectorXd x = nominal_gait(a);
+  for (const auto& k : a.layout().knots) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv);
+    v(2) = 0.02;
+    v(5) = 0.3;
+    x.segment(k.q.offset, model.nq) = multibody::integrate<double>(model, k.q.of(x), v, 1.0);
+  }
+  const WarmStart w = WarmStart::of(a.task(), result_of(x, a.num_constraints()), qa);
+  const optim::NlpStart s = w.start_for(b, qb);
+  for (size_t k = 0; k < b.layout().knots.size(); ++k) {
+    const auto& kn = b.layout().knots[k];
+    const Eigen::VectorXd q = kn.q.of(s.x0);
+    // moved by exactly the nominal change: (q ⊖ q_old) = (b_k ⊖ a_k) in the tangent space
+    const Eigen::VectorXd want = multibody::difference<double>(model, qa.segment(k * model.nq, model.nq),
+                                                               qb.segment(k * model.nq, model.nq));
+    EXPECT_LT((multibody::difference<double>(model, kn.q.of(x), q) - want).norm(), 1e-12) << "knot " << k;
+    EXPECT_NEAR(q.segment<4>(3).norm(), 1.0, 1e-12) << "knot " << k;  // still a unit quaternion
+    // everything else at the knot is kept
+    EXPECT_EQ(kn.v.of(s.x0), kn.v.of(x));
+    EXPECT_EQ(kn.u.of(s.x0), kn.u.of(x));
+  }
+  EXPECT_EQ(s.lambda_g, w.lambda_g);
+  EXPECT_EQ(s.lambda_x, w.lambda_x);
+  // the joints move additively: the nominal change itself
+  const auto& k0 = b.layout().knots[0];
+  EXPECT_LT((k0.q.of(s.x0).tail(model.nq - 7) - k0.q.of(x).tail(model.nq - 7) -
+             (qb.head(model.nq) - qa.head(model.nq)).tail(model.nq - 7))
+                .norm(),
+            1e-12);
+}
+
+TEST(WarmStart, UnmovedWithoutBothNominalsAndSameTaskIsTheIdentity) {
+  auto robot = make_robot("five_link");
+  const WalkingOptions opt = few_knots(*robot, 6);
+  Task t;
+  t.stride_length = 0.25;
+  t.duration = 0.4;
+  WalkingProblem p(robot, t, opt);
+  const Eigen::VectorXd x = nominal_gait(p) + Eigen::VectorXd::Constant(p.num_variables(), 1e-3);
+  const Eigen::VectorXd q = nominal_configurations(p);
+  const WarmStart kept = WarmStart::of(t, result_of(x, p.num_constraints()), Eigen::VectorXd());
+  EXPECT_EQ(kept.start_for(p, q).x0, x);  // no nominal kept: not moved
+  const WarmStart w = WarmStart::of(t, result_of(x, p.num_constraints()), q);
+  EXPECT_EQ(w.start_for(p).x0, x);  // no nominal given: not moved
+  EXPECT_LT((w.start_for(p, q).x0 - x).norm(), 1e-14);  // the same task: moved by nothing
+}
+
+TEST(WarmStart, JsonRoundTripAndSizeChecks) {
+  auto robot = make_robot("five_link");
+  const WalkingOptions opt = few_knots(*robot, 6);
+  Task t;
+  t.stride_length = 0.2;
+  t.duration = 0.4;
+  WalkingProblem p(robot, t, opt);
+  const WarmStart w = WarmStart::of(t, result_of(nominal_gait(p), p.num_constraints()), nominal_configurations(p));
+  const WarmStart r = WarmStart::from_json(nlohmann::json::parse(w.to_json().dump()), "test");
+  EXPECT_EQ(r.x, w.x);
+  EXPECT_EQ(r.lambda_g, w.lambda_g);
+  EXPECT_EQ(r.lambda_x, w.lambda_x);
+  EXPECT_EQ(r.nominal_q, w.nominal_q);
+  EXPECT_EQ(r.task.to_json(), w.task.to_json());
+  nlohmann::json old = w.to_json();  // written before nominal_q existed: read, not moved
+  old.erase("nominal_q");
+  EXPECT_EQ(WarmStart::from_json(old, "test").nominal_q.size(), 0);
+  // a point of another layout (more knots) does not fit, and says so
+  WalkingProblem other(robot, t, few_knots(*robot, 8));
+  EXPECT_FALSE(w.fits(other));
+  EXPECT_THROW(w.start_for(other), InputError);
+  // a nominal of the wrong size is ignored (not moved), not read out of bounds
+  EXPECT_EQ(w.start_for(p, Eigen::VectorXd::Zero(3)).x0, w.x);
+}
+
+TEST(WarmStart, MovedStartSolvesToTheColdStartsStride) {
+  // Cassie R2, 8 knots: a solution of stride 0.10 m moved to stride 0.15 m ends where the cold
+  // start from the nominal gait ends, in fewer iterations than the unmoved start.
+  auto robot = make_robot("cassie");
+  const WalkingOptions opt = few_knots(*robot, 8);
+  auto lip = std::make_shared<const rom::Rom>(lip_rom(*robot, {2, 2, rom::Trainable::kBoth}));
+  auto solver = plugin::Registry::global().create<optim::NlpSolver>(
+      "ipopt", {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"bound_relax_factor", 1e-10}, {"max_iter", 500}});
+  WalkingProblem a(robot, cassie_task(0.10), opt, lip), b(robot, cassie_task(0.15), opt, lip);
+  const WalkingSolution sa = solve_walking(a, *solver, optim::NlpStart(nominal_gait(a)));
+  ASSERT_TRUE(sa.solved) << sa.result.message;
+  const WalkingSolution cold = solve_walking(b, *solver, optim::NlpStart(nominal_gait(b)));
+  ASSERT_TRUE(cold.solved) << cold.result.message;
+  const WarmStart w = WarmStart::of(a.task(), sa.result, nominal_configurations(a));
+  const WalkingSolution moved = solve_walking(b, *solver, w.start_for(b, nominal_configurations(b)));
+  const WalkingSolution unmoved = solve_walking(b, *solver, w.start_for(b));
+  ASSERT_TRUE(moved.solved) << moved.result.message;
+  ASSERT_TRUE(unmoved.solved) << unmoved.result.message;
+  EXPECT_NEAR(moved.cost, cold.cost, 1e-6 * cold.cost);
+  EXPECT_LT(moved.violation.max, 1e-6);
+  EXPECT_LT(moved.result.iterations, unmoved.result.iterations);
+  std::printf("stride 0.10 -> 0.15 m: cold %d, unmoved %d, moved %d iterations\n", cold.result.iterations,
+              unmoved.result.iterations, moved.result.iterations);
+}
+
+}  // namespace
