@@ -128,7 +128,7 @@ json start_json(const WarmStart* w) { return w ? w->to_json() : json(nullptr); }
 ///   in:  {sample, task, r1: {cached: true, cost} | {cached: false, start: WarmStart | null},
 ///         start: WarmStart | null}
 ///   out: {r1: {solved, cost, solution?, seconds}?, r1_cost, solved, status, cost, gradient,
-///         solution, solve_seconds, gradient_seconds}
+///         solution, solve_seconds, gradient_seconds, retried_from_nominal_gait?}
 json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot, optim::NlpSolver& solver,
                const WalkingOptions& options, const std::shared_ptr<const rom::Rom>& rom, bool shift) {
   const Task t = Task::from_json(in.at("task"), "job");
@@ -162,11 +162,16 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
     out["r1"] = r;
   }
   out["r1_cost"] = num(r1);
-  const optim::NlpStart start = in.at("start").is_null()
-                                    ? optim::NlpStart(nominal_gait(problem))
-                                    : WarmStart::from_json(in.at("start"), "job/start").start_for(problem, nominal_q);
-  const WalkingSolution sol = solve_walking(problem, solver, start);
+  const bool warm = !in.at("start").is_null();
+  WalkingSolution sol = solve_walking(problem, solver,
+                                      warm ? WarmStart::from_json(in.at("start"), "job/start").start_for(problem, nominal_q)
+                                           : optim::NlpStart(nominal_gait(problem)));
   solve_seconds += sol.solve_seconds;
+  if (warm && !sol.solved) {  // a failed warm start: again from the nominal gait, as for R1
+    sol = solve_walking(problem, solver, optim::NlpStart(nominal_gait(problem)));
+    solve_seconds += sol.solve_seconds;
+    out["retried_from_nominal_gait"] = true;
+  }
   out["solved"] = sol.solved;
   out["status"] = optim::to_string(sol.result.status);
   out["cost"] = sol.solved ? json(sol.cost) : json(nullptr);

@@ -2,7 +2,7 @@
 
 #include "romopt/common/error.h"
 #include "romopt/io/json_values.h"
-#include "romopt/multibody/kinematics.h"
+#include "romopt/multibody/model.h"
 #include "romopt/trajopt/nominal_gait.h"
 
 namespace romopt::trajopt {
@@ -57,12 +57,17 @@ optim::NlpStart WarmStart::start_for(const WalkingProblem& problem, const Eigen:
   const auto& knots = problem.layout().knots;
   const Eigen::Index size = static_cast<Eigen::Index>(knots.size()) * model.nq;
   if (nominal_q.size() != size || nominal_to.size() != size) return s;
+  // the base orientation's coordinates [rot_at, rot_at + rot_size): kept
+  using multibody::BaseType;
+  const bool floating = model.base == BaseType::kFloating, planar = model.base == BaseType::kPlanar;
+  const int rot_at = floating ? 3 : planar ? 2 : 0;
+  const int rot_size = floating ? 4 : planar ? 1 : 0;
   for (size_t k = 0; k < knots.size(); ++k) {
     const Eigen::Index at = static_cast<Eigen::Index>(k) * model.nq;
-    const Eigen::VectorXd a = nominal_q.segment(at, model.nq), b = nominal_to.segment(at, model.nq);
-    const Eigen::VectorXd q = knots[k].q.of(x);
-    const Eigen::VectorXd dq = multibody::difference<double>(model, a, b);
-    s.x0.segment(knots[k].q.offset, model.nq) = multibody::integrate<double>(model, q, dq, 1.0);
+    auto q = s.x0.segment(knots[k].q.offset, model.nq);
+    const Eigen::VectorXd d = nominal_to.segment(at, model.nq) - nominal_q.segment(at, model.nq);
+    q.head(rot_at) += d.head(rot_at);
+    q.tail(model.nq - rot_at - rot_size) += d.tail(model.nq - rot_at - rot_size);
   }
   return s;
 }

@@ -1,12 +1,13 @@
 #pragma once
 // Starting a walking problem from a nearby task's solution. The solution is carried over whole
 // (primal and dual), with each knot's configuration moved by how the nominal gait (IK) moves
-// between the two tasks: q_k ⊕ (b_k ⊖ a_k), a and b the nominal configurations of the old and
-// the new task. The move puts the swing foot near the new landing spot and the pelvis near the
-// new height before the first iteration; unmoved, Ipopt spends its first iterations on short
-// steps towards them (Cassie R2, stride +3 cm: 19 iterations unmoved, 13 moved; +7 cm: 58 and
-// 19; docs/trajopt.md). Velocities, accelerations, forces, inputs, the ROM's inputs and the
-// multipliers are kept as they are.
+// between the two tasks: the base position and the joint angles by b_k − a_k, a and b the nominal
+// configurations of the old and the new task; the base orientation is kept (the move on the
+// manifold, q ⊕ (b ⊖ a), made a turning-rate change fail). The move puts the swing foot near the new landing spot and the
+// pelvis near the new height before the first iteration; unmoved, Ipopt spends its first
+// iterations on short steps towards them (Cassie R2, stride +3 cm: 19 iterations unmoved, 13
+// moved; +7 cm: 58 and 19; docs/trajopt.md, "Warm starts"). Velocities, accelerations, forces,
+// inputs, the ROM's inputs and the multipliers are kept as they are.
 //
 //   const Eigen::VectorXd b = nominal_configurations(problem);       // one IK nominal gait
 //   optim::NlpStart s = previous.start_for(problem, b);              // moved
@@ -41,9 +42,9 @@ struct WarmStart {
 
   /// Whether x fits `problem` (same number of variables).
   bool fits(const WalkingProblem& problem) const { return x.size() == problem.num_variables(); }
-  /// The primal-dual start for `problem`, its knot configurations moved by `nominal_to`
-  /// (nominal_configurations(problem)) ⊖ nominal_q when both are given and fit; not moved
-  /// otherwise. Throws InputError when the point does not fit `problem`.
+  /// The primal-dual start for `problem`, its knot configurations (base position and joints)
+  /// moved by `nominal_to` (nominal_configurations(problem)) − nominal_q when both are given and
+  /// fit; not moved otherwise. Throws InputError when the point does not fit `problem`.
   optim::NlpStart start_for(const WalkingProblem& problem, const Eigen::VectorXd& nominal_to = {}) const;
 };
 

@@ -1,6 +1,6 @@
-// WarmStart: the move of a nearby task's solution by the nominal gait's change (on the
-// configuration manifold), its JSON form, size checks, and that a moved start solves to the
-// same stride as a cold one.
+// WarmStart: the move of a nearby task's solution by the nominal gait's change (base position
+// and joints; the orientation kept, floating and planar bases), its JSON form, size checks, and
+// that a moved start solves to the same stride as a cold one.
 #include <gtest/gtest.h>
 
 #include "romopt/common/error.h"
@@ -42,45 +42,74 @@ optim::NlpResult result_of(const Eigen::VectorXd& x, int m) {
   return r;
 }
 
-TEST(WarmStart, MovesEachKnotConfigurationByTheNominalChangeOnTheManifold) {
+TEST(WarmStart, MovesBasePositionAndJointsByTheNominalChangeAndKeepsTheOrientation) {
   auto robot = make_robot("cassie");
   const WalkingOptions opt = few_knots(*robot, 6);
-  WalkingProblem a(robot, cassie_task(0.1), opt), b(robot, cassie_task(0.16), opt);
-  const Eigen::VectorXd qa = nominal_configurations(a), qb = nominal_configurations(b);
+  Task ta = cassie_task(0.1), tb = cassie_task(0.16);
+  tb.turning_rate = 0.4;  // the nominal's base orientation changes too: it must not move
+  WalkingProblem a(robot, ta, opt), b(robot, tb, opt);
+  const Eigen::VectorXd qa = nominal_configurations(a);
+  Eigen::VectorXd qb = nominal_configurations(b);
   const auto& model = robot->model();
-  ASSERT_EQ(qa.size(), 6 * model.nq);
-  ASSERT_EQ(qb.size(), 6 * model.nq);
-  ASSERT_GT((qb - qa).norm(), 1e-3);  // the tasks' nominal gaits differ
+  const int nq = model.nq;
+  ASSERT_EQ(qa.size(), 6 * nq);
+  ASSERT_EQ(qb.size(), 6 * nq);
+  // the new nominal's base orientation barely changes with the task: turn it by 0.2 rad about z
+  // here, so that keeping the orientation is seen
+  for (int k = 0; k < 6; ++k) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv);
+    v(5) = 0.2;
+    qb.segment(k * nq, nq) = multibody::integrate<double>(model, qb.segment(k * nq, nq), v, 1.0);
+  }
+  ASSERT_GT((qb - qa).head(3).norm(), 1e-3);             // the nominals differ: base position,
+  ASSERT_GT((qb - qa).segment<4>(3).norm(), 1e-2);       // orientation
+  ASSERT_GT((qb - qa).segment(7, nq - 7).norm(), 1e-3);  // and joints
   // a point that is not a's nominal gait: its knots turned about z by 0.3 rad and raised 2 cm
   Eigen::VectorXd x = nominal_gait(a);
   for (const auto& k : a.layout().knots) {
     Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv);
     v(2) = 0.02;
     v(5) = 0.3;
-    x.segment(k.q.offset, model.nq) = multibody::integrate<double>(model, k.q.of(x), v, 1.0);
+    x.segment(k.q.offset, nq) = multibody::integrate<double>(model, k.q.of(x), v, 1.0);
   }
   const WarmStart w = WarmStart::of(a.task(), result_of(x, a.num_constraints()), qa);
   const optim::NlpStart s = w.start_for(b, qb);
   for (size_t k = 0; k < b.layout().knots.size(); ++k) {
     const auto& kn = b.layout().knots[k];
-    const Eigen::VectorXd q = kn.q.of(s.x0);
-    // moved by exactly the nominal change: (q ⊖ q_old) = (b_k ⊖ a_k) in the tangent space
-    const Eigen::VectorXd want = multibody::difference<double>(model, qa.segment(k * model.nq, model.nq),
-                                                               qb.segment(k * model.nq, model.nq));
-    EXPECT_LT((multibody::difference<double>(model, kn.q.of(x), q) - want).norm(), 1e-12) << "knot " << k;
-    EXPECT_NEAR(q.segment<4>(3).norm(), 1.0, 1e-12) << "knot " << k;  // still a unit quaternion
+    const Eigen::VectorXd q = kn.q.of(s.x0), q0 = kn.q.of(x);
+    const Eigen::VectorXd d = qb.segment(k * nq, nq) - qa.segment(k * nq, nq);
+    EXPECT_LT((q.head(3) - q0.head(3) - d.head(3)).norm(), 1e-15) << "knot " << k;            // base position
+    EXPECT_EQ(q.segment<4>(3), q0.segment<4>(3)) << "knot " << k;                             // orientation kept
+    EXPECT_LT((q.tail(nq - 7) - q0.tail(nq - 7) - d.tail(nq - 7)).norm(), 1e-15) << "knot " << k;  // joints
     // everything else at the knot is kept
     EXPECT_EQ(kn.v.of(s.x0), kn.v.of(x));
     EXPECT_EQ(kn.u.of(s.x0), kn.u.of(x));
+    EXPECT_EQ(kn.lambda.of(s.x0), kn.lambda.of(x));
   }
   EXPECT_EQ(s.lambda_g, w.lambda_g);
   EXPECT_EQ(s.lambda_x, w.lambda_x);
-  // the joints move additively: the nominal change itself
-  const auto& k0 = b.layout().knots[0];
-  EXPECT_LT((k0.q.of(s.x0).tail(model.nq - 7) - k0.q.of(x).tail(model.nq - 7) -
-             (qb.head(model.nq) - qa.head(model.nq)).tail(model.nq - 7))
-                .norm(),
-            1e-12);
+}
+
+TEST(WarmStart, PlanarBaseKeepsItsPitch) {
+  auto robot = make_robot("five_link");
+  const WalkingOptions opt = few_knots(*robot, 6);
+  Task ta, tb;
+  ta.stride_length = 0.2;
+  tb.stride_length = 0.3;
+  ta.duration = tb.duration = 0.4;
+  WalkingProblem a(robot, ta, opt), b(robot, tb, opt);
+  const Eigen::VectorXd qa = nominal_configurations(a), qb = nominal_configurations(b);
+  const Eigen::VectorXd x = nominal_gait(a);
+  const optim::NlpStart s = WarmStart::of(ta, result_of(x, a.num_constraints()), qa).start_for(b, qb);
+  const int nq = robot->model().nq;  // x, z, pitch, joints
+  ASSERT_EQ(nq, 7);
+  for (size_t k = 0; k < b.layout().knots.size(); ++k) {
+    const Eigen::VectorXd q = b.layout().knots[k].q.of(s.x0), q0 = a.layout().knots[k].q.of(x);
+    const Eigen::VectorXd d = qb.segment(k * nq, nq) - qa.segment(k * nq, nq);
+    EXPECT_LT((q.head(2) - q0.head(2) - d.head(2)).norm(), 1e-15) << "knot " << k;
+    EXPECT_EQ(q(2), q0(2)) << "knot " << k;
+    EXPECT_LT((q.tail(4) - q0.tail(4) - d.tail(4)).norm(), 1e-15) << "knot " << k;
+  }
 }
 
 TEST(WarmStart, UnmovedWithoutBothNominalsAndSameTaskIsTheIdentity) {
