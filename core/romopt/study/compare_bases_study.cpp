@@ -85,6 +85,11 @@ double percentile(std::vector<double> v, double q) {
 
 constexpr auto num = io::number_or_null;
 double get(const json& j) { return j.is_number() ? j.get<double>() : kNaN; }
+json costs_json(const std::vector<double>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(num(x));
+  return a;
+}
 
 std::string csv_number(double v) {
   if (!std::isfinite(v)) return "";
@@ -252,7 +257,9 @@ StudySpec compare_bases_study() {
     std::ostringstream csv;
     csv << "name,embedding_basis,dynamics_basis,embedding_order,dynamics_order,trainable,n_theta,n_phi_e,n_phi_d,"
            "iterations_done,first_cost,final_cost,best_cost,reduction_percent,seconds_per_iteration,wall_seconds,"
-           "failures,planner_solve_median_ms,planner_solve_p99_ms,planner_failures,planner_note\n";
+           "failures,planner_solve_median_ms,planner_solve_p99_ms,planner_failures,planner_note,tail_iterations,tail_cost,"
+           "tail_ratio_to_first\n";
+    std::vector<double> first_costs;  // the first configuration's mean normalized cost per iteration
     for (std::size_t i = 0; i < configs.size(); ++i) {
       Configuration& c = configs[i];
       experiment::Experiment sub = exp;
@@ -302,12 +309,32 @@ StudySpec compare_bases_study() {
       const json& h = sub_result["history"];
       double best = kNaN, sec = 0;
       int failures = 0;
+      std::vector<double> costs;
       for (const auto& r : h) {
         const double v = get(r["mean_normalized_cost"]);
         if (std::isfinite(v) && !(best <= v)) best = v;
+        costs.push_back(v);
         sec += get(r["wall_seconds"]);
         failures += static_cast<int>(r["failures"].size());
       }
+      if (i == 0) first_costs = costs;
+      // The last (up to) 10 iterations: their mean cost, and their mean cost ratio to the first
+      // configuration's at the same iterations (the same tasks: every configuration draws the
+      // same samples), which cancels most of the sampling noise of small N.
+      const int tail = static_cast<int>(std::min<std::size_t>(10, costs.size()));
+      double tail_sum = 0, ratio_sum = 0;
+      int tail_n = 0, ratio_n = 0;
+      for (std::size_t k = costs.size() - tail; k < costs.size(); ++k) {
+        if (!std::isfinite(costs[k])) continue;
+        tail_sum += costs[k];
+        ++tail_n;
+        if (k < first_costs.size() && std::isfinite(first_costs[k]) && first_costs[k] > 0) {
+          ratio_sum += costs[k] / first_costs[k];
+          ++ratio_n;
+        }
+      }
+      const double tail_cost = tail_n > 0 ? tail_sum / tail_n : kNaN;
+      const double tail_ratio = ratio_n > 0 ? ratio_sum / ratio_n : kNaN;
       const double first = get(sub_result["first_mean_normalized_cost"]), last = get(sub_result["last_mean_normalized_cost"]);
       const double per_iter = h.empty() ? kNaN : sec / static_cast<double>(h.size());
       rom::Rom trained = rom::Rom::load((fs::path(out.dir()) / c.name / "rom.json").string());
@@ -331,6 +358,10 @@ StudySpec compare_bases_study() {
                   {"first_cost", num(first)},
                   {"final_cost", num(last)},
                   {"best_cost", num(best)},
+                  {"costs", costs_json(costs)},
+                  {"tail_iterations", tail},
+                  {"tail_cost", num(tail_cost)},
+                  {"tail_ratio_to_first", num(tail_ratio)},
                   {"reduction_percent", num(100.0 * (1.0 - last / first))},
                   {"seconds_per_iteration", num(per_iter)},
                   {"wall_seconds", wall},
@@ -347,7 +378,8 @@ StudySpec compare_bases_study() {
           << (pa ? csv_number(1e3 * get(planner["solve_median_s"])) : "") << ","
           << (pa ? csv_number(1e3 * get(planner["solve_p99_s"])) : "") << ","
           << (pa ? std::to_string(planner["failures"].get<int>()) : "") << ","
-          << csv_text(pa ? std::string("") : planner["reason"].get<std::string>()) << "\n";
+          << csv_text(pa ? std::string("") : planner["reason"].get<std::string>()) << "," << tail << ","
+          << csv_number(tail_cost) << "," << csv_number(tail_ratio) << "\n";
     }
     if (!root) return 0;
     out.write_text("compare_bases.csv", csv.str());

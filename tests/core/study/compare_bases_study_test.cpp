@@ -63,6 +63,15 @@ TEST(CompareBasesStudy, RowsMatchEachConfigurationsRun) {
     EXPECT_EQ(row["first_cost"], sub["first_mean_normalized_cost"]);
     EXPECT_GT(row["final_cost"].get<double>(), 0.99);  // a ratio to the full model
     EXPECT_GT(row["seconds_per_iteration"].get<double>(), 0.0);
+    // the per-iteration costs, and the tail: their last (here the only) iteration's mean, and the
+    // paired ratio to the first configuration (1 for the first itself)
+    ASSERT_EQ(row["costs"].size(), sub["history"].size());
+    for (std::size_t k = 0; k < row["costs"].size(); ++k)
+      EXPECT_EQ(row["costs"][k], sub["history"][k]["mean_normalized_cost"]);
+    EXPECT_EQ(row["tail_iterations"], 1);
+    EXPECT_EQ(row["tail_cost"], sub["last_mean_normalized_cost"]);
+    const double first_last = a["configurations"][0]["final_cost"].get<double>();
+    EXPECT_NEAR(row["tail_ratio_to_first"].get<double>(), row["final_cost"].get<double>() / first_last, 1e-12);
     // parameters: θ of the run, and n_y × (basis sizes) of the trained ROM's bases
     const json rom = read(out / name / "rom.json");
     const int ny = rom["n_y"], ne = rom["embedding"]["size"], nd = rom["dynamics"]["size"];
