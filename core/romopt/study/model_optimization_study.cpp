@@ -364,6 +364,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       double cost_sum = 0;
       int ok = 0;
       double grad_seconds = 0, solve_seconds = 0;
+      json retried = json::array();  // samples whose warm-started ROM solve failed and were solved again
       for (int i = 0; i < samples; ++i) {
         const Task& t = tasks[i];
         const exec::JobResult& res = results[i];
@@ -374,6 +375,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
           continue;
         }
         const json& o = res.output;
+        if (o.value("retried_from_nominal_gait", false)) retried.push_back(i);
         solve_seconds += o.at("solve_seconds").get<double>();
         grad_seconds += o.at("gradient_seconds").get<double>();
         if (o.contains("r1")) {  // solved in this job: cache it (in sample order)
@@ -423,6 +425,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
                             {"shrunk", step.shrunk},
                             {"rejected", step.rejected},
                             {"failures", failures},
+                            {"retried_from_nominal_gait", retried},
                             {"solve_seconds", solve_seconds},
                             {"gradient_seconds", grad_seconds},
                             {"wall_seconds", map_seconds}});
