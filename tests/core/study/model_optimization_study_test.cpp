@@ -53,6 +53,10 @@ TEST(ModelOptimizationStudy, ResumedRunEndsWithTheSameTheta) {
   // the LIP is iteration 0; a normalized cost is a ratio to the full model: ≥ 1 up to tolerance
   for (const auto& h : a["history"]) {
     EXPECT_GT(h["gradient_norm"].get<double>(), 0.0);
+    // the samples retried from the nominal gait: sample indices (none at iteration 0: all cold)
+    ASSERT_TRUE(h["retried_from_nominal_gait"].is_array());
+    if (h["iteration"] == 0) EXPECT_TRUE(h["retried_from_nominal_gait"].empty());
+    for (const auto& i : h["retried_from_nominal_gait"]) EXPECT_LT(i.get<int>(), static_cast<int>(h["tasks"].size()));
     for (const auto& c : h["normalized_costs"]) {
       if (c.is_null()) continue;
       EXPECT_GT(c.get<double>(), 0.99);
