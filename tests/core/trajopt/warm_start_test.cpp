@@ -28,6 +28,13 @@ Task cassie_task(double stride) {
   return t;
 }
 
+Task five_link_task(double stride) {
+  Task t;
+  t.stride_length = stride;
+  t.duration = 0.4;
+  return t;
+}
+
 WalkingOptions few_knots(const robot::Robot& r, int knots) {
   WalkingOptions o = WalkingOptions::defaults_for(r);
   o.knots = knots;
@@ -93,10 +100,7 @@ TEST(WarmStart, MovesBasePositionAndJointsByTheNominalChangeAndKeepsTheOrientati
 TEST(WarmStart, PlanarBaseKeepsItsPitch) {
   auto robot = make_robot("five_link");
   const WalkingOptions opt = few_knots(*robot, 6);
-  Task ta, tb;
-  ta.stride_length = 0.2;
-  tb.stride_length = 0.3;
-  ta.duration = tb.duration = 0.4;
+  const Task ta = five_link_task(0.2), tb = five_link_task(0.3);
   WalkingProblem a(robot, ta, opt), b(robot, tb, opt);
   const Eigen::VectorXd qa = nominal_configurations(a), qb = nominal_configurations(b);
   const Eigen::VectorXd x = nominal_gait(a);
@@ -115,9 +119,7 @@ TEST(WarmStart, PlanarBaseKeepsItsPitch) {
 TEST(WarmStart, UnmovedWithoutBothNominalsAndSameTaskIsTheIdentity) {
   auto robot = make_robot("five_link");
   const WalkingOptions opt = few_knots(*robot, 6);
-  Task t;
-  t.stride_length = 0.25;
-  t.duration = 0.4;
+  const Task t = five_link_task(0.25);
   WalkingProblem p(robot, t, opt);
   const Eigen::VectorXd x = nominal_gait(p) + Eigen::VectorXd::Constant(p.num_variables(), 1e-3);
   const Eigen::VectorXd q = nominal_configurations(p);
@@ -131,9 +133,7 @@ TEST(WarmStart, UnmovedWithoutBothNominalsAndSameTaskIsTheIdentity) {
 TEST(WarmStart, JsonRoundTripAndSizeChecks) {
   auto robot = make_robot("five_link");
   const WalkingOptions opt = few_knots(*robot, 6);
-  Task t;
-  t.stride_length = 0.2;
-  t.duration = 0.4;
+  const Task t = five_link_task(0.2);
   WalkingProblem p(robot, t, opt);
   const WarmStart w = WarmStart::of(t, result_of(nominal_gait(p), p.num_constraints()), nominal_configurations(p));
   const WarmStart r = WarmStart::from_json(nlohmann::json::parse(w.to_json().dump()), "test");
