@@ -25,7 +25,6 @@
 #include "romopt/robot/robot.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/trajopt/lip_rom.h"
-#include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
 #include "romopt/trajopt/warm_start.h"
 
@@ -113,7 +112,8 @@ json trajopt_job(const json& in, const std::shared_ptr<const robot::Robot>& robo
   const Task t = Task::from_json(in.at("task"), "job");
   const auto& r = roms.at(in.at("rom").get<size_t>());
   WalkingProblem problem(robot, t, options, r.rom);
-  const Eigen::VectorXd nominal_q = shift ? nominal_configurations(problem) : Eigen::VectorXd();
+  NominalGait nominal(problem);  // the cold start and the warm start's move (one IK for both)
+  const Eigen::VectorXd nominal_q = shift ? nominal.configurations() : Eigen::VectorXd();
   WalkingSolution sol;
   std::string start = "nominal gait";
   double seconds = 0;
@@ -140,7 +140,7 @@ json trajopt_job(const json& in, const std::shared_ptr<const robot::Robot>& robo
       m += ")";
       start = m;
     }
-    sol = solve_walking(problem, solver, optim::NlpStart(nominal_gait(problem)));
+    sol = solve_walking(problem, solver, optim::NlpStart(nominal.x()));
     seconds += sol.solve_seconds;
     iterations += sol.result.iterations;
   }

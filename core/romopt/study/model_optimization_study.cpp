@@ -138,7 +138,8 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
   WalkingProblem problem(robot, t, options, rom);
   // The task's nominal configurations: what the warm starts below are moved to, and kept with the
   // solutions for the tasks after (the same for R1 and the ROM: the nominal gait ignores the ROM).
-  const Eigen::VectorXd nominal_q = shift ? nominal_configurations(problem) : Eigen::VectorXd();
+  NominalGait nominal(problem);  // the ROM solve's cold start (one IK for both uses)
+  const Eigen::VectorXd nominal_q = shift ? nominal.configurations() : Eigen::VectorXd();
   const json& r1_in = in.at("r1");
   if (r1_in.at("cached").get<bool>()) {
     r1 = r1_in.at("cost").is_null() ? kNaN : r1_in.at("cost").get<double>();
@@ -165,10 +166,10 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
   const bool warm = !in.at("start").is_null();
   WalkingSolution sol = solve_walking(problem, solver,
                                       warm ? WarmStart::from_json(in.at("start"), "job/start").start_for(problem, nominal_q)
-                                           : optim::NlpStart(nominal_gait(problem)));
+                                           : optim::NlpStart(nominal.x()));
   solve_seconds += sol.solve_seconds;
   if (warm && !sol.solved) {  // a failed warm start: again from the nominal gait, as for R1
-    sol = solve_walking(problem, solver, optim::NlpStart(nominal_gait(problem)));
+    sol = solve_walking(problem, solver, optim::NlpStart(nominal.x()));
     solve_seconds += sol.solve_seconds;
     out["retried_from_nominal_gait"] = true;
   }

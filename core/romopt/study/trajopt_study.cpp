@@ -12,7 +12,6 @@
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/robot/robot.h"
 #include "romopt/trajopt/lip_rom.h"
-#include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
 #include "romopt/trajopt/warm_start.h"
 
@@ -140,15 +139,15 @@ StudySpec trajopt_study() {
         WalkingProblem problem(robot, tasks[t], options, roms[r].rom);
         optim::NlpStart start;
         std::string start_kind = "nominal gait";
-        Eigen::VectorXd nominal_q;  // this task's nominal configurations, for the next task's shift
+        NominalGait nominal(problem);
+        // this task's nominal configurations: the move of its start, and of the next task's
+        const Eigen::VectorXd nominal_q = shift ? nominal.configurations() : Eigen::VectorXd();
         if (warm && previous[r] && previous[r]->fits(problem)) {
-          if (shift) nominal_q = nominal_configurations(problem);
           start = previous[r]->start_for(problem, nominal_q);
-          start_kind = shift && nominal_q.size() > 0 && previous[r]->nominal_q.size() > 0 ? "previous task, shifted"
-                                                                                          : "previous task";
+          start_kind = nominal_q.size() > 0 && previous[r]->nominal_q.size() > 0 ? "previous task, shifted"
+                                                                                 : "previous task";
         } else {
-          start = optim::NlpStart(nominal_gait(problem));
-          if (shift) nominal_q = knot_configurations(problem, start.x0);
+          start = optim::NlpStart(nominal.x());
         }
         const WalkingSolution sol = solve_walking(problem, *solver, start);
         nlohmann::json j = sol.to_json(problem);

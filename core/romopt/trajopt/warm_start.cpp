@@ -15,13 +15,29 @@ Eigen::VectorXd knot_configurations(const WalkingProblem& p, const Eigen::Vector
   return q;
 }
 
-Eigen::VectorXd nominal_configurations(const WalkingProblem& p) {
+void NominalGait::build() {
+  if (built_) return;
+  built_ = true;
   try {
-    return knot_configurations(p, nominal_gait(p));
+    x_ = nominal_gait(p_);
+    q_ = knot_configurations(p_, x_);
   } catch (const StudyError&) {
-    return {};
+    failed_ = true;
   }
 }
+
+const Eigen::VectorXd& NominalGait::x() {
+  build();
+  if (failed_) x_ = nominal_gait(p_);  // throws again, with the IK's message
+  return x_;
+}
+
+const Eigen::VectorXd& NominalGait::configurations() {
+  build();
+  return q_;
+}
+
+Eigen::VectorXd nominal_configurations(const WalkingProblem& p) { return NominalGait(p).configurations(); }
 
 WarmStart WarmStart::of(const Task& task, const optim::NlpResult& r, const Eigen::VectorXd& nominal_q) {
   return {task, r.x, r.lambda_g, r.lambda_x, nominal_q};

@@ -25,8 +25,24 @@ namespace romopt::trajopt {
 /// The knots' configurations of a decision vector of `p`, stacked knot after knot (N·nq).
 Eigen::VectorXd knot_configurations(const WalkingProblem& p, const Eigen::VectorXd& x);
 
-/// knot_configurations of `p`'s nominal gait; empty when the nominal gait's IK fails for the task
-/// (a start from it is then not moved).
+/// `p`'s nominal gait, built on first use and kept: the cold start and, for the moves, its knot
+/// configurations (one IK for both).
+class NominalGait {
+ public:
+  explicit NominalGait(const WalkingProblem& p) : p_(p) {}
+  /// nominal_gait(p); throws StudyError when its IK fails for the task.
+  const Eigen::VectorXd& x();
+  /// knot_configurations of x(); empty when the IK fails (a start is then not moved).
+  const Eigen::VectorXd& configurations();
+
+ private:
+  const WalkingProblem& p_;
+  bool built_ = false, failed_ = false;
+  Eigen::VectorXd x_, q_;
+  void build();
+};
+
+/// NominalGait(p).configurations().
 Eigen::VectorXd nominal_configurations(const WalkingProblem& p);
 
 /// A solved stride kept to start a nearby task from.

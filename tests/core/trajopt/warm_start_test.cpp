@@ -130,6 +130,17 @@ TEST(WarmStart, UnmovedWithoutBothNominalsAndSameTaskIsTheIdentity) {
   EXPECT_LT((w.start_for(p, q).x0 - x).norm(), 1e-14);  // the same task: moved by nothing
 }
 
+TEST(WarmStart, NominalGaitGivesTheColdStartAndItsConfigurations) {
+  auto robot = make_robot("five_link");
+  WalkingProblem p(robot, five_link_task(0.25), few_knots(*robot, 6));
+  NominalGait nominal(p);
+  const Eigen::VectorXd& q = nominal.configurations();
+  const Eigen::VectorXd& x = nominal.x();
+  EXPECT_EQ(x, nominal_gait(p));
+  EXPECT_EQ(q, knot_configurations(p, x));
+  EXPECT_EQ(nominal_configurations(p), q);
+}
+
 TEST(WarmStart, JsonRoundTripAndSizeChecks) {
   auto robot = make_robot("five_link");
   const WalkingOptions opt = few_knots(*robot, 6);
