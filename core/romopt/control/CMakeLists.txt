@@ -3,4 +3,4 @@
 # swing-foot spline (shared with the trajectory optimization).
 target_sources(romopt_core PRIVATE osc_output.cpp operational_space_controller.cpp walking_command.cpp
   rom_planner.cpp rom_planner_problem.cpp walking_fsm.cpp swing_foot_spline.cpp lip_walk.cpp
-  path_follower.cpp)
+  path_follower.cpp rom_prediction_error.cpp)

@@ -167,8 +167,13 @@ void RomPlannerProblem::bounds(optim::VectorRef x_lb, optim::VectorRef x_ub, opt
   x_lb.setConstant(-optim::kNlpInfinity);
   x_ub.setConstant(optim::kNlpInfinity);
   auto state_box = [&](int var) {
-    x_lb.segment<3>(var) = p_.com_min;
-    x_ub.segment<3>(var) = p_.com_max;
+    // The first stride's states follow from the measured z0 and the dynamics alone (nothing
+    // in the plan acts on them before the first touchdown): a position box there cannot change
+    // the plan, only make it infeasible when the measured state leaves it. Only the speed bound.
+    if (var >= stride_vars_) {
+      x_lb.segment<3>(var) = p_.com_min;
+      x_ub.segment<3>(var) = p_.com_max;
+    }
     x_lb.segment<3>(var + 3).setConstant(-p_.max_speed);
     x_ub.segment<3>(var + 3).setConstant(p_.max_speed);
   };

@@ -224,7 +224,8 @@ json closed_loop_experiment(const experiment::Experiment& exp, const ClosedLoopS
 }
 
 /// C2 job: one closed-loop `simulate` run, written to in["dir"].
-///   out: {status, cost, torque_cost, fell, fall_time, reason?, speed, periodic_gait, wall_seconds, dir?}
+///   out: {status, cost, torque_cost, fell, fall_time, reason?, speed, periodic_gait, wall_seconds, dir?,
+///         rom_prediction_error? (the controller's statistic, rom_prediction_error.h)}
 json closed_loop_job(const json& in, bool keep) {
   const std::string text = in.at("experiment").dump(2);
   const std::string dir = in.at("dir").get<std::string>();
@@ -247,6 +248,9 @@ json closed_loop_job(const json& in, bool keep) {
               {"periodic_gait", r.at("periodic_gait")}, {"commands", r.at("commands")},
               {"planner_failures", r.at("planner_failures")}, {"wall_seconds", wall}};
   if (keep) out["dir"] = in.at("rel_dir");
+  // how well the controller's ROM predicted the measured CoM acceleration (rom_mpc)
+  if (r.contains("controller_statistics") && r["controller_statistics"].contains("rom_prediction_error"))
+    out["rom_prediction_error"] = r["controller_statistics"]["rom_prediction_error"];
   if (r.at("fell").get<bool>()) {
     out["status"] = "failed";
     std::string why = "fell at t = ";

@@ -19,6 +19,7 @@
 #include "romopt/control/controller.h"
 #include "romopt/control/operational_space_controller.h"
 #include "romopt/control/rom_planner.h"
+#include "romopt/control/rom_prediction_error.h"
 #include "romopt/control/swing_foot_spline.h"
 #include "romopt/control/walking_fsm.h"
 #include "romopt/multibody/multibody.h"
@@ -91,6 +92,16 @@ class RomMpc final : public control::Controller {
     auto popt = control::RomPlannerOptions::from_json(o_.planner, "rom_mpc/planner");
     popt.stride_duration = o_.stride_duration;
     planner_ = std::make_unique<control::RomPlanner>(*rom_, popt);
+    {  // how well the planner's ROM, and the LIP, predict the measured CoM acceleration
+      const control::RomPlanner* pl = planner_.get();
+      prediction_ = std::make_unique<control::RomPredictionError>(
+          [pl](const Eigen::VectorXd& z) { return pl->problem().dynamics(z); },
+          [](const Eigen::VectorXd& z) {
+            constexpr double g = 9.80665;
+            return Eigen::Vector3d(g * z[0] / z[2], g * z[1] / z[2], 0.0);
+          },
+          o_.blend_time);
+    }
     fsm_ = control::WalkingFsm(o_.stride_duration, control::Side::kLeft, s.t0 + o_.start_duration);
     walk_t0_ = s.t0 + o_.start_duration;
 
@@ -245,6 +256,11 @@ class RomMpc final : public control::Controller {
       const Eigen::Matrix3d Rh = yaw_rotation(stance_yaw_);
       in.z0.resize(6);
       in.z0 << Rh.transpose() * (com - in.stance_foot), Rh.transpose() * comv;
+      {
+        Eigen::VectorXd zr = in.z0;  // ROM coordinates: right support mirrored
+        if (st.stance == control::Side::kRight) zr[1] = -zr[1], zr[4] = -zr[4];
+        prediction_->add(t, st.stride, st.time_in_stride, zr);
+      }
       in.command.vx = command_.forward_velocity;
       in.command.vy = command_.lateral_velocity;
       in.command.turning_rate = command_.turning_rate;
@@ -363,7 +379,8 @@ class RomMpc final : public control::Controller {
             {"rom", o_.rom},
             {"first_planner_failure", first_failure_},
             {"last_planner_failure", last_failure_},
-            {"stride_duration", o_.stride_duration}};
+            {"stride_duration", o_.stride_duration},
+            {"rom_prediction_error", prediction_ ? prediction_->to_json() : nlohmann::json()}};
   }
 
  private:
@@ -403,6 +420,7 @@ class RomMpc final : public control::Controller {
   sim::Terrain terrain_;
   std::shared_ptr<rom::Rom> rom_;
   std::unique_ptr<control::RomPlanner> planner_;
+  std::unique_ptr<control::RomPredictionError> prediction_;
   control::WalkingFsm fsm_{0.35};
   std::unique_ptr<control::OperationalSpaceController> osc_;
   std::unique_ptr<multibody::Data<double>> data_;

@@ -524,3 +524,35 @@ TEST(RomPlanner, ReturnedMultipliersSatisfyStationarity) {
   ASSERT_TRUE(shifted.ok());
   EXPECT_LE(shifted.iterations, 2);  // measured: 1
 }
+
+// The first stride's states follow from the measured state alone: a measured state whose motion
+// leaves the position box before the first touchdown (here the LIP's CoM passes x = 0.4 m ahead
+// of the stance foot) still gets a plan; from the first touchdown on, the box holds.
+TEST(RomPlanner, FirstStrideIsNotBoundedByThePositionBox) {
+  RomPlanner planner(lip(2));
+  PlannerInput in = standing_input();
+  in.time_in_stride = 0.2;  // 0.2 s to the touchdown
+  in.z0 << 0.3, -0.05, 0.9, 0.3, 0.1, 0.0;
+  ASSERT_GT(lip_x(0.3, 0.3, 0.9, 0.2), 0.42);  // the open-loop CoM passes the box's 0.4 m
+  const PlannerResult r = planner.plan(in);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const RomPlan& plan = planner.plan();
+  const RomPlan::Stride& s0 = plan.strides[0];
+  EXPECT_GT(s0.z(0, s0.z.cols() - 1), 0.42);  // the plan follows the LIP through the touchdown
+  const RomPlannerProblem& pr = planner.problem();
+  Eigen::VectorXd xl(pr.num_variables()), xu(pr.num_variables()), gl(pr.num_constraints()), gu(pr.num_constraints());
+  pr.bounds(xl, xu, gl, gu);
+  const RomPlannerOptions o;
+  for (int k = 1; k < pr.knots_per_stride(); ++k)
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_LE(xl[pr.knot(0, k) + d], -optim::kNlpInfinity);  // stride 0: no position box
+      EXPECT_DOUBLE_EQ(xu[pr.knot(0, k) + 3 + d], o.max_speed);  // the speed bound stays
+      EXPECT_DOUBLE_EQ(xu[pr.knot(1, k) + d], o.com_max[d]);     // stride 1: the box
+    }
+  for (int d = 0; d < 3; ++d) EXPECT_DOUBLE_EQ(xl[pr.midpoint(0, 0) + d], -optim::kNlpInfinity);
+  // the state after the first touchdown is inside the box
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_GE(plan.strides[1].z(d, 0), o.com_min[d] - 1e-6);
+    EXPECT_LE(plan.strides[1].z(d, 0), o.com_max[d] + 1e-6);
+  }
+}

@@ -237,6 +237,8 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
     for (const auto& c : sim["commands"]) EXPECT_DOUBLE_EQ(c["requested"]["pelvis_height"].get<double>(), 0.8);
     EXPECT_DOUBLE_EQ(sim["commands"].back()["applied"]["pelvis_height"].get<double>(), 0.8);
     EXPECT_EQ(res["fell"], sim["fell"]);
+    EXPECT_EQ(res["rom_prediction_error"], sim["controller_statistics"]["rom_prediction_error"]);
+    EXPECT_GT(res["rom_prediction_error"]["samples"].get<int>(), 100);
     if (res["status"] == "ok") {
       EXPECT_EQ(res["cost"], sim["periodic_gait"]["torque_cost_per_second"]);
     }

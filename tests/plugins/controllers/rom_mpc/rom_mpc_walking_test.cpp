@@ -42,6 +42,14 @@ TEST(RomMpcWalking, CassieWalksAtHalfAMetrePerSecondOnFlatGround) {
   EXPECT_EQ(r["planner_failures"].get<long>(), 0);
   EXPECT_EQ(r["qp_failures"].get<long>(), 0);
   EXPECT_GE(r["footsteps"].size(), 20u);
+  // The LIP plans with the LIP: its prediction error is the reference's, and the robot follows
+  // the LIP's CoM acceleration to within a tenth of g (RMS over the run, per axis).
+  const auto& pe = r["controller_statistics"]["rom_prediction_error"];
+  EXPECT_GT(pe["samples"].get<int>(), 500);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(pe["rom"]["rms"][a].get<double>(), pe["reference"]["rms"][a].get<double>(), 1e-9) << pe.dump();
+    EXPECT_LT(pe["rom"]["rms"][a].get<double>(), 0.98) << pe.dump();
+  }
 }
 
 TEST(RomMpcWalking, CassieTurnsAtTheCommandedRate) {
