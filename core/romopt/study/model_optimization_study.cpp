@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -86,13 +87,20 @@ struct State {
 };
 
 /// What must match for a resumed run to continue this one (everything but the iteration
-/// budget, the stopping tolerance and plotting).
+/// budget, the stopping tolerance, plotting and the ROM snapshots).
 json fingerprint(const experiment::Experiment& exp, const rom::Rom* initial_rom) {
   json s = exp.settings;
-  for (const char* k : {"iterations", "gradient_tolerance", "plot"}) s.erase(k);
+  for (const char* k : {"iterations", "gradient_tolerance", "plot", "rom_every"}) s.erase(k);
   json fp = {{"robot", exp.raw.value("robot", json())}, {"solver", exp.raw.value("solver", json())}, {"settings", s}};
   if (initial_rom) fp["initial_rom"] = initial_rom->to_json();
   return fp;
+}
+
+/// roms/ file name of the snapshot after `iterations` iterations (zero-padded: sorts in order).
+std::string snapshot_name(int iterations) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "rom_%04d.json", iterations);
+  return buf;
 }
 
 double task_distance(const Task& a, const Task& b) {
@@ -235,6 +243,8 @@ const plugin::OptionSpecs& model_optimization_settings() {
       {"r1_warm_starts", OptionType::kInt, 16,
        "full-model (R1) solutions kept to warm-start the R1 solve of a new task from the nearest one (0: always "
        "from the nominal gait)"},
+      {"rom_every", OptionType::kInt, 0,
+       "also save the ROM every this many iterations, as roms/rom_<iterations done>.json (0: only rom.json)"},
       {"warm_start_shift", OptionType::kBool, true,
        "move a warm start's knot configurations by the nominal gait's change between the two tasks "
        "(docs/trajopt.md)"},
@@ -259,6 +269,8 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     const int iterations = exp.settings["iterations"].get<int>();
     const double gtol = exp.settings["gradient_tolerance"].get<double>();
     const int r1_warm_starts = exp.settings["r1_warm_starts"].get<int>();
+    const int rom_every = exp.settings["rom_every"].get<int>();
+    if (rom_every < 0) throw InputError(at + "/rom_every", "must be >= 0");
     const bool shift = exp.settings["warm_start_shift"].get<bool>();
     if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
     if (samples % dist.strata() != 0)
@@ -294,18 +306,40 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       if (best["fingerprint"] != fp)
         throw InputError("--resume " + ctx.resume_dir,
                          "the checkpoint was made with other settings, robot or solver (only iterations, "
-                         "gradient_tolerance and plot may change); was: " + best["fingerprint"].dump());
+                         "gradient_tolerance, plot and rom_every may change); was: " + best["fingerprint"].dump());
       st = State::from_json(best);
       if (st.theta.size() != rom.n_theta())
         throw InputError("--resume " + ctx.resume_dir, "the checkpoint's θ has another size than the ROM's");
       rom.set_theta(st.theta);
       if (!quiet) std::cerr << "model_optimization: resuming at iteration " << st.iteration << "\n";
+      // the earlier snapshots (rom_every), from the resumed result or its live checkpoint
+      if (root)
+        for (const std::string& d : {ctx.resume_dir + "/roms", fs::absolute(ctx.resume_dir).string() + ".checkpoint/roms"}) {
+          std::error_code ec;
+          if (!fs::is_directory(d, ec)) continue;
+          for (const auto& f : fs::directory_iterator(d)) {
+            const std::string name = f.path().filename().string();
+            for (const std::string& to : {out.path("roms"), live_dir + "/roms"}) {
+              fs::create_directories(to);
+              if (!fs::exists(to + "/" + name)) fs::copy_file(f.path(), to + "/" + name);
+            }
+          }
+        }
     }
 
     const json executor_info = {{"plugin", exp.has("executor") ? exp.section("executor").plugin : exec::kDefaultExecutor},
                                 {"workers", executor->workers()}};
     auto write_outputs = [&]() {
       if (!root) return;  // MPI ranks other than 0 write nothing
+      if (rom_every > 0 && st.iteration > 0 && st.iteration % rom_every == 0) {
+        // a snapshot, in the result and beside the live checkpoint (so a resumed run keeps it),
+        // written before the checkpoint that counts its iteration
+        const std::string name = snapshot_name(st.iteration);
+        fs::create_directories(out.path("roms"));
+        fs::create_directories(live_dir + "/roms");
+        rom.save(out.path("roms/" + name));
+        rom.save(live_dir + "/roms/" + name);
+      }
       const json ck = st.to_json(fp);
       out.write_json("checkpoint.json", ck);
       fs::create_directories(live_dir);

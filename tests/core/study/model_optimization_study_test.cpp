@@ -28,9 +28,10 @@ using romopt::test::romopt;
 fs::path temp_dir() { return romopt::test::temp_dir("romopt_modelopt_test_"); }
 
 /// The quick experiment with `iterations`, written to a temp file.
-std::string quick(int iterations, const std::string& name) {
+std::string quick(int iterations, const std::string& name, int rom_every = 0) {
   json e = json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/model_optimization_five_link_quick.json"));
   e["settings"]["iterations"] = iterations;
+  if (rom_every) e["settings"]["rom_every"] = rom_every;
   const fs::path p = temp_dir() / name;
   std::ofstream(p) << e.dump(2);
   return p.string();
@@ -42,9 +43,19 @@ TEST(ModelOptimizationStudy, ResumedRunEndsWithTheSameTheta) {
   const fs::path full = temp_dir() / "full", part = temp_dir() / "part";
   fs::remove_all(full);
   fs::remove_all(part);
-  CliRun r = romopt("run " + quick(4, "four.json") + " --quiet --out " + full.string());
+  CliRun r = romopt("run " + quick(4, "four_snap.json", 2) + " --quiet --out " + full.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const json a = result(full);
+  // the snapshots (rom_every 2): after 2 and 4 iterations; the last one is rom.json
+  auto theta_of = [](const fs::path& f) {
+    const json j = json::parse(std::ifstream(f));
+    return json::array({j.at("theta_e"), j.at("theta_d")});
+  };
+  ASSERT_TRUE(fs::exists(full / "roms/rom_0002.json"));
+  ASSERT_TRUE(fs::exists(full / "roms/rom_0004.json"));
+  EXPECT_FALSE(fs::exists(full / "roms/rom_0001.json"));
+  EXPECT_EQ(theta_of(full / "roms/rom_0004.json"), theta_of(full / "rom.json"));
+  EXPECT_NE(theta_of(full / "roms/rom_0002.json"), theta_of(full / "rom.json"));
   EXPECT_EQ(a["schema"], "romopt.model_optimization/1");
   EXPECT_EQ(a["iterations_done"], 4);
   ASSERT_EQ(a["history"].size(), 4u);
@@ -74,12 +85,15 @@ TEST(ModelOptimizationStudy, ResumedRunEndsWithTheSameTheta) {
   EXPECT_FALSE(fs::exists(full.string() + ".checkpoint"));  // removed once the result is in place
 
   // 2 iterations, then --resume for 2 more
-  r = romopt("run " + quick(2, "two.json") + " --quiet --out " + part.string());
+  r = romopt("run " + quick(2, "two.json", 2) + " --quiet --out " + part.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(result(part)["iterations_done"], 2);
-  r = romopt("run " + quick(4, "four.json") + " --quiet --resume " + part.string());
+  r = romopt("run " + quick(4, "four.json", 2) + " --quiet --resume " + part.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const json b = result(part);
+  // the first run's snapshot is kept through the resume, the same as the uninterrupted run's
+  EXPECT_EQ(theta_of(part / "roms/rom_0002.json"), theta_of(full / "roms/rom_0002.json"));
+  EXPECT_EQ(theta_of(part / "roms/rom_0004.json"), theta_of(full / "roms/rom_0004.json"));
   EXPECT_EQ(b["iterations_done"], 4);
   ASSERT_EQ(b["history"].size(), 4u);
   EXPECT_EQ(b["theta"], a["theta"]);  // exactly: same samples, warm starts and steps
@@ -93,7 +107,7 @@ TEST(ModelOptimizationStudy, KilledRunResumesFromTheLiveCheckpoint) {
   const std::string live_dir = fs::absolute(out).string() + ".checkpoint";
   const std::string live = live_dir + "/checkpoint.json";
   fs::remove_all(live_dir);
-  const std::string exp = quick(4, "four_k.json");
+  const std::string exp = quick(4, "four_k.json", 1);  // a ROM snapshot every iteration
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -123,6 +137,14 @@ TEST(ModelOptimizationStudy, KilledRunResumesFromTheLiveCheckpoint) {
   EXPECT_EQ(result(out)["iterations_done"], 4);
   EXPECT_EQ(result(out)["theta"], result(ref)["theta"]);
   EXPECT_FALSE(fs::exists(live_dir));
+  // the snapshots of the killed run's iterations came back from the live checkpoint
+  for (int k = 1; k <= 4; ++k) {
+    const std::string f = "roms/rom_000" + std::to_string(k) + ".json";
+    ASSERT_TRUE(fs::exists(out / f)) << f;
+    const json a = json::parse(std::ifstream(out / f)), b = json::parse(std::ifstream(ref / f));
+    EXPECT_EQ(a["theta_d"], b["theta_d"]) << f;
+    EXPECT_EQ(a["theta_e"], b["theta_e"]) << f;
+  }
 }
 
 TEST(ModelOptimizationStudy, BadInputIsNamed) {
@@ -133,8 +155,14 @@ TEST(ModelOptimizationStudy, BadInputIsNamed) {
   CliRun r = romopt("run " + p.string() + " --quiet --out " + (temp_dir() / "bad_out").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("/settings/step/momentum"), std::string::npos) << r.out;
-  // stratified tasks: N must be a multiple of the strata
   e["settings"]["step"]["momentum"] = 0.8;
+  e["settings"]["rom_every"] = -1;
+  std::ofstream(p) << e.dump();
+  r = romopt("run " + p.string() + " --quiet --out " + (temp_dir() / "bad_out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/settings/rom_every"), std::string::npos) << r.out;
+  e["settings"].erase("rom_every");
+  // stratified tasks: N must be a multiple of the strata
   e["settings"]["tasks"]["stride_length"] = {{"uniform", {0.24, 0.26}}, {"cells", 3}};
   e["settings"]["samples"] = 2;
   std::ofstream(p) << e.dump();
