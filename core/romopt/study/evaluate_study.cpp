@@ -23,6 +23,7 @@
 #include "romopt/io/progress.h"
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/robot/robot.h"
+#include "romopt/study/checkpoint_fingerprint.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/walking_solution.h"
@@ -437,7 +438,7 @@ StudySpec evaluate_study() {
           if (best.is_null() || j["done"].size() > best["done"].size()) best = j;
         }
       if (best.is_null()) throw InputError("--resume " + ctx.resume_dir, "no checkpoint.json there (nor in " + ctx.resume_dir + ".checkpoint)");
-      if (best["fingerprint"] != fp)
+      if (!fingerprints_match(best["fingerprint"], fp, evaluate_study().settings))
         throw InputError("--resume " + ctx.resume_dir,
                          "the checkpoint was made with other settings, plugins or ROM files (only plot may change)");
       done = best["done"];

@@ -23,6 +23,7 @@
 #include "romopt/modelopt/step_rule.h"
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/robot/robot.h"
+#include "romopt/study/checkpoint_fingerprint.h"
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
@@ -303,7 +304,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
         }
       if (best.is_null())
         throw InputError("--resume " + ctx.resume_dir, "no checkpoint.json there (nor " + candidates[1] + ")");
-      if (best["fingerprint"] != fp)
+      if (!fingerprints_match(best["fingerprint"], fp, model_optimization_settings()))
         throw InputError("--resume " + ctx.resume_dir,
                          "the checkpoint was made with other settings, robot or solver (only iterations, "
                          "gradient_tolerance, plot and rom_every may change); was: " + best["fingerprint"].dump());

@@ -1,6 +1,7 @@
 romopt_add_test(NAME test_trajopt_study SOURCES trajopt_study_test.cpp LABELS trajopt)
 add_dependencies(test_trajopt_study romopt)
-romopt_add_test(NAME test_model_optimization_study SOURCES model_optimization_study_test.cpp LABELS modelopt)
+romopt_add_test(NAME test_model_optimization_study SOURCES model_optimization_study_test.cpp checkpoint_fingerprint_test.cpp
+  LABELS modelopt)
 add_dependencies(test_model_optimization_study romopt)
 romopt_add_test(NAME test_simulate_study SOURCES simulate_study_test.cpp LABELS control)
 add_dependencies(test_simulate_study romopt romopt_plugin_cassie romopt_plugin_osc_balance romopt_plugin_active_set_qp)

@@ -183,6 +183,28 @@ TEST(ModelOptimizationStudy, BadInputIsNamed) {
   EXPECT_NE(r.out.find("checkpoint was made with other settings"), std::string::npos) << r.out;
 }
 
+// A checkpoint written before a setting existed resumes when the run leaves that setting at its
+// default, and is refused when it does not.
+TEST(ModelOptimizationStudy, OlderCheckpointWithoutANewSettingResumes) {
+  const fs::path one = temp_dir() / "older";
+  fs::remove_all(one);
+  ASSERT_EQ(romopt("run " + quick(1, "one_older.json") + " --quiet --out " + one.string()).code, 0);
+  json ck = json::parse(std::ifstream(one / "checkpoint.json"));
+  ASSERT_TRUE(ck["fingerprint"]["settings"].contains("warm_start_shift"));
+  ck["fingerprint"]["settings"].erase("warm_start_shift");  // as before the setting existed
+  std::ofstream(one / "checkpoint.json") << ck.dump();
+  json e = json::parse(std::ifstream(quick(2, "two_older.json")));
+  e["settings"]["warm_start_shift"] = false;  // not the default: refused
+  const fs::path off = temp_dir() / "two_older_off.json";
+  std::ofstream(off) << e.dump();
+  CliRun r = romopt("run " + off.string() + " --quiet --resume " + one.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("checkpoint was made with other settings"), std::string::npos) << r.out;
+  r = romopt("run " + quick(2, "two_older.json") + " --quiet --resume " + one.string());  // the default: resumes
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(result(one)["iterations_done"], 2);
+}
+
 TEST(ModelOptimizationStudy, StratifiedSamplesCoverTheCells) {
   json e = json::parse(std::ifstream(quick(1, "strat_base.json")));
   e["settings"]["tasks"]["stride_length"] = {{"uniform", {0.2425, 0.2575}}, {"cells", 2}};
