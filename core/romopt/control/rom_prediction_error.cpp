@@ -1,8 +1,10 @@
 #include "romopt/control/rom_prediction_error.h"
 
 #include <cmath>
+#include <memory>
 
 #include "romopt/common/error.h"
+#include "romopt/rom/bases.h"
 
 namespace romopt::control {
 
@@ -10,6 +12,15 @@ RomPredictionError::RomPredictionError(Dynamics rom, Dynamics reference, double 
     : rom_(std::move(rom)), ref_(std::move(reference)), skip_(skip), max_gap_(max_gap) {
   if (!rom_ || !ref_) throw InputError("rom_prediction_error", "both dynamics functions are needed");
   if (!(max_gap_ > 0.0)) throw InputError("rom_prediction_error", "max_gap must be > 0");
+}
+
+RomPredictionError::Dynamics RomPredictionError::lip() {
+  auto basis = std::make_shared<const rom::LipDynamicsBasis>(3);
+  return [basis](const Eigen::VectorXd& z) {
+    Eigen::Vector2d phi;
+    basis->eval(z, phi);
+    return Eigen::Vector3d(phi[0], phi[1], 0.0);
+  };
 }
 
 void RomPredictionError::add(double t, int stride, double time_in_stride, const Eigen::VectorXd& z) {

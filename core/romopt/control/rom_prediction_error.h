@@ -7,7 +7,7 @@
 // change, lie within `skip` of a stride's start (the impact and the force blend) or are further
 // apart than `max_gap` are not used.
 //
-//   RomPredictionError e(rom_g, lip_g);
+//   RomPredictionError e(rom_g, RomPredictionError::lip());
 //   e.add(t, stride, time_in_stride, z);   // every planner tick
 //   e.to_json();                           // {"rom": {"rms": [x, y, z]}, "reference": {...}, "samples": n}
 #include <Eigen/Core>
@@ -22,6 +22,8 @@ class RomPredictionError {
   /// `rom`, `reference`: ÿ = g(z) for a 6-vector z. Throws InputError for null functions or
   /// non-positive `max_gap`.
   RomPredictionError(Dynamics rom, Dynamics reference, double skip = 0.03, double max_gap = 0.05);
+  /// The 3D LIP's g(z) = (g·y1/y3, g·y2/y3, 0), from rom::LipDynamicsBasis (the LIP of lip_rom()).
+  static Dynamics lip();
 
   /// Adds the measured state at time t (stride index, time since the stride's start). Non-finite
   /// states are ignored (and break the chain of pairs).

@@ -95,11 +95,7 @@ class RomMpc final : public control::Controller {
     {  // how well the planner's ROM, and the LIP, predict the measured CoM acceleration
       const control::RomPlanner* pl = planner_.get();
       prediction_ = std::make_unique<control::RomPredictionError>(
-          [pl](const Eigen::VectorXd& z) { return pl->problem().dynamics(z); },
-          [](const Eigen::VectorXd& z) {
-            constexpr double g = 9.80665;
-            return Eigen::Vector3d(g * z[0] / z[2], g * z[1] / z[2], 0.0);
-          },
+          [pl](const Eigen::VectorXd& z) { return pl->problem().dynamics(z); }, control::RomPredictionError::lip(),
           o_.blend_time);
     }
     fsm_ = control::WalkingFsm(o_.stride_duration, control::Side::kLeft, s.t0 + o_.start_duration);

@@ -29,7 +29,7 @@ Eigen::VectorXd lip_state(double x0, double vx0, double y0, double vy0, double h
 TEST(RomPredictionError, TheLipPredictsTheLipAndAWeakerPendulumDoesNot) {
   // "ROM": a pendulum with half the LIP's stiffness; reference: the LIP. The motion is the LIP's.
   auto weak = [](const Eigen::VectorXd& z) { return Eigen::Vector3d(0.5 * kG * z[0] / z[2], kG * z[1] / z[2], 0.0); };
-  RomPredictionError e(weak, lip, 0.03, 0.05);
+  RomPredictionError e(weak, RomPredictionError::lip(), 0.03, 0.05);  // the reference: the project's LIP
   const double T = 0.35, dt = 0.01, h = 0.9;
   Eigen::Vector3d sq = Eigen::Vector3d::Zero();
   int expected = 0;
