@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "romopt/multibody/multibody.h"
+#include "romopt/optim/without_hessian.h"
 
 namespace romopt::trajopt {
 
@@ -97,7 +98,17 @@ DriftReport integration_drift(const WalkingProblem& p, const Eigen::VectorXd& x,
 WalkingSolution solve_walking(const WalkingProblem& p, optim::NlpSolver& solver, const optim::NlpStart& start) {
   WalkingSolution s;
   const auto t0 = std::chrono::steady_clock::now();
+  const int hessian_calls = p.hessian_calls();
   s.result = solver.solve(p, start);
+  // The exact Hessian can make the interior-point method crawl: negative curvature, an inertia
+  // correction at every iteration, hundreds of short steps. Without it (the solver's quasi-Newton
+  // model) the same start often converges, and fast (docs/trajopt.md, "First-order retry").
+  if (s.result.status == optim::NlpStatus::kIterationLimit && p.hessian_calls() > hessian_calls) {
+    optim::NlpResult retry = solver.solve(optim::WithoutHessian(p), start);
+    s.first_order_retry = true;
+    s.exact_hessian_iterations = s.result.iterations;
+    if (retry.ok()) s.result = std::move(retry);
+  }
   s.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.solved = s.result.ok();
   if (s.result.x.size() == p.num_variables()) {
@@ -121,6 +132,8 @@ nlohmann::json WalkingSolution::to_json(const WalkingProblem& p) const {
   j["constraint_violation"] = {{"max", violation.max}, {"where", violation.where}};
   j["integration_drift"] = {{"q", drift.q}, {"v", drift.v}};
   j["solver"] = {{"iterations", result.iterations}, {"wall_time_s", solve_seconds}, {"details", result.details}};
+  if (first_order_retry)
+    j["solver"]["first_order_retry"] = {{"exact_hessian_iterations", exact_hessian_iterations}, {"solved", solved}};
   if (result.x.size() != p.num_variables()) return j;
   const Eigen::VectorXd& x = result.x;
   const auto& L = p.layout();

@@ -160,4 +160,35 @@ TEST(WalkingHessianSolve, ExactByDefaultLimitedMemoryStillSelectable) {
   EXPECT_EQ(p.hessian_calls(), 0);
 }
 
+// The first-order retry (solve_walking): a Cassie task of the transfer run's first iteration
+// (stride 0.20 m, incline +0.30 rad, turning +0.31 rad/s, pelvis 0.8 m; 10 knots, centre of
+// pressure margin 0.2, swing spline) where the exact Hessian needs an inertia correction at nearly
+// every iteration and crawls (512 iterations to converge), while L-BFGS from the
+// same nominal gait converges in 141 iterations to cost 1.2512 (docs/results.md).
+TEST(WalkingHessianSolve, AnExactSolveThatCrawlsIsRetriedWithoutTheHessian) {
+  auto& reg = romopt::plugin::Registry::global();
+  auto robot = reg.create<romopt::robot::Robot>("cassie");
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.apply_json({{"knots", 10}, {"weights", {{"u", 2e-4}, {"v", 0.1}, {"vdot", 1e-5}}}, {"cop_margin", 0.2},
+                {"swing_spline", {{"height", 0.1}, {"tolerance", 0.0}}}},
+               *robot, "trajopt");
+  const Task t = Task::from_json({{"duration", 0.35}, {"ground_incline", 0.2956970086448687}, {"pelvis_height", 0.8},
+                                  {"stride_length", 0.20305105728067344}, {"turning_rate", 0.30529005042808177}},
+                                 "task");
+  nlohmann::json so = {{"mumps_pivot_order", 5}, {"tol", 1e-6}, {"constr_viol_tol", 1e-8},
+                       {"bound_relax_factor", 1e-10}, {"max_iter", 200}};
+  auto solver = reg.create<romopt::optim::NlpSolver>("ipopt", so);
+  WalkingProblem p(robot, t, o);
+  const WalkingSolution s = solve_walking(p, *solver, romopt::optim::NlpStart(nominal_gait(p)));
+  EXPECT_TRUE(s.first_order_retry);
+  EXPECT_EQ(s.exact_hessian_iterations, 200);
+  ASSERT_TRUE(s.solved) << s.result.message;
+  EXPECT_LT(s.result.iterations, 200);
+  EXPECT_LT(s.violation.max, 1e-6);
+  EXPECT_NEAR(s.cost, 1.2512, 1e-3);
+  const nlohmann::json j = s.to_json(p);
+  EXPECT_EQ(j["solver"]["first_order_retry"]["exact_hessian_iterations"], 200);
+  EXPECT_TRUE(j["solver"]["first_order_retry"]["solved"].get<bool>());
+}
+
 }  // namespace
