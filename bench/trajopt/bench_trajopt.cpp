@@ -43,6 +43,9 @@ void report(const char* label, const WalkingProblem& p, const WalkingSolution& s
               label, optim::to_string(s.result.status), s.result.iterations, s.solve_seconds, cpu, p.threads(), p.hessian_calls(),
               p.hessian_seconds(), s.cost, ref_cost > 0 ? s.cost / ref_cost : 1.0, s.violation.max,
               s.violation.where.c_str(), s.drift.q, s.drift.v);
+  if (s.result.details.value("kkt_solver", "") == "block_ldl")
+    std::printf("%-34s kkt_solver block_ldl, %d factorizations fell back to MUMPS\n", "",
+                s.result.details.value("kkt_fallbacks", 0));
   std::fflush(stdout);
 }
 

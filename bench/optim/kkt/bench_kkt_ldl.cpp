@@ -1,6 +1,6 @@
 // The KKT systems of one Ipopt solve (dumped by libromopt_kkt_dump.so), factored by MUMPS as
-// Ipopt 3.11 calls it and by BlockLdl (block_ldl.h: fixed 2 × 2 pivots from a dual–primal
-// matching). Prints, per matrix: both factor and solve times, both inertias, and BlockLdl's
+// Ipopt 3.11 calls it and by the ipopt plugin's block LDLT (plugins/solvers/ipopt/kkt/block_ldl.h:
+// fixed 2 × 2 pivots from a dual–primal matching). Prints, per matrix: both factor and solve times, both inertias, and BlockLdl's
 // residual after 0, 1 and 2 steps of iterative refinement; then the totals.
 //   bench_kkt_ldl DIR PRIMAL [PIVTOL DELTA]
 // PRIMAL: how many leading rows are primal (Ipopt's x and slacks: n + the number of inequality
@@ -124,37 +124,45 @@ int main(int argc, char** argv) {
   const int primal = std::atoi(argv[2]);
   const double pivtol = argc > 3 ? std::atof(argv[3]) : 1e-12, delta = argc > 4 ? std::atof(argv[4]) : 1e-8;
   try {
-    romopt::bench::BlockLdl ldl;
+    namespace kkt = romopt::plugins::ipopt::kkt;
+    std::vector<int> sym;
+    std::vector<double> fac, work;
+    std::vector<int> irn, icn;
     int count = 0, agree = 0;
     double worst1 = 0, sum_f = 0, sum_s = 0, sum_mf = 0, sum_ms = 0;
     for (int f = 0;; ++f) {
       Matrix m;
       if (!read_matrix(dir, f, m)) break;
+      const int nz = static_cast<int>(m.a.size());
       if (f == 0) {
         std::vector<char> is_dual(m.n);
         for (int i = 0; i < m.n; ++i) is_dual[i] = i >= primal;
+        irn.resize(nz), icn.resize(nz);
+        for (int k = 0; k < nz; ++k) irn[k] = m.r[k] + 1, icn[k] = m.c[k] + 1;
         const auto t0 = Clock::now();
-        ldl.analyze(m.n, m.r, m.c, m.a, is_dual);
-        std::printf("n %d, %zu entries; %d nodes, %d duals unpaired; L %ld blocks; analysis %.1f ms\n", m.n, m.a.size(),
-                    ldl.nodes(), ldl.unmatched_duals(), ldl.block_entries(), ms(t0, Clock::now()));
+        sym = kkt::analyze(m.n, nz, irn.data(), icn.data(), m.a.data(), is_dual);
+        fac.resize(kkt::factor_size(sym.data())), work.resize(kkt::solve_workspace(sym.data()));
+        std::printf("n %d, %d entries; factor %zu doubles, analysis %zu ints, %.1f ms\n", m.n, nz, fac.size(),
+                    sym.size(), ms(t0, Clock::now()));
       }
       const auto t0 = Clock::now();
-      const int negative = ldl.factor(m.a, pivtol, delta);
+      const kkt::FactorInfo info = kkt::factor(sym.data(), m.a.data(), fac.data(), pivtol, delta);
+      const int negative = info.negative;
       const auto t1 = Clock::now();
       std::vector<double> x = m.b, resid;
-      ldl.solve(x);
+      kkt::solve(sym.data(), fac.data(), x.data(), work.data());
       const auto t2 = Clock::now();
       double ratio[3];
       for (int step = 0; step < 3; ++step) {
         ratio[step] = residual_ratio(m, x, resid);
-        ldl.solve(resid);
+        kkt::solve(sym.data(), fac.data(), resid.data(), work.data());
         for (int i = 0; i < m.n; ++i) x[i] += resid[i];
       }
       double mf = 0, msol = 0;
       const int mumps_negative = mumps(m, mf, msol);
       std::printf("K%03d  block LDL factor %.2f ms solve %.3f ms, negative %d, regularized %d, residual %.0e %.0e %.0e"
                   "  |  MUMPS factor %.2f ms solve %.3f ms, negative %d\n",
-                  f, ms(t0, t1), ms(t1, t2), negative, ldl.regularized(), ratio[0], ratio[1], ratio[2], mf, msol,
+                  f, ms(t0, t1), ms(t1, t2), negative, info.regularized, ratio[0], ratio[1], ratio[2], mf, msol,
                   mumps_negative);
       ++count, agree += negative == mumps_negative, worst1 = std::max(worst1, ratio[1]);
       sum_f += ms(t0, t1), sum_s += ms(t1, t2), sum_mf += mf, sum_ms += msol;

@@ -1,5 +1,7 @@
 #include "ipopt_nlp_solver.h"
 
+#include "ipopt_kkt_solver.h"
+
 #include <chrono>
 #include <cmath>
 #include <coin/IpIpoptApplication.hpp>
@@ -253,12 +255,21 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     ol->SetNumericValue("mu_init", 1e-6);
   }
   std::string err;
+  const bool block_ldl = options_.value("kkt_solver", std::string("mumps")) == "block_ldl";
+  r.details["kkt_solver"] = block_ldl ? "block_ldl" : "mumps";
+  if (block_ldl && !use_block_ldl(*app, problem, err)) {
+    r.status = NlpStatus::kFailed;
+    r.message = err;
+    r.x = start.x0;
+    return finish(r);
+  }
   if (!apply_options(*app, options_, err)) {
     r.status = NlpStatus::kFailed;
     r.message = err;
     r.x = start.x0;
     return finish(r);
   }
+  const long fallbacks_before = block_ldl ? block_ldl_fallbacks() : 0;
   std::istringstream no_file;
   Ipopt::ApplicationReturnStatus st = app->Initialize(no_file);
   if (st != Ipopt::Solve_Succeeded) {
@@ -278,6 +289,7 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     r.message = e.what();
   }
   r.details["native_status"] = status_name(st);
+  if (block_ldl) r.details["kkt_fallbacks"] = block_ldl_fallbacks() - fallbacks_before;
   r.status = map_status(st);
   if (r.message.empty()) r.message = status_name(st);
   if (st == Ipopt::User_Requested_Stop && tnlp->timed_out) {

@@ -1,5 +1,7 @@
 #include "ipopt_options.h"
 
+#include "ipopt_kkt_solver.h"
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -17,6 +19,10 @@ romopt::plugin::OptionSpecs declared_options() {
       {"time_limit", OptionType::kNumber, 0.0,
        "wall-clock limit in seconds, checked every iteration (0: none); see also max_cpu_time",
        {}},
+      {"kkt_solver", OptionType::kString, "mumps",
+       "the linear solver of Ipopt's KKT systems: \"mumps\" (Ipopt's) or \"block_ldl\" (the project's "
+       "fixed-pivot block LDLT, through Ipopt's MA27 loader; faster on the five-link, docs/trajopt.md)",
+       {"mumps", "block_ldl"}},
   };
 }
 
@@ -52,6 +58,11 @@ void check_options(const nlohmann::json& options, std::vector<Issue>& issues,
     const std::string& key = it.key();
     const nlohmann::json& v = it.value();
     const std::string where = "/" + key;
+    if (key == "kkt_solver") {
+      if (!v.is_string() || !is_kkt_solver(v.get<std::string>()))
+        issues.push_back({where, "'kkt_solver' of solver '" + solver + "' must be " + kKktSolvers + ", got " + v.dump()});
+      continue;
+    }
     if (is_romopt_key(key)) {
       if (!v.is_number() || v.get<double>() < 0)
         issues.push_back({where, "'" + key + "' must be a number >= 0"});

@@ -191,4 +191,30 @@ TEST(WalkingHessianSolve, AnExactSolveThatCrawlsIsRetriedWithoutTheHessian) {
   EXPECT_TRUE(j["solver"]["first_order_retry"]["solved"].get<bool>());
 }
 
+// The ipopt plugin's kkt_solver "block_ldl" on a walking problem (five-link, 20 knots, R1 and R2
+// from the nominal gait): the same optimum as MUMPS, the constraints held.
+TEST(WalkingHessianSolve, BlockLdlKktSolverReachesMumpssOptimum) {
+  auto& reg = romopt::plugin::Registry::global();
+  auto robot = reg.create<romopt::robot::Robot>("five_link");
+  const WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  Task t;
+  t.stride_length = 0.25;
+  t.duration = 0.4;
+  const nlohmann::json so = {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"bound_relax_factor", 1e-10}};
+  nlohmann::json so_ldl = so;
+  so_ldl["kkt_solver"] = "block_ldl";
+  auto mumps = reg.create<romopt::optim::NlpSolver>("ipopt", so);
+  auto ldl = reg.create<romopt::optim::NlpSolver>("ipopt", so_ldl);
+  auto lip = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot, {2, 2, romopt::rom::Trainable::kBoth}));
+  for (const bool with_rom : {false, true}) {
+    WalkingProblem a(robot, t, o, with_rom ? lip : nullptr), b(robot, t, o, with_rom ? lip : nullptr);
+    const WalkingSolution sa = solve_walking(a, *mumps, romopt::optim::NlpStart(nominal_gait(a)));
+    const WalkingSolution sb = solve_walking(b, *ldl, romopt::optim::NlpStart(nominal_gait(b)));
+    ASSERT_TRUE(sa.solved && sb.solved) << sa.result.message << " / " << sb.result.message;
+    EXPECT_EQ(sb.result.details["kkt_solver"], "block_ldl");
+    EXPECT_NEAR(sb.cost, sa.cost, 1e-5 * sa.cost) << (with_rom ? "R2" : "R1");
+    EXPECT_LT(sb.violation.max, 1e-6);
+  }
+}
+
 }  // namespace

@@ -114,6 +114,33 @@ TEST(IpoptSolver, DetailsAndJson) {
   EXPECT_EQ(j["lambda_g"].size(), 1u);
 }
 
+// kkt_solver "block_ldl": the project's block LDLT through Ipopt's MA27 loader (with MUMPS as its
+// fall-back) reaches the same optimum as MUMPS on every optimal conformance problem, and says so
+// in the details. A bad value is an error naming the key.
+TEST(IpoptKktSolver, BlockLdlReachesMumpssOptimaOnTheConformanceProblems) {
+  EXPECT_NE(error_of({{"kkt_solver", "ma57"}}).find("exp.json:/solver/options/kkt_solver"), std::string::npos);
+  EXPECT_NE(error_of({{"kkt_solver", "ma57"}}).find("block_ldl"), std::string::npos);
+  EXPECT_EQ(error_of({{"kkt_solver", "block_ldl"}}), "");
+  auto mumps = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}});
+  auto ldl = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}, {"kkt_solver", "block_ldl"}});
+  int compared = 0;
+  for (const TestProblem& p : optimal_problems()) {
+    TestNlp a(p), b(p);
+    const NlpResult ra = mumps->solve(a, NlpStart(p.x0));
+    const NlpResult rb = ldl->solve(b, NlpStart(p.x0));
+    if (!ra.ok()) continue;
+    ASSERT_TRUE(rb.ok()) << p.name << ": " << rb.message;
+    EXPECT_EQ(rb.details["kkt_solver"], "block_ldl") << p.name;
+    EXPECT_TRUE(rb.details.contains("kkt_fallbacks")) << p.name;
+    EXPECT_LT((ra.x - rb.x).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + ra.x.lpNorm<Eigen::Infinity>())) << p.name;
+    EXPECT_NEAR(ra.f, rb.f, 1e-7 * (1 + std::abs(ra.f))) << p.name;
+    ++compared;
+  }
+  EXPECT_GE(compared, 5);
+  EXPECT_EQ(mumps->solve(*std::make_unique<TestNlp>(problem("hs071")), NlpStart(problem("hs071").x0)).details["kkt_solver"],
+            "mumps");
+}
+
 TEST(IpoptQp, SolvesEqualityInequalityBoundQp) {
   // min ½(x1² + 2x2² + 3x3²) + x1 + x2 + x3, x1+x2+x3 = 1, x1 − x2 = 0 (the eq_qp problem), plus
   // a non-binding inequality and bounds: same solution and multipliers.

@@ -1,0 +1,64 @@
+// A sparse LDLᵀ of a symmetric saddle-point (KKT) matrix with FIXED pivots, for Ipopt's
+// augmented system [W + Σ + δw, Jᵀ; J, −D].
+//
+// - Each dual row is paired with one primal neighbour: the largest |entry| of the first matrix,
+//   taken greedily, duals with the fewest primal neighbours first. Each pair is one 2 × 2 pivot,
+//   and every other row is a 1 × 1 pivot.
+// - AMD orders the compressed graph of these nodes.
+// - The factorization is up-looking (the LDL algorithm of T. Davis, over 2 × 2 blocks).
+// - A pivot eigenvalue below `pivtol` in magnitude becomes ±delta: + for a primal single,
+//   − for a dual single, and one of each for a pair. Such pivots are counted; Ipopt's iterative
+//   refinement on the true matrix corrects for them.
+//
+// The pairing keeps the factorization stable without run-time pivoting. On the five-link's KKT
+// systems, the inertia agrees with MUMPS's on every matrix, and one refinement step brings the
+// residual to 1e-7 or below (docs/results.md, "a KKT solver of its own").
+//
+// Everything lives in flat arrays, so the solver can keep it in the workspaces the MA27 calling
+// convention hands over (ma27_abi.cpp):
+// - the analysis is an int array that describes itself;
+// - the factor is a double array of factor_size(analysis) entries.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace romopt::plugins::ipopt::kkt {
+
+/// The analysis of an n × n pattern: triplets (irn, icn), 1-based, from either triangle, with
+/// duplicates allowed (their values are summed). `a` holds the first matrix's values, which choose
+/// the pairing; `is_dual[i]` marks the constraint rows. The array begins with a header
+/// (analysis_header()). Throws std::runtime_error on an index out of range or an AMD failure.
+std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const double* a,
+                         const std::vector<char>& is_dual);
+
+/// Whether `sym` is an analysis of this pattern: the same n, nz and a checksum of the indices.
+bool matches(const int* sym, int n, int nz, const int* irn, const int* icn);
+/// The length of the analysis array, read from its header.
+std::size_t analysis_size(const int* sym);
+/// How many doubles factor() writes.
+std::size_t factor_size(const int* sym);
+/// How many doubles solve() needs as workspace.
+std::size_t solve_workspace(const int* sym);
+
+struct FactorInfo {
+  int negative = 0;     ///< negative eigenvalues of the factored (regularized) matrix
+  int regularized = 0;  ///< pivot eigenvalues replaced by ±delta
+};
+
+/// Factors the values a (in the analysis' triplet order) into f (factor_size doubles); L's row
+/// indices go into the analysis.
+FactorInfo factor(int* sym, const double* a, double* f, double pivtol, double delta);
+
+/// b ← K⁻¹ b with the factor f, then `refinement_steps` steps of iterative refinement on the
+/// matrix itself (the factor keeps it): x += K̃⁻¹(b − K x). work: solve_workspace doubles.
+void solve(const int* sym, const double* f, double* b, double* work, int refinement_steps = 0);
+
+/// max|b − K x| / (max|b| + max|x|) with the matrix the factor keeps (work: n doubles).
+double residual_ratio(const int* sym, const double* f, const double* b, const double* x, double* work);
+
+/// A pattern-only estimate of factor_size (pairs chosen without values), for sizing workspaces
+/// before the first matrix is known.
+std::size_t estimate_factor_size(int n, int nz, const int* irn, const int* icn, const std::vector<char>& is_dual);
+
+}  // namespace romopt::plugins::ipopt::kkt

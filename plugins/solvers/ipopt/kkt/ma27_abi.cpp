@@ -1,0 +1,249 @@
+// The block LDLᵀ (block_ldl.h) behind HSL MA27's calling convention, so that Debian's Ipopt 3.11
+// can use it as its linear solver without being rebuilt.
+//
+// How Ipopt finds it: with `linear_solver ma27` and no MA27 compiled in, Ipopt dlopen()s
+// "libhsl.so" and looks up ma27id/ad/bd/cd. This library's SONAME is libhsl.so. The ipopt
+// plugin loads it by its full path before the solve (`kkt_solver: "block_ldl"`), so that
+// dlopen("libhsl.so") finds the library already loaded.
+//
+// How it keeps its state: MA27 keeps everything in workspaces that the caller owns, and so does
+// this library.
+// - The analysis (block_ldl's int array) goes into IW on the first factorization, when the
+//   values that choose the pairing are known. Ipopt keeps IW from one factorization to the next.
+// - The factor goes into A after the NZ matrix values that Ipopt writes before each
+//   factorization.
+// - The sizes asked for in MA27AD come from a pattern-only analysis. A workspace that still
+//   turns out too small gets MA27's IFLAG −3 or −4 with the size needed, and Ipopt grows it and
+//   calls again.
+//
+// When the fixed pivots are not accurate enough: after each factorization, a fixed test
+// right-hand side is solved, and one refinement step must either reach a residual ratio of
+// kAccuracy or cut it a hundredfold (then Ipopt's own refinement finishes the job; a
+// factorization whose refinement stalls cannot be refined). Otherwise this matrix is factored by MUMPS (Ipopt's own solver, called as Ipopt calls it), and
+// its inertia and solves come from MUMPS until the next factorization. The fall-backs are counted
+// (romopt_kkt_fallbacks()).
+//
+// Which rows are primal comes from romopt_kkt_set_layout(), called by the plugin before each solve.
+// Ipopt orders its augmented system as x, s, then the equality and inequality multipliers.
+// Ipopt solves one problem at a time per process (the plugin's solve mutex), so one global is
+// enough.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <vector>
+
+#include <dmumps_c.h>
+
+#include "block_ldl.h"
+
+namespace kkt = romopt::plugins::ipopt::kkt;
+
+namespace {
+
+int g_dim = -1, g_primal = -1;
+// Pivots below this magnitude become ±kDelta (block_ldl.h); Ipopt's refinement absorbs the change.
+constexpr double kPivtol = 1e-12, kDelta = 1e-8;
+// Steps of refinement inside each solve, on top of Ipopt's own (which stops at a residual ratio of
+// 1e-10, where an ill-conditioned system's solution can still be off in the third digit).
+constexpr int kRefinementSteps = 1;
+constexpr double kAccuracy = 1e-10, kConvergence = 1e-2;
+// IW's slot after the analysis: whether the current factorization is MUMPS's.
+constexpr int kUsesMumps = 0, kUsesBlockLdl = 1;
+
+// MUMPS for the fall-back, analysed once per pattern (one solve at a time: see above).
+struct Mumps {
+  DMUMPS_STRUC_C id{};
+  bool initialized = false;
+  int n = -1, nz = -1, checksum = -1;
+  long fallbacks = 0;
+
+  ~Mumps() {
+    if (!initialized) return;
+    id.job = -2;
+    dmumps_c(&id);
+  }
+  // Factors the n × n matrix (1-based triplets, values a); returns false on failure.
+  bool factor(int n_, int nz_, const int* irn, const int* icn, double* a, int sum, int& negative) {
+    if (!initialized) {
+      id.job = -1, id.par = 1, id.sym = 2, id.comm_fortran = -987654;
+      dmumps_c(&id);
+      initialized = true;
+    }
+    // Ipopt 3.11's MUMPS settings (silent; permuting and scaling automatic; pivtol 1e-6).
+    id.icntl[0] = id.icntl[1] = id.icntl[2] = -1, id.icntl[3] = 0;
+    id.icntl[5] = 7, id.icntl[6] = 7, id.icntl[7] = 77, id.icntl[9] = 0, id.icntl[12] = 1;
+    if (id.icntl[13] < 100) id.icntl[13] = 100;
+    id.cntl[0] = 1e-6;
+    id.n = n_, id.nz = nz_, id.irn = const_cast<int*>(irn), id.jcn = const_cast<int*>(icn), id.a = a;
+    if (n_ != n || nz_ != nz || sum != checksum) {
+      id.job = 1;
+      dmumps_c(&id);
+      if (id.infog[0] < 0) return false;
+      n = n_, nz = nz_, checksum = sum;
+    }
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      id.job = 2;
+      dmumps_c(&id);
+      if (id.infog[0] != -8 && id.infog[0] != -9) break;
+      id.icntl[13] *= 2;  // MUMPS ran out of workspace: give it more, as Ipopt does
+    }
+    if (id.infog[0] < 0) return false;
+    negative = id.infog[11];
+    ++fallbacks;
+    return true;
+  }
+  void solve(double* rhs) {
+    id.rhs = rhs, id.nrhs = 1, id.lrhs = n, id.job = 3;
+    dmumps_c(&id);
+  }
+};
+Mumps& mumps() {
+  static Mumps m;
+  return m;
+}
+
+bool layout_for(int n, std::vector<char>& is_dual) {
+  if (n != g_dim || g_primal < 0 || g_primal > n) {
+    std::fprintf(stderr,
+                 "romopt block LDL (as MA27): a %d-row system, but the layout given is %d rows with %d primal; "
+                 "use it through the ipopt plugin's kkt_solver option\n",
+                 n, g_dim, g_primal);
+    return false;
+  }
+  is_dual.assign(n, 0);
+  for (int i = g_primal; i < n; ++i) is_dual[i] = 1;
+  return true;
+}
+
+}  // namespace
+
+#define ROMOPT_EXPORT extern "C" __attribute__((visibility("default")))
+
+/// The layout of the next solve's augmented system: dim rows, the first n_primal of them primal.
+ROMOPT_EXPORT void romopt_kkt_set_layout(int dim, int n_primal) { g_dim = dim, g_primal = n_primal; }
+
+/// How many factorizations fell back to MUMPS in this process.
+ROMOPT_EXPORT long romopt_kkt_fallbacks() { return mumps().fallbacks; }
+
+ROMOPT_EXPORT void ma27id_(int* icntl, double* cntl) {
+  std::memset(icntl, 0, 30 * sizeof(int));
+  std::memset(cntl, 0, 5 * sizeof(double));
+  icntl[0] = icntl[1] = 6;  // MA27's message streams (unused here)
+  cntl[0] = 0.1;            // MA27's default pivot threshold (fixed pivots here: unused)
+}
+
+ROMOPT_EXPORT void ma27ad_(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /*liw*/, int* ikeep,
+                           int* /*iw1*/, int* nsteps, int* iflag, int* /*icntl*/, double* /*cntl*/, int* info,
+                           double* ops) {
+  std::memset(info, 0, 20 * sizeof(int));
+  *ops = 0;
+  *nsteps = 1;
+  std::vector<char> is_dual;
+  if (!layout_for(*n, is_dual)) {
+    *iflag = info[0] = -1;
+    return;
+  }
+  try {
+    const std::vector<int> sym = kkt::analyze(*n, *nz, irn, icn, nullptr, is_dual);
+    const std::size_t factor = kkt::factor_size(sym.data());
+    // Ipopt multiplies these by its ma27_la_init_factor / ma27_liw_init_factor (5 by default).
+    info[4] = static_cast<int>(*nz + factor + factor / 4 + 2 * kkt::solve_workspace(sym.data()) + 2 * *n);
+    info[5] = static_cast<int>(sym.size() + sym.size() / 4 + 1);
+    std::memset(ikeep, 0, 3 * static_cast<std::size_t>(*n) * sizeof(int));
+    *iflag = 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "romopt block LDL (as MA27): %s\n", e.what());
+    *iflag = info[0] = 1;  // MA27: an index out of range
+  }
+}
+
+ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, double* a, int* la, int* iw, int* liw,
+                           int* ikeep, int* /*nsteps*/, int* maxfrt, int* /*iw1*/, int* /*icntl*/,
+                           double* /*cntl*/, int* info) {
+  std::memset(info, 0, 20 * sizeof(int));
+  // IKEEP(1) = 1 once IW holds the analysis (MA27AD zeroes IKEEP; Ipopt keeps it for the solve).
+  // The header check also catches an IW that Ipopt has since reallocated.
+  constexpr int kHeaderInts = 8;
+  if (ikeep[0] != 1 || *liw < kHeaderInts || !kkt::matches(iw, *n, *nz, irn, icn)) {
+    ikeep[0] = 0;
+    std::vector<char> is_dual;
+    if (!layout_for(*n, is_dual)) {
+      info[0] = -1;
+      return;
+    }
+    try {
+      const std::vector<int> sym = kkt::analyze(*n, *nz, irn, icn, a, is_dual);
+      if (sym.size() + 1 > static_cast<std::size_t>(*liw)) {
+        info[0] = -3, info[1] = static_cast<int>(sym.size() + 1);
+        return;
+      }
+      std::memcpy(iw, sym.data(), sym.size() * sizeof(int));
+      ikeep[0] = 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "romopt block LDL (as MA27): %s\n", e.what());
+      info[0] = -1;
+      return;
+    }
+  }
+  const std::size_t analysis = kkt::analysis_size(iw), factor = kkt::factor_size(iw);
+  if (analysis + 1 > static_cast<std::size_t>(*liw)) {  // + the slot saying which factor is current
+    info[0] = -3, info[1] = static_cast<int>(analysis + 1);
+    return;
+  }
+  // A: the matrix (nz), the factor, and room for the accuracy test (the test right-hand side and
+  // its solution, and the solve's workspace).
+  const std::size_t need = static_cast<std::size_t>(*nz) + factor + 2 * static_cast<std::size_t>(*n) +
+                           kkt::solve_workspace(iw);
+  if (need > static_cast<std::size_t>(*la)) {
+    info[0] = -4, info[1] = static_cast<int>(need);
+    return;
+  }
+  double* f = a + *nz;
+  kkt::FactorInfo fi = kkt::factor(iw, a, f, kPivtol, kDelta);
+  double* b = f + factor;
+  double* x = b + *n;
+  double* work = x + *n;
+  for (int i = 0; i < *n; ++i) b[i] = 1.0 + 0.5 * std::sin(1.3 * i);  // a fixed, dense test vector
+  std::copy(b, b + *n, x);
+  kkt::solve(iw, f, x, work);
+  const double before = kkt::residual_ratio(iw, f, b, x, work);
+  kkt::solve(iw, f, work, work + *n);  // work held b − K x: one refinement step
+  for (int i = 0; i < *n; ++i) x[i] += work[i];
+  const double after = kkt::residual_ratio(iw, f, b, x, work);
+  iw[analysis] = kUsesBlockLdl;
+  if (!(after <= kAccuracy || after <= kConvergence * before)) {
+    int negative = 0;
+    if (!mumps().factor(*n, *nz, irn, icn, a, /*the analysis header's checksum*/ iw[6], negative)) {
+      info[0] = -5;  // singular (MA27's IFLAG −5): Ipopt perturbs the system
+      return;
+    }
+    iw[analysis] = kUsesMumps;
+    fi.negative = negative;
+  }
+  *maxfrt = static_cast<int>(kkt::solve_workspace(iw));
+  info[14] = fi.negative;  // MA27's INFO(15): negative eigenvalues
+}
+
+ROMOPT_EXPORT void ma27cd_(int* /*n*/, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* /*maxfrt*/,
+                           double* rhs, int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, double* /*cntl*/) {
+  if (iw[kkt::analysis_size(iw)] == kUsesMumps) return mumps().solve(rhs);
+  const int nz = iw[2];  // the analysis header's NZ: the factor follows the matrix values in A
+  kkt::solve(iw, a + nz, rhs, w, kRefinementSteps);
+}
+
+// The names without the Fortran underscore, for loaders that look those up.
+ROMOPT_EXPORT void ma27id(int* icntl, double* cntl) { ma27id_(icntl, cntl); }
+ROMOPT_EXPORT void ma27ad(int* n, int* nz, const int* irn, const int* icn, int* iw, int* liw, int* ikeep, int* iw1,
+                          int* nsteps, int* iflag, int* icntl, double* cntl, int* info, double* ops) {
+  ma27ad_(n, nz, irn, icn, iw, liw, ikeep, iw1, nsteps, iflag, icntl, cntl, info, ops);
+}
+ROMOPT_EXPORT void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la, int* iw, int* liw,
+                          int* ikeep, int* nsteps, int* maxfrt, int* iw1, int* icntl, double* cntl, int* info) {
+  ma27bd_(n, nz, irn, icn, a, la, iw, liw, ikeep, nsteps, maxfrt, iw1, icntl, cntl, info);
+}
+ROMOPT_EXPORT void ma27cd(int* n, double* a, int* la, int* iw, int* liw, double* w, int* maxfrt, double* rhs,
+                          int* iw1, int* nsteps, int* icntl, double* cntl) {
+  ma27cd_(n, a, la, iw, liw, w, maxfrt, rhs, iw1, nsteps, icntl, cntl);
+}

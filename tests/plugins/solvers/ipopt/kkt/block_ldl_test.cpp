@@ -1,0 +1,110 @@
+// The block LDLᵀ of Ipopt's KKT systems (plugins/solvers/ipopt/kkt/block_ldl.h) against dense
+// Eigen: the solve (with refinement) and the inertia on random saddle-point matrices of the form
+// [H + Σ, Jᵀ; J, −δ], with H indefinite and duplicated triplets.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+#include <vector>
+
+#include "block_ldl.h"
+
+namespace kkt = romopt::plugins::ipopt::kkt;
+
+namespace {
+
+struct Kkt {
+  int n = 0;
+  std::vector<int> irn, icn;  // 1-based, lower triangle, with duplicates
+  std::vector<double> a;
+  std::vector<char> is_dual;
+  Eigen::MatrixXd dense;
+};
+
+Kkt random_kkt(int primal, int dual, unsigned seed, double dual_diagonal) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::bernoulli_distribution sparse(0.15);
+  Kkt k;
+  k.n = primal + dual;
+  k.dense = Eigen::MatrixXd::Zero(k.n, k.n);
+  k.is_dual.assign(k.n, 0);
+  auto add = [&](int i, int j, double v) {
+    if (i < j) std::swap(i, j);
+    k.irn.push_back(i + 1), k.icn.push_back(j + 1), k.a.push_back(v);
+    k.dense(i, j) += v;
+    if (i != j) k.dense(j, i) += v;
+  };
+  for (int i = 0; i < primal; ++i) {
+    add(i, i, 2.0 + u(rng));  // Σ-like diagonal, split into two triplets
+    add(i, i, 0.5 * u(rng));
+    for (int j = 0; j < i; ++j)
+      if (sparse(rng)) add(i, j, 0.8 * u(rng));  // indefinite off-diagonal Hessian entries
+  }
+  for (int d = 0; d < dual; ++d) {
+    const int row = primal + d;
+    k.is_dual[row] = 1;
+    add(row, row, -dual_diagonal);
+    add(row, d % primal, 1.0 + std::abs(u(rng)));  // J full rank: a distinct strong entry per row
+    for (int j = 0; j < primal; ++j)
+      if (sparse(rng)) add(row, j, u(rng));
+  }
+  return k;
+}
+
+int dense_negative(const Eigen::MatrixXd& m) {
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues();
+  return static_cast<int>((ev.array() < 0).count());
+}
+
+}  // namespace
+
+TEST(BlockLdl, SolvesAndCountsTheInertiaOfRandomSaddlePointSystems) {
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const int primal = 30 + static_cast<int>(seed), dual = 12 + static_cast<int>(seed % 5);
+    const Kkt k = random_kkt(primal, dual, seed, seed % 2 ? 0.0 : 1e-6);
+    const int nz = static_cast<int>(k.a.size());
+    std::vector<int> sym = kkt::analyze(k.n, nz, k.irn.data(), k.icn.data(), k.a.data(), k.is_dual);
+    ASSERT_TRUE(kkt::matches(sym.data(), k.n, nz, k.irn.data(), k.icn.data()));
+    std::vector<double> f(kkt::factor_size(sym.data())), work(kkt::solve_workspace(sym.data()));
+    const kkt::FactorInfo info = kkt::factor(sym.data(), k.a.data(), f.data(), 1e-12, 1e-8);
+    EXPECT_EQ(info.negative, dense_negative(k.dense)) << "seed " << seed;
+    std::mt19937 rng(seed + 100);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Eigen::VectorXd b(k.n);
+    for (int i = 0; i < k.n; ++i) b(i) = u(rng);
+    const Eigen::VectorXd exact = k.dense.fullPivLu().solve(b);
+    Eigen::VectorXd x = b;
+    kkt::solve(sym.data(), f.data(), x.data(), work.data(), 2);
+    EXPECT_LT((x - exact).lpNorm<Eigen::Infinity>(), 1e-9 * (1 + exact.lpNorm<Eigen::Infinity>())) << "seed " << seed;
+    std::vector<double> r(k.n);
+    EXPECT_LT(kkt::residual_ratio(sym.data(), f.data(), b.data(), x.data(), r.data()), 1e-13) << "seed " << seed;
+  }
+}
+
+TEST(BlockLdl, NewValuesOnTheSamePatternRefactor) {
+  Kkt k = random_kkt(40, 15, 7, 0.0);
+  const int nz = static_cast<int>(k.a.size());
+  std::vector<int> sym = kkt::analyze(k.n, nz, k.irn.data(), k.icn.data(), k.a.data(), k.is_dual);
+  std::vector<double> f(kkt::factor_size(sym.data())), work(kkt::solve_workspace(sym.data()));
+  // Scale the primal diagonal up and the Hessian's off-diagonal down: a different inertia-correct matrix.
+  for (int e = 0; e < nz; ++e) {
+    const int i = k.irn[e] - 1, j = k.icn[e] - 1;
+    const double old = k.a[e];
+    k.a[e] = i == j && !k.is_dual[i] ? 3.0 * old + 1.0 : (!k.is_dual[i] ? 0.5 * old : old);
+    const double d = k.a[e] - old;
+    k.dense(i, j) += d;
+    if (i != j) k.dense(j, i) += d;
+  }
+  const kkt::FactorInfo info = kkt::factor(sym.data(), k.a.data(), f.data(), 1e-12, 1e-8);
+  EXPECT_EQ(info.negative, dense_negative(k.dense));
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(k.n, -1.0, 2.0), x = b;
+  kkt::solve(sym.data(), f.data(), x.data(), work.data(), 1);
+  EXPECT_LT((k.dense * x - b).lpNorm<Eigen::Infinity>(), 1e-10);
+}
+
+TEST(BlockLdl, AnIndexOutsideTheMatrixIsAnError) {
+  const std::vector<int> irn = {1, 3}, icn = {1, 1};
+  const std::vector<double> a = {1.0, 2.0};
+  EXPECT_THROW(kkt::analyze(2, 2, irn.data(), icn.data(), a.data(), {0, 1}), std::runtime_error);
+}
