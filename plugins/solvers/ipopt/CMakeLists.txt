@@ -8,11 +8,11 @@ romopt_add_plugin(NAME ipopt KIND nlp_solver
 # the folder ipopt/ beside the plugin; the plugin
 # loads it for `kkt_solver: "block_ldl"`). Not named romopt_*, so the registry does not take it
 # for a plugin.
-find_library(ROMOPT_AMD_LIBRARY NAMES amd REQUIRED)
+find_library(ROMOPT_CAMD_LIBRARY NAMES camd REQUIRED)
 add_library(romopt_ipopt_block_ldl STATIC kkt/block_ldl.cpp)
 set_target_properties(romopt_ipopt_block_ldl PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
 target_include_directories(romopt_ipopt_block_ldl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kkt)
-target_link_libraries(romopt_ipopt_block_ldl PUBLIC ${ROMOPT_AMD_LIBRARY} PRIVATE romopt_warnings)
+target_link_libraries(romopt_ipopt_block_ldl PUBLIC ${ROMOPT_CAMD_LIBRARY} PRIVATE romopt_warnings)
 
 find_path(ROMOPT_DMUMPS_INCLUDE dmumps_c.h REQUIRED)
 find_path(ROMOPT_MUMPS_SEQ_INCLUDE mpi.h PATHS /usr/include/mumps_seq NO_DEFAULT_PATH REQUIRED)

@@ -9,7 +9,7 @@
 #include <utility>
 
 extern "C" {
-#include <suitesparse/amd.h>
+#include <suitesparse/camd.h>
 }
 
 namespace romopt::plugins::ipopt::kkt {
@@ -90,30 +90,39 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
       throw std::runtime_error("block LDL: entry " + std::to_string(k) + " (" + std::to_string(irn[k]) + ", " +
                                std::to_string(icn[k]) + ") is outside the " + std::to_string(n) + "-row matrix");
   }
-  // Pairing: each dual with its largest unpaired primal neighbour, fewest primal neighbours first.
-  std::vector<std::vector<std::pair<int, double>>> nb(n);
+  // The symmetric graph without the diagonal, as CSR (nbp, nbi) with |value| (nbv).
+  std::vector<int> nbp(n + 1, 0);
+  for (int k = 0; k < nz; ++k)
+    if (r[k] != c[k]) ++nbp[r[k] + 1], ++nbp[c[k] + 1];
+  for (int i = 0; i < n; ++i) nbp[i + 1] += nbp[i];
+  std::vector<int> nbi(nbp[n]), fill = nbp;
+  std::vector<double> nbv(nbp[n]);
   for (int k = 0; k < nz; ++k)
     if (r[k] != c[k]) {
       const double v = a ? std::abs(a[k]) : 1.0;
-      nb[r[k]].push_back({c[k], v});
-      nb[c[k]].push_back({r[k], v});
+      nbi[fill[r[k]]] = c[k], nbv[fill[r[k]]++] = v;
+      nbi[fill[c[k]]] = r[k], nbv[fill[c[k]]++] = v;
     }
+  // Pairing: each dual with its largest unpaired primal neighbour, fewest primal neighbours first.
   std::vector<int> duals, primal_degree(n, 0), mate(n, -1);
   for (int i = 0; i < n; ++i) {
     if (!is_dual[i]) continue;
     duals.push_back(i);
-    for (const auto& e : nb[i]) primal_degree[i] += !is_dual[e.first];
+    for (int q = nbp[i]; q < nbp[i + 1]; ++q) primal_degree[i] += !is_dual[nbi[q]];
   }
   std::stable_sort(duals.begin(), duals.end(), [&](int x, int y) { return primal_degree[x] < primal_degree[y]; });
   for (int d : duals) {
     int best = -1;
     double best_value = 0;
-    for (const auto& [p, v] : nb[d])
-      if (!is_dual[p] && mate[p] < 0 && v > best_value) best_value = v, best = p;
+    for (int q = nbp[d]; q < nbp[d + 1]; ++q) {
+      const int p = nbi[q];
+      if (!is_dual[p] && mate[p] < 0 && nbv[q] > best_value) best_value = nbv[q], best = p;
+    }
     if (best >= 0) mate[best] = d, mate[d] = best;
   }
-  // Nodes (a pair: primal first), AMD on their graph, renumbered in elimination order.
-  std::vector<int> node(n, -1), position(n, 0), first, second;
+  // Nodes (a pair: primal first).
+  std::vector<int> node(n, -1), first, second;
+  std::vector<char> position(n, 0);  // 1 for the dual of a pair
   for (int i = 0; i < n; ++i) {
     if (node[i] >= 0) continue;
     const int id = static_cast<int>(first.size());
@@ -125,45 +134,54 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
     }
   }
   const int nc = static_cast<int>(first.size());
-  std::vector<std::vector<int>> adj(nc);
-  for (int k = 0; k < nz; ++k) {
-    const int x = node[r[k]], y = node[c[k]];
-    if (x != y) adj[x].push_back(y), adj[y].push_back(x);
+  // The nodes' graph (CSR, each neighbour once), ordered by CAMD. Unpaired duals go last (its
+  // second set): eliminated before their primal neighbours, their zero diagonal would be a zero
+  // pivot; last, their pivot is the Schur complement −J K⁻¹ Jᵀ.
+  std::vector<int> Cp(nc + 1, 0), Ci, mark(nc, -1);
+  Ci.reserve(nbp[n]);
+  auto add_neighbours = [&](int t, int member) {
+    for (int q = nbp[member]; q < nbp[member + 1]; ++q) {
+      const int o = node[nbi[q]];
+      if (o != t && mark[o] != t) mark[o] = t, Ci.push_back(o);
+    }
+  };
+  for (int t = 0; t < nc; ++t) {
+    add_neighbours(t, first[t]);
+    if (second[t] >= 0) add_neighbours(t, second[t]);
+    Cp[t + 1] = static_cast<int>(Ci.size());
   }
-  std::vector<int> Cp(nc + 1, 0), Ci;
-  for (int i = 0; i < nc; ++i) {
-    std::sort(adj[i].begin(), adj[i].end());
-    adj[i].erase(std::unique(adj[i].begin(), adj[i].end()), adj[i].end());
-    Cp[i + 1] = Cp[i] + static_cast<int>(adj[i].size());
-    Ci.insert(Ci.end(), adj[i].begin(), adj[i].end());
-  }
-  std::vector<int> order(nc), inverse(nc);
-  double control[AMD_CONTROL], info[AMD_INFO];
-  amd_defaults(control);
-  if (nc > 0 && amd_order(nc, Cp.data(), Ci.data(), order.data(), control, info) < 0)
-    throw std::runtime_error("block LDL: AMD ordering failed");
+  std::vector<int> order(nc + 1), inverse(nc), set(nc, 0);
+  for (int t = 0; t < nc; ++t) set[t] = second[t] == kDualSingle ? 1 : 0;
+  double control[CAMD_CONTROL], info[CAMD_INFO];
+  camd_defaults(control);
+  if (nc > 0 && camd_order(nc, Cp.data(), Ci.data(), order.data(), control, info, set.data()) < 0)
+    throw std::runtime_error("block LDL: CAMD ordering failed");
+  order.resize(nc);
   for (int t = 0; t < nc; ++t) inverse[order[t]] = t;
   for (int i = 0; i < n; ++i) node[i] = inverse[node[i]];
-  // Upper block pattern (diagonal blocks included).
-  std::vector<std::vector<int>> cols(nc);
-  for (int k = 0; k < nz; ++k) {
-    int x = node[r[k]], y = node[c[k]];
-    if (x > y) std::swap(x, y);
-    cols[y].push_back(x);
-  }
-  int nub = 0;
+  // Upper block pattern of the reordered nodes (diagonal blocks included, rows sorted): column j
+  // holds the neighbours i ≤ j of the node eliminated j-th.
+  std::vector<int> Up(nc + 1, 0), Ui;
+  Ui.reserve(Ci.size() / 2 + nc);
+  std::fill(mark.begin(), mark.end(), -1);
   for (int j = 0; j < nc; ++j) {
-    cols[j].push_back(j);
-    std::sort(cols[j].begin(), cols[j].end());
-    cols[j].erase(std::unique(cols[j].begin(), cols[j].end()), cols[j].end());
-    nub += static_cast<int>(cols[j].size());
+    const int t = order[j];
+    const size_t begin = Ui.size();
+    Ui.push_back(j), mark[j] = j;
+    for (int q = Cp[t]; q < Cp[t + 1]; ++q) {
+      const int i = inverse[Ci[q]];
+      if (i < j && mark[i] != j) mark[i] = j, Ui.push_back(i);
+    }
+    std::sort(Ui.begin() + static_cast<std::ptrdiff_t>(begin), Ui.end());
+    Up[j + 1] = static_cast<int>(Ui.size());
   }
+  const int nub = Up[nc];
   // Elimination tree and L's column counts (row subtrees).
   std::vector<int> parent(nc, -1), count(nc, 0), flag(nc, -1);
   for (int k = 0; k < nc; ++k) {
     flag[k] = k;
-    for (int i0 : cols[k])
-      for (int i = i0; i < k && flag[i] != k; i = parent[i]) {
+    for (int p = Up[k]; p < Up[k + 1]; ++p)
+      for (int i = Ui[p]; i < k && flag[i] != k; i = parent[i]) {
         if (parent[i] == -1) parent[i] = k;
         ++count[i];
         flag[i] = k;
@@ -176,22 +194,18 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
   std::vector<int> sym(L.size, 0);
   sym[kMagicAt] = kMagic, sym[kN] = n, sym[kNz] = nz, sym[kNodes] = nc, sym[kUpperBlocks] = nub, sym[kLBlocks] = nl;
   sym[kChecksum] = checksum(nz, irn, icn), sym[kSize] = static_cast<int>(L.size);
-  for (int t = 0; t < nc; ++t) {
-    sym[L.first + t] = first[order[t]];
-    sym[L.second + t] = second[order[t]];
-    sym[L.parent + t] = parent[t];
-  }
-  int* Up = &sym[L.up];
-  int* Ui = &sym[L.ui];
   for (int j = 0; j < nc; ++j) {
-    Up[j + 1] = Up[j] + static_cast<int>(cols[j].size());
-    std::copy(cols[j].begin(), cols[j].end(), Ui + Up[j]);
+    sym[L.first + j] = first[order[j]];
+    sym[L.second + j] = second[order[j]];
+    sym[L.parent + j] = parent[j];
   }
+  std::copy(Up.begin(), Up.end(), sym.begin() + static_cast<std::ptrdiff_t>(L.up));
+  std::copy(Ui.begin(), Ui.end(), sym.begin() + static_cast<std::ptrdiff_t>(L.ui));
   for (int k = 0; k < nz; ++k) {
     int ri = r[k], ci = c[k], x = node[ri], y = node[ci];
     if (x > y) std::swap(x, y), std::swap(ri, ci);
-    const int s = static_cast<int>(std::lower_bound(Ui + Up[y], Ui + Up[y + 1], x) - Ui);
-    sym[L.slot + k] = 4 * s + 2 * position[ri] + position[ci];
+    const int slot = static_cast<int>(std::lower_bound(Ui.begin() + Up[y], Ui.begin() + Up[y + 1], x) - Ui.begin());
+    sym[L.slot + k] = 4 * slot + 2 * position[ri] + position[ci];
   }
   int* Lp = &sym[L.lp];
   for (int k = 0; k < nc; ++k) Lp[k + 1] = Lp[k] + count[k];

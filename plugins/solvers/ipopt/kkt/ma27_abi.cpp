@@ -71,7 +71,7 @@ struct Mumps {
       dmumps_c(&id);
       initialized = true;
     }
-    // Ipopt 3.11's MUMPS settings (silent; permuting and scaling automatic; pivtol 1e-6).
+    // Ipopt 3.11's MUMPS settings (silent; permuting, ordering and scaling automatic; pivtol 1e-6).
     id.icntl[0] = id.icntl[1] = id.icntl[2] = -1, id.icntl[3] = 0;
     id.icntl[5] = 7, id.icntl[6] = 7, id.icntl[7] = 77, id.icntl[9] = 0, id.icntl[12] = 1;
     if (id.icntl[13] < 100) id.icntl[13] = 100;
