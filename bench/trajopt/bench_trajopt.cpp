@@ -9,7 +9,8 @@
 // (N: WalkingOptions::threads, 0 automatic (the default), 1 no threads; `cpu` is the process's CPU
 // time during the solve, all threads together)
 // (the Hessian by central instead of the default forward differences; `--ipopt '{"hessian_approximation":
-// "limited-memory"}'` for Ipopt's L-BFGS).
+// "limited-memory"}'` for Ipopt's L-BFGS; the five-link's defaults below are overridden the same way,
+// e.g. `--ipopt '{"kkt_solver": "mumps", "mu_strategy": "monotone"}'` for Ipopt's own).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -65,6 +66,16 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   // augmented system puts it into the one factorization: 1.5-2x faster on the five-link, but 2x
   // slower on Cassie (dense columns of 2073 rows), so Cassie keeps the default (docs/results.md).
   if (!cassie) so["limited_memory_aug_solver"] = "extended";
+  // Five-link: the project's KKT solver and Ipopt's adaptive barrier parameter (Mehrotra's
+  // probing with an affine corrector), as in experiments/trajopt_five_link.json: 25/23 -> 17/12
+  // iterations for R1/R2 cold, and a cheaper linear solve (docs/results.md, "The five-link's
+  // cold solve under 100 ms"). On Cassie both cost time (more iterations; MUMPS fall-backs).
+  if (!cassie) {
+    so["kkt_solver"] = "block_ldl";
+    so["mu_strategy"] = "adaptive";
+    so["mu_oracle"] = "probing";
+    so["corrector_type"] = "affine";
+  }
   so.update(extra);
   auto solver = reg.create<optim::NlpSolver>("ipopt", so);
   Task task;
