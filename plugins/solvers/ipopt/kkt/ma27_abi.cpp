@@ -19,9 +19,9 @@
 // When the fixed pivots are not accurate enough: after each factorization, a fixed test
 // right-hand side is solved, and one refinement step must either reach a residual ratio of
 // kAccuracy or cut it a hundredfold (then Ipopt's own refinement finishes the job; a
-// factorization whose refinement stalls cannot be refined). Otherwise this matrix is factored by MUMPS (Ipopt's own solver, called as Ipopt calls it), and
-// its inertia and solves come from MUMPS until the next factorization. The fall-backs are counted
-// (romopt_kkt_fallbacks()).
+// factorization whose refinement stalls cannot be refined). Otherwise this matrix is factored by
+// MUMPS (Ipopt's own solver, called as Ipopt calls it), and its inertia and solves come from MUMPS
+// until the next factorization. The fall-backs are counted (romopt_kkt_fallbacks()).
 //
 // Which rows are primal comes from romopt_kkt_set_layout(), called by the plugin before each solve.
 // Ipopt orders its augmented system as x, s, then the equality and inequality multipliers.
@@ -45,8 +45,9 @@ namespace {
 int g_dim = -1, g_primal = -1;
 // Pivots below this magnitude become ±kDelta (block_ldl.h); Ipopt's refinement absorbs the change.
 constexpr double kPivtol = 1e-12, kDelta = 1e-8;
-// Steps of refinement inside each solve, on top of Ipopt's own (which stops at a residual ratio of
-// 1e-10, where an ill-conditioned system's solution can still be off in the third digit).
+// Steps of refinement inside each solve, on top of Ipopt's own. Without it, Ipopt accepted steps
+// that differed from MUMPS's in the fifth digit, and the five-link's R2 cold solve took 27
+// iterations instead of MUMPS's 23.
 constexpr int kRefinementSteps = 1;
 constexpr double kAccuracy = 1e-10, kConvergence = 1e-2;
 // IW's slot after the analysis: whether the current factorization is MUMPS's.
