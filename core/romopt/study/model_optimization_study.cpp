@@ -137,12 +137,14 @@ json start_json(const WarmStart* w) { return w ? w->to_json() : json(nullptr); }
 ///   in:  {sample, task, r1: {cached: true, cost} | {cached: false, start: WarmStart | null},
 ///         start: WarmStart | null}
 ///   out: {r1: {solved, cost, solution?, seconds}?, r1_cost, solved, status, cost, gradient,
-///         solution, solve_seconds, gradient_seconds, retried_from_nominal_gait?}
+///         solution, solve_seconds, gradient_seconds, retried_from_nominal_gait?,
+///         retried_without_hessian? (a solve of the job needed solve_walking's first-order retry)}
 json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot, optim::NlpSolver& solver,
                const WalkingOptions& options, const std::shared_ptr<const rom::Rom>& rom, bool shift) {
   const Task t = Task::from_json(in.at("task"), "job");
   json out = json::object();
   double solve_seconds = 0;
+  bool without_hessian = false;  // a solve needed the first-order retry
   double r1 = kNaN;
   WalkingProblem problem(robot, t, options, rom);
   // The task's nominal configurations: what the warm starts below are moved to, and kept with the
@@ -159,11 +161,13 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
     if (!r1_in.at("start").is_null()) {  // from the nearest R1 solution of an earlier iteration
       s1 = solve_walking(full, solver, WarmStart::from_json(r1_in.at("start"), "job/r1/start").start_for(full, nominal_q));
       solve_seconds += s1.solve_seconds;
+      without_hessian |= s1.first_order_retry;
       warm = true;
     }
     if (!warm || !s1.solved) {  // from the nominal gait (also when the warm start failed)
       s1 = solve_walking(full, solver, optim::NlpStart(nominal_gait(full)));
       solve_seconds += s1.solve_seconds;
+      without_hessian |= s1.first_order_retry;
     }
     const bool ok = s1.solved && s1.cost > 0;
     r1 = ok ? s1.cost : kNaN;
@@ -177,11 +181,14 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
                                       warm ? WarmStart::from_json(in.at("start"), "job/start").start_for(problem, nominal_q)
                                            : optim::NlpStart(nominal.x()));
   solve_seconds += sol.solve_seconds;
+  without_hessian |= sol.first_order_retry;
   if (warm && !sol.solved) {  // a failed warm start: again from the nominal gait, as for R1
     sol = solve_walking(problem, solver, optim::NlpStart(nominal.x()));
     solve_seconds += sol.solve_seconds;
+    without_hessian |= sol.first_order_retry;
     out["retried_from_nominal_gait"] = true;
   }
+  if (without_hessian) out["retried_without_hessian"] = true;
   out["solved"] = sol.solved;
   out["status"] = optim::to_string(sol.result.status);
   out["cost"] = sol.solved ? json(sol.cost) : json(nullptr);
@@ -401,6 +408,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       int ok = 0;
       double grad_seconds = 0, solve_seconds = 0;
       json retried = json::array();  // samples whose warm-started ROM solve failed and were solved again
+      json retried_first_order = json::array();  // samples with a solve that needed the first-order retry
       for (int i = 0; i < samples; ++i) {
         const Task& t = tasks[i];
         const exec::JobResult& res = results[i];
@@ -412,6 +420,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
         }
         const json& o = res.output;
         if (o.value("retried_from_nominal_gait", false)) retried.push_back(i);
+        if (o.value("retried_without_hessian", false)) retried_first_order.push_back(i);
         solve_seconds += o.at("solve_seconds").get<double>();
         grad_seconds += o.at("gradient_seconds").get<double>();
         if (o.contains("r1")) {  // solved in this job: cache it (in sample order)
@@ -462,6 +471,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
                             {"rejected", step.rejected},
                             {"failures", failures},
                             {"retried_from_nominal_gait", retried},
+                            {"retried_without_hessian", retried_first_order},
                             {"solve_seconds", solve_seconds},
                             {"gradient_seconds", grad_seconds},
                             {"wall_seconds", map_seconds}});

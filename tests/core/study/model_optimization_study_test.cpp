@@ -66,8 +66,13 @@ TEST(ModelOptimizationStudy, ResumedRunEndsWithTheSameTheta) {
     EXPECT_GT(h["gradient_norm"].get<double>(), 0.0);
     // the samples retried from the nominal gait: sample indices (none at iteration 0: all cold)
     ASSERT_TRUE(h["retried_from_nominal_gait"].is_array());
-    if (h["iteration"] == 0) EXPECT_TRUE(h["retried_from_nominal_gait"].empty());
+    if (h["iteration"] == 0) {
+      EXPECT_TRUE(h["retried_from_nominal_gait"].empty());
+    }
     for (const auto& i : h["retried_from_nominal_gait"]) EXPECT_LT(i.get<int>(), static_cast<int>(h["tasks"].size()));
+    // the quick five-link's solves all converge with the exact Hessian: no first-order retry
+    ASSERT_TRUE(h["retried_without_hessian"].is_array());
+    EXPECT_TRUE(h["retried_without_hessian"].empty());
     for (const auto& c : h["normalized_costs"]) {
       if (c.is_null()) continue;
       EXPECT_GT(c.get<double>(), 0.99);
