@@ -57,6 +57,9 @@ struct NlpIteration {
   double f = 0.0;     ///< objective at the current iterate
   double inf_pr = 0.0;  ///< primal infeasibility (max constraint/bound violation, solver-scaled)
   double inf_du = std::numeric_limits<double>::quiet_NaN();  ///< dual infeasibility (NaN if n/a)
+  /// The regularization the solver added to the Hessian at this iteration to correct its inertia
+  /// (Ipopt: δw; 0: none), NaN if the solver does not say.
+  double regularization = std::numeric_limits<double>::quiet_NaN();
 };
 
 class NlpProblem {

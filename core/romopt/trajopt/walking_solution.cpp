@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "romopt/multibody/multibody.h"
-#include "romopt/optim/without_hessian.h"
+#include "romopt/optim/problem_view.h"
 
 namespace romopt::trajopt {
 
@@ -95,19 +95,48 @@ DriftReport integration_drift(const WalkingProblem& p, const Eigen::VectorXd& x,
   return d;
 }
 
+namespace {
+
+/// Stops a solve whose Hessian needed inertia correction at kCrawlIterations iterations in a row:
+/// the sign of a crawl (see solve_walking). The problem's own on_iteration is still called.
+constexpr int kCrawlIterations = 50;
+class CrawlGuard : public optim::ProblemView {
+ public:
+  using ProblemView::ProblemView;
+  bool on_iteration(const optim::NlpIteration& it) const override {
+    if (!p_.on_iteration(it)) return false;
+    run_ = it.regularization > 0 ? run_ + 1 : 0;
+    if (run_ >= kCrawlIterations) stopped_ = true;
+    return !stopped_;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  mutable int run_ = 0;
+  mutable bool stopped_ = false;
+};
+
+}  // namespace
+
 WalkingSolution solve_walking(const WalkingProblem& p, optim::NlpSolver& solver, const optim::NlpStart& start) {
   WalkingSolution s;
   const auto t0 = std::chrono::steady_clock::now();
   const int hessian_calls = p.hessian_calls();
-  s.result = solver.solve(p, start);
+  const CrawlGuard guarded(p);
+  s.result = solver.solve(guarded, start);
   // The exact Hessian can make the interior-point method crawl: negative curvature, an inertia
   // correction at every iteration, hundreds of short steps. Without it (the solver's quasi-Newton
-  // model) the same start often converges, and fast (docs/trajopt.md, "First-order retry").
-  if (s.result.status == optim::NlpStatus::kIterationLimit && p.hessian_calls() > hessian_calls) {
-    optim::NlpResult retry = solver.solve(optim::WithoutHessian(p), start);
+  // model) the same start often converges, and fast (docs/trajopt.md, "First-order retry"). A
+  // crawl is stopped after kCrawlIterations regularized iterations in a row, or ends at the
+  // iteration limit.
+  const bool crawled = guarded.stopped();
+  if ((crawled || s.result.status == optim::NlpStatus::kIterationLimit) && p.hessian_calls() > hessian_calls) {
     s.first_order_retry = true;
     s.exact_hessian_iterations = s.result.iterations;
+    s.retry_reason = crawled ? "regularized" : "iteration_limit";
+    optim::NlpResult retry = solver.solve(optim::WithoutHessian(p), start);
     if (retry.ok()) s.result = std::move(retry);
+    else if (crawled) s.result = solver.solve(p, start);  // the exact solve as it was, to its end
   }
   s.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.solved = s.result.ok();
@@ -133,7 +162,8 @@ nlohmann::json WalkingSolution::to_json(const WalkingProblem& p) const {
   j["integration_drift"] = {{"q", drift.q}, {"v", drift.v}};
   j["solver"] = {{"iterations", result.iterations}, {"wall_time_s", solve_seconds}, {"details", result.details}};
   if (first_order_retry)
-    j["solver"]["first_order_retry"] = {{"exact_hessian_iterations", exact_hessian_iterations}, {"solved", solved}};
+    j["solver"]["first_order_retry"] = {
+        {"exact_hessian_iterations", exact_hessian_iterations}, {"reason", retry_reason}, {"solved", solved}};
   if (result.x.size() != p.num_variables()) return j;
   const Eigen::VectorXd& x = result.x;
   const auto& L = p.layout();

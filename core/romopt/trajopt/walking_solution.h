@@ -35,16 +35,20 @@ struct WalkingSolution {
   ViolationReport violation;
   DriftReport drift;
   double solve_seconds = 0;  ///< both solves' when retried
-  /// The exact-Hessian solve reached the iteration limit and was retried, from the same start,
-  /// without second derivatives (optim::WithoutHessian); `result` is the retry's if it solved.
+  /// The exact-Hessian solve crawled and was retried, from the same start, without second
+  /// derivatives (optim::WithoutHessian); `result` is the retry's if it solved.
   bool first_order_retry = false;
   int exact_hessian_iterations = 0;  ///< of the first solve, when retried
+  /// Why: "regularized" (the Hessian needed inertia correction at 50 iterations in a row; if the
+  /// retry fails, the exact solve is run again to its end) or "iteration_limit".
+  std::string retry_reason;
   /// Everything, with the trajectory (t, q, v, v̇, u, λ, y, ẏ, τ at the knots, v⁺, Λ).
   nlohmann::json to_json(const WalkingProblem& p) const;
 };
 
-/// Solves and checks. Never throws for solver failures (they are the status). A solve that
-/// reaches the iteration limit using the exact Hessian is retried once without it.
+/// Solves and checks. Never throws for solver failures (they are the status). A solve that crawls
+/// with the exact Hessian (50 regularized iterations in a row, or the iteration limit) is retried
+/// once without it.
 WalkingSolution solve_walking(const WalkingProblem& p, optim::NlpSolver& solver, const optim::NlpStart& start);
 
 }  // namespace romopt::trajopt

@@ -95,7 +95,7 @@ class Tnlp : public Ipopt::TNLP {
     return ev_.hessian(x, obj_factor, lambda, values);
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
-                             Number inf_du, Number, Number, Number, Number, Number, Index,
+                             Number inf_du, Number, Number, Number regularization_size, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations = iter;
     if (has_deadline_ && Clock::now() > deadline_) {
@@ -104,7 +104,7 @@ class Tnlp : public Ipopt::TNLP {
     }
     bool go = true;
     try {
-      go = ev_.problem().on_iteration({iter, obj_value, inf_pr, inf_du});
+      go = ev_.problem().on_iteration({iter, obj_value, inf_pr, inf_du, regularization_size});
     } catch (...) {
       go = false;
     }

@@ -163,8 +163,9 @@ TEST(WalkingHessianSolve, ExactByDefaultLimitedMemoryStillSelectable) {
 // The first-order retry (solve_walking): a Cassie task of the transfer run's first iteration
 // (stride 0.20 m, incline +0.30 rad, turning +0.31 rad/s, pelvis 0.8 m; 10 knots, centre of
 // pressure margin 0.2, swing spline) where the exact Hessian needs an inertia correction at nearly
-// every iteration and crawls (512 iterations to converge), while L-BFGS from the
-// same nominal gait converges in 141 iterations to cost 1.2512 (docs/results.md).
+// every iteration and crawls (512 iterations to converge), while L-BFGS from the same nominal gait
+// converges in 141 iterations to cost 1.2512 (docs/results.md). The crawl is stopped after 50
+// regularized iterations in a row, well before max_iter.
 TEST(WalkingHessianSolve, AnExactSolveThatCrawlsIsRetriedWithoutTheHessian) {
   auto& reg = romopt::plugin::Registry::global();
   auto robot = reg.create<romopt::robot::Robot>("cassie");
@@ -176,19 +177,41 @@ TEST(WalkingHessianSolve, AnExactSolveThatCrawlsIsRetriedWithoutTheHessian) {
                                   {"stride_length", 0.20305105728067344}, {"turning_rate", 0.30529005042808177}},
                                  "task");
   nlohmann::json so = {{"mumps_pivot_order", 5}, {"tol", 1e-6}, {"constr_viol_tol", 1e-8},
-                       {"bound_relax_factor", 1e-10}, {"max_iter", 200}};
+                       {"bound_relax_factor", 1e-10}, {"max_iter", 3000}};
   auto solver = reg.create<romopt::optim::NlpSolver>("ipopt", so);
   WalkingProblem p(robot, t, o);
   const WalkingSolution s = solve_walking(p, *solver, romopt::optim::NlpStart(nominal_gait(p)));
   EXPECT_TRUE(s.first_order_retry);
-  EXPECT_EQ(s.exact_hessian_iterations, 200);
+  EXPECT_EQ(s.retry_reason, "regularized");
+  EXPECT_GE(s.exact_hessian_iterations, 50);
+  EXPECT_LT(s.exact_hessian_iterations, 150);
   ASSERT_TRUE(s.solved) << s.result.message;
-  EXPECT_LT(s.result.iterations, 200);
   EXPECT_LT(s.violation.max, 1e-6);
   EXPECT_NEAR(s.cost, 1.2512, 1e-3);
   const nlohmann::json j = s.to_json(p);
-  EXPECT_EQ(j["solver"]["first_order_retry"]["exact_hessian_iterations"], 200);
+  EXPECT_EQ(j["solver"]["first_order_retry"]["reason"], "regularized");
   EXPECT_TRUE(j["solver"]["first_order_retry"]["solved"].get<bool>());
+}
+
+// A solve that runs out of iterations with the exact Hessian is retried too; when the retry fails
+// as well, the result is the first solve's (five-link, 3 iterations).
+TEST(WalkingHessianSolve, AnIterationLimitIsRetriedAndAFailedRetryKeepsTheFirstResult) {
+  auto& reg = romopt::plugin::Registry::global();
+  auto robot = reg.create<romopt::robot::Robot>("five_link");
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.knots = 6;
+  Task t;
+  t.stride_length = 0.25;
+  t.duration = 0.4;
+  auto solver = reg.create<romopt::optim::NlpSolver>("ipopt", {{"max_iter", 3}});
+  WalkingProblem p(robot, t, o);
+  const WalkingSolution s = solve_walking(p, *solver, romopt::optim::NlpStart(nominal_gait(p)));
+  EXPECT_TRUE(s.first_order_retry);
+  EXPECT_EQ(s.retry_reason, "iteration_limit");
+  EXPECT_EQ(s.exact_hessian_iterations, 3);
+  EXPECT_FALSE(s.solved);
+  EXPECT_EQ(s.result.status, romopt::optim::NlpStatus::kIterationLimit);
+  EXPECT_GE(p.hessian_calls(), 3);  // the first solve's; the retry calls none
 }
 
 // The ipopt plugin's kkt_solver "block_ldl" on a walking problem (five-link, 20 knots, R1 and R2
