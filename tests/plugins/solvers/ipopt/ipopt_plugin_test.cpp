@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "nlp_test_problems.h"
 #include "romopt/optim/nlp_solver.h"
@@ -139,6 +140,33 @@ TEST(IpoptKktSolver, BlockLdlReachesMumpssOptimaOnTheConformanceProblems) {
   EXPECT_GE(compared, 5);
   EXPECT_EQ(mumps->solve(*std::make_unique<TestNlp>(problem("hs071")), NlpStart(problem("hs071").x0)).details["kkt_solver"],
             "mumps");
+}
+
+// NlpIteration::regularization carries Ipopt's δw: finite and >= 0 at every iteration, and
+// positive where a nonconvex problem needs it.
+struct RecordingNlp : TestNlp {
+  using TestNlp::TestNlp;
+  mutable std::vector<double> regularization;
+  bool on_iteration(const NlpIteration& it) const override {
+    regularization.push_back(it.regularization);
+    return true;
+  }
+};
+
+TEST(IpoptSolver, IterationsReportTheHessianRegularization) {
+  auto s = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}});
+  int iterations = 0, regularized = 0;
+  for (const TestProblem& p : optimal_problems()) {
+    RecordingNlp nlp(p);
+    s->solve(nlp, NlpStart(p.x0));
+    for (double r : nlp.regularization) {
+      EXPECT_TRUE(std::isfinite(r) && r >= 0) << p.name << ": " << r;
+      regularized += r > 0;
+    }
+    iterations += static_cast<int>(nlp.regularization.size());
+  }
+  EXPECT_GT(iterations, 20);
+  EXPECT_GT(regularized, 0);  // some conformance problems are nonconvex (15 of 150 iterations here)
 }
 
 TEST(IpoptQp, SolvesEqualityInequalityBoundQp) {
