@@ -1,7 +1,8 @@
 // The KKT systems of one Ipopt solve (dumped by libromopt_kkt_dump.so), factored by MUMPS as
 // Ipopt 3.11 calls it and by the ipopt plugin's block LDLT (plugins/solvers/ipopt/kkt/block_ldl.h:
-// fixed 2 × 2 pivots from a dual–primal matching). Prints, per matrix: both factor and solve times, both inertias, and BlockLdl's
-// residual after 0, 1 and 2 steps of iterative refinement; then the totals.
+// fixed 2 × 2 pivots from a dual–primal matching). Prints, per matrix: both factor and solve
+// times, both inertias, and block_ldl's residual on the dumped matrix after 0, 1 and 2 steps of
+// iterative refinement; then the totals.
 //   bench_kkt_ldl DIR PRIMAL [PIVTOL DELTA]
 // PRIMAL: how many leading rows are primal (Ipopt's x and slacks: n + the number of inequality
 // constraints; 910 for the five-link of bench_trajopt). The pairing is chosen on the first matrix

@@ -97,21 +97,26 @@ DriftReport integration_drift(const WalkingProblem& p, const Eigen::VectorXd& x,
 
 namespace {
 
-/// Stops a solve whose Hessian needed inertia correction at kCrawlIterations iterations in a row:
-/// the sign of a crawl (see solve_walking). The problem's own on_iteration is still called.
+/// Stops a solve whose exact Hessian needed inertia correction at kCrawlIterations iterations in
+/// a row: the sign of a crawl (see solve_walking). Only while the solver evaluates the exact
+/// Hessian (a quasi-Newton solve is never stopped: there is nothing to retry it with). The
+/// problem's own on_iteration is still called.
 constexpr int kCrawlIterations = 50;
 class CrawlGuard : public optim::ProblemView {
  public:
-  using ProblemView::ProblemView;
+  explicit CrawlGuard(const WalkingProblem& p) : ProblemView(p), walking_(p), hessian_calls_(p.hessian_calls()) {}
   bool on_iteration(const optim::NlpIteration& it) const override {
     if (!p_.on_iteration(it)) return false;
     run_ = it.regularization > 0 ? run_ + 1 : 0;
-    if (run_ >= kCrawlIterations) stopped_ = true;
+    if (run_ >= kCrawlIterations && used_hessian()) stopped_ = true;
     return !stopped_;
   }
   bool stopped() const { return stopped_; }
+  bool used_hessian() const { return walking_.hessian_calls() > hessian_calls_; }
 
  private:
+  const WalkingProblem& walking_;
+  const int hessian_calls_;
   mutable int run_ = 0;
   mutable bool stopped_ = false;
 };
@@ -121,7 +126,6 @@ class CrawlGuard : public optim::ProblemView {
 WalkingSolution solve_walking(const WalkingProblem& p, optim::NlpSolver& solver, const optim::NlpStart& start) {
   WalkingSolution s;
   const auto t0 = std::chrono::steady_clock::now();
-  const int hessian_calls = p.hessian_calls();
   const CrawlGuard guarded(p);
   s.result = solver.solve(guarded, start);
   // The exact Hessian can make the interior-point method crawl: negative curvature, an inertia
@@ -130,7 +134,7 @@ WalkingSolution solve_walking(const WalkingProblem& p, optim::NlpSolver& solver,
   // crawl is stopped after kCrawlIterations regularized iterations in a row, or ends at the
   // iteration limit.
   const bool crawled = guarded.stopped();
-  if ((crawled || s.result.status == optim::NlpStatus::kIterationLimit) && p.hessian_calls() > hessian_calls) {
+  if ((crawled || s.result.status == optim::NlpStatus::kIterationLimit) && guarded.used_hessian()) {
     s.first_order_retry = true;
     s.exact_hessian_iterations = s.result.iterations;
     s.retry_reason = crawled ? "regularized" : "iteration_limit";

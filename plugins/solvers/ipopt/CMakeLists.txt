@@ -5,9 +5,8 @@ romopt_add_plugin(NAME ipopt KIND nlp_solver
 
 # The block LDLT KKT solver (kkt/block_ldl.h), and the library that offers it to Ipopt under
 # MA27's calling convention, with MUMPS as its fall-back (kkt/ma27_abi.cpp; SONAME libhsl.so, in
-# the folder ipopt/ beside the plugin; the plugin
-# loads it for `kkt_solver: "block_ldl"`). Not named romopt_*, so the registry does not take it
-# for a plugin.
+# the folder ipopt/ beside the plugin, which loads it for `kkt_solver: "block_ldl"`). In a
+# subfolder and not named romopt_*, so the registry does not take it for a plugin.
 find_library(ROMOPT_CAMD_LIBRARY NAMES camd REQUIRED)
 add_library(romopt_ipopt_block_ldl STATIC kkt/block_ldl.cpp)
 set_target_properties(romopt_ipopt_block_ldl PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)

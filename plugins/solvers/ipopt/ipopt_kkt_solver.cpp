@@ -13,8 +13,8 @@ using SetLayout = void (*)(int, int);
 using Fallbacks = long (*)();
 Fallbacks g_fallbacks = nullptr;
 
-// The library in the folder ipopt/ beside this plugin's .so, loaded once (RTLD_GLOBAL: Ipopt's dlopen("libhsl.so")
-// then finds it by its SONAME).
+// The library in the folder ipopt/ beside this plugin's .so, loaded once (RTLD_GLOBAL: Ipopt's
+// dlopen("libhsl.so") then finds it by its SONAME).
 SetLayout load(std::string& error) {
   static std::once_flag once;
   static SetLayout set_layout = nullptr;

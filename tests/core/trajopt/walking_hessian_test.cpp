@@ -130,17 +130,28 @@ INSTANTIATE_TEST_SUITE_P(Robots, WalkingHessianTest,
 
 namespace {
 
+// The five-link's centre task (stride 0.25 m, 0.4 s) with its default options at `knots` knots.
+struct FiveLinkStride {
+  std::shared_ptr<const romopt::robot::Robot> robot;
+  WalkingOptions options;
+  Task task;
+};
+FiveLinkStride five_link_stride(int knots) {
+  FiveLinkStride f;
+  f.robot = romopt::plugin::Registry::global().create<romopt::robot::Robot>("five_link");
+  f.options = WalkingOptions::defaults_for(*f.robot);
+  f.options.knots = knots;
+  f.task.stride_length = 0.25;
+  f.task.duration = 0.4;
+  return f;
+}
+
 // Ipopt uses the exact Hessian by default; "hessian_approximation": "limited-memory" still forces
 // L-BFGS (then hessian() is never called). Five-link, 6 knots, R1. (L-BFGS needs ~500 iterations
 // here, so it is only run for 20 and the costs are compared in bench_trajopt, docs/results.md.)
 TEST(WalkingHessianSolve, ExactByDefaultLimitedMemoryStillSelectable) {
   auto& reg = romopt::plugin::Registry::global();
-  auto robot = reg.create<romopt::robot::Robot>("five_link");
-  WalkingOptions o = WalkingOptions::defaults_for(*robot);
-  o.knots = 6;
-  Task t;
-  t.stride_length = 0.25;
-  t.duration = 0.4;
+  const auto [robot, o, t] = five_link_stride(6);
   nlohmann::json so = {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"bound_relax_factor", 1e-10}, {"max_iter", 3000}};
   {
     auto solver = reg.create<romopt::optim::NlpSolver>("ipopt", so);
@@ -197,12 +208,7 @@ TEST(WalkingHessianSolve, AnExactSolveThatCrawlsIsRetriedWithoutTheHessian) {
 // as well, the result is the first solve's (five-link, 3 iterations).
 TEST(WalkingHessianSolve, AnIterationLimitIsRetriedAndAFailedRetryKeepsTheFirstResult) {
   auto& reg = romopt::plugin::Registry::global();
-  auto robot = reg.create<romopt::robot::Robot>("five_link");
-  WalkingOptions o = WalkingOptions::defaults_for(*robot);
-  o.knots = 6;
-  Task t;
-  t.stride_length = 0.25;
-  t.duration = 0.4;
+  const auto [robot, o, t] = five_link_stride(6);
   auto solver = reg.create<romopt::optim::NlpSolver>("ipopt", {{"max_iter", 3}});
   WalkingProblem p(robot, t, o);
   const WalkingSolution s = solve_walking(p, *solver, romopt::optim::NlpStart(nominal_gait(p)));
@@ -218,11 +224,7 @@ TEST(WalkingHessianSolve, AnIterationLimitIsRetriedAndAFailedRetryKeepsTheFirstR
 // from the nominal gait): the same optimum as MUMPS, the constraints held.
 TEST(WalkingHessianSolve, BlockLdlKktSolverReachesMumpssOptimum) {
   auto& reg = romopt::plugin::Registry::global();
-  auto robot = reg.create<romopt::robot::Robot>("five_link");
-  const WalkingOptions o = WalkingOptions::defaults_for(*robot);
-  Task t;
-  t.stride_length = 0.25;
-  t.duration = 0.4;
+  const auto [robot, o, t] = five_link_stride(20);
   const nlohmann::json so = {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"bound_relax_factor", 1e-10}};
   nlohmann::json so_ldl = so;
   so_ldl["kkt_solver"] = "block_ldl";
