@@ -8,7 +8,7 @@ romopt_add_plugin(NAME ipopt KIND nlp_solver
 # the folder ipopt/ beside the plugin, which loads it for `kkt_solver: "block_ldl"`). In a
 # subfolder and not named romopt_*, so the registry does not take it for a plugin.
 find_library(ROMOPT_CAMD_LIBRARY NAMES camd REQUIRED)
-add_library(romopt_ipopt_block_ldl STATIC kkt/block_ldl.cpp)
+add_library(romopt_ipopt_block_ldl STATIC kkt/block_ldl.cpp kkt/block_ldl_factor.cpp)
 set_target_properties(romopt_ipopt_block_ldl PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
 target_include_directories(romopt_ipopt_block_ldl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kkt)
 target_link_libraries(romopt_ipopt_block_ldl PUBLIC ${ROMOPT_CAMD_LIBRARY} PRIVATE romopt_warnings)

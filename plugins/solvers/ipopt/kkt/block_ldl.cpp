@@ -1,12 +1,14 @@
 #include "block_ldl.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "block_ldl_layout.h"
 
 extern "C" {
 #include <suitesparse/camd.h>
@@ -16,29 +18,8 @@ namespace romopt::plugins::ipopt::kkt {
 
 namespace {
 
-using Block = std::array<double, 4>;  // row-major 2 × 2
-
-// The analysis array: a header, then the arrays at the offsets of Layout.
-constexpr int kMagic = 0x524C444C;  // "RLDL"
-enum Header { kMagicAt, kN, kNz, kNodes, kUpperBlocks, kLBlocks, kChecksum, kSize, kHeader };
 constexpr int kPrimalSingle = -1, kDualSingle = -2;  // second[] of a 1 × 1 node
-
-struct Layout {
-  int n, nz, nc, nub, nl;
-  std::size_t first, second, up, ui, slot, parent, lp, li, size;
-  explicit Layout(const int* h) : Layout(h[kN], h[kNz], h[kNodes], h[kUpperBlocks], h[kLBlocks]) {}
-  Layout(int n_, int nz_, int nc_, int nub_, int nl_) : n(n_), nz(nz_), nc(nc_), nub(nub_), nl(nl_) {
-    first = kHeader;
-    second = first + nc;
-    up = second + nc;
-    ui = up + nc + 1;
-    slot = ui + nub;
-    parent = slot + nz;
-    lp = parent + nc;
-    li = lp + nc + 1;
-    size = li + nl;
-  }
-};
+constexpr long kMaxWidth = 64;                         // columns of a relaxed supernode, at most
 
 int checksum(int nz, const int* irn, const int* icn) {
   std::uint32_t h = 2166136261u;
@@ -49,33 +30,41 @@ int checksum(int nz, const int* irn, const int* icn) {
   return static_cast<int>(h & 0x7fffffffu);
 }
 
-// y −= L·x for 2 × 2 blocks.
-inline void subtract_product(Block& y, const Block& L, const Block& x) {
-  y[0] -= L[0] * x[0] + L[1] * x[2];
-  y[1] -= L[0] * x[1] + L[1] * x[3];
-  y[2] -= L[2] * x[0] + L[3] * x[2];
-  y[3] -= L[2] * x[1] + L[3] * x[3];
-}
+struct Supernodes {
+  std::vector<int> rp, rows, parent;
+};
 
-// The regularized inverse of a pivot (1 × 1: d[0]); adds its negative eigenvalues to info.
-void invert(const Block& d, int kind, double pivtol, double delta, Block& inv, FactorInfo& info) {
-  if (kind < 0) {
-    double v = d[0];
-    if (!(std::abs(v) >= pivtol)) v = kind == kDualSingle ? -delta : delta, ++info.regularized;
-    info.negative += v < 0;
-    inv = {1.0 / v, 0, 0, 0};
-    return;
+// The rows of each supernode of the partition `start` of the positions (graph gp, gi): its own
+// columns, then, sorted, the matrix's rows and its children's rows below them; and the tree of
+// the supernodes (a supernode's parent holds its first row below its own columns).
+Supernodes supernode_rows(int n, const std::vector<int>& start, const std::vector<int>& gp, const std::vector<int>& gi) {
+  const int ns = static_cast<int>(start.size()) - 1;
+  Supernodes out;
+  out.rp.assign(ns + 1, 0), out.parent.assign(ns, -1);
+  out.rows.reserve(static_cast<std::size_t>(gp[n]) + n);
+  std::vector<int> super_of(n), head(ns, -1), next(ns, -1), mark(n, -1);
+  for (int s = 0; s < ns; ++s)
+    for (int p = start[s]; p < start[s + 1]; ++p) super_of[p] = s;
+  std::vector<int>& rows = out.rows;
+  for (int s = 0; s < ns; ++s) {
+    const int c0 = start[s], c1 = start[s + 1];
+    const std::size_t begin = rows.size();
+    for (int p = c0; p < c1; ++p) rows.push_back(p), mark[p] = s;
+    auto add = [&](int q) {
+      if (q >= c1 && mark[q] != s) mark[q] = s, rows.push_back(q);
+    };
+    for (int p = c0; p < c1; ++p)
+      for (int e = gp[p]; e < gp[p + 1]; ++e) add(gi[e]);
+    for (int child = head[s]; child >= 0; child = next[child])
+      for (int e = out.rp[child]; e < out.rp[child + 1]; ++e) add(rows[e]);
+    std::sort(rows.begin() + static_cast<std::ptrdiff_t>(begin) + (c1 - c0), rows.end());
+    out.rp[s + 1] = static_cast<int>(rows.size());
+    if (rows.size() - begin > static_cast<std::size_t>(c1 - c0)) {
+      const int p = super_of[rows[begin + (c1 - c0)]];
+      out.parent[s] = p, next[s] = head[p], head[p] = s;
+    }
   }
-  // Symmetric 2 × 2: eigenvalues l1 ≥ l2, (cos θ, sin θ) the eigenvector of l1.
-  const double a = d[0], b = 0.5 * (d[1] + d[2]), c = d[3];
-  const double mean = 0.5 * (a + c), half = 0.5 * (a - c), radius = std::hypot(half, b);
-  double l1 = mean + radius, l2 = mean - radius;
-  const double theta = radius == 0 ? 0.0 : 0.5 * std::atan2(b, half), cs = std::cos(theta), sn = std::sin(theta);
-  if (!(std::abs(l1) >= pivtol)) l1 = delta, ++info.regularized;
-  if (!(std::abs(l2) >= pivtol)) l2 = -delta, ++info.regularized;
-  info.negative += (l1 < 0) + (l2 < 0);
-  const double i1 = 1 / l1, i2 = 1 / l2, off = cs * sn * (i1 - i2);
-  inv = {cs * cs * i1 + sn * sn * i2, off, off, sn * sn * i1 + cs * cs * i2};
+  return out;
 }
 
 }  // namespace
@@ -122,7 +111,6 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
   }
   // Nodes (a pair: primal first).
   std::vector<int> node(n, -1), first, second;
-  std::vector<char> position(n, 0);  // 1 for the dual of a pair
   for (int i = 0; i < n; ++i) {
     if (node[i] >= 0) continue;
     const int id = static_cast<int>(first.size());
@@ -130,7 +118,7 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
       first.push_back(i), second.push_back(is_dual[i] ? kDualSingle : kPrimalSingle), node[i] = id;
     } else {
       const int p = is_dual[i] ? mate[i] : i, d = is_dual[i] ? i : mate[i];
-      first.push_back(p), second.push_back(d), node[p] = node[d] = id, position[d] = 1;
+      first.push_back(p), second.push_back(d), node[p] = node[d] = id;
     }
   }
   const int nc = static_cast<int>(first.size());
@@ -175,7 +163,6 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
     std::sort(Ui.begin() + static_cast<std::ptrdiff_t>(begin), Ui.end());
     Up[j + 1] = static_cast<int>(Ui.size());
   }
-  const int nub = Up[nc];
   // Elimination tree and L's column counts (row subtrees).
   std::vector<int> parent(nc, -1), count(nc, 0), flag(nc, -1);
   for (int k = 0; k < nc; ++k) {
@@ -187,191 +174,127 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
         flag[i] = k;
       }
   }
-  int nl = 0;
-  for (int k = 0; k < nc; ++k) nl += count[k];
-
-  const Layout L(n, nz, nc, nub, nl);
-  std::vector<int> sym(L.size, 0);
-  sym[kMagicAt] = kMagic, sym[kN] = n, sym[kNz] = nz, sym[kNodes] = nc, sym[kUpperBlocks] = nub, sym[kLBlocks] = nl;
-  sym[kChecksum] = checksum(nz, irn, icn), sym[kSize] = static_cast<int>(L.size);
+  // Positions: node j's rows, its pair's primal first.
+  std::vector<int> node_start(nc + 1, 0);
+  for (int j = 0; j < nc; ++j) node_start[j + 1] = node_start[j] + (second[order[j]] >= 0 ? 2 : 1);
+  std::vector<int> perm(n), pivot(n), pos_of(n);
   for (int j = 0; j < nc; ++j) {
-    sym[L.first + j] = first[order[j]];
-    sym[L.second + j] = second[order[j]];
-    sym[L.parent + j] = parent[j];
+    const int t = order[j], p = node_start[j];
+    perm[p] = first[t];
+    if (second[t] >= 0) {
+      perm[p + 1] = second[t];
+      pivot[p] = layout::kPairFirst, pivot[p + 1] = layout::kPairSecond;
+    } else {
+      pivot[p] = second[t] == kDualSingle ? layout::kDualSingle : layout::kPrimalSingle;
+    }
   }
-  std::copy(Up.begin(), Up.end(), sym.begin() + static_cast<std::ptrdiff_t>(L.up));
-  std::copy(Ui.begin(), Ui.end(), sym.begin() + static_cast<std::ptrdiff_t>(L.ui));
+  for (int p = 0; p < n; ++p) pos_of[perm[p]] = p;
+  // The positions' graph (CSR, both directions, no diagonal).
+  std::vector<int> gp(n + 1, 0), gi;
+  for (int k = 0; k < nz; ++k)
+    if (r[k] != c[k]) ++gp[pos_of[r[k]] + 1], ++gp[pos_of[c[k]] + 1];
+  for (int p = 0; p < n; ++p) gp[p + 1] += gp[p];
+  gi.resize(gp[n]);
+  {
+    std::vector<int> fill(gp.begin(), gp.end() - 1);
+    for (int k = 0; k < nz; ++k)
+      if (r[k] != c[k]) {
+        const int x = pos_of[r[k]], y = pos_of[c[k]];
+        gi[fill[x]++] = y, gi[fill[y]++] = x;
+      }
+  }
+  // Fundamental supernodes: node j joins node j − 1's when j is its parent and only child's, and
+  // L's column j − 1 is column j's pattern plus j.
+  std::vector<int> children(nc, 0), start;
+  for (int j = 0; j < nc; ++j)
+    if (parent[j] >= 0) ++children[parent[j]];
+  for (int j = 0; j < nc; ++j)
+    if (j == 0 || !(parent[j - 1] == j && count[j - 1] == count[j] + 1 && children[j] == 1) ||
+        node_start[j + 1] - start.back() > kMaxWidth)
+      start.push_back(node_start[j]);
+  start.push_back(n);
+  Supernodes fundamental = supernode_rows(n, start, gp, gi);
+  // Relaxed supernodes: merge a supernode into its parent when the parent follows it, if the merged
+  // panel stays small or gains few explicit zeros (CHOLMOD's rule: width ≤ 4 always; ≤ 16 with
+  // under 80 % zeros; ≤ 48 with under 10 %; any width with under 5 %), up to kMaxWidth columns.
+  const int nf = static_cast<int>(start.size()) - 1;
+  std::vector<long> width(nf), rows(nf);
+  std::vector<double> zeros(nf, 0.0);
+  std::vector<char> joins_previous(nf, 0);
+  for (int s = 0; s < nf; ++s) {
+    width[s] = start[s + 1] - start[s];
+    rows[s] = fundamental.rp[s + 1] - fundamental.rp[s];
+  }
+  for (int s = nf - 2; s >= 0; --s) {
+    if (fundamental.parent[s] != s + 1) continue;
+    const long w = width[s] + width[s + 1], m = width[s] + rows[s + 1];
+    const double z = zeros[s + 1] + static_cast<double>(width[s] * (m - rows[s]));
+    const double total = static_cast<double>(w * m - w * (w - 1) / 2), fraction = z / total;
+    const bool merge = w <= kMaxWidth && (w <= 4 || (w <= 16 && fraction < 0.8) || (w <= 48 && fraction < 0.1) ||
+                                          fraction < 0.05);
+    if (!merge) continue;
+    width[s] = w, rows[s] = m, zeros[s] = z, joins_previous[s + 1] = 1;
+  }
+  std::vector<int> relaxed;
+  for (int s = 0; s < nf; ++s)
+    if (!joins_previous[s]) relaxed.push_back(start[s]);
+  relaxed.push_back(n);
+  const Supernodes sn = supernode_rows(n, relaxed, gp, gi);
+  const int ns = static_cast<int>(relaxed.size()) - 1;
+  long nlx = 0, nwx = 0;
+  int max_rows = 0, max_width = 0;
+  for (int s = 0; s < ns; ++s) {
+    const long w = relaxed[s + 1] - relaxed[s], m = sn.rp[s + 1] - sn.rp[s];
+    nlx += m * w, nwx += (m - w) * w;
+    max_rows = std::max(max_rows, static_cast<int>(m)), max_width = std::max(max_width, static_cast<int>(w));
+  }
+  if (nlx + nwx > std::numeric_limits<int>::max() / 2)
+    throw std::runtime_error("block LDL: the factor of this " + std::to_string(n) + "-row matrix is too large");
+
+  const layout::Offsets L(n, nz, ns, sn.rp[ns], static_cast<int>(nlx), static_cast<int>(nwx));
+  std::vector<int> sym(L.size, 0);
+  sym[layout::kMagicAt] = layout::kMagic, sym[layout::kN] = n, sym[layout::kNz] = nz, sym[layout::kSupers] = ns;
+  sym[layout::kRows] = sn.rp[ns], sym[layout::kLx] = static_cast<int>(nlx), sym[layout::kWx] = static_cast<int>(nwx);
+  sym[layout::kChecksum] = checksum(nz, irn, icn), sym[layout::kSize] = static_cast<int>(L.size);
+  sym[layout::kMaxRows] = max_rows, sym[layout::kMaxWidth] = max_width;
+  auto at = [&](std::size_t offset) { return sym.begin() + static_cast<std::ptrdiff_t>(offset); };
+  std::copy(perm.begin(), perm.end(), at(L.perm));
+  std::copy(pivot.begin(), pivot.end(), at(L.pivot));
+  std::copy(relaxed.begin(), relaxed.end(), at(L.start));
+  std::copy(sn.rp.begin(), sn.rp.end(), at(L.rp));
+  std::copy(sn.rows.begin(), sn.rows.end(), at(L.rows));
+  int* super_of = &sym[L.super_of];
+  int* lx = &sym[L.lx];
+  int* wx = &sym[L.wx];
+  for (int s = 0; s < ns; ++s) {
+    const int w = relaxed[s + 1] - relaxed[s], m = sn.rp[s + 1] - sn.rp[s];
+    for (int p = relaxed[s]; p < relaxed[s + 1]; ++p) super_of[p] = s;
+    lx[s + 1] = lx[s] + m * w, wx[s + 1] = wx[s] + (m - w) * w;
+  }
   for (int k = 0; k < nz; ++k) {
-    int ri = r[k], ci = c[k], x = node[ri], y = node[ci];
-    if (x > y) std::swap(x, y), std::swap(ri, ci);
-    const int slot = static_cast<int>(std::lower_bound(Ui.begin() + Up[y], Ui.begin() + Up[y + 1], x) - Ui.begin());
-    sym[L.slot + k] = 4 * slot + 2 * position[ri] + position[ci];
+    const int x = pos_of[r[k]], y = pos_of[c[k]], row = std::max(x, y), col = std::min(x, y);
+    const int s = super_of[col], m = sn.rp[s + 1] - sn.rp[s];
+    const int* rs = sn.rows.data() + sn.rp[s];
+    const int local = static_cast<int>(std::lower_bound(rs, rs + m, row) - rs);
+    sym[L.slot + k] = lx[s] + local + (col - relaxed[s]) * m;
+    sym[L.row + k] = r[k], sym[L.col + k] = c[k];
   }
-  int* Lp = &sym[L.lp];
-  for (int k = 0; k < nc; ++k) Lp[k + 1] = Lp[k] + count[k];
   return sym;
 }
 
 bool matches(const int* sym, int n, int nz, const int* irn, const int* icn) {
-  return sym[kMagicAt] == kMagic && sym[kN] == n && sym[kNz] == nz && sym[kChecksum] == checksum(nz, irn, icn);
+  return sym[layout::kMagicAt] == layout::kMagic && sym[layout::kN] == n && sym[layout::kNz] == nz &&
+         sym[layout::kChecksum] == checksum(nz, irn, icn);
 }
 
-std::size_t analysis_size(const int* sym) { return static_cast<std::size_t>(sym[kSize]); }
+std::size_t analysis_size(const int* sym) { return static_cast<std::size_t>(sym[layout::kSize]); }
 
-std::size_t factor_size(const int* sym) {
-  return 4 * (static_cast<std::size_t>(sym[kNodes]) + sym[kLBlocks] + sym[kUpperBlocks]);
-}
+std::size_t factor_size(const int* sym) { return layout::Offsets(sym).f_size(); }
 
-std::size_t solve_workspace(const int* sym) { return 2 * (static_cast<std::size_t>(sym[kNodes]) + sym[kN]); }
+std::size_t solve_workspace(const int* sym) { return 4 * static_cast<std::size_t>(sym[layout::kN]); }
 
 std::size_t estimate_factor_size(int n, int nz, const int* irn, const int* icn, const std::vector<char>& is_dual) {
   return factor_size(analyze(n, nz, irn, icn, nullptr, is_dual).data());
-}
-
-FactorInfo factor(int* sym, const double* a, double* f, double pivtol, double delta) {
-  const Layout L(sym);
-  const int nc = L.nc;
-  const int *second = sym + L.second, *Up = sym + L.up, *Ui = sym + L.ui, *slot = sym + L.slot;
-  const int *parent = sym + L.parent, *Lp = sym + L.lp;
-  thread_local std::vector<Block> Y;
-  thread_local std::vector<int> count, flag, pattern, Li;
-  Block* Dinv = reinterpret_cast<Block*>(f);
-  Block* Lx = Dinv + nc;
-  Block* Ux = Lx + L.nl;  // the matrix itself, in blocks: kept for solve()'s refinement
-  std::fill(Ux, Ux + L.nub, Block{});
-  Y.assign(nc, Block{});
-  count.assign(nc, 0), flag.assign(nc, -1), pattern.resize(nc), Li.resize(L.nl);
-  for (int k = 0; k < L.nz; ++k) Ux[slot[k] >> 2][slot[k] & 3] += a[k];
-  for (int j = 0; j < nc; ++j)  // a pair's diagonal block holds one triangle's off-diagonal entry
-    if (second[j] >= 0) {
-      Block& u = Ux[Up[j + 1] - 1];
-      u[1] = u[2] = u[1] + u[2];
-    }
-  FactorInfo info;
-  for (int k = 0; k < nc; ++k) {
-    // Row k of L: the sparse triangular solve L(0:k,0:k) y = A(0:k,k), in the etree's order.
-    int top = nc;
-    flag[k] = k;
-    for (int p = Up[k]; p < Up[k + 1]; ++p) {
-      int i = Ui[p];
-      for (int e = 0; e < 4; ++e) Y[i][e] += Ux[p][e];
-      int len = 0;
-      for (; i < k && flag[i] != k; i = parent[i]) pattern[len++] = i, flag[i] = k;
-      while (len > 0) pattern[--top] = pattern[--len];
-    }
-    Block d = Y[k];
-    Y[k] = Block{};
-    for (; top < nc; ++top) {
-      const int i = pattern[top];
-      const Block y = Y[i];
-      Y[i] = Block{};
-      const int end = Lp[i] + count[i];
-      for (int p = Lp[i]; p < end; ++p) subtract_product(Y[Li[p]], Lx[p], y);
-      const Block& D = Dinv[i];  // L(k,i) = yᵀ D_i⁻¹
-      const Block l = {y[0] * D[0] + y[2] * D[2], y[0] * D[1] + y[2] * D[3], y[1] * D[0] + y[3] * D[2],
-                       y[1] * D[1] + y[3] * D[3]};
-      subtract_product(d, l, y);
-      Li[end] = k, Lx[end] = l, ++count[i];
-    }
-    invert(d, second[k] >= 0 ? 0 : second[k], pivtol, delta, Dinv[k], info);
-  }
-  // The row indices of L are the same for every matrix of the pattern: keep them in the analysis.
-  std::copy(Li.begin(), Li.end(), sym + L.li);
-  return info;
-}
-
-namespace {
-
-// b ← K̃⁻¹ b with the factor (x: 2·nc doubles of workspace).
-void apply_inverse(const int* sym, const Layout& L, const double* f, double* b, double* work) {
-  const int nc = L.nc;
-  const int *first = sym + L.first, *second = sym + L.second, *Lp = sym + L.lp, *Li = sym + L.li;
-  const Block* Dinv = reinterpret_cast<const Block*>(f);
-  const Block* Lx = Dinv + nc;
-  auto* x = reinterpret_cast<std::array<double, 2>*>(work);
-  for (int t = 0; t < nc; ++t) x[t] = {b[first[t]], second[t] >= 0 ? b[second[t]] : 0.0};
-  for (int j = 0; j < nc; ++j) {
-    const auto xj = x[j];
-    for (int p = Lp[j]; p < Lp[j + 1]; ++p) {
-      const Block& l = Lx[p];
-      auto& y = x[Li[p]];
-      y[0] -= l[0] * xj[0] + l[1] * xj[1];
-      y[1] -= l[2] * xj[0] + l[3] * xj[1];
-    }
-  }
-  for (int j = 0; j < nc; ++j) {
-    const Block& D = Dinv[j];
-    const auto v = x[j];
-    x[j] = {D[0] * v[0] + D[1] * v[1], D[2] * v[0] + D[3] * v[1]};
-  }
-  for (int j = nc - 1; j >= 0; --j) {
-    auto s = x[j];
-    for (int p = Lp[j]; p < Lp[j + 1]; ++p) {
-      const Block& l = Lx[p];
-      const auto& y = x[Li[p]];
-      s[0] -= l[0] * y[0] + l[2] * y[1];
-      s[1] -= l[1] * y[0] + l[3] * y[1];
-    }
-    x[j] = s;
-  }
-  for (int t = 0; t < nc; ++t) {
-    b[first[t]] = x[t][0];
-    if (second[t] >= 0) b[second[t]] = x[t][1];
-  }
-}
-
-// r ← r − K x with the matrix's blocks (kept by factor()).
-void subtract_matrix_product(const int* sym, const Layout& L, const double* f, const double* x, double* r) {
-  const int *first = sym + L.first, *second = sym + L.second, *Up = sym + L.up, *Ui = sym + L.ui;
-  const Block* Ux = reinterpret_cast<const Block*>(f) + L.nc + L.nl;
-  auto value = [&](int node, int e) { return e == 0 ? x[first[node]] : (second[node] >= 0 ? x[second[node]] : 0.0); };
-  auto add = [&](int node, int e, double v) {
-    if (e == 0) r[first[node]] -= v;
-    else if (second[node] >= 0) r[second[node]] -= v;
-  };
-  for (int j = 0; j < L.nc; ++j) {
-    const double xj0 = value(j, 0), xj1 = value(j, 1);
-    for (int p = Up[j]; p < Up[j + 1]; ++p) {
-      const int i = Ui[p];
-      const Block& u = Ux[p];  // rows: node i, columns: node j
-      add(i, 0, u[0] * xj0 + u[1] * xj1);
-      add(i, 1, u[2] * xj0 + u[3] * xj1);
-      if (i == j) continue;
-      const double xi0 = value(i, 0), xi1 = value(i, 1);
-      add(j, 0, u[0] * xi0 + u[2] * xi1);
-      add(j, 1, u[1] * xi0 + u[3] * xi1);
-    }
-  }
-}
-
-}  // namespace
-
-double residual_ratio(const int* sym, const double* f, const double* b, const double* x, double* work) {
-  const Layout L(sym);
-  std::copy(b, b + L.n, work);
-  subtract_matrix_product(sym, L, f, x, work);
-  double rn = 0, bn = 0, xn = 0;
-  for (int i = 0; i < L.n; ++i) {
-    rn = std::max(rn, std::abs(work[i]));
-    bn = std::max(bn, std::abs(b[i]));
-    xn = std::max(xn, std::abs(x[i]));
-  }
-  return rn / std::max(bn + xn, 1e-300);
-}
-
-void solve(const int* sym, const double* f, double* b, double* work, int refinement_steps) {
-  const Layout L(sym);
-  if (refinement_steps <= 0) return apply_inverse(sym, L, f, b, work);
-  double* rhs = work + 2 * static_cast<std::size_t>(L.nc);
-  double* r = rhs + L.n;
-  std::copy(b, b + L.n, rhs);
-  apply_inverse(sym, L, f, b, work);
-  for (int step = 0; step < refinement_steps; ++step) {
-    std::copy(rhs, rhs + L.n, r);
-    subtract_matrix_product(sym, L, f, b, r);
-    apply_inverse(sym, L, f, r, work);
-    for (int i = 0; i < L.n; ++i) b[i] += r[i];
-  }
 }
 
 }  // namespace romopt::plugins::ipopt::kkt
