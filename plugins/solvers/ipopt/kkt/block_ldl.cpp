@@ -293,8 +293,11 @@ std::size_t factor_size(const int* sym) { return layout::Offsets(sym).f_size(); 
 
 std::size_t solve_workspace(const int* sym) { return 4 * static_cast<std::size_t>(sym[layout::kN]); }
 
-std::size_t estimate_factor_size(int n, int nz, const int* irn, const int* icn, const std::vector<char>& is_dual) {
-  return factor_size(analyze(n, nz, irn, icn, nullptr, is_dual).data());
+std::size_t estimate_factor_size(int n, int nz) {
+  const layout::Offsets L(n, nz, n, 6 * n, 0, 0);
+  return L.f_size() + 10 * static_cast<std::size_t>(nz);
 }
+
+std::size_t estimate_analysis_size(int n, int nz) { return layout::Offsets(n, nz, n, 6 * n, 0, 0).size; }
 
 }  // namespace romopt::plugins::ipopt::kkt

@@ -4,8 +4,10 @@
 // - Each dual row is paired with one primal neighbour: the largest |entry| of the first matrix,
 //   taken greedily, duals with the fewest primal neighbours first. Each pair is one 2 × 2 pivot,
 //   and every other row is a 1 × 1 pivot.
-// - AMD orders the compressed graph of these nodes.
-// - The factorization is up-looking (the LDL algorithm of T. Davis, over 2 × 2 blocks).
+// - CAMD orders the compressed graph of these nodes (unpaired duals last).
+// - The factorization is supernodal and left-looking (block_ldl_factor.cpp): fundamental
+//   supernodes of the nodes' elimination tree, relaxed as CHOLMOD relaxes them (a few explicit
+//   zeros for wider dense panels, at most 64 columns), updated by dense register-tiled products.
 // - A pivot eigenvalue below `pivtol` in magnitude becomes ±delta: + for a primal single,
 //   − for a dual single, and one of each for a pair. Such pivots are counted; Ipopt's iterative
 //   refinement on the true matrix corrects for them.
@@ -27,8 +29,8 @@ namespace romopt::plugins::ipopt::kkt {
 
 /// The analysis of an n × n pattern: triplets (irn, icn), 1-based, from either triangle, with
 /// duplicates allowed (their values are summed). `a` holds the first matrix's values, which choose
-/// the pairing; `is_dual[i]` marks the constraint rows. The array begins with a header
-/// (analysis_header()). Throws std::runtime_error on an index out of range or an AMD failure.
+/// the pairing (`a` null: the first neighbour); `is_dual[i]` marks the constraint rows. The array
+/// begins with a header (block_ldl_layout.h). Throws std::runtime_error on an index out of range or an AMD failure.
 std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const double* a,
                          const std::vector<char>& is_dual);
 
@@ -46,9 +48,9 @@ struct FactorInfo {
   int regularized = 0;  ///< pivot eigenvalues replaced by ±delta
 };
 
-/// Factors the values a (in the analysis' triplet order) into f (factor_size doubles); L's row
-/// indices go into the analysis.
-FactorInfo factor(int* sym, const double* a, double* f, double pivtol, double delta);
+/// Factors the values a (in the analysis' triplet order) into f (factor_size doubles; the factor
+/// keeps a copy of the values, for refinement).
+FactorInfo factor(const int* sym, const double* a, double* f, double pivtol, double delta);
 
 /// b ← K⁻¹ b with the factor f, then `refinement_steps` steps of iterative refinement on the
 /// matrix itself (the factor keeps it): x += K̃⁻¹(b − K x). work: solve_workspace doubles.
@@ -57,8 +59,11 @@ void solve(const int* sym, const double* f, double* b, double* work, int refinem
 /// max|b − K x| / (max|b| + max|x|) with the matrix the factor keeps (work: n doubles).
 double residual_ratio(const int* sym, const double* f, const double* b, const double* x, double* work);
 
-/// A pattern-only estimate of factor_size (pairs chosen without values), for sizing workspaces
-/// before the first matrix is known.
-std::size_t estimate_factor_size(int n, int nz, const int* irn, const int* icn, const std::vector<char>& is_dual);
+/// Estimates of factor_size and analysis_size from the order and the number of entries alone, for
+/// sizing workspaces before the first matrix is known: L and L·D at ten times the matrix's
+/// entries (the five-link's KKT systems need 8.3), and six rows per position in the supernodes'
+/// row lists (4.4). Not bounds: a caller must check the real sizes after the analysis.
+std::size_t estimate_factor_size(int n, int nz);
+std::size_t estimate_analysis_size(int n, int nz);
 
 }  // namespace romopt::plugins::ipopt::kkt

@@ -227,7 +227,7 @@ void subtract_matrix_product(const int* sym, const double* f, const double* x, d
 
 }  // namespace
 
-FactorInfo factor(int* sym, const double* a, double* f, double pivtol, double delta) {
+FactorInfo factor(const int* sym, const double* a, double* f, double pivtol, double delta) {
   const Offsets L(sym);
   const int ns = L.ns;
   const int *pivot = sym + L.pivot, *super_of = sym + L.super_of, *start = sym + L.start, *rp = sym + L.rp,

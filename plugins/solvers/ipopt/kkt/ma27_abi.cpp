@@ -12,9 +12,9 @@
 //   values that choose the pairing are known. Ipopt keeps IW from one factorization to the next.
 // - The factor goes into A after the NZ matrix values that Ipopt writes before each
 //   factorization.
-// - The sizes asked for in MA27AD come from a pattern-only analysis. A workspace that still
+// - The sizes asked for in MA27AD are estimates from n and nz (block_ldl.h). A workspace that
 //   turns out too small gets MA27's IFLAG −3 or −4 with the size needed, and Ipopt grows it and
-//   calls again.
+//   calls again (with new workspaces: the analysis runs again).
 //
 // When the fixed pivots are not accurate enough: after each factorization, a fixed test
 // right-hand side is solved, and one refinement step must either reach a residual ratio of
@@ -32,6 +32,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <vector>
 
 #include <dmumps_c.h>
@@ -146,18 +147,22 @@ ROMOPT_EXPORT void ma27ad_(int* n, int* nz, const int* irn, const int* icn, int*
     *iflag = info[0] = -1;
     return;
   }
-  try {
-    const std::vector<int> sym = kkt::analyze(*n, *nz, irn, icn, nullptr, is_dual);
-    const std::size_t factor = kkt::factor_size(sym.data());
-    // Ipopt multiplies these by its ma27_la_init_factor / ma27_liw_init_factor (5 by default).
-    info[4] = static_cast<int>(*nz + factor + factor / 4 + 2 * kkt::solve_workspace(sym.data()) + 2 * *n);
-    info[5] = static_cast<int>(sym.size() + sym.size() / 4 + 1);
-    std::memset(ikeep, 0, 3 * static_cast<std::size_t>(*n) * sizeof(int));
-    *iflag = 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "romopt block LDL (as MA27): %s\n", e.what());
-    *iflag = info[0] = 1;  // MA27: an index out of range
-  }
+  for (int k = 0; k < *nz; ++k)
+    if (irn[k] < 1 || irn[k] > *n || icn[k] < 1 || icn[k] > *n) {
+      std::fprintf(stderr, "romopt block LDL (as MA27): entry %d (%d, %d) is outside the %d-row matrix\n", k, irn[k],
+                   icn[k], *n);
+      *iflag = info[0] = 1;  // MA27: an index out of range
+      return;
+    }
+  // The analysis needs the first matrix's values (they choose the pairing), so it runs in the first
+  // MA27BD. The sizes here are estimates, which Ipopt multiplies by ma27_la_init_factor and
+  // ma27_liw_init_factor (5 by default); a workspace that still turns out too small gets IFLAG −3
+  // or −4 from MA27BD with the size needed, and Ipopt grows it and calls again.
+  info[4] = static_cast<int>(std::min<long>(std::numeric_limits<int>::max() / 8, kkt::estimate_factor_size(*n, *nz) +
+                                                                                    static_cast<long>(*nz) + 6L * *n));
+  info[5] = static_cast<int>(std::min<long>(std::numeric_limits<int>::max() / 8, kkt::estimate_analysis_size(*n, *nz) + 1));
+  std::memset(ikeep, 0, 3 * static_cast<std::size_t>(*n) * sizeof(int));
+  *iflag = 0;
 }
 
 ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, double* a, int* la, int* iw, int* liw,
