@@ -11,17 +11,17 @@
 // - The analysis (block_ldl's int array) goes into IW on the first factorization, when the
 //   values that choose the pairing are known. Ipopt keeps IW from one factorization to the next.
 // - The factor goes into A after the NZ matrix values that Ipopt writes before each
-//   factorization.
+//   factorization (at a 2 MiB boundary, for huge pages: factor_offset()).
 // - The sizes asked for in MA27AD are estimates from n and nz (block_ldl.h). A workspace that
 //   turns out too small gets MA27's IFLAG −3 or −4 with the size needed, and Ipopt grows it and
 //   calls again (with new workspaces: the analysis runs again).
 //
 // When the fixed pivots are not accurate enough: after each factorization, a fixed test
-// right-hand side is solved, and one refinement step must either reach a residual ratio of
-// kAccuracy or cut it a hundredfold (then Ipopt's own refinement finishes the job; a
-// factorization whose refinement stalls cannot be refined). Otherwise this matrix is factored by
-// MUMPS (Ipopt's own solver, called as Ipopt calls it), and its inertia and solves come from MUMPS
-// until the next factorization. The fall-backs are counted (romopt_kkt_fallbacks()).
+// right-hand side is solved, and either the solve or one refinement step after it must reach a
+// residual ratio of kAccuracy, or the step must cut it a hundredfold (then Ipopt's own
+// refinement finishes the job; a factorization whose refinement stalls cannot be refined).
+// Otherwise this matrix is factored by MUMPS (Ipopt's own solver, called as Ipopt calls it), and
+// its inertia and solves come from MUMPS until the next factorization. The fall-backs are counted (romopt_kkt_fallbacks()).
 //
 // Which rows are primal comes from romopt_kkt_set_layout(), called by the plugin before each solve.
 // Ipopt orders its augmented system as x, s, then the equality and inequality multipliers.
@@ -30,12 +30,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <limits>
 #include <vector>
 
 #include <dmumps_c.h>
+#include <sys/mman.h>
 
 #include "block_ldl.h"
 
@@ -51,8 +53,29 @@ constexpr double kPivtol = 1e-12, kDelta = 1e-8;
 // iterations instead of MUMPS's 23.
 constexpr int kRefinementSteps = 1;
 constexpr double kAccuracy = 1e-10, kConvergence = 1e-2;
-// IW's slot after the analysis: whether the current factorization is MUMPS's.
+// IW's two slots after the analysis: whether the current factorization is MUMPS's, and where in A
+// the factor begins.
 constexpr int kUsesMumps = 0, kUsesBlockLdl = 1;
+constexpr std::size_t kSlots = 2;
+
+// Where in A (of la doubles, the matrix values first) the factor goes: at the first 2 MiB boundary
+// after the values when A has room for it (Ipopt gives ma27_la_init_factor = 5 times what MA27AD
+// asks for), else right after them. On the first factorization of an analysis, the aligned part
+// is given to the kernel as a candidate for transparent huge pages (madvise): the factor is a few
+// MB written for the first time, and a first-touch fault per 4 KiB page costs about 9 µs on the
+// VMs this runs on (page faults were a tenth of a five-link solve, docs/results.md).
+constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+std::size_t factor_offset(const double* a, std::size_t nz, std::size_t la, std::size_t need) {
+  const auto begin = reinterpret_cast<std::uintptr_t>(a + nz);
+  const std::uintptr_t aligned = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  const std::size_t offset = nz + (aligned - begin) / sizeof(double);
+  return offset + need <= la ? offset : nz;
+}
+void advise_huge_pages(double* p, std::size_t count) {
+  const auto begin = reinterpret_cast<std::uintptr_t>(p), end = begin + count * sizeof(double);
+  const std::uintptr_t first = (begin + kHugePage - 1) & ~(kHugePage - 1), last = end & ~(kHugePage - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // a hint: errors ignored
+}
 
 // MUMPS for the fall-back, analysed once per pattern (one solve at a time: see above).
 struct Mumps {
@@ -160,7 +183,7 @@ ROMOPT_EXPORT void ma27ad_(int* n, int* nz, const int* irn, const int* icn, int*
   // or −4 from MA27BD with the size needed, and Ipopt grows it and calls again.
   info[4] = static_cast<int>(std::min<long>(std::numeric_limits<int>::max() / 8, kkt::estimate_factor_size(*n, *nz) +
                                                                                     static_cast<long>(*nz) + 6L * *n));
-  info[5] = static_cast<int>(std::min<long>(std::numeric_limits<int>::max() / 8, kkt::estimate_analysis_size(*n, *nz) + 1));
+  info[5] = static_cast<int>(std::min<long>(std::numeric_limits<int>::max() / 8, kkt::estimate_analysis_size(*n, *nz) + kSlots));
   std::memset(ikeep, 0, 3 * static_cast<std::size_t>(*n) * sizeof(int));
   *iflag = 0;
 }
@@ -172,6 +195,7 @@ ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, doub
   // IKEEP(1) = 1 once IW holds the analysis (MA27AD zeroes IKEEP; Ipopt keeps it for the solve).
   // The header check also catches an IW that Ipopt has since reallocated.
   constexpr int kHeaderInts = 8;
+  bool fresh = false;
   if (ikeep[0] != 1 || *liw < kHeaderInts || !kkt::matches(iw, *n, *nz, irn, icn)) {
     ikeep[0] = 0;
     std::vector<char> is_dual;
@@ -181,12 +205,12 @@ ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, doub
     }
     try {
       const std::vector<int> sym = kkt::analyze(*n, *nz, irn, icn, a, is_dual);
-      if (sym.size() + 1 > static_cast<std::size_t>(*liw)) {
-        info[0] = -3, info[1] = static_cast<int>(sym.size() + 1);
+      if (sym.size() + kSlots > static_cast<std::size_t>(*liw)) {
+        info[0] = -3, info[1] = static_cast<int>(sym.size() + kSlots);
         return;
       }
       std::memcpy(iw, sym.data(), sym.size() * sizeof(int));
-      ikeep[0] = 1;
+      ikeep[0] = 1, fresh = true;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "romopt block LDL (as MA27): %s\n", e.what());
       info[0] = -1;
@@ -194,19 +218,21 @@ ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, doub
     }
   }
   const std::size_t analysis = kkt::analysis_size(iw), factor = kkt::factor_size(iw);
-  if (analysis + 1 > static_cast<std::size_t>(*liw)) {  // + the slot saying which factor is current
-    info[0] = -3, info[1] = static_cast<int>(analysis + 1);
+  if (analysis + kSlots > static_cast<std::size_t>(*liw)) {
+    info[0] = -3, info[1] = static_cast<int>(analysis + kSlots);
     return;
   }
   // A: the matrix (nz), the factor, and room for the accuracy test (the test right-hand side and
   // its solution, and the solve's workspace).
-  const std::size_t need = static_cast<std::size_t>(*nz) + factor + 2 * static_cast<std::size_t>(*n) +
-                           kkt::solve_workspace(iw);
-  if (need > static_cast<std::size_t>(*la)) {
-    info[0] = -4, info[1] = static_cast<int>(need);
+  const std::size_t after_values = factor + 2 * static_cast<std::size_t>(*n) + kkt::solve_workspace(iw);
+  if (*nz + after_values > static_cast<std::size_t>(*la)) {
+    info[0] = -4, info[1] = static_cast<int>(*nz + after_values);
     return;
   }
-  double* f = a + *nz;
+  const std::size_t offset = factor_offset(a, *nz, *la, after_values);
+  iw[analysis + 1] = static_cast<int>(offset);
+  double* f = a + offset;
+  if (fresh) advise_huge_pages(f, after_values);
   kkt::FactorInfo fi = kkt::factor(iw, a, f, kPivtol, kDelta);
   double* b = f + factor;
   double* x = b + *n;
@@ -215,9 +241,12 @@ ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, doub
   std::copy(b, b + *n, x);
   kkt::solve(iw, f, x, work);
   const double before = kkt::residual_ratio(iw, f, b, x, work);
-  kkt::solve(iw, f, work, work + *n);  // work held b − K x: one refinement step
-  for (int i = 0; i < *n; ++i) x[i] += work[i];
-  const double after = kkt::residual_ratio(iw, f, b, x, work);
+  double after = before;
+  if (before > kAccuracy) {
+    kkt::solve(iw, f, work, work + *n);  // work held b − K x: one refinement step
+    for (int i = 0; i < *n; ++i) x[i] += work[i];
+    after = kkt::residual_ratio(iw, f, b, x, work);
+  }
   iw[analysis] = kUsesBlockLdl;
   if (!(after <= kAccuracy || after <= kConvergence * before)) {
     int negative = 0;
@@ -234,9 +263,9 @@ ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, doub
 
 ROMOPT_EXPORT void ma27cd_(int* /*n*/, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* /*maxfrt*/,
                            double* rhs, int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, double* /*cntl*/) {
-  if (iw[kkt::analysis_size(iw)] == kUsesMumps) return mumps().solve(rhs);
-  const int nz = iw[2];  // the analysis header's NZ: the factor follows the matrix values in A
-  kkt::solve(iw, a + nz, rhs, w, kRefinementSteps);
+  const std::size_t analysis = kkt::analysis_size(iw);
+  if (iw[analysis] == kUsesMumps) return mumps().solve(rhs);
+  kkt::solve(iw, a + iw[analysis + 1], rhs, w, kRefinementSteps);
 }
 
 // The names without the Fortran underscore, for loaders that look those up.
