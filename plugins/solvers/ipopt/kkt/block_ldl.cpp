@@ -34,14 +34,19 @@ struct Supernodes {
   std::vector<int> rp, rows, parent;
 };
 
-// The rows of each supernode of the partition `start` of the positions (graph gp, gi): its own
-// columns, then, sorted, the matrix's rows and its children's rows below them; and the tree of
-// the supernodes (a supernode's parent holds its first row below its own columns).
-Supernodes supernode_rows(int n, const std::vector<int>& start, const std::vector<int>& gp, const std::vector<int>& gi) {
+// The matrix's graph (CSR, both directions, no diagonal) and the positions of its rows.
+struct Graph {
+  const std::vector<int>&p, &i, &perm, &pos_of;
+};
+
+// The rows of each supernode of the partition `start` of the positions: its own columns, then,
+// sorted, the matrix's rows and its children's rows below them; and the tree of the supernodes
+// (a supernode's parent holds its first row below its own columns).
+Supernodes supernode_rows(int n, const std::vector<int>& start, const Graph& g) {
   const int ns = static_cast<int>(start.size()) - 1;
   Supernodes out;
   out.rp.assign(ns + 1, 0), out.parent.assign(ns, -1);
-  out.rows.reserve(static_cast<std::size_t>(gp[n]) + n);
+  out.rows.reserve(static_cast<std::size_t>(g.p[n]) + n);
   std::vector<int> super_of(n), head(ns, -1), next(ns, -1), mark(n, -1);
   for (int s = 0; s < ns; ++s)
     for (int p = start[s]; p < start[s + 1]; ++p) super_of[p] = s;
@@ -53,8 +58,10 @@ Supernodes supernode_rows(int n, const std::vector<int>& start, const std::vecto
     auto add = [&](int q) {
       if (q >= c1 && mark[q] != s) mark[q] = s, rows.push_back(q);
     };
-    for (int p = c0; p < c1; ++p)
-      for (int e = gp[p]; e < gp[p + 1]; ++e) add(gi[e]);
+    for (int p = c0; p < c1; ++p) {
+      const int row = g.perm[p];
+      for (int e = g.p[row]; e < g.p[row + 1]; ++e) add(g.pos_of[g.i[e]]);
+    }
     for (int child = head[s]; child >= 0; child = next[child])
       for (int e = out.rp[child]; e < out.rp[child + 1]; ++e) add(rows[e]);
     std::sort(rows.begin() + static_cast<std::ptrdiff_t>(begin) + (c1 - c0), rows.end());
@@ -72,25 +79,24 @@ Supernodes supernode_rows(int n, const std::vector<int>& start, const std::vecto
 std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const double* a,
                          const std::vector<char>& is_dual) {
   if (static_cast<int>(is_dual.size()) != n) throw std::runtime_error("block LDL: is_dual has the wrong size");
-  std::vector<int> r(nz), c(nz);
-  for (int k = 0; k < nz; ++k) {
-    r[k] = irn[k] - 1, c[k] = icn[k] - 1;
-    if (r[k] < 0 || r[k] >= n || c[k] < 0 || c[k] >= n)
+  for (int k = 0; k < nz; ++k)
+    if (irn[k] < 1 || irn[k] > n || icn[k] < 1 || icn[k] > n)
       throw std::runtime_error("block LDL: entry " + std::to_string(k) + " (" + std::to_string(irn[k]) + ", " +
                                std::to_string(icn[k]) + ") is outside the " + std::to_string(n) + "-row matrix");
-  }
+  const auto r = [irn](int k) { return irn[k] - 1; };
+  const auto c = [icn](int k) { return icn[k] - 1; };
   // The symmetric graph without the diagonal, as CSR (nbp, nbi) with |value| (nbv).
   std::vector<int> nbp(n + 1, 0);
   for (int k = 0; k < nz; ++k)
-    if (r[k] != c[k]) ++nbp[r[k] + 1], ++nbp[c[k] + 1];
+    if (r(k) != c(k)) ++nbp[r(k) + 1], ++nbp[c(k) + 1];
   for (int i = 0; i < n; ++i) nbp[i + 1] += nbp[i];
   std::vector<int> nbi(nbp[n]), fill = nbp;
   std::vector<double> nbv(nbp[n]);
   for (int k = 0; k < nz; ++k)
-    if (r[k] != c[k]) {
+    if (r(k) != c(k)) {
       const double v = a ? std::abs(a[k]) : 1.0;
-      nbi[fill[r[k]]] = c[k], nbv[fill[r[k]]++] = v;
-      nbi[fill[c[k]]] = r[k], nbv[fill[c[k]]++] = v;
+      nbi[fill[r(k)]] = c(k), nbv[fill[r(k)]++] = v;
+      nbi[fill[c(k)]] = r(k), nbv[fill[c(k)]++] = v;
     }
   // Pairing: each dual with its largest unpaired primal neighbour, fewest primal neighbours first.
   std::vector<int> duals, primal_degree(n, 0), mate(n, -1);
@@ -147,28 +153,13 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
   order.resize(nc);
   for (int t = 0; t < nc; ++t) inverse[order[t]] = t;
   for (int i = 0; i < n; ++i) node[i] = inverse[node[i]];
-  // Upper block pattern of the reordered nodes (diagonal blocks included, rows sorted): column j
-  // holds the neighbours i ≤ j of the node eliminated j-th.
-  std::vector<int> Up(nc + 1, 0), Ui;
-  Ui.reserve(Ci.size() / 2 + nc);
-  std::fill(mark.begin(), mark.end(), -1);
-  for (int j = 0; j < nc; ++j) {
-    const int t = order[j];
-    const size_t begin = Ui.size();
-    Ui.push_back(j), mark[j] = j;
-    for (int q = Cp[t]; q < Cp[t + 1]; ++q) {
-      const int i = inverse[Ci[q]];
-      if (i < j && mark[i] != j) mark[i] = j, Ui.push_back(i);
-    }
-    std::sort(Ui.begin() + static_cast<std::ptrdiff_t>(begin), Ui.end());
-    Up[j + 1] = static_cast<int>(Ui.size());
-  }
-  // Elimination tree and L's column counts (row subtrees).
+  // Elimination tree and L's column counts (row subtrees), from the nodes' graph.
   std::vector<int> parent(nc, -1), count(nc, 0), flag(nc, -1);
   for (int k = 0; k < nc; ++k) {
     flag[k] = k;
-    for (int p = Up[k]; p < Up[k + 1]; ++p)
-      for (int i = Ui[p]; i < k && flag[i] != k; i = parent[i]) {
+    const int t = order[k];
+    for (int q = Cp[t]; q < Cp[t + 1]; ++q)
+      for (int i = inverse[Ci[q]]; i < k && flag[i] != k; i = parent[i]) {
         if (parent[i] == -1) parent[i] = k;
         ++count[i];
         flag[i] = k;
@@ -189,20 +180,7 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
     }
   }
   for (int p = 0; p < n; ++p) pos_of[perm[p]] = p;
-  // The positions' graph (CSR, both directions, no diagonal).
-  std::vector<int> gp(n + 1, 0), gi;
-  for (int k = 0; k < nz; ++k)
-    if (r[k] != c[k]) ++gp[pos_of[r[k]] + 1], ++gp[pos_of[c[k]] + 1];
-  for (int p = 0; p < n; ++p) gp[p + 1] += gp[p];
-  gi.resize(gp[n]);
-  {
-    std::vector<int> fill(gp.begin(), gp.end() - 1);
-    for (int k = 0; k < nz; ++k)
-      if (r[k] != c[k]) {
-        const int x = pos_of[r[k]], y = pos_of[c[k]];
-        gi[fill[x]++] = y, gi[fill[y]++] = x;
-      }
-  }
+  const Graph graph{nbp, nbi, perm, pos_of};
   // Fundamental supernodes: node j joins node j − 1's when j is its parent and only child's, and
   // L's column j − 1 is column j's pattern plus j.
   std::vector<int> children(nc, 0), start;
@@ -213,7 +191,7 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
         node_start[j + 1] - start.back() > kMaxWidth)
       start.push_back(node_start[j]);
   start.push_back(n);
-  Supernodes fundamental = supernode_rows(n, start, gp, gi);
+  Supernodes fundamental = supernode_rows(n, start, graph);
   // Relaxed supernodes: merge a supernode into its parent when the parent follows it, if the merged
   // panel stays small or gains few explicit zeros (CHOLMOD's rule: width ≤ 4 always; ≤ 16 with
   // under 80 % zeros; ≤ 48 with under 10 %; any width with under 5 %), up to kMaxWidth columns.
@@ -239,7 +217,7 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
   for (int s = 0; s < nf; ++s)
     if (!joins_previous[s]) relaxed.push_back(start[s]);
   relaxed.push_back(n);
-  const Supernodes sn = supernode_rows(n, relaxed, gp, gi);
+  const Supernodes sn = supernode_rows(n, relaxed, graph);
   const int ns = static_cast<int>(relaxed.size()) - 1;
   long nlx = 0, nwx = 0;
   int max_rows = 0, max_width = 0;
@@ -271,13 +249,23 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
     for (int p = relaxed[s]; p < relaxed[s + 1]; ++p) super_of[p] = s;
     lx[s + 1] = lx[s] + m * w, wx[s + 1] = wx[s] + (m - w) * w;
   }
-  for (int k = 0; k < nz; ++k) {
-    const int x = pos_of[r[k]], y = pos_of[c[k]], row = std::max(x, y), col = std::min(x, y);
-    const int s = super_of[col], m = sn.rp[s + 1] - sn.rp[s];
-    const int* rs = sn.rows.data() + sn.rp[s];
-    const int local = static_cast<int>(std::lower_bound(rs, rs + m, row) - rs);
-    sym[L.slot + k] = lx[s] + local + (col - relaxed[s]) * m;
-    sym[L.row + k] = r[k], sym[L.col + k] = c[k];
+  // Each entry's slot: entries grouped by supernode (of the lower entry's column), and each
+  // supernode's rows numbered in `local`.
+  std::vector<int> by_super(ns + 1, 0), entries(nz), local(n);
+  for (int k = 0; k < nz; ++k) ++by_super[super_of[std::min(pos_of[r(k)], pos_of[c(k)])] + 1];
+  for (int s = 0; s < ns; ++s) by_super[s + 1] += by_super[s];
+  {
+    std::vector<int> fill(by_super.begin(), by_super.end() - 1);
+    for (int k = 0; k < nz; ++k) entries[fill[super_of[std::min(pos_of[r(k)], pos_of[c(k)])]]++] = k;
+  }
+  for (int s = 0; s < ns; ++s) {
+    const int m = sn.rp[s + 1] - sn.rp[s];
+    for (int i = 0; i < m; ++i) local[sn.rows[sn.rp[s] + i]] = i;
+    for (int e = by_super[s]; e < by_super[s + 1]; ++e) {
+      const int k = entries[e], x = pos_of[r(k)], y = pos_of[c(k)];
+      sym[L.slot + k] = lx[s] + local[std::max(x, y)] + (std::min(x, y) - relaxed[s]) * m;
+      sym[L.row + k] = r(k), sym[L.col + k] = c(k);
+    }
   }
   return sym;
 }
