@@ -18,7 +18,7 @@
 //
 // When the fixed pivots are not accurate enough: after each factorization, a fixed test
 // right-hand side is solved, and either the solve or one refinement step after it must reach a
-// residual ratio of kAccuracy, or the step must cut it a hundredfold (then Ipopt's own
+// residual ratio of kAccuracy, or the step must cut it tenfold (then Ipopt's own
 // refinement finishes the job; a factorization whose refinement stalls cannot be refined).
 // Otherwise this matrix is factored by MUMPS (Ipopt's own solver, called as Ipopt calls it), and
 // its inertia and solves come from MUMPS until the next factorization. The fall-backs are counted (romopt_kkt_fallbacks()).
@@ -48,11 +48,16 @@ namespace {
 int g_dim = -1, g_primal = -1;
 // Pivots below this magnitude become ±kDelta (block_ldl.h); Ipopt's refinement absorbs the change.
 constexpr double kPivtol = 1e-12, kDelta = 1e-8;
-// Steps of refinement inside each solve, on top of Ipopt's own. Without it, Ipopt accepted steps
-// that differed from MUMPS's in the fifth digit, and the five-link's R2 cold solve took 27
-// iterations instead of MUMPS's 23.
-constexpr int kRefinementSteps = 1;
-constexpr double kAccuracy = 1e-10, kConvergence = 1e-2;
+// Steps of refinement inside each solve, on top of Ipopt's own (at least one per solve, to a
+// residual ratio of 1e-10). The up-looking factorization needed one: without it, the five-link's R2
+// cold solve took 27 iterations instead of 23. The supernodal one does not (the same 17/12
+// iterations, and 570 against 569 over an 18-task grid), and it costs a solve and a product.
+constexpr int kRefinementSteps = 0;
+// The accuracy test (see the top): a residual ratio of kAccuracy, or a refinement step that cuts
+// it kConvergence-fold. A step that cuts it tenfold leaves Ipopt's refinement (up to ten steps)
+// more than enough room; the hundredfold of the first version sent 19 of the grid's 651
+// factorizations to MUMPS (at 10–30 ms each, against 1 ms), for contractions of 0.011–0.05.
+constexpr double kAccuracy = 1e-10, kConvergence = 1e-1;
 // IW's two slots after the analysis: whether the current factorization is MUMPS's, and where in A
 // the factor begins.
 constexpr int kUsesMumps = 0, kUsesBlockLdl = 1;
