@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cstdio>
 #include <random>
 #include <vector>
 
 #include "block_ldl.h"
+#include "block_ldl_layout.h"
 
 namespace kkt = romopt::plugins::ipopt::kkt;
 
@@ -48,6 +50,43 @@ Kkt random_kkt(int primal, int dual, unsigned seed, double dual_diagonal) {
     add(row, d % primal, 1.0 + std::abs(u(rng)));  // J full rank: a distinct strong entry per row
     for (int j = 0; j < primal; ++j)
       if (sparse(rng)) add(row, j, u(rng));
+  }
+  return k;
+}
+
+// A trajectory-like KKT matrix: `stages` stages of `primal` variables and `dual` constraints, each
+// constraint on its own stage and the next (dynamics-like), the Hessian coupling neighbouring
+// stages; and one constraint on the first and last stages (periodicity-like). Its elimination
+// tree has long chains: wide relaxed supernodes, each updated by several others.
+Kkt banded_kkt(int stages, int primal, int dual, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::bernoulli_distribution keep(0.5);
+  const int np = stages * primal, nd = stages * dual + 1;
+  Kkt k;
+  k.n = np + nd;
+  k.dense = Eigen::MatrixXd::Zero(k.n, k.n);
+  k.is_dual.assign(k.n, 0);
+  auto add = [&](int i, int j, double v) {
+    if (i < j) std::swap(i, j);
+    k.irn.push_back(i + 1), k.icn.push_back(j + 1), k.a.push_back(v);
+    k.dense(i, j) += v;
+    if (i != j) k.dense(j, i) += v;
+  };
+  for (int i = 0; i < np; ++i) {
+    add(i, i, 1.0 + u(rng));
+    for (int j = std::max(0, i - primal); j < i; ++j)
+      if (keep(rng)) add(i, j, 0.6 * u(rng));
+  }
+  for (int d = 0; d < nd; ++d) {
+    const int row = np + d;
+    k.is_dual[row] = 1;
+    const int stage = d == nd - 1 ? 0 : d / dual;
+    add(row, stage * primal + d % dual, 1.5 + std::abs(u(rng)));
+    for (int j = stage * primal; j < std::min(np, (stage + 2) * primal); ++j)
+      if (keep(rng)) add(row, j, u(rng));
+    if (d == nd - 1)
+      for (int j = np - primal; j < np; ++j) add(row, j, u(rng));
   }
   return k;
 }
@@ -107,4 +146,26 @@ TEST(BlockLdl, AnIndexOutsideTheMatrixIsAnError) {
   const std::vector<int> irn = {1, 3}, icn = {1, 1};
   const std::vector<double> a = {1.0, 2.0};
   EXPECT_THROW(kkt::analyze(2, 2, irn.data(), icn.data(), a.data(), {0, 1}), std::runtime_error);
+}
+
+TEST(BlockLdl, SupernodalFactorOfALongBandedSystemMatchesDenseEigen) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const Kkt k = banded_kkt(30, 9, 5, seed);
+    const int nz = static_cast<int>(k.a.size());
+    std::vector<int> sym = kkt::analyze(k.n, nz, k.irn.data(), k.icn.data(), k.a.data(), k.is_dual);
+    // Wide panels (the dense kernels' 8 × 4 tiles and their edges), far fewer supernodes than rows.
+    std::printf("seed %u: n %d, %d supernodes, widest %d columns, %d rows\n", seed, k.n,
+                sym[kkt::layout::kSupers], sym[kkt::layout::kMaxWidth], sym[kkt::layout::kMaxRows]);
+    EXPECT_GE(sym[kkt::layout::kMaxWidth], 16);
+    EXPECT_LT(sym[kkt::layout::kSupers], k.n / 4);
+    std::vector<double> f(kkt::factor_size(sym.data())), work(kkt::solve_workspace(sym.data()));
+    const kkt::FactorInfo info = kkt::factor(sym.data(), k.a.data(), f.data(), 1e-12, 1e-8);
+    EXPECT_EQ(info.negative, dense_negative(k.dense)) << "seed " << seed;
+    EXPECT_EQ(info.regularized, 0) << "seed " << seed;
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(k.n, -1.0, 1.0).array().sin();
+    const Eigen::VectorXd exact = k.dense.partialPivLu().solve(b);
+    Eigen::VectorXd x = b;
+    kkt::solve(sym.data(), f.data(), x.data(), work.data(), 0);  // no refinement: the factor alone
+    EXPECT_LT((x - exact).lpNorm<Eigen::Infinity>(), 1e-8 * (1 + exact.lpNorm<Eigen::Infinity>())) << "seed " << seed;
+  }
 }
