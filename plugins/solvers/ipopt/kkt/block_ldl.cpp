@@ -42,10 +42,10 @@ struct Graph {
 // The rows of each supernode of the partition `start` of the positions: its own columns, then,
 // sorted, the matrix's rows and its children's rows below them; and the tree of the supernodes
 // (a supernode's parent holds its first row below its own columns).
-Supernodes supernode_rows(int n, const std::vector<int>& start, const Graph& g) {
+void supernode_rows(int n, const std::vector<int>& start, const Graph& g, Supernodes& out) {
   const int ns = static_cast<int>(start.size()) - 1;
-  Supernodes out;
   out.rp.assign(ns + 1, 0), out.parent.assign(ns, -1);
+  out.rows.clear();
   out.rows.reserve(static_cast<std::size_t>(g.p[n]) + n);
   std::vector<int> super_of(n), head(ns, -1), next(ns, -1), mark(n, -1);
   for (int s = 0; s < ns; ++s)
@@ -71,13 +71,29 @@ Supernodes supernode_rows(int n, const std::vector<int>& start, const Graph& g) 
       out.parent[s] = p, next[s] = head[p], head[p] = s;
     }
   }
-  return out;
 }
+
+// The analysis' largest temporaries, kept from one analysis to the next in a thread: a first touch
+// of fresh memory costs about 9 µs per 4 KiB page on the VMs this runs on, and a walking solve
+// analyses its KKT pattern once per solve.
+struct Scratch {
+  std::vector<int> nbi, Ci, entries;
+  std::vector<double> nbv;
+  Supernodes fundamental, relaxed;
+};
 
 }  // namespace
 
 std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const double* a,
                          const std::vector<char>& is_dual) {
+  std::vector<int> sym;
+  analyze(n, nz, irn, icn, a, is_dual, sym);
+  return sym;
+}
+
+void analyze(int n, int nz, const int* irn, const int* icn, const double* a, const std::vector<char>& is_dual,
+             std::vector<int>& sym) {
+  thread_local Scratch w;
   if (static_cast<int>(is_dual.size()) != n) throw std::runtime_error("block LDL: is_dual has the wrong size");
   for (int k = 0; k < nz; ++k)
     if (irn[k] < 1 || irn[k] > n || icn[k] < 1 || icn[k] > n)
@@ -90,8 +106,10 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
   for (int k = 0; k < nz; ++k)
     if (r(k) != c(k)) ++nbp[r(k) + 1], ++nbp[c(k) + 1];
   for (int i = 0; i < n; ++i) nbp[i + 1] += nbp[i];
-  std::vector<int> nbi(nbp[n]), fill = nbp;
-  std::vector<double> nbv(nbp[n]);
+  std::vector<int> fill = nbp;
+  std::vector<int>& nbi = w.nbi;
+  std::vector<double>& nbv = w.nbv;
+  nbi.resize(nbp[n]), nbv.resize(nbp[n]);
   for (int k = 0; k < nz; ++k)
     if (r(k) != c(k)) {
       const double v = a ? std::abs(a[k]) : 1.0;
@@ -131,7 +149,9 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
   // The nodes' graph (CSR, each neighbour once), ordered by CAMD. Unpaired duals go last (its
   // second set): eliminated before their primal neighbours, their zero diagonal would be a zero
   // pivot; last, their pivot is the Schur complement −J K⁻¹ Jᵀ.
-  std::vector<int> Cp(nc + 1, 0), Ci, mark(nc, -1);
+  std::vector<int> Cp(nc + 1, 0), mark(nc, -1);
+  std::vector<int>& Ci = w.Ci;
+  Ci.clear();
   Ci.reserve(nbp[n]);
   auto add_neighbours = [&](int t, int member) {
     for (int q = nbp[member]; q < nbp[member + 1]; ++q) {
@@ -191,7 +211,8 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
         node_start[j + 1] - start.back() > kMaxWidth)
       start.push_back(node_start[j]);
   start.push_back(n);
-  Supernodes fundamental = supernode_rows(n, start, graph);
+  Supernodes& fundamental = w.fundamental;
+  supernode_rows(n, start, graph, fundamental);
   // Relaxed supernodes: merge a supernode into its parent when the parent follows it, if the merged
   // panel stays small or gains few explicit zeros (CHOLMOD's rule: width ≤ 4 always; ≤ 16 with
   // under 80 % zeros; ≤ 48 with under 10 %; any width with under 5 %), up to kMaxWidth columns.
@@ -217,7 +238,8 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
   for (int s = 0; s < nf; ++s)
     if (!joins_previous[s]) relaxed.push_back(start[s]);
   relaxed.push_back(n);
-  const Supernodes sn = supernode_rows(n, relaxed, graph);
+  Supernodes& sn = w.relaxed;
+  supernode_rows(n, relaxed, graph, sn);
   const int ns = static_cast<int>(relaxed.size()) - 1;
   long nlx = 0, nwx = 0;
   int max_rows = 0, max_width = 0;
@@ -230,7 +252,7 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
     throw std::runtime_error("block LDL: the factor of this " + std::to_string(n) + "-row matrix is too large");
 
   const layout::Offsets L(n, nz, ns, sn.rp[ns], static_cast<int>(nlx), static_cast<int>(nwx));
-  std::vector<int> sym(L.size, 0);
+  sym.assign(L.size, 0);
   sym[layout::kMagicAt] = layout::kMagic, sym[layout::kN] = n, sym[layout::kNz] = nz, sym[layout::kSupers] = ns;
   sym[layout::kRows] = sn.rp[ns], sym[layout::kLx] = static_cast<int>(nlx), sym[layout::kWx] = static_cast<int>(nwx);
   sym[layout::kChecksum] = checksum(nz, irn, icn), sym[layout::kSize] = static_cast<int>(L.size);
@@ -251,7 +273,9 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
   }
   // Each entry's slot: entries grouped by supernode (of the lower entry's column), and each
   // supernode's rows numbered in `local`.
-  std::vector<int> by_super(ns + 1, 0), entries(nz), local(n);
+  std::vector<int> by_super(ns + 1, 0), local(n);
+  std::vector<int>& entries = w.entries;
+  entries.resize(nz);
   for (int k = 0; k < nz; ++k) ++by_super[super_of[std::min(pos_of[r(k)], pos_of[c(k)])] + 1];
   for (int s = 0; s < ns; ++s) by_super[s + 1] += by_super[s];
   {
@@ -267,7 +291,6 @@ std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const do
       sym[L.row + k] = r(k), sym[L.col + k] = c(k);
     }
   }
-  return sym;
 }
 
 bool matches(const int* sym, int n, int nz, const int* irn, const int* icn) {

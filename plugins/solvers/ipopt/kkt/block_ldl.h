@@ -33,6 +33,9 @@ namespace romopt::plugins::ipopt::kkt {
 /// begins with a header (block_ldl_layout.h). Throws std::runtime_error on an index out of range or an AMD failure.
 std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const double* a,
                          const std::vector<char>& is_dual);
+/// The same into `sym`, reusing its storage.
+void analyze(int n, int nz, const int* irn, const int* icn, const double* a, const std::vector<char>& is_dual,
+             std::vector<int>& sym);
 
 /// Whether `sym` is an analysis of this pattern: the same n, nz and a checksum of the indices.
 bool matches(const int* sym, int n, int nz, const int* irn, const int* icn);

@@ -209,7 +209,8 @@ ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, doub
       return;
     }
     try {
-      const std::vector<int> sym = kkt::analyze(*n, *nz, irn, icn, a, is_dual);
+      thread_local std::vector<int> sym;  // kept: its pages are touched once per process
+      kkt::analyze(*n, *nz, irn, icn, a, is_dual, sym);
       if (sym.size() + kSlots > static_cast<std::size_t>(*liw)) {
         info[0] = -3, info[1] = static_cast<int>(sym.size() + kSlots);
         return;
