@@ -19,7 +19,7 @@ namespace romopt::plugins::ipopt::kkt {
 namespace {
 
 constexpr int kPrimalSingle = -1, kDualSingle = -2;  // second[] of a 1 × 1 node
-constexpr long kMaxWidth = 64;                         // columns of a relaxed supernode, at most
+constexpr long kMaxWidth = layout::kWidthLimit;
 
 int checksum(int nz, const int* irn, const int* icn) {
   std::uint32_t h = 2166136261u;

@@ -120,7 +120,7 @@ void invert_pair(double a, double b, double c, double pivtol, double delta, Fact
 ROMOPT_KERNEL void factor_panel(int m, int w, double* P, double* W, const int* pivot, double* dinv, double pivtol,
                                 double delta, FactorInfo& info) {
   const int mw = m - w;
-  double u0[64], u1[64];  // the pivot columns' entries in the diagonal block, before scaling
+  double u0[layout::kWidthLimit], u1[layout::kWidthLimit];  // the pivot columns' diagonal-block entries, unscaled
   for (int j = 0; j < w;) {
     const bool pair = pivot[j] == layout::kPairFirst;
     double* p0 = P + static_cast<long>(j) * m;

@@ -26,6 +26,7 @@ enum Header {
   kMagicAt, kN, kNz, kSupers, kRows, kLx, kChecksum, kSize, kWx, kMaxRows, kMaxWidth, kHeader
 };
 enum Pivot { kPrimalSingle = 0, kDualSingle = 1, kPairFirst = 2, kPairSecond = 3 };
+constexpr int kWidthLimit = 64;  // columns of a supernode, at most
 
 struct Offsets {
   int n, nz, ns, nrows, nlx, nwx;
