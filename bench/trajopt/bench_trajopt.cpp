@@ -68,8 +68,9 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   if (!cassie) so["limited_memory_aug_solver"] = "extended";
   // Five-link: the project's KKT solver and Ipopt's adaptive barrier parameter (Mehrotra's
   // probing with an affine corrector), as in experiments/trajopt_five_link.json: 25/23 -> 17/12
-  // iterations for R1/R2 cold, and a cheaper linear solve (docs/results.md, "The five-link's
-  // cold solve, 21 Dec afternoon"). On Cassie both cost time (more iterations; MUMPS fall-backs).
+  // iterations for R1/R2 cold, and a linear solve four times cheaper (docs/results.md, "The
+  // five-link's cold solve under 100 ms"). On Cassie the barrier options double the iterations,
+  // and block_ldl's fixed pivots fail on warm starts (MUMPS fall-backs).
   if (!cassie) {
     so["kkt_solver"] = "block_ldl";
     so["mu_strategy"] = "adaptive";
