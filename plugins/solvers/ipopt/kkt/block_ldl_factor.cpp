@@ -8,11 +8,15 @@
 //   rows reach, as in CHOLMOD);
 // - the panel is factored in place, pivot by pivot, and L·D is kept for the rows below its own
 //   columns (the operand of its own updates of later supernodes).
-// The dense kernels are compiled for AVX-512, AVX2 with FMA and baseline x86-64, and the loader
-// picks the one the machine runs (GCC's target_clones).
+// The dense kernels are compiled for AVX-512, AVX2 with FMA and baseline x86-64, and the one the
+// machine runs is picked at load (GCC's target_clones) or on first use (the update product, whose
+// register tile differs per instruction set).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "block_ldl.h"
@@ -48,28 +52,34 @@ __attribute__((always_inline)) inline double dot(const double* a, const double* 
 }
 
 // C = A · Bᵀ: C m × k (column-major, leading dimension ldc), A m × w (lda), B k × w (ldb).
-// Register tiles of 8 rows × 4 columns.
-ROMOPT_KERNEL void multiply_nt(int m, int k, int w, const double* A, int lda, const double* B, int ldb, double* C,
-                               int ldc) {
+// Register tiles of 2 vectors of rows × 4 columns (8 accumulators): V is a GCC vector of L
+// doubles, loaded and stored unaligned through memcpy (an aligned(8) vector typedef loses its
+// attribute as a template argument, and aligned loads fault). Inlined into one function per instruction set (below), so that
+// each gets its own registers: AVX-512 with L = 8, AVX2 with L = 4, baseline SSE2 with L = 2 (its
+// 16 registers cannot hold the AVX2 tile, which spills and runs 6 times slower there).
+template <class V>
+__attribute__((always_inline)) inline void multiply_tiles(int m, int k, int w, const double* A, int lda,
+                                                          const double* B, int ldb, double* C, int ldc) {
+  constexpr int L = sizeof(V) / sizeof(double), R = 2 * L;
   int j = 0;
   for (; j + 4 <= k; j += 4) {
     int i = 0;
-    for (; i + 8 <= m; i += 8) {
-      v4d c00 = {0, 0, 0, 0}, c01 = c00, c02 = c00, c03 = c00, c10 = c00, c11 = c00, c12 = c00, c13 = c00;
+    for (; i + R <= m; i += R) {
+      V c00 = {}, c01 = {}, c02 = {}, c03 = {}, c10 = {}, c11 = {}, c12 = {}, c13 = {};
       const double* a = A + i;
       const double* b = B + j;
       for (int t = 0; t < w; ++t, a += lda, b += ldb) {
-        const v4d a0 = *reinterpret_cast<const v4du*>(a), a1 = *reinterpret_cast<const v4du*>(a + 4);
+        V a0, a1;
+        __builtin_memcpy(&a0, a, sizeof(V)), __builtin_memcpy(&a1, a + L, sizeof(V));
         c00 += a0 * b[0], c10 += a1 * b[0];
         c01 += a0 * b[1], c11 += a1 * b[1];
         c02 += a0 * b[2], c12 += a1 * b[2];
         c03 += a0 * b[3], c13 += a1 * b[3];
       }
       double* c = C + i + static_cast<long>(j) * ldc;
-      *reinterpret_cast<v4du*>(c) = c00, *reinterpret_cast<v4du*>(c + 4) = c10, c += ldc;
-      *reinterpret_cast<v4du*>(c) = c01, *reinterpret_cast<v4du*>(c + 4) = c11, c += ldc;
-      *reinterpret_cast<v4du*>(c) = c02, *reinterpret_cast<v4du*>(c + 4) = c12, c += ldc;
-      *reinterpret_cast<v4du*>(c) = c03, *reinterpret_cast<v4du*>(c + 4) = c13;
+      const V out[8] = {c00, c10, c01, c11, c02, c12, c03, c13};
+      for (int q = 0; q < 4; ++q, c += ldc)
+        __builtin_memcpy(c, &out[2 * q], sizeof(V)), __builtin_memcpy(c + L, &out[2 * q + 1], sizeof(V));
     }
     for (; i < m; ++i) {
       double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
@@ -91,6 +101,45 @@ ROMOPT_KERNEL void multiply_nt(int m, int k, int w, const double* A, int lda, co
       for (int i = 0; i < m; ++i) c[i] += a[i] * b;
     }
   }
+}
+
+typedef double v2d __attribute__((vector_size(16)));
+using MultiplyFn = void (*)(int, int, int, const double*, int, const double*, int, double*, int);
+
+void multiply_sse2(int m, int k, int w, const double* A, int lda, const double* B, int ldb, double* C, int ldc) {
+  multiply_tiles<v2d>(m, k, w, A, lda, B, ldb, C, ldc);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+typedef double v8d __attribute__((vector_size(64)));
+__attribute__((target("arch=x86-64-v3"))) void multiply_avx2(int m, int k, int w, const double* A, int lda,
+                                                               const double* B, int ldb, double* C, int ldc) {
+  multiply_tiles<v4d>(m, k, w, A, lda, B, ldb, C, ldc);
+}
+__attribute__((target("arch=x86-64-v4"))) void multiply_avx512(int m, int k, int w, const double* A, int lda,
+                                                                 const double* B, int ldb, double* C, int ldc) {
+  multiply_tiles<v8d>(m, k, w, A, lda, B, ldb, C, ldc);
+}
+// The CPU's best, or at most what the environment variable ROMOPT_KKT_KERNEL names (baseline,
+// avx2 or avx512), for tests and comparisons.
+MultiplyFn pick_multiply() {
+  __builtin_cpu_init();
+  const bool v4 = __builtin_cpu_supports("x86-64-v4"), v3 = __builtin_cpu_supports("x86-64-v3");
+  const char* cap = std::getenv("ROMOPT_KKT_KERNEL");
+  const std::string wanted = cap ? cap : "";
+  if (wanted == "baseline") return multiply_sse2;
+  if (wanted == "avx2") return v3 ? multiply_avx2 : multiply_sse2;
+  if (!wanted.empty() && wanted != "avx512")
+    std::fprintf(stderr, "romopt block LDL: ROMOPT_KKT_KERNEL=%s is not baseline, avx2 or avx512; ignored\n", cap);
+  return v4 ? multiply_avx512 : v3 ? multiply_avx2 : multiply_sse2;
+}
+#else
+MultiplyFn pick_multiply() { return multiply_sse2; }
+#endif
+
+void multiply_nt(int m, int k, int w, const double* A, int lda, const double* B, int ldb, double* C, int ldc) {
+  static const MultiplyFn f = pick_multiply();
+  f(m, k, w, A, lda, B, ldb, C, ldc);
 }
 
 // The regularized inverse of a 1 × 1 pivot; counts it in info.

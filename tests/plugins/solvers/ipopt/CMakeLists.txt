@@ -5,6 +5,12 @@ if(TARGET romopt_plugin_ipopt)
 endif()
 if(TARGET romopt_ipopt_block_ldl)
   romopt_add_test(NAME test_ipopt_block_ldl SOURCES kkt/block_ldl_test.cpp LIBS romopt_ipopt_block_ldl LABELS optim ipopt)
+  # Again with the update product's baseline (SSE2) and AVX2 register tiles (the CPU's best
+  # above); a CPU without AVX2 runs the baseline for both.
+  foreach(kernel baseline avx2)
+    gtest_discover_tests(test_ipopt_block_ldl TEST_SUFFIX .${kernel} DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS "optim;ipopt" ENVIRONMENT ROMOPT_KKT_KERNEL=${kernel})
+  endforeach()
 endif()
 if(TARGET romopt_ipopt_kkt)
   romopt_add_test(NAME test_ipopt_ma27_abi SOURCES kkt/ma27_abi_test.cpp LIBS ${CMAKE_DL_LIBS} LABELS optim ipopt)
