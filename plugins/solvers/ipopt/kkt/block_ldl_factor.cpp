@@ -54,9 +54,10 @@ __attribute__((always_inline)) inline double dot(const double* a, const double* 
 // C = A · Bᵀ: C m × k (column-major, leading dimension ldc), A m × w (lda), B k × w (ldb).
 // Register tiles of 2 vectors of rows × 4 columns (8 accumulators): V is a GCC vector of L
 // doubles, loaded and stored unaligned through memcpy (an aligned(8) vector typedef loses its
-// attribute as a template argument, and aligned loads fault). Inlined into one function per instruction set (below), so that
-// each gets its own registers: AVX-512 with L = 8, AVX2 with L = 4, baseline SSE2 with L = 2 (its
-// 16 registers cannot hold the AVX2 tile, which spills and runs 6 times slower there).
+// attribute as a template argument, and aligned loads fault). Inlined into one function per
+// instruction set (below), so that each gets its own registers: AVX-512 with L = 8, AVX2 with
+// L = 4, baseline SSE2 with L = 2 (its 16 registers cannot hold the AVX2 tile, which spills and
+// runs 5 times slower there).
 template <class V>
 __attribute__((always_inline)) inline void multiply_tiles(int m, int k, int w, const double* A, int lda,
                                                           const double* B, int ldb, double* C, int ldc) {

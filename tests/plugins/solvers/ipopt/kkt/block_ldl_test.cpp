@@ -21,22 +21,23 @@ struct Kkt {
   std::vector<double> a;
   std::vector<char> is_dual;
   Eigen::MatrixXd dense;
+
+  explicit Kkt(int size) : n(size), is_dual(size, 0), dense(Eigen::MatrixXd::Zero(size, size)) {}
+  // One triplet (i, j, v), 0-based, either triangle: stored in the lower one and added to `dense`.
+  void add(int i, int j, double v) {
+    if (i < j) std::swap(i, j);
+    irn.push_back(i + 1), icn.push_back(j + 1), a.push_back(v);
+    dense(i, j) += v;
+    if (i != j) dense(j, i) += v;
+  }
 };
 
 Kkt random_kkt(int primal, int dual, unsigned seed, double dual_diagonal) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::bernoulli_distribution sparse(0.15);
-  Kkt k;
-  k.n = primal + dual;
-  k.dense = Eigen::MatrixXd::Zero(k.n, k.n);
-  k.is_dual.assign(k.n, 0);
-  auto add = [&](int i, int j, double v) {
-    if (i < j) std::swap(i, j);
-    k.irn.push_back(i + 1), k.icn.push_back(j + 1), k.a.push_back(v);
-    k.dense(i, j) += v;
-    if (i != j) k.dense(j, i) += v;
-  };
+  Kkt k(primal + dual);
+  auto add = [&k](int i, int j, double v) { k.add(i, j, v); };
   for (int i = 0; i < primal; ++i) {
     add(i, i, 2.0 + u(rng));  // Σ-like diagonal, split into two triplets
     add(i, i, 0.5 * u(rng));
@@ -63,16 +64,8 @@ Kkt banded_kkt(int stages, int primal, int dual, unsigned seed) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::bernoulli_distribution keep(0.5);
   const int np = stages * primal, nd = stages * dual + 1;
-  Kkt k;
-  k.n = np + nd;
-  k.dense = Eigen::MatrixXd::Zero(k.n, k.n);
-  k.is_dual.assign(k.n, 0);
-  auto add = [&](int i, int j, double v) {
-    if (i < j) std::swap(i, j);
-    k.irn.push_back(i + 1), k.icn.push_back(j + 1), k.a.push_back(v);
-    k.dense(i, j) += v;
-    if (i != j) k.dense(j, i) += v;
-  };
+  Kkt k(np + nd);
+  auto add = [&k](int i, int j, double v) { k.add(i, j, v); };
   for (int i = 0; i < np; ++i) {
     add(i, i, 1.0 + u(rng));
     for (int j = std::max(0, i - primal); j < i; ++j)
