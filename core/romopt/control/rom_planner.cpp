@@ -144,7 +144,7 @@ RomPlannerOptions RomPlannerOptions::from_json(const nlohmann::json& j, const st
       "max_step_x", "min_step_width", "max_step_width", "max_speed", "w_vx", "w_vy", "w_vz", "w_height",
       "w_step", "w_goal", "w_terminal", "max_forward_speed", "max_lateral_speed", "max_turning_rate", "min_height",
       "max_height", "heading_time_constant", "solver", "solver_options", "exact_hessian", "fd_hessian", "warm_start",
-      "lateral_dynamics"};
+      "lateral_dynamics", "regularization", "w_gait_y", "w_gait_ydot", "w_gait_step"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       issues.push_back({where + "/" + it.key(), "unknown planner option (known: n_strides, knots_per_stride, "
@@ -172,6 +172,16 @@ RomPlannerOptions RomPlannerOptions::from_json(const nlohmann::json& j, const st
   num_key("min_height", o.min_height);
   num_key("max_height", o.max_height);
   num_key("heading_time_constant", o.heading_time_constant);
+  vec_key("w_gait_y", o.w_gait_y);
+  vec_key("w_gait_ydot", o.w_gait_ydot);
+  num_key("w_gait_step", o.w_gait_step);
+  if (j.contains("regularization")) {
+    const auto& v = j["regularization"];
+    if (!v.is_string() || (v != "auto" && v != "command" && v != "gait"))
+      issues.push_back({where + "/regularization", "must be \"auto\", \"command\" or \"gait\""});
+    else
+      o.regularization = v.get<std::string>();
+  }
   if (j.contains("solver")) {
     if (!j["solver"].is_string())
       issues.push_back({where + "/solver", "must be a plugin name"});
@@ -287,8 +297,13 @@ RomPlanner::RomPlanner(const rom::Rom& rom, RomPlannerOptions options, std::shar
   need(opt_.max_step_x > 0, "max_step_x", "must be > 0");
   need(opt_.min_height < opt_.max_height, "min_height", "must be below max_height");
   need(opt_.heading_time_constant > 0, "heading_time_constant", "must be > 0");
-  for (double w : {opt_.w_vx, opt_.w_vy, opt_.w_vz, opt_.w_height, opt_.w_step, opt_.w_goal, opt_.w_terminal})
+  for (double w : {opt_.w_vx, opt_.w_vy, opt_.w_vz, opt_.w_height, opt_.w_step, opt_.w_goal, opt_.w_terminal,
+                   opt_.w_gait_step})
     if (!(w >= 0)) issues.push_back({"rom_planner/w_*", "weights must be >= 0"});
+  if (!((opt_.w_gait_y.array() >= 0).all() && (opt_.w_gait_ydot.array() >= 0).all()))
+    issues.push_back({"rom_planner/w_gait_*", "weights must be >= 0"});
+  need(opt_.regularization == "auto" || opt_.regularization == "command" || opt_.regularization == "gait",
+       "regularization", "must be \"auto\", \"command\" or \"gait\"");
   if (!issues.empty()) throw InputError(issues);
   problem_ = std::make_unique<RomPlannerProblem>(rom_, opt_.n_strides, opt_.knots_per_stride, opt_.exact_hessian);
   problem_->set_fd_hessian(opt_.fd_hessian);
@@ -388,7 +403,51 @@ RomPlannerParameters RomPlanner::parameters(const PlannerInput& in, const Planne
       p.ground_slope[j] = RomPlannerProblem::mirror(p.stance[j]).head<2>().cwiseProduct(
           rot2(p.heading[j]).transpose() * in.ground_gradient);
   }
+  if (uses_gaits()) gait_targets(p, in, cmd);
   return p;
+}
+
+void RomPlanner::set_gait_library(std::shared_ptr<const GaitLibrary> library) {
+  if (library && std::abs(library->duration() - opt_.stride_duration) > 0.01 * opt_.stride_duration)
+    throw InputError("rom_planner/gait_library", "its gaits last " + num(library->duration()) +
+                                                     " s, the planner's strides " + num(opt_.stride_duration) +
+                                                     " s: make a library at the controller's stride duration");
+  gaits_ = std::move(library);
+}
+
+void RomPlanner::gait_targets(RomPlannerParameters& p, const PlannerInput& in, const PlannerCommand& cmd) const {
+  (void)in;
+  const int S = opt_.n_strides, K = opt_.knots_per_stride;
+  const double T = opt_.stride_duration;
+  // The gait of stride j's task, in ROM (left-support) coordinates like the gaits themselves: a
+  // right-support stride turns the other way in its mirror image.
+  auto gait_of = [&](int j) {
+    GaitQuery q;
+    q.stride_length = cmd.vx * T;
+    q.turning_rate = p.stance[j] == Side::kLeft ? cmd.turning_rate : -cmd.turning_rate;
+    Eigen::Vector2d slope = Eigen::Vector2d::Zero();
+    if (!p.ground_slope.empty()) slope = p.ground_slope[std::min(j, S - 1)];
+    q.ground_incline = std::atan(slope.x());
+    q.pelvis_height = cmd.pelvis_height;
+    return gaits_->at(q);
+  };
+  p.z_ref.setZero(RomPlannerProblem::kNz, S * K + 1);
+  p.step_ref.assign(S, Eigen::Vector2d::Zero());
+  p.w_z_ref << opt_.w_gait_y, opt_.w_gait_ydot;
+  p.w_step = opt_.w_gait_step;
+  Eigen::Vector3d y, yd;
+  for (int j = 0; j < S; ++j) {
+    const Gait g = gait_of(j);
+    const double begin = j == 0 ? T - p.durations[0] : 0.0;  // stride 0 is the current one's rest
+    for (int k = 0; k < K; ++k) {
+      g.sample((begin + k * p.durations[j] / (K - 1)) / T, y, yd);
+      p.z_ref.col(j * K + k) << y, yd;
+    }
+    p.step_ref[j] = g.step;
+  }
+  gait_of(S).sample(0.0, y, yd);
+  p.z_ref.col(S * K) << y, yd;
+  p.terminal = y.head<2>();
 }
 
 Eigen::VectorXd RomPlanner::cold_start(const RomPlannerParameters& p) const {
@@ -406,6 +465,15 @@ Eigen::VectorXd RomPlanner::cold_start(const RomPlannerParameters& p) const {
     x[pr.step(j) + 1] = -0.5 * (p.min_step_width + std::min(p.max_step_width, p.min_step_width + 0.2));
   }
   x.segment<6>(pr.final_knot()) = z;
+  if (p.z_ref.size() > 0) {  // the gait regularized toward is the better guess
+    for (int j = 0; j < pr.n_strides(); ++j) {
+      for (int k = 0; k < K; ++k) x.segment<6>(pr.knot(j, k)) = p.z_ref.col(j * K + k);
+      for (int i = 0; i + 1 < K; ++i)
+        x.segment<6>(pr.midpoint(j, i)) = 0.5 * (p.z_ref.col(j * K + i) + p.z_ref.col(j * K + i + 1));
+      x.segment<2>(pr.step(j)) = p.step_ref[j];
+    }
+    x.segment<6>(pr.final_knot()) = p.z_ref.col(pr.n_strides() * K);
+  }
   x.segment<6>(pr.knot(0, 0)) = p.z0;
   return x;
 }
@@ -526,6 +594,8 @@ PlannerResult RomPlanner::plan(const PlannerInput& in) {
     return refuse("the stance foot position or heading is not finite");
   if (!in.ground_gradient.allFinite()) return refuse("the ground gradient is not finite");
   if (!(in.z0[2] > 0.0)) return refuse("the measured CoM is not above the stance foot (z0[2] <= 0)");
+  if (opt_.regularization == "gait" && !gaits_)
+    return refuse("regularization \"gait\" without a gait library (set_gait_library)");
   const PlannerCommand cmd = sanitize(in.command, in.z0[2], in.stance_heading, res.warnings);
   const RomPlannerParameters p = parameters(in, cmd);
   problem_->set_parameters(p);

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "romopt/control/gait_library.h"
 #include "romopt/control/rom_planner_problem.h"
 #include "romopt/control/walking_fsm.h"
 #include "romopt/optim/nlp_solver.h"
@@ -76,6 +77,16 @@ struct RomPlannerOptions {
   /// row places the feet for a motion that does not happen (docs/results.md, "Closed loop with
   /// a trained ROM"). Identical for the LIP itself.
   std::string lateral_dynamics = "rom";
+  /// What the knots and footsteps are regularized toward: "command" (the commanded velocity and
+  /// height at every knot, ‖τ‖², the periodic LIP gait at the end), "gait" (the ROM's own optimal
+  /// gait interpolated at the commanded task from the gait library given to the planner:
+  /// z − z_gait at every knot with w_gait_y / w_gait_ydot, ‖τ − τ_gait‖² with w_step, and the
+  /// gait's post-touchdown CoM as the terminal target; the goal term stays), or "auto" (the gait
+  /// when the planner has a library, else the command). docs/control.md, "Regularization".
+  std::string regularization = "auto";
+  Eigen::Vector3d w_gait_y{1.0, 0.0, 10.0};     ///< on y − y_gait per knot (x, y, z)
+  Eigen::Vector3d w_gait_ydot{0.1, 0.0, 1.0};   ///< on ẏ − ẏ_gait per knot
+  double w_gait_step = 1.0;                      ///< ‖τ − τ_gait‖² (replaces w_step)
 
   /// Reads the keys above (snake_case, vectors as 3-arrays) from a JSON object; unknown keys and
   /// wrong types throw InputError naming `where` and the key.
@@ -91,6 +102,8 @@ struct PlannerCommand {
   double turning_rate = 0.0;  ///< [rad/s] (NaN: 0); ignored when `heading` is finite
   double heading = std::numeric_limits<double>::quiet_NaN();  ///< desired world yaw (NaN: none)
   double com_height = std::numeric_limits<double>::quiet_NaN();  ///< desired CoM height (NaN: keep measured)
+  /// The pelvis height the gait library is looked up at (NaN: its axis' middle).
+  double pelvis_height = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct PlannerInput {
@@ -188,6 +201,12 @@ class RomPlanner {
   int solves() const { return solves_; }
   /// Forgets the previous plan (the next solve starts cold).
   void reset() { plan_ = RomPlan{}; }
+  /// The ROM's own optimal gaits to regularize toward (regularization "gait" or "auto"); null:
+  /// none. Throws InputError when its duration differs from stride_duration by more than 1 %.
+  void set_gait_library(std::shared_ptr<const GaitLibrary> library);
+  const GaitLibrary* gait_library() const { return gaits_.get(); }
+  /// Whether this planner regularizes toward the gait library.
+  bool uses_gaits() const { return gaits_ && opt_.regularization != "command"; }
 
   const RomPlannerOptions& options() const { return opt_; }
   const RomPlannerProblem& problem() const { return *problem_; }
@@ -211,6 +230,9 @@ class RomPlanner {
   RomPlannerOptions opt_;
   std::shared_ptr<optim::NlpSolver> solver_;
   std::unique_ptr<RomPlannerProblem> problem_;
+  void gait_targets(RomPlannerParameters& p, const PlannerInput& in, const PlannerCommand& cmd) const;
+
+  std::shared_ptr<const GaitLibrary> gaits_;
   RomPlan plan_;
   int failures_ = 0, solves_ = 0;
 };

@@ -52,6 +52,8 @@ RomPlannerProblem::RomPlannerProblem(std::shared_ptr<const rom::Rom> rom, int n_
   }
   p.z0 = Eigen::VectorXd::Zero(kNz);
   p.z0[2] = 0.9;
+  assert(p.z_ref.size() == 0 || (p.z_ref.rows() == kNz && p.z_ref.cols() == S_ * K_ + 1));
+  assert(p.step_ref.empty() || static_cast<int>(p.step_ref.size()) == S_);
   p_ = p;
   build_cost();
   build_patterns();
@@ -73,20 +75,33 @@ void RomPlannerProblem::set_parameters(const RomPlannerParameters& p) {
   assert(static_cast<int>(p.stance.size()) == S_ + 1);
   assert(static_cast<int>(p.heading.size()) == S_ + 1);
   assert(p.z0.size() == kNz);
+  assert(p.z_ref.size() == 0 || (p.z_ref.rows() == kNz && p.z_ref.cols() == S_ * K_ + 1));
+  assert(p.step_ref.empty() || static_cast<int>(p.step_ref.size()) == S_);
   p_ = p;
   build_cost();
   cache_ok_ = false;
 }
 
 void RomPlannerProblem::build_cost() {
-  // Rows: velocity (3) + height (1) per free knot, steps 2 per stride, goal 2.
+  // Rows: velocity (3) + height (1) per free knot (or the 6 of z − z_ref), steps 2 per stride,
+  // goal 2, terminal 2.
+  const bool gait = p_.z_ref.size() > 0;
   const int free_knots = S_ * K_ - 1 + 1;
-  const int rows = 4 * free_knots + 2 * S_ + 2 + 2;
+  const int rows = (gait ? 6 : 4) * free_knots + 2 * S_ + 2 + 2;
   A_ = Eigen::MatrixXd::Zero(rows, n_);
   b_ = Eigen::VectorXd::Zero(rows);
   w_ = Eigen::VectorXd::Zero(rows);
   int r = 0;
-  auto knot_rows = [&](int var, Side side) {
+  auto knot_rows = [&](int var, Side side, int column) {
+    if (gait) {
+      for (int d = 0; d < 6; ++d) {
+        A_(r, var + d) = 1.0;
+        b_[r] = p_.z_ref(d, column);
+        w_[r] = p_.w_z_ref[d];
+        ++r;
+      }
+      return;
+    }
     const Eigen::Vector3d P = mirror(side);
     const Eigen::Vector3d v(p_.vx, p_.vy, 0.0);
     const double wv[3] = {p_.w_vx, p_.w_vy, p_.w_vz};
@@ -103,11 +118,12 @@ void RomPlannerProblem::build_cost() {
   };
   for (int j = 0; j < S_; ++j)
     for (int k = 0; k < K_; ++k)
-      if (j > 0 || k > 0) knot_rows(knot(j, k), p_.stance[j]);
-  knot_rows(final_knot(), p_.stance[S_]);
+      if (j > 0 || k > 0) knot_rows(knot(j, k), p_.stance[j], j * K_ + k);
+  knot_rows(final_knot(), p_.stance[S_], S_ * K_);
   for (int j = 0; j < S_; ++j)
     for (int d = 0; d < 2; ++d) {
       A_(r, step(j) + d) = 1.0;
+      if (!p_.step_ref.empty()) b_[r] = p_.step_ref[j][d];
       w_[r] = p_.w_step;
       ++r;
     }

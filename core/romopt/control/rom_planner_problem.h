@@ -27,7 +27,8 @@
 // z_{0,0} is fixed to the measured state (equal bounds).
 //
 // Cost Σ_r w_r (a_rᵀ x − b_r)², r over: the velocity error ẏ − v_d and the height error y_z − h_d
-// at every knot but the fixed one and z_f; the footsteps ‖τ‖²; and the goal: the CoM's
+// at every knot but the fixed one and z_f (or, with a gait to regularize toward, z − z_ref
+// there); the footsteps ‖τ‖² (or ‖τ − τ_ref‖²); and the goal: the CoM's
 // displacement over the horizon (footsteps plus the final relative position, rotated into
 // stride 0's frame) against the commanded velocity integrated along the commanded heading; and
 // the terminal relative position (x, y of z_f) against the periodic gait's (which fixes the last
@@ -60,6 +61,14 @@ struct RomPlannerParameters {
   /// Desired CoM − stance foot (x, y) after the last touchdown, ROM coordinates (the periodic
   /// LIP gait's: half a step behind the new foot, half the step width inside it).
   Eigen::Vector2d terminal = Eigen::Vector2d::Zero();
+  /// Regularization toward a gait instead (the ROM's own optimal gait, gait_library.h): the
+  /// target of z = (y, ẏ) at every knot, ROM coordinates, 6 × (n_s·K + 1) (knot (j, k) in column
+  /// j·K + k, z_f last; the fixed z_{0,0}'s column is unused), weighted by w_z_ref, and the
+  /// footstep targets step_ref (n_s). Empty: the command's targets above (ẏ = v_d, y_z = h_d,
+  /// τ = 0).
+  Eigen::MatrixXd z_ref;
+  Eigen::Matrix<double, 6, 1> w_z_ref = Eigen::Matrix<double, 6, 1>::Zero();
+  std::vector<Eigen::Vector2d> step_ref;
   // Weights.
   double w_vx = 1.0, w_vy = 0.1, w_vz = 1.0, w_height = 10.0, w_step = 0.01, w_goal = 10.0, w_terminal = 1.0;
   // Bounds (ROM coordinates, left-support convention).

@@ -3,6 +3,7 @@
 #include "romopt/study/compare_bases_study.h"
 #include "romopt/study/describe_study.h"
 #include "romopt/study/evaluate_study.h"
+#include "romopt/study/gait_library_study.h"
 #include "romopt/study/model_optimization_study.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/study/standing_study.h"
@@ -23,6 +24,7 @@ const std::vector<StudySpec>& studies() {
       vector_field_study(),
       compare_bases_study(),
       evaluate_study(),
+      gait_library_study(),
   };
   return all;
 }

@@ -40,6 +40,9 @@ struct MpcOptions {
   double replan_period = 0.01;
   double stride_duration = 0.35;
   std::string rom = "lip";  ///< "lip" or a ROM file
+  /// The ROM's own optimal gaits for the planner's regularization (gait_library.h): a library
+  /// file or a ROM file that carries one; "" = the ROM file's own, if it has one.
+  std::string gait_library;
   int lip_embedding_order = 2, lip_dynamics_order = 2;
   nlohmann::json planner = nlohmann::json::object();
   double swing_height = 0.1;
@@ -92,6 +95,15 @@ class RomMpc final : public control::Controller {
     auto popt = control::RomPlannerOptions::from_json(o_.planner, "rom_mpc/planner");
     popt.stride_duration = o_.stride_duration;
     planner_ = std::make_unique<control::RomPlanner>(*rom_, popt);
+    if (!o_.gait_library.empty())
+      planner_->set_gait_library(std::make_shared<control::GaitLibrary>(control::GaitLibrary::load(o_.gait_library)));
+    else if (rom_->metadata.contains("gait_library"))
+      planner_->set_gait_library(std::make_shared<control::GaitLibrary>(
+          control::GaitLibrary::from_json(rom_->metadata["gait_library"], o_.rom + ":/metadata/gait_library")));
+    if (popt.regularization == "gait" && !planner_->gait_library())
+      throw InputError("rom_mpc/planner/regularization",
+                       "\"gait\" needs a gait library: the ROM file carries none and the gait_library option is empty "
+                       "(make one with the gait_library study)");
     {  // how well the planner's ROM, and the LIP, predict the measured CoM acceleration
       const control::RomPlanner* pl = planner_.get();
       prediction_ = std::make_unique<control::RomPredictionError>(
@@ -261,6 +273,7 @@ class RomMpc final : public control::Controller {
       in.command.vy = command_.lateral_velocity;
       in.command.turning_rate = command_.turning_rate;
       in.command.com_height = com_height_target();
+      in.command.pelvis_height = std::isfinite(command_.pelvis_height) ? command_.pelvis_height : pelvis0_;
       {  // the ground's slope under the stance foot: the planned footsteps land on it
         const Eigen::Vector3d n = terrain_.normal(in.stance_foot.x(), in.stance_foot.y());
         in.ground_gradient = Eigen::Vector2d(-n.x() / n.z(), -n.y() / n.z());
@@ -373,6 +386,7 @@ class RomMpc final : public control::Controller {
             {"planner_failures", planner_failures_},
             {"qp_fallbacks", osc_ ? osc_->fallbacks() : 0},
             {"rom", o_.rom},
+            {"regularization", planner_ && planner_->uses_gaits() ? "gait" : "command"},
             {"first_planner_failure", first_failure_},
             {"last_planner_failure", last_failure_},
             {"stride_duration", o_.stride_duration},
@@ -451,6 +465,9 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"replan_period", OptionType::kNumber, d.replan_period, "planner period, s"},
                    {"stride_duration", OptionType::kNumber, d.stride_duration, "stride duration, s"},
                    {"rom", OptionType::kString, d.rom, "\"lip\" or a ROM file (CoM-relative-to-stance-foot embedding)"},
+                   {"gait_library", OptionType::kString, d.gait_library,
+                    "the ROM's optimal gaits for the planner's regularization: a gait_library result or a ROM file "
+                    "carrying one (\"\": the ROM file's own, if any; docs/control.md)"},
                    {"lip_embedding_order", OptionType::kInt, d.lip_embedding_order, "LIP bases: embedding order"},
                    {"lip_dynamics_order", OptionType::kInt, d.lip_dynamics_order, "LIP bases: dynamics order"},
                    {"planner", OptionType::kObject, d.planner, "RomPlannerOptions (docs/control.md)"},
@@ -505,6 +522,7 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.replan_period = o.get<double>("replan_period");
              m.stride_duration = o.get<double>("stride_duration");
              m.rom = o.get<std::string>("rom");
+             m.gait_library = o.get<std::string>("gait_library");
              m.lip_embedding_order = o.get<int>("lip_embedding_order");
              m.lip_dynamics_order = o.get<int>("lip_dynamics_order");
              m.planner = o.json().at("planner");

@@ -1,4 +1,4 @@
-romopt_add_test(NAME test_control SOURCES swing_foot_spline_test.cpp LABELS control)
+romopt_add_test(NAME test_control SOURCES swing_foot_spline_test.cpp gait_library_test.cpp LABELS control)
 romopt_add_test(NAME test_control_osc SOURCES osc_output_test.cpp osc_closed_loop_test.cpp LABELS control)
 if(TARGET romopt_plugin_bullet)
   target_compile_definitions(test_control_osc PRIVATE ROMOPT_HAVE_BULLET=1)

@@ -556,3 +556,118 @@ TEST(RomPlanner, FirstStrideIsNotBoundedByThePositionBox) {
     EXPECT_LE(plan.strides[1].z(d, 0), o.com_max[d] + 1e-6);
   }
 }
+
+namespace {
+
+/// The LIP's periodic orbit as a one-gait library: stride T at height z, speed v, step width W
+/// (left support: the CoM passes right of the foot), x = A sinh ω(t − T/2), y = B cosh ω(t − T/2).
+GaitLibrary lip_orbit_library(double T, double z, double v, double W, int K = 21) {
+  const double w = std::sqrt(kG / z);
+  const double A = v * T / (2 * std::sinh(w * T / 2)), B = -W / (2 * std::cosh(w * T / 2));
+  Gait g;
+  g.duration = T;
+  g.y.resize(3, K);
+  g.ydot.resize(3, K);
+  g.yddot.resize(3, K);
+  for (int k = 0; k < K; ++k) {
+    const double s = w * (k * T / (K - 1) - T / 2);
+    g.y.col(k) << A * std::sinh(s), B * std::cosh(s), z;
+    g.ydot.col(k) << A * w * std::cosh(s), B * w * std::sinh(s), 0.0;
+    g.yddot.col(k) << A * w * w * std::sinh(s), B * w * w * std::cosh(s), 0.0;
+  }
+  g.step = Eigen::Vector2d(v * T, -W);
+  return GaitLibrary({}, {g});
+}
+
+}  // namespace
+
+TEST(RomPlanner, GaitRegularizationPlansTheGaitItIsGiven) {
+  // The LIP's periodic orbit at 0.5 m/s with 0.3 m wide steps (the command's terminal target is
+  // half of min_step_width 0.1 instead): from the orbit's start, the planner regularized toward
+  // it plans that orbit; regularized toward the command it plans narrower steps.
+  const double T = 0.4, z = 0.9, v = 0.5, W = 0.3;
+  auto lib = std::make_shared<GaitLibrary>(lip_orbit_library(T, z, v, W));
+  Eigen::Vector3d y0, yd0;
+  lib->gaits()[0].sample(0.0, y0, yd0);
+  PlannerInput in = standing_input();
+  in.z0 << y0, yd0;
+  in.command.vx = v;
+  in.command.com_height = z;
+  RomPlannerOptions o;
+  o.regularization = "gait";
+  RomPlanner gait(lip(2), o);
+  EXPECT_FALSE(gait.plan(in).ok());  // no library yet: refused, with the reason
+  gait.set_gait_library(lib);
+  ASSERT_TRUE(gait.uses_gaits());
+  const PlannerResult r = gait.plan(in);
+  ASSERT_TRUE(r.ok()) << r.message;
+  o.regularization = "command";
+  RomPlanner command(lip(2), o);
+  command.set_gait_library(lib);
+  EXPECT_FALSE(command.uses_gaits());
+  ASSERT_TRUE(command.plan(in).ok());
+  for (int j = 0; j < 2; ++j) {
+    const RomPlan::Stride& s = gait.plan().strides[j];
+    EXPECT_NEAR(s.step.x(), v * T, 5e-3) << j;
+    EXPECT_NEAR(s.step.y(), -W, 5e-3) << j;
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector3d y, yd;
+      lib->gaits()[0].sample(k / 3.0, y, yd);
+      EXPECT_LT((s.z.col(k).head<3>() - y).norm(), 5e-3) << j << " " << k;
+      EXPECT_LT((s.z.col(k).tail<3>() - yd).norm(), 2e-2) << j << " " << k;
+    }
+  }
+  EXPECT_GT(std::abs(command.plan().strides[1].step.y() + W), 0.03);
+  // "auto" regularizes toward the library when there is one, toward the command without
+  o.regularization = "auto";
+  RomPlanner automatic(lip(2), o);
+  EXPECT_FALSE(automatic.uses_gaits());
+  ASSERT_TRUE(automatic.plan(in).ok());
+  EXPECT_EQ(automatic.plan().x, command.plan().x);
+  automatic.set_gait_library(lib);
+  automatic.reset();
+  ASSERT_TRUE(automatic.plan(in).ok());
+  EXPECT_LT((automatic.plan().x - gait.plan().x).norm(), 1e-9);
+  // a library for other strides is refused
+  RomPlannerOptions fast;
+  fast.stride_duration = 0.3;
+  RomPlanner other(lip(2), fast);
+  EXPECT_THROW(other.set_gait_library(lib), InputError);
+}
+
+TEST(RomPlanner, GaitTargetsFollowThePhaseTheTaskAndTheMirror) {
+  // Two gaits along the turning rate that differ only in their steps (x: 0.1 at −1 rad/s, 0.3 at
+  // +1 rad/s) and by a constant CoM offset: the targets are those gaits sampled at each knot's
+  // phase of its stride, at the stride's own turning rate in ROM coordinates (mirrored in right
+  // support).
+  const double T = 0.4;
+  GaitLibrary base = lip_orbit_library(T, 0.9, 0.5, 0.2);
+  Gait slow = base.gaits()[0], fast = base.gaits()[0];
+  slow.step.x() = 0.1;
+  fast.step.x() = 0.3;
+  fast.y.row(2).array() += 0.02;
+  auto lib = std::make_shared<GaitLibrary>(std::vector<GaitLibrary::Axis>{{"turning_rate", {-1.0, 1.0}}},
+                                           std::vector<Gait>{slow, fast});
+  RomPlanner planner(lip(2));
+  planner.set_gait_library(lib);
+  PlannerInput in = standing_input();
+  in.time_in_stride = 0.1;  // stride 0 covers the phases 0.25 .. 1
+  in.command.turning_rate = 0.5;
+  ASSERT_TRUE(planner.plan(in).ok());
+  const RomPlannerParameters& p = planner.problem().parameters();
+  ASSERT_EQ(p.z_ref.cols(), 2 * 4 + 1);
+  ASSERT_EQ(p.step_ref.size(), 2u);
+  EXPECT_NEAR(p.step_ref[0].x(), 0.25, 1e-12);  // left support: +0.5 rad/s
+  EXPECT_NEAR(p.step_ref[1].x(), 0.15, 1e-12);  // right support: −0.5 rad/s in its mirror image
+  const Gait g0 = lib->at([] { GaitQuery q; q.turning_rate = 0.5; return q; }());
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector3d y, yd;
+    g0.sample((0.1 + k * 0.3 / 3) / T, y, yd);
+    EXPECT_LT((p.z_ref.col(k).head<3>() - y).norm(), 1e-12) << k;
+    EXPECT_LT((p.z_ref.col(k).tail<3>() - yd).norm(), 1e-12) << k;
+  }
+  Eigen::Vector3d yf, ydf;
+  g0.sample(0.0, yf, ydf);  // after the second touchdown: left support again
+  EXPECT_LT((p.z_ref.col(8).head<3>() - yf).norm(), 1e-12);
+  EXPECT_LT((p.terminal - yf.head<2>()).norm(), 1e-12);
+}

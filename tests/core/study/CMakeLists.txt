@@ -30,3 +30,7 @@ if(TARGET romopt_plugin_bullet)
   add_dependencies(test_evaluate_study romopt_plugin_bullet romopt_plugin_cassie romopt_plugin_rom_mpc romopt_plugin_sqp romopt_plugin_active_set_qp)
   target_compile_definitions(test_evaluate_study PRIVATE ROMOPT_HAVE_BULLET=1)
 endif()
+# The gait_library study (Cassie, the LIP embedded, two strides).
+romopt_add_test(NAME test_gait_library_study SOURCES gait_library_study_test.cpp LABELS trajopt)
+add_dependencies(test_gait_library_study romopt romopt_plugin_cassie romopt_plugin_ipopt romopt_plugin_monomial
+  romopt_plugin_lip_dynamics romopt_plugin_composite)
