@@ -403,7 +403,8 @@ RomPlannerParameters RomPlanner::parameters(const PlannerInput& in, const Planne
       p.ground_slope[j] = RomPlannerProblem::mirror(p.stance[j]).head<2>().cwiseProduct(
           rot2(p.heading[j]).transpose() * in.ground_gradient);
   }
-  if (uses_gaits()) gait_targets(p, in, cmd);
+  p.touchdown_velocity_change = in.touchdown_velocity_change;
+  if (uses_gaits()) gait_targets(p, cmd);
   return p;
 }
 
@@ -415,8 +416,7 @@ void RomPlanner::set_gait_library(std::shared_ptr<const GaitLibrary> library) {
   gaits_ = std::move(library);
 }
 
-void RomPlanner::gait_targets(RomPlannerParameters& p, const PlannerInput& in, const PlannerCommand& cmd) const {
-  (void)in;
+void RomPlanner::gait_targets(RomPlannerParameters& p, const PlannerCommand& cmd) const {
   const int S = opt_.n_strides, K = opt_.knots_per_stride;
   const double T = opt_.stride_duration;
   // The gait of stride j's task, in ROM (left-support) coordinates like the gaits themselves: a
@@ -593,6 +593,7 @@ PlannerResult RomPlanner::plan(const PlannerInput& in) {
   if (!in.stance_foot.allFinite() || !std::isfinite(in.stance_heading))
     return refuse("the stance foot position or heading is not finite");
   if (!in.ground_gradient.allFinite()) return refuse("the ground gradient is not finite");
+  if (!in.touchdown_velocity_change.allFinite()) return refuse("the touchdown velocity change is not finite");
   if (!(in.z0[2] > 0.0)) return refuse("the measured CoM is not above the stance foot (z0[2] <= 0)");
   if (opt_.regularization == "gait" && !gaits_)
     return refuse("regularization \"gait\" without a gait library (set_gait_library)");

@@ -120,6 +120,11 @@ struct PlannerInput {
   /// horizon (zero: flat). On an incline the planned footsteps land on it: the touchdown lowers
   /// the CoM's height above the new stance foot by the step's rise. Non-finite: refused.
   Eigen::Vector2d ground_gradient = Eigen::Vector2d::Zero();
+  /// The CoM velocity change at every planned touchdown, in ROM coordinates of the stride that
+  /// begins there (left-support convention, so one value serves both sides): what the impact
+  /// takes, which Eq. 15 sets to zero. rom_mpc estimates it from the touchdowns it sees
+  /// (`impact_adaptation`). Non-finite: refused.
+  Eigen::Vector3d touchdown_velocity_change = Eigen::Vector3d::Zero();
 };
 
 /// Desired ROM output at one time.
@@ -230,7 +235,7 @@ class RomPlanner {
   RomPlannerOptions opt_;
   std::shared_ptr<optim::NlpSolver> solver_;
   std::unique_ptr<RomPlannerProblem> problem_;
-  void gait_targets(RomPlannerParameters& p, const PlannerInput& in, const PlannerCommand& cmd) const;
+  void gait_targets(RomPlannerParameters& p, const PlannerCommand& cmd) const;
 
   std::shared_ptr<const GaitLibrary> gaits_;
   RomPlan plan_;

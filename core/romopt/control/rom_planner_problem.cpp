@@ -244,7 +244,7 @@ bool RomPlannerProblem::constraints(const optim::ConstVectorRef& x, optim::Vecto
                              x[pre + 2] - sj.dot(x.segment<2>(step(j))));
     const Eigen::Vector3d vm = x.segment<3>(pre + 3);
     c.segment<3>(r) = x.segment<3>(post) - A * ym;
-    c.segment<3>(r + 3) = x.segment<3>(post + 3) - A * vm;
+    c.segment<3>(r + 3) = x.segment<3>(post + 3) - A * vm - p_.touchdown_velocity_change;
   }
   return c.allFinite();
 }

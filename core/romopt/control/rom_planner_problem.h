@@ -20,9 +20,9 @@
 //   y_{i+1} − y_i − h/6 (ẏ_i + 4 ẏ_c + ẏ_{i+1}) = 0,  ẏ_{i+1} − ẏ_i − h/6 (g_i + 4 g_c + g_{i+1}) = 0;
 // then the touchdown (6 rows), with P_j the mirror of stride j (I or diag(1, −1, 1)) and
 // R = Rz(ψ_{j+1} − ψ_j):
-//   y⁺ − P_{j+1} Rᵀ P_j (y⁻ − [τ_j; s_j·τ_j]) = 0,   ẏ⁺ − P_{j+1} Rᵀ P_j ẏ⁻ = 0
+//   y⁺ − P_{j+1} Rᵀ P_j (y⁻ − [τ_j; s_j·τ_j]) = 0,   ẏ⁺ − P_{j+1} Rᵀ P_j ẏ⁻ − δ = 0
 // (Eq. 15 with the CoM re-expressed relative to the new stance foot in the new frame; velocity
-// unchanged; s_j the ground's height gradient in stride j's frame, so on an incline the new foot
+// unchanged but for δ, the impact's measured velocity change, zero by default; s_j the ground's height gradient in stride j's frame, so on an incline the new foot
 // is s_j·τ_j higher; zero on flat ground). y⁺ is z_{j+1,0} (z_f after the last stride), y⁻ is z_{j,K−1}.
 // z_{0,0} is fixed to the measured state (equal bounds).
 //
@@ -69,6 +69,9 @@ struct RomPlannerParameters {
   Eigen::MatrixXd z_ref;
   Eigen::Matrix<double, 6, 1> w_z_ref = Eigen::Matrix<double, 6, 1>::Zero();
   std::vector<Eigen::Vector2d> step_ref;
+  /// Added to the CoM velocity at every touchdown, ROM coordinates of the new stride: the
+  /// velocity the impact takes (zero: Eq. 15's impact-free touchdown).
+  Eigen::Vector3d touchdown_velocity_change = Eigen::Vector3d::Zero();
   // Weights.
   double w_vx = 1.0, w_vy = 0.1, w_vz = 1.0, w_height = 10.0, w_step = 0.01, w_goal = 10.0, w_terminal = 1.0;
   // Bounds (ROM coordinates, left-support convention).

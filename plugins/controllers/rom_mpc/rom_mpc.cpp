@@ -54,6 +54,12 @@ struct MpcOptions {
   /// Track the commanded CoM height instead of the plan's z (for ROMs whose z is not actuated,
   /// like the LIP's ÿ_z = 0).
   bool regulate_height = true;
+  /// The impact's CoM velocity change at touchdown, learned from the touchdowns: after each one,
+  /// the measured ROM velocity `impact_window` s into the stride against the plan made before
+  /// it, and the planner's touchdown velocity change moved by this gain times the difference
+  /// (0: off, Eq. 15's impact-free touchdown).
+  double impact_adaptation = 0.0;
+  double impact_window = 0.03;
   /// Keep freed heap memory in the process (mallopt) so the planner's solver does not page its
   /// work arrays in and out on every solve. Process-wide.
   bool keep_heap = true;
@@ -189,6 +195,8 @@ class RomMpc final : public control::Controller {
       toe_sign_[f] = (pp - pm) / 2e-4;
     }
     command_ = {};
+    touchdown_dv_.setZero();
+    impact_pending_ = false;
     last_plan_t_ = -1e300;
     stride_ = -1;
     t0_ = s.t0;
@@ -247,6 +255,11 @@ class RomMpc final : public control::Controller {
     const int stance = st.stance == control::Side::kLeft ? left_ : 1 - left_;
     const int swing = 1 - stance;
     if (st.stride != stride_) {  // a new stride: the swing foot lifts off from where it is
+      if (o_.impact_adaptation > 0 && planner_->has_plan() && stride_ >= 0) {
+        // what the plan made before the touchdown expects a little into the new stride
+        impact_prediction_ = planner_->plan().sample_rom(st.stride_start + o_.impact_window).ydot;
+        impact_pending_ = true;
+      }
       stride_ = st.stride;
       liftoff_ = foot_pos(swing);
       stance_yaw_ = foot_yaw(stance);
@@ -268,7 +281,13 @@ class RomMpc final : public control::Controller {
         Eigen::VectorXd zr = in.z0;  // ROM coordinates: right support mirrored
         if (st.stance == control::Side::kRight) zr[1] = -zr[1], zr[4] = -zr[4];
         prediction_->add(t, st.stride, st.time_in_stride, zr);
+        if (impact_pending_ && st.time_in_stride >= o_.impact_window - 1e-9) {
+          impact_pending_ = false;
+          const Eigen::Vector3d miss = zr.tail<3>() - impact_prediction_;
+          touchdown_dv_ = (touchdown_dv_ + o_.impact_adaptation * miss).cwiseMax(-0.5).cwiseMin(0.5);
+        }
       }
+      in.touchdown_velocity_change = touchdown_dv_;
       in.command.vx = command_.forward_velocity;
       in.command.vy = command_.lateral_velocity;
       in.command.turning_rate = command_.turning_rate;
@@ -390,6 +409,7 @@ class RomMpc final : public control::Controller {
             {"first_planner_failure", first_failure_},
             {"last_planner_failure", last_failure_},
             {"stride_duration", o_.stride_duration},
+            {"touchdown_velocity_change", {touchdown_dv_.x(), touchdown_dv_.y(), touchdown_dv_.z()}},
             {"rom_prediction_error", prediction_ ? prediction_->to_json() : nlohmann::json()}};
   }
 
@@ -449,6 +469,8 @@ class RomMpc final : public control::Controller {
   double last_plan_t_ = -1e300, stride_start_ = 0, stance_yaw_ = 0, t0_ = 0;
   int stride_ = -1;
   Eigen::Vector3d liftoff_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d touchdown_dv_ = Eigen::Vector3d::Zero(), impact_prediction_ = Eigen::Vector3d::Zero();
+  bool impact_pending_ = false;
   long planner_failures_ = 0;
   std::string first_failure_, last_failure_;
   bool first_failure_set_ = false;
@@ -481,6 +503,10 @@ void register_rom_mpc(plugin::Registrar& r) {
                     "CoM velocity toward the first stance foot at the end of the start phase, m/s"},
                    {"regulate_height", OptionType::kBool, d.regulate_height,
                     "track the commanded CoM height instead of the plan's (LIP: its z is not actuated)"},
+                   {"impact_adaptation", OptionType::kNumber, d.impact_adaptation,
+                    "gain of the learned touchdown velocity change (0: the impact-free touchdown of Eq. 15; docs/control.md)"},
+                   {"impact_window", OptionType::kNumber, d.impact_window,
+                    "how far into a stride the impact's velocity change is measured, s"},
                    {"keep_heap", OptionType::kBool, d.keep_heap,
                     "keep freed heap memory in the process (mallopt; faster planner solves; process-wide)"},
                    {"qp_solver", OptionType::kString, d.qp_solver, "qp_solver plugin"},
@@ -514,6 +540,10 @@ void register_rom_mpc(plugin::Registrar& r) {
                }
              }
              if (!(o.at("blend_time").get<double>() >= 0)) issues.push_back({"/blend_time", "must be >= 0 s"});
+             const double ia = o.at("impact_adaptation").get<double>(), iw = o.at("impact_window").get<double>();
+             if (!(ia >= 0 && ia <= 1)) issues.push_back({"/impact_adaptation", "must be within [0, 1]"});
+             if (!(iw > 0 && iw < o.at("stride_duration").get<double>()))
+               issues.push_back({"/impact_window", "must be within (0, stride_duration) s"});
            },
        .create =
            [](const plugin::Options& o) {
@@ -532,6 +562,8 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.start_duration = o.get<double>("start_duration");
              m.regulate_height = o.get<bool>("regulate_height");
              m.keep_heap = o.get<bool>("keep_heap");
+             m.impact_adaptation = o.get<double>("impact_adaptation");
+             m.impact_window = o.get<double>("impact_window");
              m.start_shift = o.get<double>("start_shift");
              m.start_velocity = o.get<double>("start_velocity");
              m.gains = o.json().at("gains");

@@ -671,3 +671,26 @@ TEST(RomPlanner, GaitTargetsFollowThePhaseTheTaskAndTheMirror) {
   EXPECT_LT((p.z_ref.col(8).head<3>() - yf).norm(), 1e-12);
   EXPECT_LT((p.terminal - yf.head<2>()).norm(), 1e-12);
 }
+
+TEST(RomPlanner, TouchdownVelocityChangeIsAddedAtEveryTouchdown) {
+  // The impact's velocity change (ROM coordinates of the new stride) enters each touchdown row:
+  // the post-touchdown velocity is the mirrored pre-touchdown one plus δ; a non-finite δ is refused.
+  RomPlanner planner(lip(2));
+  PlannerInput in = standing_input();
+  in.z0 << -0.05, -0.1, 0.9, 0.4, 0.1, 0.0;
+  in.touchdown_velocity_change = Eigen::Vector3d(-0.08, 0.03, -0.01);
+  ASSERT_TRUE(planner.plan(in).ok());
+  const RomPlan& plan = planner.plan();
+  for (int j = 0; j < 2; ++j) {
+    const RomPlan::Stride& s = plan.strides[j];
+    const Eigen::VectorXd post = j + 1 < 2 ? Eigen::VectorXd(plan.strides[j + 1].z.col(0)) : plan.z_final;
+    const Eigen::Vector3d pre = s.z.col(s.z.cols() - 1).tail<3>();
+    // no turning: from one side's ROM coordinates into the other's the lateral axis flips
+    const Eigen::Vector3d expected(pre.x() - 0.08, -pre.y() + 0.03, pre.z() - 0.01);
+    EXPECT_LT((post.tail<3>() - expected).norm(), 1e-6) << j;
+  }
+  in.touchdown_velocity_change.x() = std::nan("");
+  const PlannerResult r = planner.plan(in);
+  EXPECT_EQ(r.status, PlanStatus::kBadInput);
+  EXPECT_NE(r.message.find("touchdown velocity change"), std::string::npos) << r.message;
+}
