@@ -1,0 +1,59 @@
+// The claims a user relies on, asserted on the shipped experiment and model: with the Table I
+// Example 5 ROM (models/cassie_example5.json, regularized toward its own gait library) Cassie
+// climbs a 0.2 rad slope in MuJoCo faster and with less torque than with the LIP
+// (experiments/evaluate_cassie_uphill_speed.json, docs/results.md "Closed loop with the ROM's own
+// gaits"). Deterministic: the same build gives the same runs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../../../core/study/cli_runner.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The highest stride of the sweep up to which every stride was walked (no fall, a periodic gait).
+double top_walked_stride(const nlohmann::json& points, const std::string& rom) {
+  double top = 0.0;
+  for (const auto& p : points) {
+    if (p["results"][rom]["status"] != "ok") break;
+    top = p["task"]["stride_length"].get<double>();
+  }
+  return top;
+}
+
+}  // namespace
+
+TEST(RomMpcClaims, TheOptimalRomClimbsAPointTwoRadianSlopeFasterAndCheaperThanTheLip) {
+  const fs::path out = romopt::test::temp_dir("romopt_rom_mpc_claims_") / "uphill";
+  fs::remove_all(out);
+  const std::string exp = std::string(ROMOPT_SOURCE_DIR) + "/experiments/evaluate_cassie_uphill_speed.json";
+  // from the source tree: the experiment names the model relative to it
+  const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " + exp +
+                                     " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto res = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  const auto& c2 = res["evaluations"]["closed_loop"];
+  const std::string rom = "models/cassie_example5.json";
+  const auto& s = c2["summary"][rom];
+  // where both walk, the ROM pays less torque; it walks every task the LIP walks, and more
+  EXPECT_GE(s["both_succeed"].get<int>(), 3) << s.dump();
+  EXPECT_EQ(s["lost"].get<int>(), 0) << s.dump();
+  EXPECT_GE(s["gained"].get<int>(), 2) << s.dump();
+  EXPECT_LT(s["mean_ratio"].get<double>(), 0.96) << s.dump();
+  // the top speed walked: at least 1.3 times the LIP's (the paper: 1.54)
+  const double lip_top = top_walked_stride(c2["points"], "lip"), rom_top = top_walked_stride(c2["points"], rom);
+  EXPECT_GT(lip_top, 0.0);
+  EXPECT_GE(rom_top, 1.3 * lip_top) << "LIP " << lip_top << " m, ROM " << rom_top << " m per 0.35 s stride";
+  // the ROM's runs regularize toward its own gaits, the LIP's toward the command
+  for (const auto& p : c2["points"]) {
+    const auto rr = nlohmann::json::parse(std::ifstream(out / p["results"][rom]["dir"].get<std::string>() / "result.json"));
+    EXPECT_EQ(rr["controller_statistics"]["regularization"], "gait");
+    const auto lr = nlohmann::json::parse(std::ifstream(out / p["results"]["lip"]["dir"].get<std::string>() / "result.json"));
+    EXPECT_EQ(lr["controller_statistics"]["regularization"], "command");
+    break;
+  }
+}
