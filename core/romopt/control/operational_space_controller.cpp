@@ -72,12 +72,19 @@ void OperationalSpaceController::set_target(int i, const Eigen::VectorXd& y_d, c
 
 void OperationalSpaceController::set_active(int i, bool active) { outputs_.at(i).active = active; }
 
-void OperationalSpaceController::set_contacts(const std::vector<int>& feet, const std::vector<double>& blend) {
+void OperationalSpaceController::set_contacts(const std::vector<int>& feet, const std::vector<double>& blend,
+                                              const std::vector<Eigen::Vector3d>& normals) {
   const int nf = static_cast<int>(robot_->spec().feet.size());
   for (int f : feet)
     if (f < 0 || f >= nf) throw InputError("osc/contacts", "no foot " + std::to_string(f));
   if (!blend.empty() && blend.size() != feet.size())
     throw InputError("osc/contacts", "one blend per foot");
+  size_t points = 0;
+  for (int f : feet) points += robot_->spec().feet[f].points.size();
+  if (!normals.empty() && normals.size() != feet.size() && normals.size() != points)
+    throw InputError("osc/contacts", "one ground normal per foot or per contact point");
+  for (const auto& n : normals)
+    if (!n.allFinite() || n.norm() < 1e-9) throw InputError("osc/contacts", "a ground normal must be finite and nonzero");
   std::vector<double> b = blend.empty() ? std::vector<double>(feet.size(), 1.0) : blend;
   for (double& x : b) x = std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0);
   const bool same_feet = feet == feet_;
@@ -85,8 +92,14 @@ void OperationalSpaceController::set_contacts(const std::vector<int>& feet, cons
   blend_ = b;
   if (!same_feet) rebuild_contacts();
   point_blend_.clear();
+  point_normal_.clear();
+  const bool per_point = !normals.empty() && normals.size() == points && points != feet.size();
   for (size_t k = 0; k < feet_.size(); ++k)
-    for (size_t p = 0; p < robot_->spec().feet[feet_[k]].points.size(); ++p) point_blend_.push_back(blend_[k]);
+    for (size_t p = 0; p < robot_->spec().feet[feet_[k]].points.size(); ++p) {
+      point_blend_.push_back(blend_[k]);
+      point_normal_.push_back(normals.empty() ? options_.ground_normal
+                                              : Eigen::Vector3d(normals[per_point ? point_normal_.size() : k].normalized()));
+    }
 }
 
 void OperationalSpaceController::rebuild_contacts() {
@@ -174,17 +187,17 @@ const OscTick& OperationalSpaceController::compute(const Eigen::VectorXd& q, con
   P.H.block(iu, iu, nu, nu).diagonal().array() += options_.input_weight;
   if (mc + ml > 0) P.H.block(il, il, mc + ml, mc + ml).diagonal().array() += options_.force_regularization;
 
-  // contact forces: friction pyramid and blended normal bounds, in the ground frame
-  const Eigen::Vector3d n = options_.ground_normal;
-  Eigen::Vector3d t1 = (Eigen::Vector3d::UnitX() - n.x() * n);
-  if (t1.norm() < 1e-6) t1 = Eigen::Vector3d::UnitY() - n.y() * n;
-  t1.normalize();
-  const Eigen::Vector3d t2 = n.cross(t1);
+  // contact forces: friction pyramid and blended normal bounds, in each foot's ground frame
   const double mu = options_.friction;
   int row = 0, col = il;
   for (size_t p = 0; p < contacts_.contacts.size(); ++p) {
     const auto& c = contacts_.contacts[p];
     const double fmax = (p < point_blend_.size() ? point_blend_[p] : 1.0) * options_.max_normal_force;
+    const Eigen::Vector3d n = p < point_normal_.size() ? point_normal_[p] : options_.ground_normal;
+    Eigen::Vector3d t1 = (Eigen::Vector3d::UnitX() - n.x() * n);
+    if (t1.norm() < 1e-6) t1 = Eigen::Vector3d::UnitY() - n.y() * n;
+    t1.normalize();
+    const Eigen::Vector3d t2 = n.cross(t1);
     if (c.dim() == 3) {
       const Eigen::Vector3d dirs[4] = {t1 - mu * n, -t1 - mu * n, t2 - mu * n, -t2 - mu * n};
       for (const auto& d : dirs) {

@@ -77,8 +77,11 @@ class OperationalSpaceController {
   void set_target(int i, const Eigen::VectorXd& y_d, const Eigen::VectorXd& ydot_d, const Eigen::VectorXd& yddot_d);
   void set_active(int i, bool active);
   void set_gains(int i, const OscGains& gains);
-  /// Feet (RobotSpec::feet indices) in contact, each with its force blend in [0, 1] (empty: all 1).
-  void set_contacts(const std::vector<int>& feet, const std::vector<double>& blend = {});
+  /// Feet (RobotSpec::feet indices) in contact, each with its force blend in [0, 1] (empty: all 1),
+  /// and the ground's normal for the friction cones: one per foot, or one per contact point (the
+  /// feet's points in order: a foot across a change of slope), or none (OscOptions::ground_normal).
+  void set_contacts(const std::vector<int>& feet, const std::vector<double>& blend = {},
+                    const std::vector<Eigen::Vector3d>& normals = {});
 
   /// The input for the measured state (u: nu). Evaluates the outputs first (last_value()).
   const OscTick& compute(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& u);
@@ -105,6 +108,7 @@ class OperationalSpaceController {
   std::vector<int> feet_;
   std::vector<double> blend_;
   std::vector<double> point_blend_;  ///< per contact point of the active feet
+  std::vector<Eigen::Vector3d> point_normal_;  ///< per contact point: its foot's ground normal
   multibody::ConstraintSet contacts_, loops_;
   std::unique_ptr<multibody::ConstraintData<double>> cdata_, ldata_;
   multibody::Data<double> data_;

@@ -22,8 +22,9 @@
 // R = Rz(ψ_{j+1} − ψ_j):
 //   y⁺ − P_{j+1} Rᵀ P_j (y⁻ − [τ_j; s_j·τ_j]) = 0,   ẏ⁺ − P_{j+1} Rᵀ P_j ẏ⁻ − δ = 0
 // (Eq. 15 with the CoM re-expressed relative to the new stance foot in the new frame; velocity
-// unchanged but for δ, the impact's measured velocity change, zero by default; s_j the ground's height gradient in stride j's frame, so on an incline the new foot
-// is s_j·τ_j higher; zero on flat ground). y⁺ is z_{j+1,0} (z_f after the last stride), y⁻ is z_{j,K−1}.
+// unchanged but for δ, the impact's velocity change, zero by default; s_j the ground's height
+// gradient in stride j's frame, so on an incline the new foot is s_j·τ_j higher; zero on flat
+// ground). y⁺ is z_{j+1,0} (z_f after the last stride), y⁻ is z_{j,K−1}.
 // z_{0,0} is fixed to the measured state (equal bounds).
 //
 // Cost Σ_r w_r (a_rᵀ x − b_r)², r over: the velocity error ẏ − v_d and the height error y_z − h_d

@@ -223,6 +223,16 @@ class RomMpc final : public control::Controller {
     const Eigen::Vector3d com = multibody::centerOfMass(m, d);
     const Eigen::Vector3d comv = multibody::centerOfMassVelocity(m, d);
     auto foot_pos = [&](int f) { return multibody::pointPosition(m, d, foot_frame_[f], foot_point_[f]); };
+    // the friction cones: the terrain's normal under each contact point of the feet in contact
+    auto normals = [&](std::initializer_list<int> feet) {
+      std::vector<Eigen::Vector3d> n;
+      for (int f : feet)
+        for (const auto& pt : robot_->spec().feet[f].points) {
+          const Eigen::Vector3d p = multibody::pointPosition(m, d, m.frameId(pt.frame), Eigen::Vector3d(pt.point));
+          n.push_back(terrain_.normal(p.x(), p.y()));
+        }
+      return n;
+    };
     const double pyaw = yaw_of(q);
     auto foot_yaw = [&](int f) {
       const Eigen::Vector3d dir = foot_line(m, d, f);
@@ -243,7 +253,7 @@ class RomMpc final : public control::Controller {
       const double ydd = ddh01 * o_.start_shift + ddh11 * T * o_.start_velocity;
       Eigen::Vector3d target = com0_;
       target.head<2>() = feet_centre_.head<2>() + y * toward_left_.head<2>();
-      osc_->set_contacts({0, 1});
+      osc_->set_contacts({0, 1}, {}, normals({0, 1}));
       for (int i = 0; i < osc_->num_outputs(); ++i) osc_->set_active(i, false);
       osc_->set_target(com_idx_, target, yd * toward_left_, ydd * toward_left_);
       osc_->set_target(pelvis_idx_, level(foot_yaw(left_)), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
@@ -312,7 +322,7 @@ class RomMpc final : public control::Controller {
       }
     }
     if (!planner_->has_plan()) {  // nothing to track yet: hold with the OSC on both feet
-      osc_->set_contacts({0, 1});
+      osc_->set_contacts({0, 1}, {}, normals({0, 1}));
       for (int i = 0; i < osc_->num_outputs(); ++i) osc_->set_active(i, false);
       osc_->set_target(pelvis_idx_, level(stance_yaw_), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
       finish(q, v, u);
@@ -330,9 +340,9 @@ class RomMpc final : public control::Controller {
     // contacts: the stance foot, the old stance foot blended out at the start of a stride
     const double s_in = st.time_in_stride;
     if (s_in < o_.blend_time)
-      osc_->set_contacts({stance, swing}, {1.0, 1.0 - s_in / o_.blend_time});
+      osc_->set_contacts({stance, swing}, {1.0, 1.0 - s_in / o_.blend_time}, normals({stance, swing}));
     else
-      osc_->set_contacts({stance});
+      osc_->set_contacts({stance}, {}, normals({stance}));
     // ROM output of the stance foot, in its heading frame; y₂ is not tracked (W = 0)
     rom_out_[stance]->set_rotation(yaw_rotation(stance_yaw_));
     osc_->set_active(rom_idx_[swing], false);

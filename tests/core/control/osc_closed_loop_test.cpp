@@ -190,6 +190,42 @@ TEST(OscQp, ForceBlendingBoundsAFootsNormalForce) {
   }
 }
 
+TEST(OscQp, EachFootsFrictionConeIsAboutItsOwnGroundNormal) {
+  // One foot on ground tilted by 0.8 rad about x (beyond the cone's half-angle atan 0.8 = 0.67
+  // rad, so a vertical force is outside that foot's cone), the other flat: every contact force
+  // lies in the pyramid about its own foot's normal.
+  auto robot = romopt::plugin::Registry::global().create<romopt::robot::Robot>("cassie", nlohmann::json::object());
+  OperationalSpaceController osc(robot, OscOptions{}, std::make_unique<romopt::optim::GoldfarbIdnaniQp>());
+  const Eigen::VectorXd q0 = robot->standing_pose();
+  const int com = osc.add_output(com_output(), OscGains::uniform(3, 10.0, 100.0, 20.0));
+  {
+    mb::Data<double> d(robot->model());
+    mb::forwardKinematics<double>(robot->model(), d, q0);
+    osc.set_target(com, mb::centerOfMass(robot->model(), d), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  }
+  const auto feet = robot->spec().standing.stance_feet;
+  const Eigen::Vector3d tilted(0.0, -std::sin(0.8), std::cos(0.8)), flat = Eigen::Vector3d::UnitZ();
+  EXPECT_THROW(osc.set_contacts(feet, {}, {tilted}), romopt::InputError);
+  osc.set_contacts(feet, {}, {tilted, flat});
+  Eigen::VectorXd u;
+  const auto& tick = osc.compute(q0, Eigen::VectorXd::Zero(robot->nv()), u);
+  ASSERT_EQ(tick.status, romopt::optim::QpStatus::kSolved) << tick.message;
+  const int per_foot = static_cast<int>(robot->spec().feet[feet[0]].points.size());
+  const double mu = OscOptions{}.friction;
+  double tilted_normal_force = 0;
+  for (int p = 0; p < 2 * per_foot; ++p) {
+    const Eigen::Vector3d f = tick.lambda.segment<3>(3 * p);
+    const Eigen::Vector3d n = p < per_foot ? tilted : flat;
+    const Eigen::Vector3d t1 = (Eigen::Vector3d::UnitX() - n.x() * n).normalized(), t2 = n.cross(t1);
+    EXPECT_GE(n.dot(f), -1e-6) << p;
+    EXPECT_LE(std::abs(t1.dot(f)), mu * n.dot(f) + 1e-6) << p;
+    EXPECT_LE(std::abs(t2.dot(f)), mu * n.dot(f) + 1e-6) << p;
+    if (p < per_foot) tilted_normal_force += n.dot(f);
+  }
+  // the tilted foot still pushes (along its own normal), so the check is not empty
+  EXPECT_GT(tilted_normal_force, 1.0);
+}
+
 #else
 TEST(OscClosedLoop, NeedsBullet) { GTEST_SKIP() << "the bullet simulator plugin is not built"; }
 #endif
