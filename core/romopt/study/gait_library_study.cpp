@@ -71,37 +71,105 @@ control::Gait walking_gait(const WalkingProblem& problem, const Eigen::VectorXd&
   return g;
 }
 
-namespace {
-
-struct Grid {
-  std::vector<control::GaitLibrary::Axis> axes;
-  std::vector<Task> tasks;  ///< row-major over the axes, the last fastest
-};
-
-Grid read_grid(const nlohmann::json& j, const std::string& where) {
-  Grid g;
+GaitGrid read_gait_grid(const nlohmann::json& j, const nlohmann::json& task, const std::string& where) {
+  GaitGrid g;
+  const std::string at = where + "/grid";
   if (!j.is_object() || j.empty())
-    throw InputError(where, "give at least one axis, e.g. {\"stride_length\": [0, 0.2, 0.4]}");
+    throw InputError(at, "give at least one axis, e.g. {\"stride_length\": [0, 0.2, 0.4]}");
   const auto& known = control::GaitLibrary::parameters();
   for (const auto& name : known) {  // a fixed axis order: the order of parameters()
     if (!j.contains(name)) continue;
     const auto& a = j[name];
     if (!a.is_array() || a.empty() || !std::all_of(a.begin(), a.end(), [](const auto& x) { return x.is_number(); }))
-      throw InputError(where + "/" + name, "must be a non-empty array of numbers");
+      throw InputError(at + "/" + name, "must be a non-empty array of numbers");
     const auto v = a.get<std::vector<double>>();
     for (size_t i = 0; i < v.size(); ++i)
       if (!std::isfinite(v[i]) || (i > 0 && !(v[i] > v[i - 1])))
-        throw InputError(where + "/" + name, "must be finite and strictly increasing");
+        throw InputError(at + "/" + name, "must be finite and strictly increasing");
     g.axes.push_back({name, v});
   }
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
-      throw InputError(where + "/" + it.key(),
+      throw InputError(at + "/" + it.key(),
                        "unknown axis (known: stride_length, turning_rate, ground_incline, pelvis_height)");
+  g.base = Task::from_json(task.is_null() ? nlohmann::json::object() : task, where + "/task");
   return g;
 }
 
-}  // namespace
+std::vector<Task> GaitGrid::tasks() const {
+  size_t n = 1;
+  for (const auto& a : axes) n *= a.values.size();
+  std::vector<Task> out;
+  for (size_t i = 0; i < n; ++i) {
+    Task t = base;
+    size_t rest = i;
+    for (int a = static_cast<int>(axes.size()) - 1; a >= 0; --a) {
+      const auto& ax = axes[a];
+      const double v = ax.values[rest % ax.values.size()];
+      rest /= ax.values.size();
+      for (int p = 0; p < Task::kNumParameters; ++p)
+        if (ax.parameter == Task::parameter_names()[p]) t.set_parameter(p, v);
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::optional<control::GaitLibrary> build_gait_library(std::shared_ptr<const robot::Robot> robot,
+                                                       std::shared_ptr<const rom::Rom> rom,
+                                                       const WalkingOptions& options, optim::NlpSolver& solver,
+                                                       const GaitGrid& grid, bool quiet, nlohmann::json& solves) {
+  const std::vector<Task> tasks = grid.tasks();
+  const size_t n = tasks.size();
+  io::Progress progress("gait_library " + robot->spec().name, static_cast<long>(n), quiet);
+  std::vector<control::Gait> gaits;
+  std::optional<WarmStart> previous;
+  int failed = 0;
+  for (size_t i = 0; i < n; ++i) {
+    WalkingProblem problem(robot, tasks[i], options, rom);
+    NominalGait nominal(problem);
+    const Eigen::VectorXd nominal_q = nominal.configurations();
+    optim::NlpStart start = previous ? previous->start_for(problem, nominal_q) : optim::NlpStart(nominal.x());
+    std::string start_kind = previous ? "neighbour" : "nominal gait";
+    WalkingSolution sol = solve_walking(problem, solver, start);
+    if (!sol.solved && previous) {  // a neighbour's start can lead astray: once more from the nominal gait
+      sol = solve_walking(problem, solver, optim::NlpStart(nominal.x()));
+      start_kind = "nominal gait (after the neighbour's start failed)";
+    }
+    control::Gait g;
+    nlohmann::json rom_y = nullptr;  // the ROM's own output y along the gait, beside its CoM
+    if (sol.solved) {
+      previous = WarmStart::of(tasks[i], sol.result, nominal_q);
+      g = walking_gait(problem, sol.result.x);
+      g.cost = sol.cost;
+      rom_y = sol.to_json(problem)["trajectory"]["y"];
+    } else {
+      ++failed;
+    }
+    gaits.push_back(g);
+    solves.push_back({{"task", tasks[i].to_json()},
+                      {"rom_y", rom_y},
+                      {"solved", sol.solved},
+                      {"status", optim::to_string(sol.result.status)},
+                      {"cost", sol.cost},
+                      {"iterations", sol.result.iterations},
+                      {"seconds", sol.solve_seconds},
+                      {"start", start_kind},
+                      {"violation", sol.violation.max}});
+    std::ostringstream msg;
+    msg << "task " << i << ": " << (sol.solved ? "solved" : optim::to_string(sol.result.status)) << ", cost "
+        << sol.cost << ", " << sol.solve_seconds << " s";
+    progress.update(static_cast<long>(i + 1), msg.str());
+  }
+  progress.finish();
+  if (failed > 0) return std::nullopt;
+  control::GaitLibrary lib(grid.axes, std::move(gaits), "gait_library");
+  lib.info = {{"robot", robot->spec().name},
+              {"rom_origin", rom->origin},
+              {"task", grid.base.to_json()},
+              {"knots", options.knots}};
+  return lib;
+}
 
 StudySpec gait_library_study() {
   using plugin::OptionType;
@@ -129,99 +197,40 @@ StudySpec gait_library_study() {
     const std::string at = exp.file + ":/settings";
     WalkingOptions options = WalkingOptions::defaults_for(*robot);
     options.apply_json(exp.settings["trajopt"], *robot, at + "/trajopt");
-    const Task base = Task::from_json(exp.settings["task"], at + "/task");
-    Grid grid = read_grid(exp.settings["grid"], at + "/grid");
+    const GaitGrid grid = read_gait_grid(exp.settings["grid"], exp.settings["task"], at);
     // the ROM
     const std::string rom_name = exp.settings["rom"].get<std::string>();
     std::shared_ptr<const rom::Rom> rom;
     if (rom_name == "lip") {
       rom = std::make_shared<const rom::Rom>(lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip")));
     } else {
-      std::filesystem::path path(rom_name);
-      if (!std::filesystem::exists(path)) throw InputError(at + "/rom", "ROM file '" + rom_name + "' not found");
-      rom = std::make_shared<const rom::Rom>(rom::Rom::load(path.string()));
+      if (!std::filesystem::exists(rom_name)) throw InputError(at + "/rom", "ROM file '" + rom_name + "' not found");
+      rom = std::make_shared<const rom::Rom>(rom::Rom::load(rom_name));
       if (!rom->robot.empty() && rom->robot != robot->spec().name)
         throw InputError(at + "/rom", "this ROM is for robot '" + rom->robot + "', the experiment's robot is '" +
                                           robot->spec().name + "'");
     }
-    // the tasks, row-major
-    size_t n = 1;
-    for (const auto& a : grid.axes) n *= a.values.size();
-    for (size_t i = 0; i < n; ++i) {
-      Task t = base;
-      size_t rest = i;
-      for (int a = static_cast<int>(grid.axes.size()) - 1; a >= 0; --a) {
-        const auto& ax = grid.axes[a];
-        const double v = ax.values[rest % ax.values.size()];
-        rest /= ax.values.size();
-        for (int p = 0; p < Task::kNumParameters; ++p)
-          if (ax.parameter == Task::parameter_names()[p]) t.set_parameter(p, v);
-      }
-      grid.tasks.push_back(t);
-    }
-    for (size_t i = 0; i < n; ++i) WalkingProblem check(robot, grid.tasks[i], options, rom);  // bad tasks: before any solve
+    const std::vector<Task> tasks = grid.tasks();
+    for (const Task& t : tasks) WalkingProblem check(robot, t, options, rom);  // bad tasks: before any solve
 
-    io::Progress progress("gait_library " + robot->spec().name, static_cast<long>(n), ctx.quiet);
-    std::vector<control::Gait> gaits;
     nlohmann::json solves = nlohmann::json::array();
-    std::optional<WarmStart> previous;
+    std::optional<control::GaitLibrary> lib = build_gait_library(robot, rom, options, *solver, grid, ctx.quiet, solves);
     int failed = 0;
-    for (size_t i = 0; i < n; ++i) {
-      WalkingProblem problem(robot, grid.tasks[i], options, rom);
-      NominalGait nominal(problem);
-      const Eigen::VectorXd nominal_q = nominal.configurations();
-      optim::NlpStart start = previous ? previous->start_for(problem, nominal_q) : optim::NlpStart(nominal.x());
-      std::string start_kind = previous ? "neighbour" : "nominal gait";
-      WalkingSolution sol = solve_walking(problem, *solver, start);
-      if (!sol.solved && previous) {  // a neighbour's start can lead astray: once more from the nominal gait
-        sol = solve_walking(problem, *solver, optim::NlpStart(nominal.x()));
-        start_kind = "nominal gait (after the neighbour's start failed)";
-      }
-      control::Gait g;
-      if (sol.solved) {
-        previous = WarmStart::of(grid.tasks[i], sol.result, nominal_q);
-        g = walking_gait(problem, sol.result.x);
-        g.cost = sol.cost;
-      } else {
-        ++failed;
-      }
-      gaits.push_back(g);
-      nlohmann::json rom_y = nullptr;  // the ROM's own output y along the gait, beside its CoM
-      if (sol.solved) rom_y = sol.to_json(problem)["trajectory"]["y"];
-      solves.push_back({{"task", grid.tasks[i].to_json()},
-                        {"rom_y", rom_y},
-                        {"solved", sol.solved},
-                        {"status", optim::to_string(sol.result.status)},
-                        {"cost", sol.cost},
-                        {"iterations", sol.result.iterations},
-                        {"seconds", sol.solve_seconds},
-                        {"start", start_kind},
-                        {"violation", sol.violation.max}});
-      std::ostringstream msg;
-      msg << "task " << i << ": " << (sol.solved ? "solved" : optim::to_string(sol.result.status)) << ", cost "
-          << sol.cost << ", " << sol.solve_seconds << " s";
-      progress.update(static_cast<long>(i + 1), msg.str());
-    }
-    progress.finish();
-    nlohmann::json result = {{"schema", "romopt.gait_library_run/1"},
-                             {"robot", robot->spec().name},
-                             {"rom", rom_name},
-                             {"options", options.to_json()},
-                             {"solves", solves},
-                             {"failed", failed}};
-    out.write_json("result.json", result);
-    if (failed > 0) {
-      std::fprintf(stderr, "gait_library: %d of %zu tasks not solved (result.json); no library written\n", failed, n);
+    for (const auto& rec : solves) failed += !rec["solved"].get<bool>();
+    out.write_json("result.json", {{"schema", "romopt.gait_library_run/1"},
+                                   {"robot", robot->spec().name},
+                                   {"rom", rom_name},
+                                   {"options", options.to_json()},
+                                   {"solves", solves},
+                                   {"failed", failed}});
+    if (!lib) {
+      std::fprintf(stderr, "gait_library: %d of %zu tasks not solved (result.json); no library written\n", failed,
+                   tasks.size());
       return kExitStudyFailed;
     }
-    control::GaitLibrary lib(grid.axes, std::move(gaits), at + "/grid");
-    lib.info = {{"robot", robot->spec().name},
-                {"rom", rom_name},
-                {"rom_origin", rom->origin},
-                {"experiment", exp.file},
-                {"task", base.to_json()},
-                {"knots", options.knots}};
-    const nlohmann::json lj = lib.to_json();
+    lib->info["rom"] = rom_name;
+    lib->info["experiment"] = exp.file;
+    const nlohmann::json lj = lib->to_json();
     out.write_json("gait_library.json", lj);
     rom::Rom carried = *rom;
     carried.metadata["gait_library"] = lj;

@@ -1,8 +1,14 @@
 #pragma once
 #include <Eigen/Core>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 
 #include "romopt/control/gait_library.h"
 #include "romopt/study/study.h"
+#include "romopt/optim/nlp_solver.h"
+#include "romopt/trajopt/task.h"
+#include "romopt/trajopt/walking_options.h"
 #include "romopt/trajopt/walking_problem.h"
 
 namespace romopt::study {
@@ -20,4 +26,25 @@ StudySpec gait_library_study();
 /// every knot, and the swing foot's landing relative to the stance foot in that frame; mirrored
 /// into left support when the stance foot is a right foot (its name contains "right").
 control::Gait walking_gait(const trajopt::WalkingProblem& problem, const Eigen::VectorXd& x);
+
+/// A gait library's task grid: the axes and the task that fixes the other parameters.
+struct GaitGrid {
+  std::vector<control::GaitLibrary::Axis> axes;
+  trajopt::Task base;
+  /// Every task, row-major over the axes (the last fastest).
+  std::vector<trajopt::Task> tasks() const;
+};
+/// Reads `grid` ({"stride_length": [...], ...}: each axis strictly increasing) and `task`;
+/// InputError naming `where` + "/grid" or "/task".
+GaitGrid read_gait_grid(const nlohmann::json& grid, const nlohmann::json& task, const std::string& where);
+
+/// Solves one stride with `rom` embedded at every task of `grid`, each started from the previous
+/// task's solution (retried from the nominal gait when that fails), with progress unless quiet.
+/// `solves` gets one record per task (task, solved, status, cost, iterations, seconds, start,
+/// violation, the ROM's output rom_y). Returns the library, or nothing when a task failed.
+std::optional<control::GaitLibrary> build_gait_library(std::shared_ptr<const robot::Robot> robot,
+                                                       std::shared_ptr<const rom::Rom> rom,
+                                                       const trajopt::WalkingOptions& options,
+                                                       optim::NlpSolver& solver, const GaitGrid& grid, bool quiet,
+                                                       nlohmann::json& solves);
 }  // namespace romopt::study

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -24,6 +25,7 @@
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/robot/robot.h"
 #include "romopt/study/checkpoint_fingerprint.h"
+#include "romopt/study/gait_library_study.h"
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
@@ -91,7 +93,7 @@ struct State {
 /// budget, the stopping tolerance, plotting and the ROM snapshots).
 json fingerprint(const experiment::Experiment& exp, const rom::Rom* initial_rom) {
   json s = exp.settings;
-  for (const char* k : {"iterations", "gradient_tolerance", "plot", "rom_every"}) s.erase(k);
+  for (const char* k : {"iterations", "gradient_tolerance", "plot", "rom_every", "gait_library"}) s.erase(k);
   json fp = {{"robot", exp.raw.value("robot", json())}, {"solver", exp.raw.value("solver", json())}, {"settings", s}};
   if (initial_rom) fp["initial_rom"] = initial_rom->to_json();
   return fp;
@@ -253,6 +255,9 @@ const plugin::OptionSpecs& model_optimization_settings() {
        "from the nominal gait)"},
       {"rom_every", OptionType::kInt, 0,
        "also save the ROM every this many iterations, as roms/rom_<iterations done>.json (0: only rom.json)"},
+      {"gait_library", OptionType::kObject, json::object(),
+       "at the end, the trained ROM's gait library for the walking controller: {\"grid\": {axes}, \"task\": {...}} as "
+       "in the gait_library study ({}: none); rom.json then carries it"},
       {"warm_start_shift", OptionType::kBool, true,
        "move a warm start's knot configurations by the nominal gait's change between the two tasks "
        "(docs/trajopt.md)"},
@@ -288,6 +293,13 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     if (r1_warm_starts < 0) throw InputError(at + "/r1_warm_starts", "must be >= 0");
     if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
     const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
+    std::optional<GaitGrid> gait_grid;  // read now: bad input is refused before any work
+    if (const json& gl = exp.settings["gait_library"]; !gl.empty()) {
+      for (auto it = gl.begin(); it != gl.end(); ++it)
+        if (it.key() != "grid" && it.key() != "task")
+          throw InputError(at + "/gait_library/" + it.key(), "unknown (known: grid, task)");
+      gait_grid = read_gait_grid(gl.value("grid", json()), gl.value("task", json::object()), at + "/gait_library");
+    }
     rom::Rom rom = initial_rom ? *initial_rom : lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
     rom.origin = "model_optimization of " + exp.file;
     const json fp = fingerprint(exp, initial_rom);
@@ -314,7 +326,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       if (!fingerprints_match(best["fingerprint"], fp, model_optimization_settings()))
         throw InputError("--resume " + ctx.resume_dir,
                          "the checkpoint was made with other settings, robot or solver (only iterations, "
-                         "gradient_tolerance, plot and rom_every may change); was: " + best["fingerprint"].dump());
+                         "gradient_tolerance, plot, rom_every and gait_library may change); was: " + best["fingerprint"].dump());
       st = State::from_json(best);
       if (st.theta.size() != rom.n_theta())
         throw InputError("--resume " + ctx.resume_dir, "the checkpoint's θ has another size than the ROM's");
@@ -487,12 +499,31 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     progress.finish();
     if (st.iteration == first_iteration) write_outputs();  // nothing ran (e.g. resumed at the budget)
     if (!root) return 0;
+    int exit_code = 0;
+    if (gait_grid) {  // the trained ROM's own gaits, carried by rom.json
+      json solves = json::array();
+      auto lib = build_gait_library(robot, std::make_shared<const rom::Rom>(rom), options, *solver, *gait_grid, quiet,
+                                    solves);
+      out.write_json("gait_library_run.json", {{"schema", "romopt.gait_library_run/1"}, {"solves", solves}});
+      if (lib) {
+        lib->info["experiment"] = exp.file;
+        lib->info["iterations"] = st.iteration;
+        rom::Rom carried = rom;
+        carried.metadata["gait_library"] = lib->to_json();
+        out.write_json("gait_library.json", carried.metadata["gait_library"]);
+        carried.save(out.path("rom.json"));
+      } else {
+        std::cerr << "model_optimization: a gait-library task was not solved (gait_library_run.json); rom.json "
+                     "carries no library\n";
+        exit_code = kExitStudyFailed;
+      }
+    }
     if (exp.settings["plot"].get<bool>() && !st.history.empty())
       io::run_plot("model_optimization.py", {out.path("iterations.csv"), out.path("model_optimization.png")});
     std::error_code ec;
     fs::remove_all(live_dir, ec);  // the result folder (committed next) holds the checkpoint now
     (void)total_failures;  // failed samples are part of Algorithm 1 (left out, recorded): not an error
-    return 0;
+    return exit_code;
 }
 
 StudySpec model_optimization_study() {

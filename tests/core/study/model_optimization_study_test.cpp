@@ -230,3 +230,35 @@ TEST(ModelOptimizationStudy, StratifiedSamplesCoverTheCells) {
 }
 
 }  // namespace
+
+TEST(ModelOptimizationStudy, TheTrainedRomCarriesItsGaitLibrary) {
+  // With `gait_library`, the run ends by solving the trained ROM's own strides over that grid:
+  // rom.json carries them (what rom_mpc regularizes toward), θ is the run's; a bad grid is
+  // refused before any iteration.
+  json e = json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/model_optimization_five_link_quick.json"));
+  e["settings"]["iterations"] = 1;
+  e["settings"]["gait_library"] = {{"grid", {{"stride_length", {0.2, 0.25}}}}, {"task", {{"duration", 0.4}}}};
+  const fs::path file = temp_dir() / "gaits.json", out = temp_dir() / "gaits_out";
+  std::ofstream(file) << e.dump(2);
+  fs::remove_all(out);
+  CliRun r = romopt::test::romopt("run " + file.string() + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json rom = json::parse(std::ifstream(out / "rom.json"));
+  ASSERT_TRUE(rom["metadata"].contains("gait_library")) << rom["metadata"].dump();
+  const auto& lib = rom["metadata"]["gait_library"];
+  EXPECT_EQ(lib["schema"], "romopt.gait_library/1");
+  ASSERT_EQ(lib["gaits"].size(), 2u);
+  EXPECT_EQ(lib["axes"][0]["parameter"], "stride_length");
+  EXPECT_NEAR(lib["gaits"][1]["duration"].get<double>(), 0.4, 1e-12);
+  EXPECT_NEAR(lib["gaits"][1]["step"][0].get<double>(), 0.25, 1e-3);
+  EXPECT_EQ(lib["info"]["iterations"], 1);
+  EXPECT_EQ(json::parse(std::ifstream(out / "gait_library.json")), lib);
+  // a bad axis: exit 2, before the first iteration
+  e["settings"]["gait_library"]["grid"] = {{"stride_length", {0.25, 0.2}}};
+  std::ofstream(file) << e.dump(2);
+  fs::remove_all(out);
+  r = romopt::test::romopt("run " + file.string() + " --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/settings/gait_library/grid/stride_length"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out / "result.json"));
+}
