@@ -86,7 +86,8 @@ TEST_P(CassieExample, QuickVariantDiffersOnlyInSize) {
   for (json* e : {&full, &quick}) {
     e->erase("description");
     e->erase("solver");
-    for (const char* k : {"samples", "iterations", "plot"}) (*e)["settings"].erase(k);
+    // sizes, and the gait library built after the run (its grid: the quick one has one stride)
+    for (const char* k : {"samples", "iterations", "plot", "gait_library"}) (*e)["settings"].erase(k);
     (*e)["settings"]["trajopt"].erase("knots");
   }
   EXPECT_EQ(quick, full);
@@ -122,8 +123,13 @@ TEST_P(CassieExample, QuickVariantRuns) {
   EXPECT_EQ(static_cast<int>(h["failures"].size()), 2 - solved);
   EXPECT_TRUE(std::isfinite(h["gradient_norm"].get<double>()));
   EXPECT_TRUE(std::isfinite(res["last_mean_normalized_cost"].get<double>()));
-  // the final ROM loads, with the experiment's bases and what is trainable
+  // the final ROM loads, with the experiment's bases and what is trainable (and, where the
+  // experiment asks for one, its gait library)
   const romopt::rom::Rom rom = romopt::rom::Rom::load((out / "rom.json").string());
+  if (read(experiment(n, true))["settings"].contains("gait_library")) {
+    ASSERT_TRUE(rom.metadata.contains("gait_library")) << rom.metadata.dump().substr(0, 300);
+    EXPECT_EQ(rom.metadata["gait_library"]["gaits"].size(), 1u);
+  }
   EXPECT_EQ(rom.robot, "cassie");
   EXPECT_EQ(rom.n_y(), 3);
   EXPECT_EQ(rom.n_theta(), static_cast<int>(res["theta"].size()));
