@@ -58,6 +58,13 @@ struct MpcOptions {
   /// the measured ROM velocity `impact_window` s into the stride against the plan made before
   /// it, and the planner's touchdown velocity change moved by this gain times the difference
   /// (0: off, Eq. 15's impact-free touchdown).
+  /// The heading every stride's frame, the footsteps and the pelvis follow: "command" (the
+  /// commanded turning rate integrated from the first stance foot's heading, the pelvis yaw held on
+  /// it with K_p 50) or "foot" (the stance foot's line at the start of each stride, re-measured
+  /// every stride, the pelvis yaw only damped, Table II's K_p 0: the heading drifts from the path
+  /// in a turn, docs/results.md; with a yaw K_p the re-measured feet and the pelvis turn each
+  /// other ever faster).
+  std::string heading_reference = "command";
   double impact_adaptation = 0.0;
   double impact_window = 0.03;
   /// Keep freed heap memory in the process (mallopt) so the planner's solver does not page its
@@ -155,7 +162,8 @@ class RomMpc final : public control::Controller {
     }
     com_idx_ = osc_->add_output(control::com_output(), control::OscGains::uniform(3, 10.0, 100.0, 20.0));
     pelvis_idx_ = osc_->add_output(control::orientation_output(m.frameId(spec.base_link), "pelvis"),
-                                   g("pelvis", {2, 4, 0.02}, {200, 200, 0}, {10, 10, 10}));
+                                   g("pelvis", {2, 4, 0.02}, {200, 200, o_.heading_reference == "command" ? 50.0 : 0.0},
+                                     {10, 10, 10}));
     // swing hip yaw and toe: the joints whose names contain "hip_yaw" / "toe" and the side's name
     for (int f = 0; f < 2; ++f) {
       const std::string side = spec.feet[f].name.find("left") != std::string::npos ? "left" : "right";
@@ -197,6 +205,7 @@ class RomMpc final : public control::Controller {
     command_ = {};
     touchdown_dv_.setZero();
     impact_pending_ = false;
+    heading_set_ = false;
     last_plan_t_ = -1e300;
     stride_ = -1;
     t0_ = s.t0;
@@ -261,6 +270,13 @@ class RomMpc final : public control::Controller {
       return;
     }
     osc_->set_active(com_idx_, false);
+    if (!heading_set_) {  // the commanded heading starts at the first stance foot's
+      heading_ = foot_yaw(left_);
+      heading_set_ = true;
+    } else {
+      heading_ += command_.turning_rate * (t - heading_t_);
+    }
+    heading_t_ = t;
     const auto st = fsm_.state(t);
     const int stance = st.stance == control::Side::kLeft ? left_ : 1 - left_;
     const int swing = 1 - stance;
@@ -272,7 +288,7 @@ class RomMpc final : public control::Controller {
       }
       stride_ = st.stride;
       liftoff_ = foot_pos(swing);
-      stance_yaw_ = foot_yaw(stance);
+      stance_yaw_ = o_.heading_reference == "command" ? heading_ : foot_yaw(stance);
       stride_start_ = st.stride_start;
     }
     // re-plan
@@ -354,8 +370,11 @@ class RomMpc final : public control::Controller {
     const double next_heading = headings.empty() ? stance_yaw_ : headings.front();
     const double dpsi = std::atan2(std::sin(next_heading - stance_yaw_), std::cos(next_heading - stance_yaw_));
     const double frac = std::clamp((t - stride_start_) / T_stride, 0.0, 1.0);
-    const double yaw_d = stance_yaw_ + frac * dpsi;
-    osc_->set_target(pelvis_idx_, level(yaw_d), Eigen::Vector3d(0, 0, dpsi / T_stride), Eigen::Vector3d::Zero());
+    if (o_.heading_reference == "command")
+      osc_->set_target(pelvis_idx_, level(heading_), Eigen::Vector3d(0, 0, command_.turning_rate), Eigen::Vector3d::Zero());
+    else
+      osc_->set_target(pelvis_idx_, level(stance_yaw_ + frac * dpsi), Eigen::Vector3d(0, 0, dpsi / T_stride),
+                       Eigen::Vector3d::Zero());
     // the swing foot along the spline to the planned footstep
     osc_->set_active(swing_idx_[stance], false);
     if (s_in >= o_.blend_time) {
@@ -481,6 +500,8 @@ class RomMpc final : public control::Controller {
   Eigen::Vector3d liftoff_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d touchdown_dv_ = Eigen::Vector3d::Zero(), impact_prediction_ = Eigen::Vector3d::Zero();
   bool impact_pending_ = false;
+  double heading_ = 0, heading_t_ = 0;  ///< the commanded heading (heading_reference "command") and its time
+  bool heading_set_ = false;
   long planner_failures_ = 0;
   std::string first_failure_, last_failure_;
   bool first_failure_set_ = false;
@@ -513,6 +534,9 @@ void register_rom_mpc(plugin::Registrar& r) {
                     "CoM velocity toward the first stance foot at the end of the start phase, m/s"},
                    {"regulate_height", OptionType::kBool, d.regulate_height,
                     "track the commanded CoM height instead of the plan's (LIP: its z is not actuated)"},
+                   {"heading_reference", OptionType::kString, d.heading_reference,
+                    "\"command\" (the commanded turning rate integrated; pelvis yaw K_p 50) or \"foot\" (each stride's frame "
+                    "and the pelvis from the stance foot's measured heading; yaw K_p 0, Table II); docs/control.md"},
                    {"impact_adaptation", OptionType::kNumber, d.impact_adaptation,
                     "gain of the learned touchdown velocity change (0: the impact-free touchdown of Eq. 15; docs/control.md)"},
                    {"impact_window", OptionType::kNumber, d.impact_window,
@@ -522,7 +546,8 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"qp_solver", OptionType::kString, d.qp_solver, "qp_solver plugin"},
                    {"gains", OptionType::kObject, d.gains,
                     "per output (rom, swing_foot, pelvis): {\"W\": [3], \"Kp\": [3], \"Kd\": [3]} (defaults: Table II's, "
-                    "except rom W 1/0/10, Kp 20/0/50, Kd 5/0/10 and swing_foot Kd 20: docs/control.md)"}},
+                    "except rom W 1/0/10, Kp 20/0/50, Kd 5/0/10, swing_foot Kd 20 and, with heading_reference \"command\", "
+                    "the pelvis yaw Kp 50: docs/control.md)"}},
        .check_options =
            [](const nlohmann::json& o, std::vector<Issue>& issues) {
              const double p = o.at("period").get<double>();
@@ -550,6 +575,8 @@ void register_rom_mpc(plugin::Registrar& r) {
                }
              }
              if (!(o.at("blend_time").get<double>() >= 0)) issues.push_back({"/blend_time", "must be >= 0 s"});
+             const std::string hr = o.at("heading_reference").get<std::string>();
+             if (hr != "foot" && hr != "command") issues.push_back({"/heading_reference", "must be \"foot\" or \"command\""});
              const double ia = o.at("impact_adaptation").get<double>(), iw = o.at("impact_window").get<double>();
              if (!(ia >= 0 && ia <= 1)) issues.push_back({"/impact_adaptation", "must be within [0, 1]"});
              if (!(iw > 0 && iw < o.at("stride_duration").get<double>()))
@@ -573,6 +600,7 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.regulate_height = o.get<bool>("regulate_height");
              m.keep_heap = o.get<bool>("keep_heap");
              m.impact_adaptation = o.get<double>("impact_adaptation");
+             m.heading_reference = o.get<std::string>("heading_reference");
              m.impact_window = o.get<double>("impact_window");
              m.start_shift = o.get<double>("start_shift");
              m.start_velocity = o.get<double>("start_velocity");

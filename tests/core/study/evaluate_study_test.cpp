@@ -42,6 +42,8 @@ std::string trained_rom(const std::string& experiment, int iterations, const std
   json e = source(experiment);
   e["settings"]["iterations"] = iterations;
   e["settings"]["plot"] = false;
+  // no gait library: the ROM's walking runs are regularized as the LIP's (by the command)
+  e["settings"].erase("gait_library");
   const fs::path out = temp_dir() / name;
   fs::remove_all(out);
   const CliRun r = cli("run " + write(e, name + ".json") + " --quiet --out " + out.string());

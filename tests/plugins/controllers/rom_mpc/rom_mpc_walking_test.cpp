@@ -58,6 +58,9 @@ TEST(RomMpcWalking, CassieTurnsAtTheCommandedRate) {
   EXPECT_GT(r["min_pelvis_height"].get<double>(), 0.6);
   EXPECT_NEAR(r["speed"]["turning_rate"].get<double>(), 0.3, 0.05);
   EXPECT_GT(r["speed"]["forward_velocity"].get<double>(), 0.3);
+  // the heading follows the path: no walking sideways in the pelvis frame (with the heading
+  // re-measured from the stance foot every stride: 0.19 m/s)
+  EXPECT_LT(std::abs(r["speed"]["lateral_velocity"].get<double>()), 0.05);
 }
 
 TEST(RomMpcWalking, CassieWalksUpATenthOfARadianSlope) {
