@@ -1,9 +1,10 @@
 // Plugin `rom_mpc` (kind controller): the paper's Fig. 1 right half / Fig. 9. A time-based FSM
 // alternates the stance foot every stride; every `replan_period` the ROM planner (rom_planner.h,
-// Eq. 16) plans two strides from the measured ROM state (CoM relative to the stance foot, in its
-// heading frame); every control tick the operational-space controller
-// (operational_space_controller.h, Eq. 17) tracks the plan's y_d (Table II: the second element not
-// tracked), the pelvis orientation (level, the stance foot's heading), the swing foot along the
+// Eq. 16) plans two strides from the measured ROM state (CoM relative to the stance foot, in the
+// stride's heading frame), regularized toward the ROM's own gaits when its file carries a gait
+// library; every control tick the operational-space controller (operational_space_controller.h,
+// Eq. 17) tracks the plan's y_d (Table II: the second element not tracked), the pelvis
+// orientation (level, the commanded heading: `heading_reference`), the swing foot along the
 // clamped cubic spline from its lift-off point to the planned footstep (swing_foot_spline.h), the
 // swing hip yaw and the swing toe (foot level). At a stance change the old stance foot's forces
 // are blended out over `blend_time`. A planner failure keeps the previous plan (counted).
@@ -54,10 +55,6 @@ struct MpcOptions {
   /// Track the commanded CoM height instead of the plan's z (for ROMs whose z is not actuated,
   /// like the LIP's ÿ_z = 0).
   bool regulate_height = true;
-  /// The impact's CoM velocity change at touchdown, learned from the touchdowns: after each one,
-  /// the measured ROM velocity `impact_window` s into the stride against the plan made before
-  /// it, and the planner's touchdown velocity change moved by this gain times the difference
-  /// (0: off, Eq. 15's impact-free touchdown).
   /// The heading every stride's frame, the footsteps and the pelvis follow: "command" (the
   /// commanded turning rate integrated from the first stance foot's heading, the pelvis yaw held on
   /// it with K_p 50) or "foot" (the stance foot's line at the start of each stride, re-measured
@@ -65,6 +62,10 @@ struct MpcOptions {
   /// in a turn, docs/results.md; with a yaw K_p the re-measured feet and the pelvis turn each
   /// other ever faster).
   std::string heading_reference = "command";
+  /// The impact's CoM velocity change at touchdown, learned from the touchdowns: after each one,
+  /// the measured ROM velocity `impact_window` s into the stride against the plan made before
+  /// it, and the planner's touchdown velocity change moved by this gain times the difference
+  /// (0: off, Eq. 15's impact-free touchdown).
   double impact_adaptation = 0.0;
   double impact_window = 0.03;
   /// Keep freed heap memory in the process (mallopt) so the planner's solver does not page its
