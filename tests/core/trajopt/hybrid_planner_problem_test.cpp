@@ -1,0 +1,144 @@
+// The general-ROM planner's NLP: its exact Jacobian (the hybrid constraints, the impact map, the
+// collocation with n_τ > 0) against central finite differences, for the LIP, a trained embedding
+// (the shipped Example 1 ROM) and a ROM with an input.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "romopt/common/error.h"
+#include "romopt/optim/nlp_problem.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/trajopt/hybrid_planner_problem.h"
+#include "romopt/trajopt/lip_rom.h"
+
+namespace {
+
+using namespace romopt::trajopt;
+using romopt::control::Side;
+
+std::shared_ptr<const romopt::robot::Robot> cassie() {
+  static auto r = romopt::plugin::Registry::global().create<romopt::robot::Robot>("cassie");
+  return r;
+}
+
+HybridPlannerParameters parameters(const HybridPlannerProblem& p, const romopt::robot::Robot& robot, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const int S = p.n_strides(), K = p.knots_per_stride(), nz = 2 * p.n_y();
+  HybridPlannerParameters h;
+  Eigen::VectorXd q0 = robot.standing_pose();
+  for (int i = 7; i < q0.size(); ++i) q0(i) += 0.05 * n(rng);
+  h.q0 = q0;
+  h.v0 = 0.3 * Eigen::VectorXd::NullaryExpr(robot.nv(), [&] { return n(rng); });
+  for (int j = 0; j < S; ++j) h.durations.push_back(0.3 + 0.05 * j);
+  for (int j = 0; j <= S; ++j) {
+    h.stance.push_back(j % 2 == 0 ? Side::kLeft : Side::kRight);
+    h.heading.push_back(0.15 * j);
+    h.origin.push_back(Eigen::Vector3d(0.3 * j, (j % 2 == 0 ? 0.0 : -0.2), 0.02 * j));
+  }
+  h.z_reg = Eigen::MatrixXd::Random(nz, S * K);
+  h.w_z = Eigen::VectorXd::Ones(nz);
+  h.w_q = Eigen::VectorXd::Constant(robot.nq(), 0.1);
+  h.w_v = Eigen::VectorXd::Constant(robot.nv(), 0.01);
+  for (int j = 0; j < S; ++j) {
+    h.q_reg.push_back(q0);
+    h.vm_reg.push_back(Eigen::VectorXd::Zero(robot.nv()));
+    h.vp_reg.push_back(Eigen::VectorXd::Zero(robot.nv()));
+  }
+  h.ground_normal = Eigen::Vector3d(0.1, 0.05, 1.0);
+  return h;
+}
+
+/// A point with every variable away from special values: random ROM knots and inputs, perturbed
+/// standing poses (a non-unit quaternion, so the normalization is differentiated too), random
+/// velocities and impulses.
+Eigen::VectorXd test_point(const HybridPlannerProblem& p, const romopt::robot::Robot& robot, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::VectorXd x = Eigen::VectorXd::NullaryExpr(p.num_variables(), [&] { return 0.3 * n(rng); });
+  for (int j = 0; j < p.n_strides(); ++j) {
+    for (int k = 0; k < p.knots_per_stride(); ++k) x(p.knot(j, k) + p.n_y() - 1) = 0.9 + 0.05 * n(rng);  // ROM "height"
+    for (int i = 0; i + 1 < p.knots_per_stride(); ++i) x(p.midpoint(j, i) + p.n_y() - 1) = 0.9;
+    Eigen::VectorXd q = robot.standing_pose();
+    for (int i = 0; i < q.size(); ++i) q(i) += 0.05 * n(rng);
+    q.segment<4>(3) *= 1.03;
+    x.segment(p.td_q(j), robot.nq()) = q;
+  }
+  return x;
+}
+
+void expect_jacobian_matches(const HybridPlannerProblem& p, const Eigen::VectorXd& x) {
+  const int n = p.num_variables(), m = p.num_constraints();
+  const romopt::optim::SparsityPattern pat = p.jacobian_structure();
+  Eigen::VectorXd vals(pat.nnz());
+  ASSERT_TRUE(p.jacobian(x, vals));
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
+  for (int k = 0; k < pat.nnz(); ++k) J(pat.rows[k], pat.cols[k]) = vals(k);
+  Eigen::MatrixXd F(m, n);
+  Eigen::VectorXd gp(m), gm(m);
+  for (int c = 0; c < n; ++c) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x(c)));
+    Eigen::VectorXd xp = x, xm = x;
+    xp(c) += h;
+    xm(c) -= h;
+    ASSERT_TRUE(p.constraints(xp, gp));
+    ASSERT_TRUE(p.constraints(xm, gm));
+    F.col(c) = (gp - gm) / (2 * h);
+  }
+  // every entry outside the pattern must be zero in the differences too
+  const double scale = std::max(1.0, F.cwiseAbs().maxCoeff());
+  double worst = 0;
+  int wr = 0, wc = 0;
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < n; ++c) {
+      const double e = std::abs(J(r, c) - F(r, c)) / (1.0 + std::abs(F(r, c)));
+      if (e > worst) worst = e, wr = r, wc = c;
+    }
+  EXPECT_LT(worst, 2e-6 * scale) << "row " << wr << " col " << wc << ": exact " << J(wr, wc) << ", differences "
+                                 << F(wr, wc);
+}
+
+TEST(HybridPlannerProblem, LipJacobianMatchesFiniteDifferences) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot, {2, 2, romopt::rom::Trainable::kBoth}));
+  HybridPlannerProblem p(robot, rom, rom->embedding_signals, 2, 3);
+  p.set_parameters(parameters(p, *robot, 1));
+  EXPECT_TRUE(romopt::optim::check_problem(p).empty());
+  expect_jacobian_matches(p, test_point(p, *robot, 2));
+}
+
+TEST(HybridPlannerProblem, TrainedEmbeddingJacobianMatchesFiniteDifferences) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(
+      romopt::rom::Rom::load(std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example1.json"));
+  HybridPlannerProblem p(robot, rom, rom->embedding_signals, 2, 3);
+  p.set_parameters(parameters(p, *robot, 3));
+  expect_jacobian_matches(p, test_point(p, *robot, 4));
+}
+
+TEST(HybridPlannerProblem, RomInputJacobianMatchesFiniteDifferences) {
+  auto robot = cassie();
+  const romopt::rom::Rom lip = lip_rom(*robot, {1, 2, romopt::rom::Trainable::kBoth});
+  auto rom = std::make_shared<romopt::rom::Rom>(3, 2, lip.embedding_basis(), lip.dynamics_basis());
+  rom->embedding_signals = lip.embedding_signals;
+  rom->set_theta_e(lip.theta_e());
+  rom->set_theta_d(lip.theta_d() + 0.01 * Eigen::MatrixXd::Random(3, lip.n_phi_d()));
+  rom->set_B(Eigen::MatrixXd::Random(3, 2));
+  HybridPlannerProblem p(robot, rom, rom->embedding_signals, 2, 3);
+  p.set_parameters(parameters(p, *robot, 5));
+  expect_jacobian_matches(p, test_point(p, *robot, 6));
+}
+
+TEST(HybridPlannerProblem, RefusesWhatItCannotPlan) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));
+  EXPECT_THROW(HybridPlannerProblem(robot, rom, rom->embedding_signals, 0, 3), romopt::InputError);
+  EXPECT_THROW(HybridPlannerProblem(robot, rom, {"com_rel_stance_foot"}, 2, 3), romopt::InputError);
+  HybridPlannerProblem p(robot, rom, rom->embedding_signals, 2, 3);
+  HybridPlannerParameters h = parameters(p, *robot, 7);
+  h.stance[1] = h.stance[0];
+  EXPECT_THROW(p.set_parameters(h), romopt::InputError);
+}
+
+}  // namespace
