@@ -1,6 +1,7 @@
 #include "romopt/control/gait_library.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "romopt/common/error.h"
@@ -17,40 +18,73 @@ nlohmann::json columns(const Eigen::MatrixXd& m) {
   return a;
 }
 
-Eigen::MatrixXd read_columns(const nlohmann::json& j, const std::string& where) {
-  if (!j.is_array() || j.size() < 2) throw InputError(where, "must be an array of at least 2 [x, y, z] arrays");
-  Eigen::MatrixXd m(3, static_cast<int>(j.size()));
+/// K columns of `rows` numbers each (rows 0: as many as the first column has).
+Eigen::MatrixXd read_columns(const nlohmann::json& j, const std::string& where, int rows = 3) {
+  if (!j.is_array() || j.size() < 2) throw InputError(where, "must be an array of at least 2 arrays");
+  if (rows == 0) rows = j[0].is_array() ? static_cast<int>(j[0].size()) : 0;
+  if (rows < 1) throw InputError(where + "/0", "must be a non-empty array of numbers");
+  Eigen::MatrixXd m(rows, static_cast<int>(j.size()));
   for (size_t k = 0; k < j.size(); ++k) {
     const auto& c = j[k];
-    if (!c.is_array() || c.size() != 3 || !std::all_of(c.begin(), c.end(), [](const auto& x) { return x.is_number(); }))
-      throw InputError(where + "/" + std::to_string(k), "must be an array of 3 numbers");
-    for (int d = 0; d < 3; ++d) m(d, static_cast<int>(k)) = c[d].get<double>();
+    if (!c.is_array() || static_cast<int>(c.size()) != rows ||
+        !std::all_of(c.begin(), c.end(), [](const auto& x) { return x.is_number(); }))
+      throw InputError(where + "/" + std::to_string(k), "must be an array of " + std::to_string(rows) + " numbers");
+    for (int d = 0; d < rows; ++d) m(d, static_cast<int>(k)) = c[d].get<double>();
   }
   if (!m.allFinite()) throw InputError(where, "must be finite");
   return m;
 }
 
-}  // namespace
+Eigen::VectorXd read_vector(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_array() || j.empty() || !std::all_of(j.begin(), j.end(), [](const auto& x) { return x.is_number(); }))
+    throw InputError(where, "must be a non-empty array of numbers");
+  const std::vector<double> v = j.get<std::vector<double>>();
+  Eigen::VectorXd out = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<int>(v.size()));
+  if (!out.allFinite()) throw InputError(where, "must be finite");
+  return out;
+}
 
-void Gait::sample(double s, Eigen::Vector3d& y_out, Eigen::Vector3d& ydot_out) const {
-  const int K = knots();
+std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+/// Cubic Hermite interpolation of (Y, Ẏ) and (Ẏ, Ÿ) at phase s of a stride of `duration`.
+void hermite(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& Yd, const Eigen::MatrixXd& Ydd, double duration,
+             double s, Eigen::VectorXd& y_out, Eigen::VectorXd& ydot_out) {
+  const int K = static_cast<int>(Y.cols());
   const double h = duration / (K - 1);
   const double t = std::clamp(s, 0.0, 1.0) * duration;
   const int k = std::min(static_cast<int>(t / h), K - 2);
   const double u = std::clamp((t - k * h) / h, 0.0, 1.0);
   const double u2 = u * u, u3 = u2 * u;
   const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-  y_out = h00 * y.col(k) + h10 * h * ydot.col(k) + h01 * y.col(k + 1) + h11 * h * ydot.col(k + 1);
-  ydot_out = h00 * ydot.col(k) + h10 * h * yddot.col(k) + h01 * ydot.col(k + 1) + h11 * h * yddot.col(k + 1);
+  y_out = h00 * Y.col(k) + h10 * h * Yd.col(k) + h01 * Y.col(k + 1) + h11 * h * Yd.col(k + 1);
+  ydot_out = h00 * Yd.col(k) + h10 * h * Ydd.col(k) + h01 * Yd.col(k + 1) + h11 * h * Ydd.col(k + 1);
+}
+
+}  // namespace
+
+void Gait::sample(double s, Eigen::Vector3d& y_out, Eigen::Vector3d& ydot_out) const {
+  Eigen::VectorXd a, b;
+  hermite(y, ydot, yddot, duration, s, a, b);
+  y_out = a;
+  ydot_out = b;
+}
+
+void Gait::sample_rom(double s, Eigen::VectorXd& y_out, Eigen::VectorXd& ydot_out) const {
+  assert(has_rom_output());
+  hermite(rom_y, rom_ydot, rom_yddot, duration, s, y_out, ydot_out);
 }
 
 nlohmann::json Gait::to_json() const {
-  return {{"duration", duration},
-          {"cost", io::number_or_null(cost)},
-          {"y", columns(y)},
-          {"ydot", columns(ydot)},
-          {"yddot", columns(yddot)},
-          {"step", {step.x(), step.y()}}};
+  nlohmann::json j = {{"duration", duration},
+                      {"cost", io::number_or_null(cost)},
+                      {"y", columns(y)},
+                      {"ydot", columns(ydot)},
+                      {"yddot", columns(yddot)},
+                      {"step", {step.x(), step.y()}}};
+  if (has_rom_output()) j["rom"] = {{"y", columns(rom_y)}, {"ydot", columns(rom_ydot)}, {"yddot", columns(rom_yddot)}};
+  if (has_touchdown())
+    j["touchdown"] = {{"q", as_vector(q_touchdown)}, {"v_minus", as_vector(v_minus)}, {"v_plus", as_vector(v_plus)}};
+  return j;
 }
 
 Gait Gait::from_json(const nlohmann::json& j, const std::string& where) {
@@ -72,6 +106,27 @@ Gait Gait::from_json(const nlohmann::json& j, const std::string& where) {
   g.step = Eigen::Vector2d(st[0].get<double>(), st[1].get<double>());
   if (!g.step.allFinite()) throw InputError(where + "/step", "must be finite");
   if (j.contains("cost") && j["cost"].is_number()) g.cost = j["cost"].get<double>();
+  if (j.contains("rom")) {
+    const auto& r = j["rom"];
+    const std::string at = where + "/rom";
+    if (!r.is_object() || !r.contains("y") || !r.contains("ydot") || !r.contains("yddot"))
+      throw InputError(at, "must be an object with y, ydot, yddot");
+    g.rom_y = read_columns(r["y"], at + "/y", 0);
+    g.rom_ydot = read_columns(r["ydot"], at + "/ydot", static_cast<int>(g.rom_y.rows()));
+    g.rom_yddot = read_columns(r["yddot"], at + "/yddot", static_cast<int>(g.rom_y.rows()));
+    if (g.rom_y.cols() != g.y.cols() || g.rom_ydot.cols() != g.y.cols() || g.rom_yddot.cols() != g.y.cols())
+      throw InputError(at, "must have as many knots as y");
+  }
+  if (j.contains("touchdown")) {
+    const auto& t = j["touchdown"];
+    const std::string at = where + "/touchdown";
+    if (!t.is_object() || !t.contains("q") || !t.contains("v_minus") || !t.contains("v_plus"))
+      throw InputError(at, "must be an object with q, v_minus, v_plus");
+    g.q_touchdown = read_vector(t["q"], at + "/q");
+    g.v_minus = read_vector(t["v_minus"], at + "/v_minus");
+    g.v_plus = read_vector(t["v_plus"], at + "/v_plus");
+    if (g.v_minus.size() != g.v_plus.size()) throw InputError(at, "v_minus and v_plus must have the same size");
+  }
   return g;
 }
 
@@ -143,6 +198,26 @@ Gait GaitLibrary::at(const GaitQuery& q) const {
   out.yddot.setZero();
   out.step.setZero();
   out.cost = 0.0;
+  const bool rom = std::all_of(gaits_.begin(), gaits_.end(), [&](const Gait& g) {
+    return g.has_rom_output() && g.rom_y.rows() == out.rom_y.rows();
+  });
+  const bool td = std::all_of(gaits_.begin(), gaits_.end(), [&](const Gait& g) {
+    return g.has_touchdown() && g.q_touchdown.size() == out.q_touchdown.size() && g.v_minus.size() == out.v_minus.size();
+  });
+  if (rom) {
+    out.rom_y.setZero();
+    out.rom_ydot.setZero();
+    out.rom_yddot.setZero();
+  } else {
+    out.rom_y.resize(0, 0), out.rom_ydot.resize(0, 0), out.rom_yddot.resize(0, 0);
+  }
+  if (td) {
+    out.q_touchdown.setZero();
+    out.v_minus.setZero();
+    out.v_plus.setZero();
+  } else {
+    out.q_touchdown.resize(0), out.v_minus.resize(0), out.v_plus.resize(0);
+  }
   for (int corner = 0; corner < (1 << A); ++corner) {
     double weight = 1.0;
     size_t index = 0;
@@ -162,6 +237,16 @@ Gait GaitLibrary::at(const GaitQuery& q) const {
     out.yddot += weight * g.yddot;
     out.step += weight * g.step;
     out.cost += weight * g.cost;
+    if (rom) {
+      out.rom_y += weight * g.rom_y;
+      out.rom_ydot += weight * g.rom_ydot;
+      out.rom_yddot += weight * g.rom_yddot;
+    }
+    if (td) {
+      out.q_touchdown += weight * g.q_touchdown;
+      out.v_minus += weight * g.v_minus;
+      out.v_plus += weight * g.v_plus;
+    }
   }
   return out;
 }

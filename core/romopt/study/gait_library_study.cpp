@@ -1,6 +1,7 @@
 #include "romopt/study/gait_library_study.h"
 
 #include <algorithm>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -61,12 +62,43 @@ control::Gait walking_gait(const WalkingProblem& problem, const Eigen::VectorXd&
     g.ydot.col(k) = Rt * mb::centerOfMassVelocity<double>(model, d);
     g.yddot.col(k) = Rt * mb::centerOfMassAcceleration<double>(model, d);
     if (k == K - 1) g.step = (Rt * (centre(swing) - foot)).head<2>();
+    // the ROM's own output as the trajectory optimization embeds it (its unmirrored signals: the
+    // ROM's left-support convention only when the stance foot is the left one)
+    if (problem.rom() && problem.signals() && spec.feet[stance].name.find("right") == std::string::npos) {
+      if (k == 0) {
+        const int ny = problem.rom()->n_y();
+        g.rom_y.resize(ny, K);
+        g.rom_ydot.resize(ny, K);
+        g.rom_yddot.resize(ny, K);
+      }
+      SignalMotion sm;
+      problem.signals()->motion(q, v, a, sm);
+      const rom::RomEmbeddingMotion em = problem.rom()->embed_motion(sm.s, sm.sd, sm.sdd);
+      g.rom_y.col(k) = em.y;
+      g.rom_ydot.col(k) = em.ydot;
+      g.rom_yddot.col(k) = em.yddot;
+    }
+    if (k == K - 1 && spec.base_type == robot::BaseType::kFloating) {
+      // the touchdown state, the base in the stance foot's heading frame at its centre
+      Eigen::VectorXd qt = q;
+      qt.head<3>() = Rt * (q.head<3>() - foot);
+      const Eigen::Quaterniond r = Eigen::Quaterniond(Rt) * Eigen::Quaterniond(q(6), q(3), q(4), q(5));
+      qt.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
+      g.q_touchdown = qt;
+      g.v_minus = v;
+      g.v_plus = problem.layout().vplus.of(x);
+    }
   }
   if (spec.feet[stance].name.find("right") != std::string::npos) {  // into the ROM's left support
     g.y.row(1) *= -1.0;
     g.ydot.row(1) *= -1.0;
     g.yddot.row(1) *= -1.0;
     g.step.y() *= -1.0;
+    if (g.has_touchdown()) {
+      g.q_touchdown = spec.mirror_q.apply(g.q_touchdown);
+      g.v_minus = spec.mirror_v.apply(g.v_minus);
+      g.v_plus = spec.mirror_v.apply(g.v_plus);
+    }
   }
   return g;
 }

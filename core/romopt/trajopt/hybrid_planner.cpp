@@ -1,0 +1,222 @@
+// HybridPlanner: the general-ROM planner (hybrid_planner.h).
+#include "romopt/trajopt/hybrid_planner.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "romopt/common/error.h"
+#include "romopt/plugin/registry.h"
+
+namespace romopt::trajopt {
+
+using control::Side;
+using Vec = Eigen::VectorXd;
+
+namespace {
+
+Eigen::Matrix3d yaw_rotation(double psi) { return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+/// A floating-base configuration given in a frame (origin o, yaw ψ) moved into the world.
+Vec from_frame(Vec q, const Eigen::Vector3d& o, double psi) {
+  const Eigen::Matrix3d R = yaw_rotation(psi);
+  q.segment<4>(3).normalize();
+  q.head<3>() = o + R * q.head<3>();
+  const Eigen::Quaterniond r = Eigen::Quaterniond(R) * Eigen::Quaterniond(q(6), q(3), q(4), q(5));
+  q.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
+  return q;
+}
+
+double plane_height(const Eigen::Vector3d& n, double d, double x, double y) { return (d - n.x() * x - n.y() * y) / n.z(); }
+
+}  // namespace
+
+HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, const std::string& where) {
+  HybridPlannerOptions o;
+  if (!j.is_object()) throw InputError(where, "must be an object");
+  static const std::vector<std::string> known = {
+      "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "w_y",           "w_ydot",
+      "w_tau",     "w_base_xy",        "w_base",          "w_joints",         "w_velocity",    "w_impulse",
+      "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start"};
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (std::find(known.begin(), known.end(), it.key()) == known.end())
+      throw InputError(where + "/" + it.key(), "unknown key");
+  auto num = [&](const char* k, double& v, double lo) {
+    if (!j.contains(k)) return;
+    if (!j[k].is_number() || !(j[k].get<double>() >= lo)) throw InputError(where + "/" + k, "must be a number >= " + std::to_string(lo));
+    v = j[k].get<double>();
+  };
+  auto integer = [&](const char* k, int& v, int lo) {
+    if (!j.contains(k)) return;
+    if (!j[k].is_number_integer() || j[k].get<int>() < lo) throw InputError(where + "/" + k, "must be an integer >= " + std::to_string(lo));
+    v = j[k].get<int>();
+  };
+  integer("n_strides", o.n_strides, 1);
+  integer("knots_per_stride", o.knots_per_stride, 2);
+  num("stride_duration", o.stride_duration, 1e-3);
+  num("min_first_stride", o.min_first_stride, 1e-4);
+  for (auto [k, v] : std::vector<std::pair<const char*, double*>>{{"w_y", &o.w_y}, {"w_ydot", &o.w_ydot}, {"w_tau", &o.w_tau},
+                                                                  {"w_base_xy", &o.w_base_xy}, {"w_base", &o.w_base},
+                                                                  {"w_joints", &o.w_joints}, {"w_velocity", &o.w_velocity},
+                                                                  {"w_impulse", &o.w_impulse}})
+    num(k, *v, 0.0);
+  num("min_step_width", o.min_step_width, 0.0);
+  num("max_step_width", o.max_step_width, 0.0);
+  if (o.max_step_width < o.min_step_width) throw InputError(where + "/max_step_width", "must be >= min_step_width");
+  if (j.contains("solver")) {
+    if (!j["solver"].is_string()) throw InputError(where + "/solver", "must be an nlp_solver plugin's name");
+    o.solver = j["solver"].get<std::string>();
+  }
+  if (j.contains("solver_options")) {
+    if (!j["solver_options"].is_object()) throw InputError(where + "/solver_options", "must be an object");
+    o.solver_options = j["solver_options"];
+  }
+  if (j.contains("warm_start")) {
+    if (!j["warm_start"].is_boolean()) throw InputError(where + "/warm_start", "must be true or false");
+    o.warm_start = j["warm_start"].get<bool>();
+  }
+  return o;
+}
+
+HybridPlanner::HybridPlanner(std::shared_ptr<const robot::Robot> robot, std::shared_ptr<const rom::Rom> rom,
+                             std::shared_ptr<const control::GaitLibrary> library, HybridPlannerOptions options,
+                             std::shared_ptr<optim::NlpSolver> solver)
+    : robot_(std::move(robot)), rom_(std::move(rom)), library_(std::move(library)), opt_(std::move(options)),
+      solver_(std::move(solver)) {
+  const std::string where = "hybrid_planner";
+  if (!library_) throw InputError(where, "needs the ROM's gait library (make one with the gait_library study)");
+  const control::Gait& g0 = library_->gaits().front();
+  if (!g0.has_rom_output() || !g0.has_touchdown())
+    throw InputError(where + "/gait_library",
+                     "has no ROM output or touchdown states: rebuild it with the gait_library study");
+  if (g0.rom_y.rows() != rom_->n_y())
+    throw InputError(where + "/gait_library", "its ROM output has " + std::to_string(g0.rom_y.rows()) +
+                                                  " coordinates, the ROM " + std::to_string(rom_->n_y()));
+  if (g0.q_touchdown.size() != robot_->nq() || g0.v_minus.size() != robot_->nv())
+    throw InputError(where + "/gait_library", "its touchdown states are not this robot's");
+  if (std::abs(library_->duration() - opt_.stride_duration) > 0.01 * opt_.stride_duration)
+    throw InputError(where + "/stride_duration", "is " + std::to_string(opt_.stride_duration) +
+                                                     " s, the gait library's strides last " +
+                                                     std::to_string(library_->duration()) + " s");
+  problem_ = std::make_unique<HybridPlannerProblem>(robot_, rom_, rom_->embedding_signals, opt_.n_strides,
+                                                    opt_.knots_per_stride);
+  if (!solver_) solver_ = plugin::Registry::global().create<optim::NlpSolver>(opt_.solver, opt_.solver_options, where + "/solver");
+}
+
+HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in) const {
+  const int S = opt_.n_strides, K = opt_.knots_per_stride, ny = rom_->n_y();
+  const double T = opt_.stride_duration;
+  const auto& spec = robot_->spec();
+  HybridPlannerParameters p;
+  p.q0 = in.q;
+  p.v0 = in.v;
+  p.ground_normal = in.ground_normal.normalized();
+  p.ground_offset = in.ground_offset / in.ground_normal.norm();
+  const Eigen::Vector3d along(std::cos(in.stance_heading), std::sin(in.stance_heading), 0.0);
+  control::GaitQuery query;
+  query.stride_length = in.forward_velocity * T;
+  query.turning_rate = in.turning_rate;
+  query.ground_incline = std::atan(-p.ground_normal.dot(along) / p.ground_normal.z());
+  query.pelvis_height = in.pelvis_height;
+  const control::Gait g = library_->at(query);
+  const double t_in = std::clamp(in.time_in_stride, 0.0, T);
+  const double s0 = t_in / T;
+  for (int j = 0; j < S; ++j) p.durations.push_back(j == 0 ? std::max(T - t_in, opt_.min_first_stride) : T);
+  Side side = in.stance;
+  double psi = in.stance_heading;
+  Eigen::Vector3d o = problem_->foot_centre(problem_->foot(in.stance), in.q);
+  p.z_reg.resize(2 * ny, S * K);
+  Vec y, yd;
+  for (int j = 0; j <= S; ++j) {
+    p.stance.push_back(side);
+    p.heading.push_back(psi);
+    p.origin.push_back(o);
+    if (j == S) break;
+    for (int k = 0; k < K; ++k) {
+      const double s = j == 0 ? s0 + (1.0 - s0) * k / (K - 1) : static_cast<double>(k) / (K - 1);
+      g.sample_rom(s, y, yd);
+      p.z_reg.col(j * K + k) << y, yd;
+    }
+    const bool right = side == Side::kRight;
+    Vec qt = right ? spec.mirror_q.apply(g.q_touchdown) : g.q_touchdown;
+    p.q_reg.push_back(from_frame(qt, o, psi));
+    p.vm_reg.push_back(right ? spec.mirror_v.apply(g.v_minus) : g.v_minus);
+    p.vp_reg.push_back(right ? spec.mirror_v.apply(g.v_plus) : g.v_plus);
+    const Eigen::Vector3d step(g.step.x(), right ? -g.step.y() : g.step.y(), 0.0);
+    o += yaw_rotation(psi) * step;
+    o.z() = plane_height(p.ground_normal, p.ground_offset, o.x(), o.y());
+    psi += in.turning_rate * T;
+    side = control::other(side);
+  }
+  p.w_z.resize(2 * ny);
+  p.w_z << Vec::Constant(ny, opt_.w_y), Vec::Constant(ny, opt_.w_ydot);
+  p.w_tau = opt_.w_tau;
+  p.w_q = Vec::Constant(robot_->nq(), opt_.w_joints);
+  p.w_q.head<2>().setConstant(opt_.w_base_xy);
+  p.w_q.segment<5>(2).setConstant(opt_.w_base);
+  p.w_v = Vec::Constant(robot_->nv(), opt_.w_velocity);
+  p.w_impulse = opt_.w_impulse;
+  p.min_step_width = opt_.min_step_width;
+  p.max_step_width = opt_.max_step_width;
+  return p;
+}
+
+Vec HybridPlanner::cold_start(const HybridPlannerParameters& p) const {
+  const HybridPlannerProblem& pr = *problem_;
+  const int S = pr.n_strides(), K = pr.knots_per_stride(), nz = 2 * pr.n_y();
+  Vec x = Vec::Zero(pr.num_variables());
+  for (int j = 0; j < S; ++j) {
+    for (int k = 0; k < K; ++k) x.segment(pr.knot(j, k), nz) = p.z_reg.col(j * K + k);
+    for (int i = 0; i + 1 < K; ++i)
+      x.segment(pr.midpoint(j, i), nz) = 0.5 * (p.z_reg.col(j * K + i) + p.z_reg.col(j * K + i + 1));
+    Vec q = p.q_reg[j];
+    q.segment<4>(3).normalize();
+    x.segment(pr.td_q(j), q.size()) = q;
+    x.segment(pr.td_vm(j), p.vm_reg[j].size()) = p.vm_reg[j];
+    x.segment(pr.td_vp(j), p.vp_reg[j].size()) = p.vp_reg[j];
+  }
+  return x;
+}
+
+optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& out) {
+  out = HybridPlan{};
+  const HybridPlannerParameters p = parameters(in);
+  problem_->set_parameters(p);
+  optim::NlpStart start(cold_start(p));
+  const int S = opt_.n_strides;
+  if (opt_.warm_start && last_.valid) {
+    if (last_.stance == in.stance) {
+      start.x0 = last_.x;
+      start.lambda_g = last_.lambda_g;
+      start.lambda_x = last_.lambda_x;
+    } else if (S > 1) {  // a new stride: the previous plan's stride j + 1 starts stride j
+      const int block = problem_->knot(1, 0);
+      start.x0.head((S - 1) * block) = last_.x.segment(block, (S - 1) * block);
+    }
+    start.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = Vec::Zero(2 * rom_->n_y());  // fixed by its bounds
+  }
+  optim::NlpResult r = solver_->solve(*problem_, start);
+  if (!r.ok()) return r;
+  const int K = opt_.knots_per_stride, nz = 2 * rom_->n_y();
+  out.valid = true;
+  out.parameters = p;
+  out.stance = in.stance;
+  out.time = in.time_in_stride;
+  out.x = r.x;
+  out.lambda_g = r.lambda_g;
+  out.lambda_x = r.lambda_x;
+  for (int j = 0; j < S; ++j) {
+    Eigen::MatrixXd z(nz, K);
+    for (int k = 0; k < K; ++k) z.col(k) = r.x.segment(problem_->knot(j, k), nz);
+    out.z.push_back(z);
+    const Vec q = r.x.segment(problem_->td_q(j), robot_->nq());
+    out.q.push_back(q);
+    out.v_minus.push_back(r.x.segment(problem_->td_vm(j), robot_->nv()));
+    out.v_plus.push_back(r.x.segment(problem_->td_vp(j), robot_->nv()));
+    out.footsteps.push_back(problem_->foot_centre(problem_->foot(p.stance[j + 1]), q));
+  }
+  last_ = out;
+  return r;
+}
+
+}  // namespace romopt::trajopt

@@ -1,0 +1,100 @@
+#pragma once
+// The general-ROM planner (paper §IX "MPC for a General ROM"): from the measured full state,
+// plan n_s strides of any ROM joined by the full robot's touchdown states
+// (hybrid_planner_problem.h), regularized toward the ROM's own optimal gait interpolated at the
+// commanded task from its gait library (Z_reg from the gait's ROM output, X_reg from its
+// touchdown states placed along the commanded path, the goal), and solved by an `nlp_solver`
+// plugin, warm-started from the previous plan.
+//
+//   HybridPlanner planner(robot, rom, library, HybridPlannerOptions{});  // InputError: unusable library
+//   HybridPlannerInput in;  in.q = q;  in.v = v;  in.stance = Side::kLeft;  in.time_in_stride = t;
+//   in.stance_heading = yaw;  in.command = {0.5, 0, 0.0};
+//   HybridPlan plan;  optim::NlpResult r = planner.plan(in, plan);
+//   plan.footstep(0)                       // where the swing foot lands (world), from q⁻ of touchdown 0
+//
+// Everything is in world coordinates; the ROM states are in each stride's frame (ROM coordinates).
+#include <Eigen/Core>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "romopt/control/gait_library.h"
+#include "romopt/control/walking_fsm.h"
+#include "romopt/optim/nlp_solver.h"
+#include "romopt/trajopt/hybrid_planner_problem.h"
+
+namespace romopt::trajopt {
+
+struct HybridPlannerOptions {
+  int n_strides = 2;
+  int knots_per_stride = 4;
+  double stride_duration = 0.35;  ///< must match the gait library's within 1 %
+  double min_first_stride = 0.02; ///< the first stride lasts the rest of the current one, at least this [s]
+  double w_y = 1.0, w_ydot = 0.1;  ///< on z − Z_reg at every free knot (every ROM coordinate)
+  double w_tau = 1e-2;
+  double w_base_xy = 10.0;   ///< on the touchdown base position (x, y) − X_reg's: the goal
+  double w_base = 1.0;       ///< the base height and quaternion
+  double w_joints = 0.1;     ///< the joint angles
+  double w_velocity = 0.01;  ///< v⁻, v⁺
+  double w_impulse = 1e-4;
+  double min_step_width = 0.1, max_step_width = 0.6;
+  std::string solver = "ipopt";
+  nlohmann::json solver_options = {{"tol", 1e-4}, {"constr_viol_tol", 1e-6}, {"print_level", 0}, {"max_iter", 200}};
+  bool warm_start = true;
+  static HybridPlannerOptions from_json(const nlohmann::json& j, const std::string& where = "hybrid_planner");
+};
+
+struct HybridPlannerInput {
+  Eigen::VectorXd q, v;               ///< the measured full state (world)
+  control::Side stance = control::Side::kLeft;
+  double time_in_stride = 0.0;
+  double stance_heading = 0.0;        ///< world yaw of the stance foot's frame
+  double forward_velocity = 0.0;      ///< along the heading [m/s]
+  double turning_rate = 0.0;          ///< [rad/s]
+  double pelvis_height = std::numeric_limits<double>::quiet_NaN();  ///< the library's lookup (NaN: its middle)
+  Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();  ///< the ground plane n·p = d (world)
+  double ground_offset = 0.0;
+};
+
+struct HybridPlan {
+  bool valid = false;
+  HybridPlannerParameters parameters;  ///< what was solved (frames, targets)
+  std::vector<Eigen::MatrixXd> z;      ///< n_s: 2 n_y × K knots, ROM coordinates of each stride
+  std::vector<Eigen::VectorXd> q, v_minus, v_plus;  ///< n_s touchdown states (world)
+  std::vector<Eigen::Vector3d> footsteps;           ///< n_s: the landing foot's centre at each touchdown
+  Eigen::VectorXd x, lambda_g, lambda_x;            ///< the NLP solution (warm starts)
+  control::Side stance = control::Side::kLeft;      ///< stride 0's side when planned
+  double time = 0.0;                                ///< time_in_stride when planned
+};
+
+class HybridPlanner {
+ public:
+  /// Throws InputError when the library lacks the ROM output or touchdown states (rebuild it
+  /// with the gait_library study), its duration or ROM dimension does not match, or the options
+  /// are bad. `solver` null: the registry's options.solver.
+  HybridPlanner(std::shared_ptr<const robot::Robot> robot, std::shared_ptr<const rom::Rom> rom,
+                std::shared_ptr<const control::GaitLibrary> library, HybridPlannerOptions options = {},
+                std::shared_ptr<optim::NlpSolver> solver = nullptr);
+
+  /// Plans from `in` into `plan` (valid when the solver succeeded). Warm-starts from the previous
+  /// successful plan when it exists (shifted by a stride when the stance changed).
+  optim::NlpResult plan(const HybridPlannerInput& in, HybridPlan& plan);
+  /// The parameters and the cold start (the regularization targets) for `in`.
+  HybridPlannerParameters parameters(const HybridPlannerInput& in) const;
+  Eigen::VectorXd cold_start(const HybridPlannerParameters& p) const;
+  const HybridPlannerProblem& problem() const { return *problem_; }
+  const HybridPlannerOptions& options() const { return opt_; }
+  void reset() { last_ = HybridPlan{}; }
+
+ private:
+  std::shared_ptr<const robot::Robot> robot_;
+  std::shared_ptr<const rom::Rom> rom_;
+  std::shared_ptr<const control::GaitLibrary> library_;
+  HybridPlannerOptions opt_;
+  std::shared_ptr<optim::NlpSolver> solver_;
+  std::unique_ptr<HybridPlannerProblem> problem_;
+  HybridPlan last_;
+};
+
+}  // namespace romopt::trajopt
