@@ -2,4 +2,4 @@
 # nominal-gait initial guess and the solution checks.
 target_sources(romopt_core PRIVATE
   configuration_map.cpp embedding_signals.cpp task.cpp walking_options.cpp
-  walking_problem.cpp walking_blocks.cpp walking_hessian.cpp nominal_gait.cpp lip_rom.cpp walking_solution.cpp warm_start.cpp hybrid_planner_problem.cpp hybrid_planner.cpp)
+  walking_problem.cpp walking_blocks.cpp walking_hessian.cpp nominal_gait.cpp lip_rom.cpp walking_solution.cpp warm_start.cpp hybrid_planner_problem.cpp hybrid_planner.cpp rom_embedding_output.cpp)

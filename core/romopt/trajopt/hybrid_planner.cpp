@@ -31,6 +31,45 @@ double plane_height(const Eigen::Vector3d& n, double d, double x, double y) { re
 
 }  // namespace
 
+control::RomPlan to_rom_plan(const HybridPlan& plan, const HybridPlannerProblem& pr, double t_now) {
+  if (pr.n_y() != 3) throw InputError("hybrid planner", "a RomPlan holds 3-dimensional ROMs only");
+  control::RomPlan out;
+  if (!plan.valid) return out;
+  const HybridPlannerParameters& p = plan.parameters;
+  const int S = pr.n_strides(), K = pr.knots_per_stride(), nt = pr.n_tau();
+  out.valid = true;
+  out.x = plan.x;
+  out.lambda_g = plan.lambda_g;
+  out.lambda_x = plan.lambda_x;
+  double t = t_now;
+  for (int j = 0; j < S; ++j) {
+    control::RomPlan::Stride s;
+    s.stance = p.stance[j];
+    s.heading = p.heading[j];
+    s.foot = j == 0 ? p.origin[0] : plan.footsteps[j - 1];
+    s.t_begin = t;
+    s.t_end = t + p.durations[j];
+    const double h = p.durations[j] / (K - 1);
+    s.z = plan.z[j];
+    s.zc.resize(6, K - 1);
+    s.ydd.resize(3, K);
+    for (int k = 0; k < K; ++k) {
+      s.t.push_back(t + k * h);
+      const Vec tau = nt > 0 ? Vec(plan.x.segment(pr.tau(j, k), nt)) : Vec();
+      s.ydd.col(k) = pr.dynamics(s.z.col(k), tau);
+    }
+    s.t.back() = s.t_end;
+    for (int i = 0; i + 1 < K; ++i) s.zc.col(i) = plan.x.segment(pr.midpoint(j, i), 6);
+    const Eigen::Vector3d d = yaw_rotation(s.heading).transpose() * (plan.footsteps[j] - s.foot);
+    s.step = Eigen::Vector2d(d.x(), s.stance == Side::kRight ? -d.y() : d.y());
+    t = s.t_end;
+    out.strides.push_back(std::move(s));
+  }
+  out.final_foot = plan.footsteps[S - 1];
+  out.final_heading = p.heading[S];
+  return out;
+}
+
 HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, const std::string& where) {
   HybridPlannerOptions o;
   if (!j.is_object()) throw InputError(where, "must be an object");

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "romopt/control/gait_library.h"
+#include "romopt/control/rom_planner.h"
 #include "romopt/control/walking_fsm.h"
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/trajopt/hybrid_planner_problem.h"
@@ -67,6 +68,13 @@ struct HybridPlan {
   control::Side stance = control::Side::kLeft;      ///< stride 0's side when planned
   double time = 0.0;                                ///< time_in_stride when planned
 };
+
+/// The plan as a control::RomPlan (the CoM planner's, which rom_mpc samples and steps by; a
+/// 3-dimensional ROM only, InputError otherwise): stride j from t_begin (the current stride's
+/// start is t_now − time_in_stride), its frame's origin as its stance foot (the planned landing
+/// for j ≥ 1) and its yaw, the knots and midpoints, ÿ = g(z, τ) at the knots, and the footsteps
+/// where the touchdown states put the landing foot.
+control::RomPlan to_rom_plan(const HybridPlan& plan, const HybridPlannerProblem& problem, double t_now);
 
 class HybridPlanner {
  public:

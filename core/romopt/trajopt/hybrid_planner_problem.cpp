@@ -22,8 +22,9 @@ int foot_index(const robot::RobotSpec& spec, const std::string& side) {
   return -1;
 }
 
-/// F⁻¹ q: the floating base moved into the frame (origin o, yaw ψ).
-Vec to_frame(const Vec& qh, const Eigen::Vector3d& o, double psi) {
+}  // namespace
+
+Vec configuration_in_frame(const Vec& qh, const Eigen::Vector3d& o, double psi) {
   Vec q = qh;
   const Eigen::Matrix3d Rt = Eigen::AngleAxisd(-psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   q.head<3>() = Rt * (qh.head<3>() - o);
@@ -35,8 +36,6 @@ Vec to_frame(const Vec& qh, const Eigen::Vector3d& o, double psi) {
   q(6) = r.w();
   return q;
 }
-
-}  // namespace
 
 HybridPlannerProblem::HybridPlannerProblem(std::shared_ptr<const robot::Robot> robot,
                                            std::shared_ptr<const rom::Rom> rom,
@@ -157,7 +156,7 @@ Vec HybridPlannerProblem::dynamics(const Vec& z, const Vec& tau) const {
 }
 
 void HybridPlannerProblem::embed(int frame, Side side, const Vec& q, const Vec& v, Vec& z, Mat* dq, Mat* dv) const {
-  const Vec qf = to_frame(cmap_.normalized(q), p_.origin[frame], p_.heading[frame]);
+  const Vec qf = configuration_in_frame(cmap_.normalized(q), p_.origin[frame], p_.heading[frame]);
   const EmbeddingSignals& sig = side == Side::kLeft ? signals_left_ : signals_right_;
   sig.motion(qf, v, Vec::Zero(nv_), sm_);
   rom_->embed_motion(sm_.s, sm_.sd, Vec::Zero(sm_.s.size()), em_);

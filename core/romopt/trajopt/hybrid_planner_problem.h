@@ -57,6 +57,10 @@
 
 namespace romopt::trajopt {
 
+/// F⁻¹ q for a frame F = (origin o, yaw ψ): the floating base of `q` (unit quaternion) moved
+/// into the frame, p → R_z(ψ)ᵀ(p − o), R → R_z(ψ)ᵀ R.
+Eigen::VectorXd configuration_in_frame(const Eigen::VectorXd& q, const Eigen::Vector3d& origin, double yaw);
+
 struct HybridPlannerParameters {
   std::vector<double> durations;        ///< n_s stride durations [s]
   std::vector<control::Side> stance;    ///< n_s + 1 stance sides (the last: after the final touchdown)

@@ -11,6 +11,8 @@
 #include "romopt/plugin/registry.h"
 #include "romopt/trajopt/hybrid_planner_problem.h"
 #include "romopt/trajopt/lip_rom.h"
+#include "romopt/trajopt/rom_embedding_output.h"
+#include "romopt/multibody/multibody.h"
 
 namespace {
 
@@ -139,6 +141,37 @@ TEST(HybridPlannerProblem, RefusesWhatItCannotPlan) {
   HybridPlannerParameters h = parameters(p, *robot, 7);
   h.stance[1] = h.stance[0];
   EXPECT_THROW(p.set_parameters(h), romopt::InputError);
+}
+
+}  // namespace
+
+namespace {
+
+// The OSC output of a general ROM: ẏ = J v and J̇v against differences along q(t) = q ⊕ v t, for
+// the trained Example 1 embedding on both stance sides in a turned, shifted stride frame.
+TEST(RomEmbeddingOutput, JacobianAndBiasMatchDifferences) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(
+      romopt::rom::Rom::load(std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example1.json"));
+  const auto& model = robot->model();
+  romopt::multibody::Data<double> data(model);
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    RomEmbeddingOutput out(*robot, rom, side, "rom");
+    out.set_frame(Eigen::Vector3d(0.3, -0.1, 0.05), 0.4);
+    std::mt19937 rng(side == Side::kLeft ? 11 : 12);
+    std::normal_distribution<double> n(0.0, 1.0);
+    Eigen::VectorXd q = robot->standing_pose();
+    for (int i = 7; i < q.size(); ++i) q(i) += 0.05 * n(rng);
+    const Eigen::VectorXd v = Eigen::VectorXd::NullaryExpr(robot->nv(), [&] { return n(rng); });
+    romopt::control::OscOutputValue a, p, m;
+    out.evaluate(model, data, q, v, a);
+    const double h = 1e-6;
+    out.evaluate(model, data, romopt::multibody::integrate(model, q, v, h), v, p);
+    out.evaluate(model, data, romopt::multibody::integrate(model, q, v, -h), v, m);
+    EXPECT_LT((a.J * v - (p.y - m.y) / (2 * h)).norm(), 1e-6 * std::max(1.0, a.ydot.norm()));
+    EXPECT_LT((a.ydot - a.J * v).norm(), 1e-12);
+    EXPECT_LT((a.Jdotv - (p.ydot - m.ydot) / (2 * h)).norm(), 1e-5 * std::max(1.0, a.Jdotv.norm()));
+  }
 }
 
 }  // namespace
