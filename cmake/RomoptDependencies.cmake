@@ -15,7 +15,7 @@ pkg_check_modules(BULLET IMPORTED_TARGET bullet-float64)
 # every romopt process, where it also serves MUMPS inside Ipopt; Debian's ATLAS is built for
 # generic x86-64. Without them libblas.so.3 resolves to the OpenBLAS that scripts/setup.sh
 # installs (runtime CPU dispatch): Cassie's MUMPS factorizations take a third less time
-# (docs/results.md, "Trajopt speed").
+# (docs/notes/2026-12-trajopt.md, "Trajopt speed, 20 Dec").
 if(NOT DEFINED BLA_VENDOR)
   set(BLA_VENDOR Generic)
 endif()

@@ -64,11 +64,11 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   // Five-link: limited_memory_aug_solver = extended. Ipopt 3.11's default (sherman-morrison) does
   // 2 x history extra MUMPS backsolves per iteration for the L-BFGS low-rank term; the extended
   // augmented system puts it into the one factorization: 1.5-2x faster on the five-link, but 2x
-  // slower on Cassie (dense columns of 2073 rows), so Cassie keeps the default (docs/results.md).
+  // slower on Cassie (dense columns of 2073 rows), so Cassie keeps the default (docs/notes/2026-12-trajopt.md).
   if (!cassie) so["limited_memory_aug_solver"] = "extended";
   // Five-link: the project's KKT solver and Ipopt's adaptive barrier parameter (Mehrotra's
   // probing with an affine corrector), as in experiments/trajopt_five_link.json: 25/23 -> 17/12
-  // iterations for R1/R2 cold, and a linear solve four times cheaper (docs/results.md, "The
+  // iterations for R1/R2 cold, and a linear solve four times cheaper (docs/notes/2026-12-trajopt.md, "The
   // five-link's cold solve under 100 ms"). On Cassie the barrier options double the iterations,
   // and block_ldl's fixed pivots fail on warm starts (MUMPS fall-backs).
   if (!cassie) {

@@ -1,6 +1,6 @@
 # The KKT systems Ipopt factors: an LD_PRELOAD interposer of MUMPS that times and dumps them, and
 # the ipopt plugin's block LDLT (plugins/solvers/ipopt/kkt/block_ldl.h) compared with MUMPS on the
-# dumps (docs/results.md, "a KKT solver of its own").
+# dumps (docs/notes/2026-12-trajopt.md, "a KKT solver of its own").
 # (ROMOPT_DMUMPS_* come from plugins/solvers/ipopt/CMakeLists.txt.)
 if(ROMOPT_DMUMPS_INCLUDE AND ROMOPT_MUMPS_SEQ_INCLUDE AND ROMOPT_DMUMPS_SEQ AND TARGET romopt_ipopt_block_ldl)
   add_library(romopt_kkt_dump MODULE kkt_dump.c)

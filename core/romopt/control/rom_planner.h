@@ -67,14 +67,14 @@ struct RomPlannerOptions {
   nlohmann::json solver_options = {{"tol", 1e-2}, {"constr_viol_tol", 1e-4}, {"print_level", 0}, {"max_iter", 100}};
   bool exact_hessian = true;  ///< false: the solver's quasi-Newton (Ipopt: L-BFGS, sqp: damped BFGS)
   /// With exact_hessian: the Hessian by forward differences of the exact Jacobian instead of the
-  /// basis' exact second derivatives (cheaper for large bases; see docs/results.md).
+  /// basis' exact second derivatives (cheaper for large bases; see docs/notes/2026-12-closed-loop.md).
   bool fd_hessian = true;
   bool warm_start = true;     ///< primal + dual from the previous plan shifted in time
   /// What predicts the lateral output y₂ (the CoM's lateral offset from the stance foot): "rom",
   /// the ROM's own row of g, or "lip", the LIP's g·y₂/y₃. The OSC does not track y₂ (paper
   /// §VIII-B: it competes with the pelvis roll), so y₂ follows the robot's own, pendulum-like
   /// lateral dynamics rather than a trained row, and a planner that predicts it with the trained
-  /// row places the feet for a motion that does not happen (docs/results.md, "Closed loop with
+  /// row places the feet for a motion that does not happen (docs/notes/2026-12-evaluation.md, "Closed loop with
   /// a trained ROM"). Identical for the LIP itself.
   std::string lateral_dynamics = "rom";
   /// What the knots and footsteps are regularized toward: "command" (the commanded velocity and

@@ -148,7 +148,7 @@ FiveLinkStride five_link_stride(int knots) {
 
 // Ipopt uses the exact Hessian by default; "hessian_approximation": "limited-memory" still forces
 // L-BFGS (then hessian() is never called). Five-link, 6 knots, R1. (L-BFGS needs ~500 iterations
-// here, so it is only run for 20 and the costs are compared in bench_trajopt, docs/results.md.)
+// here, so it is only run for 20 and the costs are compared in bench_trajopt, docs/notes/2026-12-trajopt.md ("Exact Hessian vs limited-memory").)
 TEST(WalkingHessianSolve, ExactByDefaultLimitedMemoryStillSelectable) {
   auto& reg = romopt::plugin::Registry::global();
   const auto [robot, o, t] = five_link_stride(6);
@@ -175,7 +175,7 @@ TEST(WalkingHessianSolve, ExactByDefaultLimitedMemoryStillSelectable) {
 // (stride 0.20 m, incline +0.30 rad, turning +0.31 rad/s, pelvis 0.8 m; 10 knots, centre of
 // pressure margin 0.2, swing spline) where the exact Hessian needs an inertia correction at nearly
 // every iteration and crawls (512 iterations to converge), while L-BFGS from the same nominal gait
-// converges in 141 iterations to cost 1.2512 (docs/results.md). The crawl is stopped after 50
+// converges in 141 iterations to cost 1.2512 (docs/notes/2026-12-trajopt.md, "The transfer run's two cold R1 failures, traced"). The crawl is stopped after 50
 // regularized iterations in a row, well before max_iter.
 TEST(WalkingHessianSolve, AnExactSolveThatCrawlsIsRetriedWithoutTheHessian) {
   auto& reg = romopt::plugin::Registry::global();

@@ -14,7 +14,7 @@
 //
 // The pairing keeps the factorization stable without run-time pivoting. On the five-link's KKT
 // systems, the inertia agrees with MUMPS's on every matrix, and one refinement step brings the
-// residual to 1e-7 or below (docs/results.md, "a KKT solver of its own").
+// residual to 1e-7 or below (docs/notes/2026-12-trajopt.md, "a KKT solver of its own").
 //
 // Everything lives in flat arrays, so the solver can keep it in the workspaces the MA27 calling
 // convention hands over (ma27_abi.cpp):

@@ -68,7 +68,7 @@ constexpr std::size_t kSlots = 2;
 // asks for), else right after them. On the first factorization of an analysis, the aligned part
 // is given to the kernel as a candidate for transparent huge pages (madvise): the factor is a few
 // MB written for the first time, and a first-touch fault per 4 KiB page costs about 9 µs on the
-// VMs this runs on (page faults were a tenth of a five-link solve, docs/results.md).
+// VMs this runs on (page faults were a tenth of a five-link solve, docs/notes/2026-12-trajopt.md).
 constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
 std::size_t factor_offset(const double* a, std::size_t nz, std::size_t la, std::size_t need) {
   const auto begin = reinterpret_cast<std::uintptr_t>(a + nz);
