@@ -29,7 +29,9 @@
 #include "romopt/plugin/registrar.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
+#include "romopt/trajopt/hybrid_planner.h"
 #include "romopt/trajopt/lip_rom.h"
+#include "romopt/trajopt/rom_embedding_output.h"
 
 namespace {
 
@@ -46,6 +48,11 @@ struct MpcOptions {
   std::string gait_library;
   int lip_embedding_order = 2, lip_dynamics_order = 2;
   nlohmann::json planner = nlohmann::json::object();
+  /// "com": the CoM planner (rom_planner.h; an embedding that is the CoM relative to the stance
+  /// foot), or "hybrid": the general-ROM planner with the full robot's touchdown states
+  /// (hybrid_planner.h; any ROM, with its gait library; the OSC then tracks the ROM's own y).
+  std::string planner_type = "com";
+  nlohmann::json hybrid_planner = nlohmann::json::object();
   double swing_height = 0.1;
   double blend_time = 0.03;
   /// Start phase: in double support the CoM is moved toward the first stance foot, reaching
@@ -86,7 +93,7 @@ class RomMpc final : public control::Controller {
     if (o_.keep_heap) {
       // Ipopt/MUMPS allocate and free their work arrays on every planner solve; with glibc's
       // defaults those go back to the kernel and fault in again each time (≈ 40 % of a warm
-      // solve, docs/results.md): keep freed memory in the process instead (process-wide).
+      // solve, docs/notes/2026-12-closed-loop.md): keep freed memory in the process instead (process-wide).
       mallopt(M_MMAP_THRESHOLD, 1 << 30);
       mallopt(M_TRIM_THRESHOLD, 1 << 30);
       mallopt(M_TOP_PAD, 64 << 20);
@@ -106,24 +113,39 @@ class RomMpc final : public control::Controller {
     } else {
       rom_ = std::make_shared<rom::Rom>(rom::Rom::load(o_.rom));
     }
-    auto popt = control::RomPlannerOptions::from_json(o_.planner, "rom_mpc/planner");
-    popt.stride_duration = o_.stride_duration;
-    planner_ = std::make_unique<control::RomPlanner>(*rom_, popt);
+    std::shared_ptr<control::GaitLibrary> library;
     if (!o_.gait_library.empty())
-      planner_->set_gait_library(std::make_shared<control::GaitLibrary>(control::GaitLibrary::load(o_.gait_library)));
+      library = std::make_shared<control::GaitLibrary>(control::GaitLibrary::load(o_.gait_library));
     else if (rom_->metadata.contains("gait_library"))
-      planner_->set_gait_library(std::make_shared<control::GaitLibrary>(
-          control::GaitLibrary::from_json(rom_->metadata["gait_library"], o_.rom + ":/metadata/gait_library")));
-    if (popt.regularization == "gait" && !planner_->gait_library())
-      throw InputError("rom_mpc/planner/regularization",
-                       "\"gait\" needs a gait library: the ROM file carries none and the gait_library option is empty "
-                       "(make one with the gait_library study)");
-    {  // how well the planner's ROM, and the LIP, predict the measured CoM acceleration
+      library = std::make_shared<control::GaitLibrary>(
+          control::GaitLibrary::from_json(rom_->metadata["gait_library"], o_.rom + ":/metadata/gait_library"));
+    hybrid_.reset();
+    planner_.reset();
+    prediction_.reset();
+    if (o_.planner_type == "hybrid") {
+      if (!library)
+        throw InputError("rom_mpc/planner_type", "\"hybrid\" needs the ROM's gait library: the ROM file carries none and "
+                                                 "the gait_library option is empty (make one with the gait_library study)");
+      auto hopt = trajopt::HybridPlannerOptions::from_json(o_.hybrid_planner, "rom_mpc/hybrid_planner");
+      hopt.stride_duration = o_.stride_duration;
+      hybrid_ = std::make_unique<trajopt::HybridPlanner>(robot_, rom_, library, hopt);
+    } else {
+      auto popt = control::RomPlannerOptions::from_json(o_.planner, "rom_mpc/planner");
+      popt.stride_duration = o_.stride_duration;
+      planner_ = std::make_unique<control::RomPlanner>(*rom_, popt);
+      if (library) planner_->set_gait_library(library);
+      if (popt.regularization == "gait" && !planner_->gait_library())
+        throw InputError("rom_mpc/planner/regularization",
+                         "\"gait\" needs a gait library: the ROM file carries none and the gait_library option is empty "
+                         "(make one with the gait_library study)");
+      // how well the planner's ROM, and the LIP, predict the measured CoM acceleration
       const control::RomPlanner* pl = planner_.get();
       prediction_ = std::make_unique<control::RomPredictionError>(
           [pl](const Eigen::VectorXd& z) { return pl->problem().dynamics(z); }, control::RomPredictionError::lip(),
           o_.blend_time);
     }
+    hybrid_plan_ = control::RomPlan{};
+    hybrid_solves_ = 0;
     fsm_ = control::WalkingFsm(o_.stride_duration, control::Side::kLeft, s.t0 + o_.start_duration);
     walk_t0_ = s.t0 + o_.start_duration;
 
@@ -155,9 +177,17 @@ class RomMpc final : public control::Controller {
       mid /= static_cast<double>(foot.points.size());
       foot_frame_[f] = fr;
       foot_point_[f] = mid;
-      auto r = control::com_relative_point_output(fr, mid, "rom (" + foot.name + " stance)");
-      rom_out_[f] = r.get();
-      rom_idx_[f] = osc_->add_output(std::move(r), g("rom", {1.0, 0.0, 10.0}, {20, 0, 50}, {5, 0, 10}));
+      const auto rom_gains = g("rom", {1.0, 0.0, 10.0}, {20, 0, 50}, {5, 0, 10});
+      if (hybrid_) {  // the ROM's own y on this foot's side
+        const control::Side side = foot.name.find("right") != std::string::npos ? control::Side::kRight : control::Side::kLeft;
+        auto r = std::make_unique<trajopt::RomEmbeddingOutput>(*robot_, rom_, side, "rom (" + foot.name + " stance)");
+        emb_out_[f] = r.get();
+        rom_idx_[f] = osc_->add_output(std::move(r), rom_gains);
+      } else {
+        auto r = control::com_relative_point_output(fr, mid, "rom (" + foot.name + " stance)");
+        rom_out_[f] = r.get();
+        rom_idx_[f] = osc_->add_output(std::move(r), rom_gains);
+      }
       swing_idx_[f] = osc_->add_output(control::point_output(fr, mid, foot.name + " swing"),
                                        g("swing_foot", {4, 4, 4}, {150, 150, 200}, {20, 20, 20}));
     }
@@ -282,7 +312,7 @@ class RomMpc final : public control::Controller {
     const int stance = st.stance == control::Side::kLeft ? left_ : 1 - left_;
     const int swing = 1 - stance;
     if (st.stride != stride_) {  // a new stride: the swing foot lifts off from where it is
-      if (o_.impact_adaptation > 0 && planner_->has_plan() && stride_ >= 0) {
+      if (o_.impact_adaptation > 0 && planner_ && planner_->has_plan() && stride_ >= 0) {
         // what the plan made before the touchdown expects a little into the new stride
         impact_prediction_ = planner_->plan().sample_rom(st.stride_start + o_.impact_window).ydot;
         impact_pending_ = true;
@@ -293,7 +323,45 @@ class RomMpc final : public control::Controller {
       stride_start_ = st.stride_start;
     }
     // re-plan
-    if (t - last_plan_t_ >= o_.replan_period - 1e-9) {
+    if (hybrid_ && t - last_plan_t_ >= o_.replan_period - 1e-9) {
+      last_plan_t_ = t;
+      trajopt::HybridPlannerInput in;
+      in.q = q;
+      in.v = v;
+      in.stance = st.stance;
+      in.time_in_stride = st.time_in_stride;
+      in.stance_heading = stance_yaw_;
+      in.forward_velocity = command_.forward_velocity;
+      in.turning_rate = command_.turning_rate;
+      in.pelvis_height = std::isfinite(command_.pelvis_height) ? command_.pelvis_height : pelvis0_;
+      const Eigen::Vector3d sf = foot_pos(stance);
+      in.ground_normal = terrain_.normal(sf.x(), sf.y());
+      in.ground_offset = in.ground_normal.dot(Eigen::Vector3d(sf.x(), sf.y(), terrain_.height(sf.x(), sf.y())));
+      const auto t_start = std::chrono::steady_clock::now();
+      std::string failure;
+      bool ok = false;
+      try {
+        trajopt::HybridPlan plan;
+        const optim::NlpResult r = hybrid_->plan(in, plan);
+        ok = r.ok() && plan.valid;
+        if (ok) hybrid_plan_ = trajopt::to_rom_plan(plan, hybrid_->problem(), t);
+        else failure = "hybrid planner: " + std::string(optim::to_string(r.status)) + " " + r.message;
+      } catch (const std::exception& e) {
+        failure = std::string("hybrid planner: ") + e.what();
+      }
+      ++hybrid_solves_;
+      tick_.planner_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      tick_.planner_failed = !ok;
+      planner_failures_ += !ok;
+      if (!ok) {
+        last_failure_ = failure + " at t = " + std::to_string(t);
+        if (!first_failure_set_) {
+          first_failure_ = last_failure_;
+          first_failure_set_ = true;
+        }
+      }
+    }
+    if (planner_ && t - last_plan_t_ >= o_.replan_period - 1e-9) {
       last_plan_t_ = t;
       control::PlannerInput in;
       in.time = t;
@@ -338,16 +406,18 @@ class RomMpc final : public control::Controller {
         }
       }
     }
-    if (!planner_->has_plan()) {  // nothing to track yet: hold with the OSC on both feet
+    if (!have_plan()) {  // nothing to track yet: hold with the OSC on both feet
       osc_->set_contacts({0, 1}, {}, normals({0, 1}));
       for (int i = 0; i < osc_->num_outputs(); ++i) osc_->set_active(i, false);
       osc_->set_target(pelvis_idx_, level(stance_yaw_), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
       finish(q, v, u);
       return;
     }
-    const auto& plan = planner_->plan();
-    auto sample = plan.sample(t);
-    if (o_.regulate_height) {
+    const auto& plan = current_plan();
+    // the hybrid planner's y is the ROM's own, tracked in ROM coordinates (its output mirrors the
+    // right side's signals); the CoM planner's is the CoM, tracked in physical coordinates
+    auto sample = hybrid_ ? plan.sample_rom(t) : plan.sample(t);
+    if (o_.regulate_height && !hybrid_) {
       // the LIP's ÿ_z = 0 leaves the planned height where the measured state puts it (the plan
       // starts at the measurement), so errors would accumulate: hold the commanded CoM height
       sample.y.z() = com_height_target();
@@ -361,7 +431,12 @@ class RomMpc final : public control::Controller {
     else
       osc_->set_contacts({stance}, {}, normals({stance}));
     // ROM output of the stance foot, in its heading frame; y₂ is not tracked (W = 0)
-    rom_out_[stance]->set_rotation(yaw_rotation(stance_yaw_));
+    if (hybrid_) {
+      const auto& s0 = plan.strides[std::min<size_t>(sample.stride, plan.strides.size() - 1)];
+      emb_out_[stance]->set_frame(s0.foot, s0.heading);
+    } else {
+      rom_out_[stance]->set_rotation(yaw_rotation(stance_yaw_));
+    }
     osc_->set_active(rom_idx_[swing], false);
     osc_->set_target(rom_idx_[stance], sample.y, sample.ydot, sample.yddot);
     // pelvis heading: from the stance foot's heading to the next footstep's over the stride (a
@@ -381,10 +456,11 @@ class RomMpc final : public control::Controller {
     if (s_in >= o_.blend_time) {
       const double T = plan.touchdown_time() - stride_start_;
       Eigen::Vector3d target = plan.next_footstep();
-      // the planner places the footstep at the stance foot's height (flat ground): move it onto the
-      // terrain (no change on flat ground)
+      // onto the terrain under it, as high above it as the stance foot's point is (the CoM planner
+      // places the footstep on the plane of the stance foot's slope, the hybrid one on the plane
+      // under the stance foot: no change on flat ground)
       const Eigen::Vector3d sf = foot_pos(stance);
-      target.z() += terrain_.height(target.x(), target.y()) - terrain_.height(sf.x(), sf.y());
+      target.z() = terrain_.height(target.x(), target.y()) + sf.z() - terrain_.height(sf.x(), sf.y());
       const control::SwingFootSpline spline(liftoff_, target, Eigen::Vector3d::UnitZ(), o_.swing_height,
                                             std::max(T, 1e-3));
       const double ts = t - stride_start_;
@@ -431,11 +507,12 @@ class RomMpc final : public control::Controller {
 
   control::ControllerTick last_tick() const override { return tick_; }
   nlohmann::json statistics() const override {
-    return {{"planner_solves", planner_ ? planner_->solves() : 0},
+    return {{"planner_solves", planner_ ? planner_->solves() : hybrid_solves_},
+            {"planner_type", o_.planner_type},
             {"planner_failures", planner_failures_},
             {"qp_fallbacks", osc_ ? osc_->fallbacks() : 0},
             {"rom", o_.rom},
-            {"regularization", planner_ && planner_->uses_gaits() ? "gait" : "command"},
+            {"regularization", hybrid_ || (planner_ && planner_->uses_gaits()) ? "gait" : "command"},
             {"first_planner_failure", first_failure_},
             {"last_planner_failure", last_failure_},
             {"stride_duration", o_.stride_duration},
@@ -444,6 +521,8 @@ class RomMpc final : public control::Controller {
   }
 
  private:
+  bool have_plan() const { return hybrid_ ? hybrid_plan_.valid : planner_->has_plan(); }
+  const control::RomPlan& current_plan() const { return hybrid_ ? hybrid_plan_ : planner_->plan(); }
   void finish(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
     const auto& k = osc_->compute(q, v, u_);
     u = u_;
@@ -480,6 +559,10 @@ class RomMpc final : public control::Controller {
   sim::Terrain terrain_;
   std::shared_ptr<rom::Rom> rom_;
   std::unique_ptr<control::RomPlanner> planner_;
+  std::unique_ptr<trajopt::HybridPlanner> hybrid_;
+  control::RomPlan hybrid_plan_;
+  long hybrid_solves_ = 0;
+  trajopt::RomEmbeddingOutput* emb_out_[2] = {nullptr, nullptr};
   std::unique_ptr<control::RomPredictionError> prediction_;
   control::WalkingFsm fsm_{0.35};
   std::unique_ptr<control::OperationalSpaceController> osc_;
@@ -525,6 +608,10 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"lip_embedding_order", OptionType::kInt, d.lip_embedding_order, "LIP bases: embedding order"},
                    {"lip_dynamics_order", OptionType::kInt, d.lip_dynamics_order, "LIP bases: dynamics order"},
                    {"planner", OptionType::kObject, d.planner, "RomPlannerOptions (docs/control.md)"},
+                   {"planner_type", OptionType::kString, d.planner_type,
+                    "\"com\" (the CoM planner, Eq. 16) or \"hybrid\" (the general-ROM planner with full-order touchdown "
+                    "states, paper §IX; any ROM with a gait library carrying touchdown states)"},
+                   {"hybrid_planner", OptionType::kObject, d.hybrid_planner, "HybridPlannerOptions (docs/control.md)"},
                    {"swing_height", OptionType::kNumber, d.swing_height, "swing-foot apex height, m"},
                    {"blend_time", OptionType::kNumber, d.blend_time, "force blending at a stance change, s"},
                    {"start_duration", OptionType::kNumber, d.start_duration,
@@ -576,6 +663,13 @@ void register_rom_mpc(plugin::Registrar& r) {
                }
              }
              if (!(o.at("blend_time").get<double>() >= 0)) issues.push_back({"/blend_time", "must be >= 0 s"});
+             const std::string pt = o.at("planner_type").get<std::string>();
+             if (pt != "com" && pt != "hybrid") issues.push_back({"/planner_type", "must be \"com\" or \"hybrid\""});
+             try {
+               trajopt::HybridPlannerOptions::from_json(o.at("hybrid_planner"), "/hybrid_planner");
+             } catch (const InputError& e) {
+               issues.push_back({"/hybrid_planner", e.what()});
+             }
              const std::string hr = o.at("heading_reference").get<std::string>();
              if (hr != "foot" && hr != "command") issues.push_back({"/heading_reference", "must be \"foot\" or \"command\""});
              const double ia = o.at("impact_adaptation").get<double>(), iw = o.at("impact_window").get<double>();
@@ -594,6 +688,8 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.lip_embedding_order = o.get<int>("lip_embedding_order");
              m.lip_dynamics_order = o.get<int>("lip_dynamics_order");
              m.planner = o.json().at("planner");
+             m.planner_type = o.get<std::string>("planner_type");
+             m.hybrid_planner = o.json().at("hybrid_planner");
              m.swing_height = o.get<double>("swing_height");
              m.blend_time = o.get<double>("blend_time");
              m.qp_solver = o.get<std::string>("qp_solver");
