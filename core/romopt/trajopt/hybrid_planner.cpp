@@ -76,7 +76,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
   static const std::vector<std::string> known = {
       "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "w_y",           "w_ydot",
       "w_tau",     "w_base_xy",        "w_base",          "w_joints",         "w_velocity",    "w_impulse",
-      "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start"};
+      "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start", "hessian", "lateral_dynamics", "goal"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       throw InputError(where + "/" + it.key(), "unknown key");
@@ -94,7 +94,14 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
   integer("knots_per_stride", o.knots_per_stride, 2);
   num("stride_duration", o.stride_duration, 1e-3);
   num("min_first_stride", o.min_first_stride, 1e-4);
-  for (auto [k, v] : std::vector<std::pair<const char*, double*>>{{"w_y", &o.w_y}, {"w_ydot", &o.w_ydot}, {"w_tau", &o.w_tau},
+  for (const char* k : {"w_y", "w_ydot"}) {
+    if (!j.contains(k)) continue;
+    const auto& a = j[k];
+    if (!a.is_array() || a.empty() || !std::all_of(a.begin(), a.end(), [](const auto& x) { return x.is_number() && x.template get<double>() >= 0; }))
+      throw InputError(where + "/" + k, "must be an array of numbers >= 0, one per ROM coordinate");
+    (std::string(k) == "w_y" ? o.w_y : o.w_ydot) = a.get<std::vector<double>>();
+  }
+  for (auto [k, v] : std::vector<std::pair<const char*, double*>>{{"w_tau", &o.w_tau},
                                                                   {"w_base_xy", &o.w_base_xy}, {"w_base", &o.w_base},
                                                                   {"w_joints", &o.w_joints}, {"w_velocity", &o.w_velocity},
                                                                   {"w_impulse", &o.w_impulse}})
@@ -109,6 +116,21 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
   if (j.contains("solver_options")) {
     if (!j["solver_options"].is_object()) throw InputError(where + "/solver_options", "must be an object");
     o.solver_options = j["solver_options"];
+  }
+  if (j.contains("goal")) {
+    if (!j["goal"].is_string() || (j["goal"] != "command" && j["goal"] != "gait"))
+      throw InputError(where + "/goal", "must be \"command\" or \"gait\"");
+    o.goal = j["goal"].get<std::string>();
+  }
+  if (j.contains("lateral_dynamics")) {
+    if (!j["lateral_dynamics"].is_string() || (j["lateral_dynamics"] != "rom" && j["lateral_dynamics"] != "lip"))
+      throw InputError(where + "/lateral_dynamics", "must be \"rom\" or \"lip\"");
+    o.lateral_dynamics = j["lateral_dynamics"].get<std::string>();
+  }
+  if (j.contains("hessian")) {
+    if (!j["hessian"].is_string() || (j["hessian"] != "quasi_newton" && j["hessian"] != "cost"))
+      throw InputError(where + "/hessian", "must be \"quasi_newton\" or \"cost\"");
+    o.hessian = j["hessian"].get<std::string>();
   }
   if (j.contains("warm_start")) {
     if (!j["warm_start"].is_boolean()) throw InputError(where + "/warm_start", "must be true or false");
@@ -137,9 +159,33 @@ HybridPlanner::HybridPlanner(std::shared_ptr<const robot::Robot> robot, std::sha
     throw InputError(where + "/stride_duration", "is " + std::to_string(opt_.stride_duration) +
                                                      " s, the gait library's strides last " +
                                                      std::to_string(library_->duration()) + " s");
+  const int ny = rom_->n_y();
+  if (opt_.lateral_dynamics == "lip") {
+    if (ny != 3) throw InputError(where + "/lateral_dynamics", "\"lip\" needs a 3-dimensional ROM");
+    rom_ = std::make_shared<const rom::Rom>(control::RomPlanner::with_lip_lateral_dynamics(*rom_));
+  }
+  for (auto [w, d3, d] : {std::tuple{&opt_.w_y, std::vector<double>{1.0, 1.0, 10.0}, 1.0},
+                          std::tuple{&opt_.w_ydot, std::vector<double>{0.1, 0.1, 1.0}, 0.1}}) {
+    if (w->empty()) *w = ny == 3 ? d3 : std::vector<double>(ny, d);
+    if (static_cast<int>(w->size()) != ny)
+      throw InputError(where + (w == &opt_.w_y ? "/w_y" : "/w_ydot"), "must have one weight per ROM coordinate (" +
+                                                                       std::to_string(ny) + ")");
+  }
   problem_ = std::make_unique<HybridPlannerProblem>(robot_, rom_, rom_->embedding_signals, opt_.n_strides,
                                                     opt_.knots_per_stride);
+  problem_->set_cost_hessian(opt_.hessian == "cost");
   if (!solver_) solver_ = plugin::Registry::global().create<optim::NlpSolver>(opt_.solver, opt_.solver_options, where + "/solver");
+}
+
+control::Gait HybridPlanner::gait(const HybridPlannerInput& in) const {
+  const Eigen::Vector3d n = in.ground_normal.normalized();
+  const Eigen::Vector3d along(std::cos(in.stance_heading), std::sin(in.stance_heading), 0.0);
+  control::GaitQuery query;
+  query.stride_length = in.forward_velocity * opt_.stride_duration;
+  query.turning_rate = in.turning_rate;
+  query.ground_incline = std::atan(-n.dot(along) / n.z());
+  query.pelvis_height = in.pelvis_height;
+  return library_->at(query);
 }
 
 HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in) const {
@@ -151,18 +197,13 @@ HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in) 
   p.v0 = in.v;
   p.ground_normal = in.ground_normal.normalized();
   p.ground_offset = in.ground_offset / in.ground_normal.norm();
-  const Eigen::Vector3d along(std::cos(in.stance_heading), std::sin(in.stance_heading), 0.0);
-  control::GaitQuery query;
-  query.stride_length = in.forward_velocity * T;
-  query.turning_rate = in.turning_rate;
-  query.ground_incline = std::atan(-p.ground_normal.dot(along) / p.ground_normal.z());
-  query.pelvis_height = in.pelvis_height;
-  const control::Gait g = library_->at(query);
+  const control::Gait g = gait(in);
   const double t_in = std::clamp(in.time_in_stride, 0.0, T);
   const double s0 = t_in / T;
   for (int j = 0; j < S; ++j) p.durations.push_back(j == 0 ? std::max(T - t_in, opt_.min_first_stride) : T);
   Side side = in.stance;
   double psi = in.stance_heading;
+  double t_goal = 0.0;
   Eigen::Vector3d o = problem_->foot_centre(problem_->foot(in.stance), in.q);
   p.z_reg.resize(2 * ny, S * K);
   Vec y, yd;
@@ -179,6 +220,12 @@ HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in) 
     const bool right = side == Side::kRight;
     Vec qt = right ? spec.mirror_q.apply(g.q_touchdown) : g.q_touchdown;
     p.q_reg.push_back(from_frame(qt, o, psi));
+    if (opt_.goal == "command") {  // the measured base carried along by the command until this touchdown
+      t_goal += p.durations[j];
+      const double psi_mid = in.stance_heading + in.turning_rate * 0.5 * t_goal;
+      p.q_reg.back().head<2>() =
+          in.q.head<2>() + in.forward_velocity * t_goal * Eigen::Vector2d(std::cos(psi_mid), std::sin(psi_mid));
+    }
     p.vm_reg.push_back(right ? spec.mirror_v.apply(g.v_minus) : g.v_minus);
     p.vp_reg.push_back(right ? spec.mirror_v.apply(g.v_plus) : g.v_plus);
     const Eigen::Vector3d step(g.step.x(), right ? -g.step.y() : g.step.y(), 0.0);
@@ -188,7 +235,7 @@ HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in) 
     side = control::other(side);
   }
   p.w_z.resize(2 * ny);
-  p.w_z << Vec::Constant(ny, opt_.w_y), Vec::Constant(ny, opt_.w_ydot);
+  p.w_z << Eigen::Map<const Vec>(opt_.w_y.data(), ny), Eigen::Map<const Vec>(opt_.w_ydot.data(), ny);
   p.w_tau = opt_.w_tau;
   p.w_q = Vec::Constant(robot_->nq(), opt_.w_joints);
   p.w_q.head<2>().setConstant(opt_.w_base_xy);
@@ -231,6 +278,9 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
     } else if (S > 1) {  // a new stride: the previous plan's stride j + 1 starts stride j
       const int block = problem_->knot(1, 0);
       start.x0.head((S - 1) * block) = last_.x.segment(block, (S - 1) * block);
+      start.lambda_g = problem_->shift_constraint_duals(last_.lambda_g);
+      start.lambda_x = Vec::Zero(problem_->num_variables());
+      start.lambda_x.head((S - 1) * block) = last_.lambda_x.segment(block, (S - 1) * block);
     }
     start.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = Vec::Zero(2 * rom_->n_y());  // fixed by its bounds
   }
@@ -241,6 +291,7 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
   out.parameters = p;
   out.stance = in.stance;
   out.time = in.time_in_stride;
+  out.gait = gait(in);
   out.x = r.x;
   out.lambda_g = r.lambda_g;
   out.lambda_x = r.lambda_x;

@@ -32,17 +32,36 @@ struct HybridPlannerOptions {
   int knots_per_stride = 4;
   double stride_duration = 0.35;  ///< must match the gait library's within 1 %
   double min_first_stride = 0.02; ///< the first stride lasts the rest of the current one, at least this [s]
-  double w_y = 1.0, w_ydot = 0.1;  ///< on z − Z_reg at every free knot (every ROM coordinate)
+  /// On z − Z_reg at every free knot, per ROM coordinate (empty: 1 and 0.1 for each; for a
+  /// 3-dimensional ROM (1, 1, 10) and (0.1, 0.1, 1): the height held harder. Unlike the CoM
+  /// planner's gait weights the lateral coordinate is regularized too: the footstep is not a
+  /// variable here, and the lateral knots after a touchdown are what place the landing foot
+  /// (with 0 the steps widen to twice the gait's, docs/control.md).
+  std::vector<double> w_y, w_ydot;
   double w_tau = 1e-2;
   double w_base_xy = 10.0;   ///< on the touchdown base position (x, y) − X_reg's: the goal
+  /// Where X_reg puts the base (x, y) at each touchdown: "command" (the measured base moved by the
+  /// commanded velocity along the commanded heading until that touchdown: the robot catches up
+  /// when it lags) or "gait" (where the gait has it relative to the stance foot of the predicted
+  /// footstep chain).
+  std::string goal = "gait";
   double w_base = 1.0;       ///< the base height and quaternion
   double w_joints = 0.1;     ///< the joint angles
   double w_velocity = 0.01;  ///< v⁻, v⁺
   double w_impulse = 1e-4;
   double min_step_width = 0.1, max_step_width = 0.6;
   std::string solver = "ipopt";
-  nlohmann::json solver_options = {{"tol", 1e-4}, {"constr_viol_tol", 1e-6}, {"print_level", 0}, {"max_iter", 200}};
+  /// The authors' planner tolerance 1e-2 (FACTS.md), the constraints to 1e-4 (as the CoM planner's).
+  nlohmann::json solver_options = {{"tol", 1e-2}, {"constr_viol_tol", 1e-4}, {"print_level", 0}, {"max_iter", 100}};
   bool warm_start = true;
+  /// What predicts the ROM's lateral coordinate y₂: "rom" (its own row of g) or "lip" (g·y₂/y₃,
+  /// RomPlanner::with_lip_lateral_dynamics): the OSC does not track y₂, so it follows the robot's
+  /// pendulum-like lateral motion rather than a trained row (rom_planner.h, lateral_dynamics).
+  std::string lateral_dynamics = "rom";
+  /// "cost" (the cost's exact 2W only, the constraints' curvature left out: a constant Hessian,
+  /// few cheap iterations from a warm start) or "quasi_newton" (the solver's, e.g. Ipopt's
+  /// L-BFGS: about 8 times slower per plan in closed loop, docs/control.md).
+  std::string hessian = "cost";
   static HybridPlannerOptions from_json(const nlohmann::json& j, const std::string& where = "hybrid_planner");
 };
 
@@ -67,6 +86,7 @@ struct HybridPlan {
   Eigen::VectorXd x, lambda_g, lambda_x;            ///< the NLP solution (warm starts)
   control::Side stance = control::Side::kLeft;      ///< stride 0's side when planned
   double time = 0.0;                                ///< time_in_stride when planned
+  control::Gait gait;                               ///< the library's gait at the commanded task
 };
 
 /// The plan as a control::RomPlan (the CoM planner's, which rom_mpc samples and steps by; a
@@ -90,6 +110,8 @@ class HybridPlanner {
   optim::NlpResult plan(const HybridPlannerInput& in, HybridPlan& plan);
   /// The parameters and the cold start (the regularization targets) for `in`.
   HybridPlannerParameters parameters(const HybridPlannerInput& in) const;
+  /// The library's gait at the task `in` commands.
+  control::Gait gait(const HybridPlannerInput& in) const;
   Eigen::VectorXd cold_start(const HybridPlannerParameters& p) const;
   const HybridPlannerProblem& problem() const { return *problem_; }
   const HybridPlannerOptions& options() const { return opt_; }

@@ -260,6 +260,29 @@ bool HybridPlannerProblem::gradient(const optim::ConstVectorRef& x, optim::Vecto
   return true;
 }
 
+Vec HybridPlannerProblem::shift_constraint_duals(const Vec& lambda) const {
+  Vec out = Vec::Zero(m_);
+  for (const Block& b : blocks_)
+    for (const Block& a : blocks_)
+      if (a.kind == b.kind && a.j == b.j + 1 && a.i == b.i && a.rows == b.rows) {
+        out.segment(b.row, b.rows) = lambda.segment(a.row, a.rows);
+        break;
+      }
+  return out;
+}
+
+optim::SparsityPattern HybridPlannerProblem::hessian_structure() const {
+  optim::SparsityPattern h;
+  for (int i = 0; i < n_; ++i) h.add(i, i);
+  return h;
+}
+
+bool HybridPlannerProblem::hessian(const optim::ConstVectorRef& /*x*/, double sigma, const optim::ConstVectorRef& /*lambda*/,
+                                   optim::VectorRef values) const {
+  values = 2.0 * sigma * w_;
+  return true;
+}
+
 bool HybridPlannerProblem::constraints(const optim::ConstVectorRef& x, optim::VectorRef g) const {
   const Vec xv = x;
   Vec vals;

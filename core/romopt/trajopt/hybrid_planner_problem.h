@@ -39,8 +39,9 @@
 // (the base and feet where the commanded gait puts them).
 //
 // Derivatives: an exact dense-block Jacobian (the signals' and the embedding's derivatives, the
-// multibody library's RNEA and constraint derivatives); no Hessian (the solver's quasi-Newton,
-// or finite differences of this Jacobian by the caller).
+// multibody library's RNEA and constraint derivatives). Hessian: none (the solver's
+// quasi-Newton), or with set_cost_hessian(true) the cost's exact 2W alone, the constraints'
+// curvature left out (a Gauss–Newton-like SQP: a constant, diagonal Hessian).
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -110,6 +111,10 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   /// and v (2 n_y × n_v) when given.
   void embed(int frame, control::Side side, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& z,
              Eigen::MatrixXd* dq = nullptr, Eigen::MatrixXd* dv = nullptr) const;
+  /// Constraint multipliers moved one stride earlier (a warm start after a stance change): each
+  /// block of stride/touchdown j gets the multipliers of the same block of j + 1; blocks without
+  /// a successor get zeros.
+  Eigen::VectorXd shift_constraint_duals(const Eigen::VectorXd& lambda) const;
   /// Mean of a foot's contact points at q (planning frame).
   Eigen::Vector3d foot_centre(int foot, const Eigen::VectorXd& q) const;
   /// ÿ = g(y, ẏ, τ).
@@ -125,6 +130,11 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   bool constraints(const optim::ConstVectorRef& x, optim::VectorRef g) const override;
   optim::SparsityPattern jacobian_structure() const override { return pattern_; }
   bool jacobian(const optim::ConstVectorRef& x, optim::VectorRef values) const override;
+  bool has_hessian() const override { return cost_hessian_; }
+  optim::SparsityPattern hessian_structure() const override;
+  bool hessian(const optim::ConstVectorRef& x, double sigma, const optim::ConstVectorRef& lambda,
+               optim::VectorRef values) const override;
+  void set_cost_hessian(bool on) { cost_hessian_ = on; }
   std::string name() const override { return "hybrid_rom_planner"; }
 
  private:
@@ -153,6 +163,7 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   int left_foot_ = -1, right_foot_ = -1;
   int m_land_ = 0, m_stance_ = 0, n_loops_ = 0;
   int rom_vars_ = 0, block_ = 0, n_ = 0, m_ = 0;
+  bool cost_hessian_ = false;
   std::vector<Block> blocks_;
   optim::SparsityPattern pattern_;
   HybridPlannerParameters p_;

@@ -344,7 +344,10 @@ class RomMpc final : public control::Controller {
         trajopt::HybridPlan plan;
         const optim::NlpResult r = hybrid_->plan(in, plan);
         ok = r.ok() && plan.valid;
-        if (ok) hybrid_plan_ = trajopt::to_rom_plan(plan, hybrid_->problem(), t);
+        if (ok) {
+          hybrid_plan_ = trajopt::to_rom_plan(plan, hybrid_->problem(), t);
+          hybrid_gait_ = plan.gait;
+        }
         else failure = "hybrid planner: " + std::string(optim::to_string(r.status)) + " " + r.message;
       } catch (const std::exception& e) {
         failure = std::string("hybrid planner: ") + e.what();
@@ -417,6 +420,15 @@ class RomMpc final : public control::Controller {
     // the hybrid planner's y is the ROM's own, tracked in ROM coordinates (its output mirrors the
     // right side's signals); the CoM planner's is the CoM, tracked in physical coordinates
     auto sample = hybrid_ ? plan.sample_rom(t) : plan.sample(t);
+    if (o_.regulate_height && hybrid_) {
+      // a ROM without an input cannot climb back within a stride that starts from a sunk
+      // measured state, and its plan follows the measurement down: hold the gait's height
+      Eigen::VectorXd gy, gyd;
+      hybrid_gait_.sample_rom(std::clamp(st.time_in_stride / o_.stride_duration, 0.0, 1.0), gy, gyd);
+      sample.y.z() = gy(2);
+      sample.ydot.z() = gyd(2);
+      sample.yddot.z() = 0.0;
+    }
     if (o_.regulate_height && !hybrid_) {
       // the LIP's ÿ_z = 0 leaves the planned height where the measured state puts it (the plan
       // starts at the measurement), so errors would accumulate: hold the commanded CoM height
@@ -561,6 +573,7 @@ class RomMpc final : public control::Controller {
   std::unique_ptr<control::RomPlanner> planner_;
   std::unique_ptr<trajopt::HybridPlanner> hybrid_;
   control::RomPlan hybrid_plan_;
+  control::Gait hybrid_gait_;
   long hybrid_solves_ = 0;
   trajopt::RomEmbeddingOutput* emb_out_[2] = {nullptr, nullptr};
   std::unique_ptr<control::RomPredictionError> prediction_;

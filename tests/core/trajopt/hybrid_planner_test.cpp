@@ -83,3 +83,26 @@ TEST(HybridPlanner, ReplansTheRomsOwnGait) {
 }
 
 }  // namespace
+
+namespace {
+TEST(HybridPlanner, EvaluationCost) {
+  const Fixture& f = fixture();
+  ASSERT_TRUE(f.library);
+  const control::Gait g = f.library->at({0.2, 0.0, 0.0, 0.9});
+  HybridPlanner planner(f.robot, f.rom, f.library, HybridPlannerOptions{});
+  const HybridPlannerInput in = after_touchdown(g, 0.2 / 0.35);
+  const HybridPlannerParameters p = planner.parameters(in);
+  HybridPlannerProblem& pr = const_cast<HybridPlannerProblem&>(planner.problem());
+  pr.set_parameters(p);
+  const Eigen::VectorXd x = planner.cold_start(p);
+  Eigen::VectorXd jv(pr.jacobian_structure().nnz()), gv(pr.num_constraints());
+  auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 100; ++i) pr.jacobian(x, jv);
+  auto t1 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 100; ++i) pr.constraints(x, gv);
+  auto t2 = std::chrono::steady_clock::now();
+  std::cout << "n " << pr.num_variables() << " m " << pr.num_constraints() << " nnz " << jv.size() << ": jacobian "
+            << std::chrono::duration<double>(t1 - t0).count() * 1e4 << " us per call, constraints "
+            << std::chrono::duration<double>(t2 - t1).count() * 1e4 << " us per call\n";
+}
+}  // namespace
