@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <chrono>
 #include <iostream>
 
 #include "romopt/common/error.h"
@@ -12,6 +11,7 @@
 #include "romopt/study/gait_library_study.h"
 #include "romopt/trajopt/hybrid_planner.h"
 #include "romopt/trajopt/lip_rom.h"
+#include "romopt/multibody/multibody.h"
 
 namespace {
 
@@ -61,48 +61,72 @@ TEST(HybridPlanner, ReplansTheRomsOwnGait) {
   HybridPlanner planner(f.robot, f.rom, f.library, HybridPlannerOptions{});
   const HybridPlannerInput in = after_touchdown(g, 0.2 / 0.35);
   HybridPlan plan;
-  const auto t0 = std::chrono::steady_clock::now();
   const optim::NlpResult r = planner.plan(in, plan);
-  const double cold = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_TRUE(plan.valid);
-  std::cout << "cold plan: " << r.iterations << " iterations, " << cold * 1e3 << " ms\n";
   // the first footstep: the gait's step from the new (right) stance foot, mirrored
   const Eigen::Vector3d foot = planner.problem().foot_centre(planner.problem().foot(Side::kRight), in.q);
   const Eigen::Vector3d target = foot + Eigen::Vector3d(g.step.x(), -g.step.y(), 0.0);
-  std::cout << "footstep " << plan.footsteps[0].transpose() << " target " << target.transpose() << "\n";
-  std::cout << "z0 plan\n" << plan.z[0] << "\nz_reg\n" << plan.parameters.z_reg.leftCols(4) << "\n";
-  EXPECT_LT((plan.footsteps[0] - target).head<2>().norm(), 0.03);
-  // warm: the same state again
+  EXPECT_LT((plan.footsteps[0] - target).head<2>().norm(), 0.015);
+  // the ROM state along the first stride: the gait's to the planner's 4-knot collocation of the
+  // LIP against the trajectory optimization's 8 knots (the ROM holds there only at the knots)
+  const Eigen::MatrixXd dz = plan.z[0] - plan.parameters.z_reg.leftCols(planner.options().knots_per_stride);
+  EXPECT_LT(dz.topRows(3).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_LT(dz.bottomRows(3).cwiseAbs().maxCoeff(), 0.05);
+  // warm from its own solution: nothing left to do
   HybridPlan again;
-  const auto t1 = std::chrono::steady_clock::now();
   const optim::NlpResult r2 = planner.plan(in, again);
-  const double warm = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   ASSERT_TRUE(r2.ok());
-  std::cout << "warm plan: " << r2.iterations << " iterations, " << warm * 1e3 << " ms\n";
+  EXPECT_LE(r2.iterations, 1);
+  EXPECT_LT((again.footsteps[0] - plan.footsteps[0]).norm(), 1e-3);
 }
 
 }  // namespace
 
+
 namespace {
-TEST(HybridPlanner, EvaluationCost) {
+// With the LIP, the general planner and the CoM planner plan the same ROM toward the same gait;
+// they differ in what they add: the CoM planner's impact-free touchdown and footstep/goal terms,
+// the general planner's full-order impact and touchdown state.
+TEST(HybridPlanner, AgreesWithTheComPlannerOnTheLip) {
   const Fixture& f = fixture();
   ASSERT_TRUE(f.library);
   const control::Gait g = f.library->at({0.2, 0.0, 0.0, 0.9});
-  HybridPlanner planner(f.robot, f.rom, f.library, HybridPlannerOptions{});
   const HybridPlannerInput in = after_touchdown(g, 0.2 / 0.35);
-  const HybridPlannerParameters p = planner.parameters(in);
-  HybridPlannerProblem& pr = const_cast<HybridPlannerProblem&>(planner.problem());
-  pr.set_parameters(p);
-  const Eigen::VectorXd x = planner.cold_start(p);
-  Eigen::VectorXd jv(pr.jacobian_structure().nnz()), gv(pr.num_constraints());
-  auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 100; ++i) pr.jacobian(x, jv);
-  auto t1 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 100; ++i) pr.constraints(x, gv);
-  auto t2 = std::chrono::steady_clock::now();
-  std::cout << "n " << pr.num_variables() << " m " << pr.num_constraints() << " nnz " << jv.size() << ": jacobian "
-            << std::chrono::duration<double>(t1 - t0).count() * 1e4 << " us per call, constraints "
-            << std::chrono::duration<double>(t2 - t1).count() * 1e4 << " us per call\n";
+  HybridPlanner hybrid(f.robot, f.rom, f.library, HybridPlannerOptions{});
+  HybridPlan hp;
+  ASSERT_TRUE(hybrid.plan(in, hp).ok());
+
+  control::RomPlannerOptions co;
+  co.stride_duration = 0.35;
+  co.regularization = "gait";
+  control::RomPlanner com(*f.rom, co);
+  com.set_gait_library(f.library);
+  const auto& model = f.robot->model();
+  multibody::Data<double> d(model);
+  multibody::forwardKinematics<double>(model, d, in.q, in.v);
+  const Eigen::Vector3d foot = hybrid.problem().foot_centre(hybrid.problem().foot(Side::kRight), in.q);
+  control::PlannerInput ci;
+  ci.stance = Side::kRight;
+  ci.stance_foot = foot;
+  ci.z0.resize(6);
+  ci.z0 << multibody::centerOfMass<double>(model, d) - foot, multibody::centerOfMassVelocity<double>(model, d);
+  ci.command.vx = in.forward_velocity;
+  ci.command.pelvis_height = 0.9;
+  const control::PlannerResult cr = com.plan(ci);
+  ASSERT_TRUE(cr.ok()) << cr.message;
+  const control::RomPlan& cp = com.plan();
+  const Eigen::Vector3d step_com = cp.next_footstep(), step_hyb = hp.footsteps[0];
+  const Eigen::MatrixXd& zc = cp.strides[0].z;
+  const Eigen::MatrixXd& zh = hp.z[0];
+  std::cout << "footstep: CoM planner " << step_com.transpose() << ", general " << step_hyb.transpose() << "\n"
+            << "touchdown z: CoM planner " << zc.col(zc.cols() - 1).transpose() << "\n             general     "
+            << zh.col(zh.cols() - 1).transpose() << "\n";
+  // The first stride is the LIP from the same measured state in both (no input), so its end agrees
+  // to the collocation's accuracy when the general planner's embedding of the measured full state
+  // is the CoM planner's z0; the footstep differs by what the planners add (impact, terms): 4 mm
+  // here, a fifth of the OSC's swing-foot tracking error (2 cm max in the closed-loop walks).
+  EXPECT_LT((step_com - step_hyb).head<2>().norm(), 0.01);
+  EXPECT_LT((zc.col(zc.cols() - 1) - zh.col(zh.cols() - 1)).norm(), 5e-3);
 }
 }  // namespace
