@@ -5,6 +5,7 @@
 // gaits"). Deterministic: the same build gives the same runs.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -56,4 +57,40 @@ TEST(RomMpcClaims, TheOptimalRomClimbsAPointTwoRadianSlopeFasterAndCheaperThanTh
     EXPECT_EQ(lr["controller_statistics"]["regularization"], "command");
     break;
   }
+}
+
+namespace {
+
+nlohmann::json run_simulate(const std::string& name) {
+  const fs::path out = romopt::test::temp_dir("romopt_rom_mpc_claims_") / name;
+  fs::remove_all(out);
+  const std::string exp = std::string(ROMOPT_SOURCE_DIR) + "/experiments/" + name + ".json";
+  const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " + exp +
+                                     " --out " + out.string() + " --quiet");
+  EXPECT_EQ(r.code, 0) << r.out;
+  return nlohmann::json::parse(std::ifstream(out / "result.json"));
+}
+
+}  // namespace
+
+// A trained embedding walks: the Example 1 ROM (y = Θe φe(q) over the CoM, the base height and
+// every joint) under the general-ROM planner, the OSC tracking its own y, 10 s in MuJoCo at a
+// commanded 0.5 m/s (measured 0.355 m/s; the CoM planner refuses this ROM).
+TEST(RomMpcClaims, ATrainedEmbeddingWalksUnderTheGeneralPlanner) {
+  const auto res = run_simulate("simulate_cassie_walk_example1_hybrid_mujoco");
+  EXPECT_FALSE(res["fell"].get<bool>());
+  EXPECT_NEAR(res["duration_simulated"].get<double>(), 10.0, 1e-6);
+  EXPECT_EQ(res["controller_statistics"]["planner_type"], "hybrid");
+  EXPECT_GT(res["speed"]["forward_velocity"].get<double>(), 0.3) << res["speed"].dump();
+  EXPECT_LT(std::abs(res["speed"]["lateral_velocity"].get<double>()), 0.05) << res["speed"].dump();
+}
+
+// The Example 5 ROM under the general planner: 10 s at 0.5 m/s in MuJoCo (measured 0.461 m/s,
+// steps 0.25 m apart as its gaits'), no planner failure.
+TEST(RomMpcClaims, TheOptimalRomWalksUnderTheGeneralPlanner) {
+  const auto res = run_simulate("simulate_cassie_walk_hybrid_mujoco");
+  EXPECT_FALSE(res["fell"].get<bool>());
+  EXPECT_EQ(res["planner_failures"].get<int>(), 0);
+  EXPECT_GT(res["speed"]["forward_velocity"].get<double>(), 0.42) << res["speed"].dump();
+  EXPECT_LT(std::abs(res["speed"]["lateral_velocity"].get<double>()), 0.05) << res["speed"].dump();
 }
