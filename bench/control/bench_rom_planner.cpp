@@ -7,6 +7,12 @@
 //  [--ipopt JSON (extra solver options, also for sqp)] [--warm-exact-only 1]`
 // With --solver sqp: the dense SQP plugin (tol 1e-2, constr_viol_tol 1e-4; without a Hessian it
 // uses damped BFGS, the row "bfgs").
+// `bench_rom_planner --replay RESULT_DIR --rom ROM.json [--stride S] [--start S]`: the general-ROM
+// planner (trajopt/hybrid_planner.h) and, for a ROM whose embedding is the CoM relative to the
+// stance foot, the CoM planner side by side on the same states: every 10 ms of a `simulate`
+// result's trajectory.csv (rom_mpc's FSM: left stance first, strides of S s from the start
+// phase's end), each planner warm-started from its own previous plan, toward the ROM file's gait
+// library. `--hybrid JSON`: HybridPlannerOptions (e.g. {"solver": "sqp"}).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,7 +24,13 @@
 #include <Eigen/Geometry>
 #include <time.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "romopt/control/lip_walk.h"
+#include "romopt/control/walking_fsm.h"
+#include "romopt/multibody/multibody.h"
+#include "romopt/trajopt/hybrid_planner.h"
 #include "romopt/control/rom_planner.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/trajopt/lip_rom.h"
@@ -107,7 +119,133 @@ Stats run(const rom::Rom& rom, RomPlannerOptions opt, double tick, double durati
 
 }  // namespace
 
+/// The replay: both planners on the states of a simulate result (see the file comment).
+int replay(const std::string& dir, const std::string& rom_file, double stride, double start, const nlohmann::json& hopt) {
+  auto& reg = plugin::Registry::global();
+  std::shared_ptr<const robot::Robot> robot = reg.create<robot::Robot>("cassie");
+  auto rom = std::make_shared<const rom::Rom>(rom::Rom::load(rom_file));
+  auto library = std::make_shared<const GaitLibrary>(GaitLibrary::load(rom_file));
+  std::ifstream in(dir + "/trajectory.csv");
+  if (!in) {
+    std::fprintf(stderr, "no %s/trajectory.csv\n", dir.c_str());
+    return 2;
+  }
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) names.push_back(c);
+  }
+  auto column = [&](const std::string& n) {
+    return static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  const int nq = robot->nq(), nv = robot->nv();
+  const int cq = column("q_base_x"), cv = column("v_base_vx"), cc = column("command_forward_velocity");
+  struct Row {
+    double t, vx;
+    Eigen::VectorXd q, v;
+  };
+  std::vector<Row> rows;
+  double next = start;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> x;
+    for (std::string c; std::getline(ss, c, ',');) x.push_back(std::atof(c.c_str()));
+    if (x.empty() || x[0] < next - 1e-9) continue;
+    next = x[0] + 0.01;
+    Row r{x[0], x[cc], Eigen::Map<Eigen::VectorXd>(&x[cq], nq), Eigen::Map<Eigen::VectorXd>(&x[cv], nv)};
+    rows.push_back(r);
+  }
+  std::printf("replay of %s (%zu states every 10 ms from t = %.2f s), ROM %s\n", dir.c_str(), rows.size(), start,
+              rom_file.c_str());
+  const auto& model = robot->model();
+  multibody::Data<double> d(model);
+  const WalkingFsm fsm(stride, Side::kLeft, start);
+  trajopt::HybridPlannerOptions ho = trajopt::HybridPlannerOptions::from_json(hopt, "--hybrid");
+  ho.stride_duration = stride;
+  std::printf("general planner options %s\n", hopt.dump().c_str());
+  trajopt::HybridPlanner hybrid(robot, rom, library, ho);
+  std::unique_ptr<RomPlanner> com;
+  try {
+    RomPlannerOptions co;
+    co.stride_duration = stride;
+    com = std::make_unique<RomPlanner>(*rom, co);
+    com->set_gait_library(std::make_shared<GaitLibrary>(*library));
+  } catch (const std::exception& e) {
+    std::printf("CoM planner: %s\n", e.what());
+  }
+  const auto& hp = hybrid.problem();
+  std::printf("general planner NLP: n %d, m %d, Jacobian nnz %d\n", hp.num_variables(), hp.num_constraints(),
+              hp.jacobian_structure().nnz());
+  std::vector<double> hw, hc, cw, ccpu;
+  int hit = 0, cit = 0, hfail = 0, cfail = 0;
+  for (const Row& r : rows) {
+    const WalkingFsmState st = fsm.state(r.t);
+    trajopt::HybridPlannerInput hi;
+    hi.q = r.q;
+    hi.v = r.v;
+    hi.stance = st.stance;
+    hi.time_in_stride = st.time_in_stride;
+    hi.forward_velocity = r.vx;
+    hi.pelvis_height = 1.0;
+    const int foot = hp.foot(st.stance);
+    const Eigen::Vector3d sf = hp.foot_centre(foot, r.q);
+    hi.ground_offset = sf.z();
+    trajopt::HybridPlan plan;
+    double c0 = cpu_now();
+    auto t0 = std::chrono::steady_clock::now();
+    const optim::NlpResult res = hybrid.plan(hi, plan);
+    hw.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    hc.push_back(cpu_now() - c0);
+    hit += res.iterations;
+    hfail += !res.ok();
+    if (com) {
+      multibody::forwardKinematics<double>(model, d, r.q, r.v);
+      PlannerInput ci;
+      ci.time = r.t;
+      ci.time_in_stride = st.time_in_stride;
+      ci.stance = st.stance;
+      ci.stance_foot = sf;
+      ci.z0.resize(6);
+      ci.z0 << multibody::centerOfMass<double>(model, d) - sf, multibody::centerOfMassVelocity<double>(model, d);
+      ci.command.vx = r.vx;
+      ci.command.com_height = ci.z0[2];
+      ci.command.pelvis_height = 1.0;
+      c0 = cpu_now();
+      const PlannerResult cr = com->plan(ci);
+      cw.push_back(cr.total_seconds);
+      ccpu.push_back(cpu_now() - c0);
+      cit += cr.iterations;
+      cfail += !cr.ok();
+    }
+  }
+  std::printf("%-16s %5s %9s %9s %9s %9s %9s %6s %5s\n", "planner", "plans", "wall med", "wall p99", "wall max", "cpu med",
+              "cpu p99", "iters", "fail");
+  auto row = [&](const char* name, const std::vector<double>& w, const std::vector<double>& c, int it, int fail) {
+    if (w.empty()) return;
+    std::printf("%-16s %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %6.2f %5d\n", name, w.size(), 1e3 * pct(w, 0.5), 1e3 * pct(w, 0.99),
+                1e3 * pct(w, 1.0), 1e3 * pct(c, 0.5), 1e3 * pct(c, 0.99), static_cast<double>(it) / w.size(), fail);
+  };
+  row("general (hybrid)", hw, hc, hit, hfail);
+  row("CoM planner", cw, ccpu, cit, cfail);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; i += 2)
+    if (!std::strcmp(argv[i], "--replay")) {
+      std::string rom;
+      double stride = 0.35, start = 0.4;
+      nlohmann::json hopt = nlohmann::json::object();
+      for (int k = 1; k + 1 < argc; k += 2) {
+        if (!std::strcmp(argv[k], "--rom")) rom = argv[k + 1];
+        else if (!std::strcmp(argv[k], "--stride")) stride = std::atof(argv[k + 1]);
+        else if (!std::strcmp(argv[k], "--start")) start = std::atof(argv[k + 1]);
+        else if (!std::strcmp(argv[k], "--hybrid")) hopt = nlohmann::json::parse(argv[k + 1]);
+      }
+      return replay(argv[i + 1], rom, stride, start, hopt);
+    }
   double tick = 0.01, duration = 6.0, vx = 0.5, turn = 0.0;
   std::string solver = "ipopt";
   nlohmann::json extra = nlohmann::json::object();  // merged into the solver options
