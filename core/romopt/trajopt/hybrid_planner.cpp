@@ -76,7 +76,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
   static const std::vector<std::string> known = {
       "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "w_y",           "w_ydot",
       "w_tau",     "w_base_xy",        "w_base",          "w_joints",         "w_velocity",    "w_impulse",
-      "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start", "hessian", "lateral_dynamics", "goal"};
+      "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start", "hessian", "lateral_dynamics", "goal", "accept_violation"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       throw InputError(where + "/" + it.key(), "unknown key");
@@ -107,6 +107,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
                                                                   {"w_impulse", &o.w_impulse}})
     num(k, *v, 0.0);
   num("min_step_width", o.min_step_width, 0.0);
+  num("accept_violation", o.accept_violation, 0.0);
   num("max_step_width", o.max_step_width, 0.0);
   if (o.max_step_width < o.min_step_width) throw InputError(where + "/max_step_width", "must be >= min_step_width");
   if (j.contains("solver")) {
@@ -285,6 +286,16 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
     start.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = Vec::Zero(2 * rom_->n_y());  // fixed by its bounds
   }
   optim::NlpResult r = solver_->solve(*problem_, start);
+  bool converged = r.ok();
+  if (!r.ok() && r.status == optim::NlpStatus::kIterationLimit && opt_.accept_violation > 0 && r.x.size() == problem_->num_variables()) {
+    const optim::NlpBounds b(*problem_);
+    Vec g(problem_->num_constraints());
+    if (problem_->constraints(r.x, g)) {
+      const double v = std::max({(b.g_lb - g).maxCoeff(), (g - b.g_ub).maxCoeff(), (b.x_lb - r.x).maxCoeff(),
+                                 (r.x - b.x_ub).maxCoeff(), 0.0});
+      if (v <= opt_.accept_violation) r.status = optim::NlpStatus::kAcceptable;
+    }
+  }
   if (!r.ok()) return r;
   const int K = opt_.knots_per_stride, nz = 2 * rom_->n_y();
   out.valid = true;
@@ -292,6 +303,7 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
   out.stance = in.stance;
   out.time = in.time_in_stride;
   out.gait = gait(in);
+  out.converged = converged;
   out.x = r.x;
   out.lambda_g = r.lambda_g;
   out.lambda_x = r.lambda_x;

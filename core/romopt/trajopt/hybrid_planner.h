@@ -44,7 +44,7 @@ struct HybridPlannerOptions {
   /// commanded velocity along the commanded heading until that touchdown: the robot catches up
   /// when it lags) or "gait" (where the gait has it relative to the stance foot of the predicted
   /// footstep chain).
-  std::string goal = "gait";
+  std::string goal = "command";
   double w_base = 1.0;       ///< the base height and quaternion
   double w_joints = 0.1;     ///< the joint angles
   double w_velocity = 0.01;  ///< v⁻, v⁺
@@ -53,6 +53,10 @@ struct HybridPlannerOptions {
   std::string solver = "ipopt";
   /// The authors' planner tolerance 1e-2 (FACTS.md), the constraints to 1e-4 (as the CoM planner's).
   nlohmann::json solver_options = {{"tol", 1e-2}, {"constr_viol_tol", 1e-4}, {"print_level", 0}, {"max_iter", 100}};
+  /// A solve stopped by its iteration limit whose last iterate satisfies every constraint and
+  /// bound to this (the dynamics, the hybrid constraints, the kinematics) is used as the plan: a
+  /// feasible, not yet optimal plan, as a real-time iteration scheme would use it (0: never).
+  double accept_violation = 1e-3;
   bool warm_start = true;
   /// What predicts the ROM's lateral coordinate y₂: "rom" (its own row of g) or "lip" (g·y₂/y₃,
   /// RomPlanner::with_lip_lateral_dynamics): the OSC does not track y₂, so it follows the robot's
@@ -87,6 +91,7 @@ struct HybridPlan {
   control::Side stance = control::Side::kLeft;      ///< stride 0's side when planned
   double time = 0.0;                                ///< time_in_stride when planned
   control::Gait gait;                               ///< the library's gait at the commanded task
+  bool converged = true;                            ///< false: accepted at the iteration limit (feasible)
 };
 
 /// The plan as a control::RomPlan (the CoM planner's, which rom_mpc samples and steps by; a

@@ -46,6 +46,9 @@ struct MpcOptions {
   /// The ROM's own optimal gaits for the planner's regularization (gait_library.h): a library
   /// file or a ROM file that carries one; "" = the ROM file's own, if it has one.
   std::string gait_library;
+  /// The LIP's gait library, used when `rom` is "lip" and `gait_library` is empty (so that one
+  /// set of options serves the LIP and the ROM files of an evaluate study, each with its own).
+  std::string lip_gait_library;
   int lip_embedding_order = 2, lip_dynamics_order = 2;
   nlohmann::json planner = nlohmann::json::object();
   /// "com": the CoM planner (rom_planner.h; an embedding that is the CoM relative to the stance
@@ -116,6 +119,8 @@ class RomMpc final : public control::Controller {
     std::shared_ptr<control::GaitLibrary> library;
     if (!o_.gait_library.empty())
       library = std::make_shared<control::GaitLibrary>(control::GaitLibrary::load(o_.gait_library));
+    else if (o_.rom == "lip" && !o_.lip_gait_library.empty())
+      library = std::make_shared<control::GaitLibrary>(control::GaitLibrary::load(o_.lip_gait_library));
     else if (rom_->metadata.contains("gait_library"))
       library = std::make_shared<control::GaitLibrary>(
           control::GaitLibrary::from_json(rom_->metadata["gait_library"], o_.rom + ":/metadata/gait_library"));
@@ -618,6 +623,8 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"gait_library", OptionType::kString, d.gait_library,
                     "the ROM's optimal gaits for the planner's regularization: a gait_library result or a ROM file "
                     "carrying one (\"\": the ROM file's own, if any; docs/control.md)"},
+                   {"lip_gait_library", OptionType::kString, d.lip_gait_library,
+                    "the LIP's gait library when rom is \"lip\" and gait_library is empty (a gait_library result)"},
                    {"lip_embedding_order", OptionType::kInt, d.lip_embedding_order, "LIP bases: embedding order"},
                    {"lip_dynamics_order", OptionType::kInt, d.lip_dynamics_order, "LIP bases: dynamics order"},
                    {"planner", OptionType::kObject, d.planner, "RomPlannerOptions (docs/control.md)"},
@@ -698,6 +705,7 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.stride_duration = o.get<double>("stride_duration");
              m.rom = o.get<std::string>("rom");
              m.gait_library = o.get<std::string>("gait_library");
+             m.lip_gait_library = o.get<std::string>("lip_gait_library");
              m.lip_embedding_order = o.get<int>("lip_embedding_order");
              m.lip_dynamics_order = o.get<int>("lip_dynamics_order");
              m.planner = o.json().at("planner");
