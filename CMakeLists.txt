@@ -19,6 +19,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ROMOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROMOPT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(ROMOPT_NATIVE "Compile with -march=native" OFF)
+# CI (.ci/run) turns this on: a missing optional dependency (Bullet, MuJoCo, OpenMPI, DART, Google
+# Benchmark, matplotlib) stops the configure instead of leaving out what needs it, and the tests'
+# skips for a missing dependency or plugin become failures (cmake/RomoptDependencies.cmake).
+option(ROMOPT_REQUIRE_ALL "Fail instead of skipping when an optional dependency is missing (CI)" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -47,3 +51,6 @@ if(ROMOPT_BUILD_BENCH)
 endif()
 
 include(RomoptInstall)
+
+# Last: with ROMOPT_REQUIRE_ALL, every optional dependency found above must have been found.
+romopt_require_all_check()

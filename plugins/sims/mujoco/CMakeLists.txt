@@ -1,9 +1,11 @@
 # Simulator plugin `mujoco`: MuJoCo (Debian's libmujoco-dev, 2.2.2), headless. Skipped when it is
-# not installed. Debian's mujoco CMake config is unusable here (a missing qhull include directory,
-# OpenGL dev packages), so the header and library are found directly.
+# not installed (a configure error with ROMOPT_REQUIRE_ALL). Debian's mujoco CMake config is
+# unusable here (a missing qhull include directory, OpenGL dev packages), so the header and library
+# are found directly; paths given by hand (-DMUJOCO_LIBRARY=...) must exist.
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MUJOCO_LIBRARY mujoco)
-if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY AND EXISTS "${MUJOCO_INCLUDE_DIR}/mujoco/mujoco.h"
+   AND EXISTS "${MUJOCO_LIBRARY}")
   if(NOT TARGET romopt_mujoco_lib)
     add_library(romopt_mujoco_lib INTERFACE)
     target_include_directories(romopt_mujoco_lib SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
@@ -13,5 +15,6 @@ if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
     SOURCES mujoco_plugin.cpp mujoco_simulator.cpp mujoco_mjcf.cpp
     LIBS romopt_mujoco_lib)
 else()
-  message(STATUS "MuJoCo not found: the mujoco simulator plugin is not built (apt-get install libmujoco-dev)")
+  romopt_missing("MuJoCo (mujoco/mujoco.h: ${MUJOCO_INCLUDE_DIR}, libmujoco: ${MUJOCO_LIBRARY})" libmujoco-dev
+    "the mujoco simulator plugin and the tests that use it are not built")
 endif()
