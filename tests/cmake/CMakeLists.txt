@@ -6,3 +6,5 @@ add_test(NAME cmake_require_all
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/require_all_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND})
 set_tests_properties(cmake_require_all PROPERTIES LABELS "cmake" TIMEOUT 240)
 
+# The run-time half: ROMOPT_SKIP_MISSING skips without the option and fails with it.
+romopt_add_test(NAME test_require_all SOURCES require_all_macro_test.cpp LABELS cmake)

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "romopt/common/error.h"
+#include "romopt_require.h"
 #include "test_util.h"
 
 namespace romopt::multibody::test {
@@ -117,7 +118,7 @@ TEST(MultibodyModel, BadInputNamesFileAndElement) {
 }
 
 TEST(MultibodyModel, Cassie) {
-  if (!haveCassie()) GTEST_SKIP() << "no Cassie URDF in plugins/robots/cassie";
+  if (!haveCassie()) ROMOPT_SKIP_MISSING("the Cassie URDF in plugins/robots/cassie");
   const Model m = Model::fromUrdfFile(cassiePath());
   EXPECT_EQ(m.nq, 19);
   EXPECT_EQ(m.nv, 18);

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "romopt/multibody/multibody.h"
+#include "romopt_require.h"
 
 #if ROMOPT_HAVE_DART
 #include <dart/dynamics/BodyNode.hpp>
@@ -134,7 +135,7 @@ TEST(CrossEngine, CassieMassMatrixAndBiasAgreeWithDart) {
 #if ROMOPT_HAVE_DART
   cross_check("cassie", mb::BaseType::kFloating);
 #else
-  GTEST_SKIP() << "DART is not installed (apt-get install libdart-dev libdart-utils-urdf-dev); cross-check skipped";
+  ROMOPT_SKIP_MISSING("DART (apt-get install libdart-dev libdart-utils-urdf-dev)") << "cross-check skipped";
 #endif
 }
 
@@ -142,7 +143,7 @@ TEST(CrossEngine, FiveLinkMassMatrixAndBiasAgreeWithDart) {
 #if ROMOPT_HAVE_DART
   cross_check("five_link", mb::BaseType::kPlanar);
 #else
-  GTEST_SKIP() << "DART is not installed (apt-get install libdart-dev libdart-utils-urdf-dev); cross-check skipped";
+  ROMOPT_SKIP_MISSING("DART (apt-get install libdart-dev libdart-utils-urdf-dev)") << "cross-check skipped";
 #endif
 }
 

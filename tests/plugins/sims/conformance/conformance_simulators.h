@@ -12,8 +12,10 @@ namespace romopt::sim::testing {
 
 inline const std::vector<std::string> kSimulators = {"bullet", "mujoco"};
 
-/// Those of kSimulators that this build has.
+/// Those of kSimulators that this build has; with ROMOPT_REQUIRE_ALL (CI) all of them, so that a
+/// simulator plugin that is missing or fails to load fails the suites instead of leaving them out.
 inline std::vector<std::string> available_simulators() {
+  if (ROMOPT_REQUIRE_ALL) return kSimulators;
   std::vector<std::string> out;
   const auto have = plugin::Registry::global().names(Simulator::kKind);
   for (const auto& s : kSimulators)

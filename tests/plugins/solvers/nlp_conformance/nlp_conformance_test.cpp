@@ -6,6 +6,7 @@
 //   ./test_nlp_conformance --plugin=/path/romopt_nlp_solver_my.so --options='{"tol":1e-9}'
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +24,7 @@ namespace romopt::optim::testing {
 namespace {
 
 std::string g_plugin_arg, g_options_arg;
+std::string g_load_error;  ///< a plugin file on the path that failed to load (its solvers are left out)
 
 struct SolverConfig {
   std::string plugin;    ///< name or .so path
@@ -43,6 +45,7 @@ plugin::Registry& registry() {
     } catch (const InputError& e) {
       std::fprintf(stderr, "[conformance] some plugins failed to load (ignored here): %s\n",
                    e.what());
+      g_load_error = e.what();
     }
     return reg;
   }();
@@ -293,6 +296,19 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(NlpConformanceFailure);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(NlpConformanceSolver);
 
 TEST(NlpConformanceSetup, AtLeastOneSolverFound) { EXPECT_FALSE(configs().empty()); }
+
+// The project's own solvers are all covered: a plugin that is not built or does not load would
+// otherwise just drop its cases. With ROMOPT_REQUIRE_ALL (CI) no plugin on the path may fail to load.
+TEST(NlpConformanceSetup, TheShippedSolversAreCovered) {
+  if (!g_plugin_arg.empty() || std::getenv("ROMOPT_CONFORMANCE_PLUGIN"))
+    GTEST_SKIP() << "one plugin selected";  // not about anything missing
+  const auto names = registry().names(NlpSolver::kKind);
+  for (const char* n : {"ipopt", "nlopt", "sqp"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << "nlp_solver " << n << " is not on the plugin path";
+  if (ROMOPT_REQUIRE_ALL) {
+    EXPECT_EQ(g_load_error, "") << "a plugin failed to load";
+  }
+}
 
 }  // namespace
 }  // namespace romopt::optim::testing
