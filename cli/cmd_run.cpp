@@ -3,6 +3,8 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <regex>
+#include <system_error>
 #include <unistd.h>
 
 #include "command.h"
@@ -14,6 +16,40 @@
 #include "romopt/study/study.h"
 
 namespace {
+
+namespace fs = std::filesystem;
+
+/// R for what a killed run of `--out R` leaves behind: its result folder under assembly
+/// `R.partial-XXXXXX` (io::ResultDir) or its live checkpoint `R.checkpoint`; "" for any other
+/// folder (a finished result is not a leftover).
+std::string leftover_of(std::string dir) {
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  const fs::path p(dir);
+  static const std::regex kLeftover(R"((.+)\.(partial-[A-Za-z0-9]{6}|checkpoint))");
+  std::smatch m;
+  const std::string name = p.filename().string();
+  if (!std::regex_match(name, m, kLeftover)) return "";
+  return (p.parent_path() / m[1].str()).string();
+}
+
+/// After a successful resume from a killed run's leftover folder (the result is in place at
+/// `out`), that folder is removed: the result holds everything it had. A finished result resumed
+/// from, a folder that is `out` or holds it, and any folder after a failed run are kept.
+void remove_resumed_leftover(const std::string& resume_dir, const std::string& out, bool quiet) {
+  if (leftover_of(resume_dir).empty()) return;
+  std::error_code ec;
+  const fs::path from = fs::weakly_canonical(fs::absolute(resume_dir), ec);
+  if (ec || !fs::is_directory(from, ec)) return;
+  const fs::path to = fs::weakly_canonical(fs::absolute(out), ec);
+  if (ec) return;
+  const std::string f = from.string() + "/", t = to.string() + "/";
+  if (t.compare(0, f.size(), f) == 0) return;  // `out` is that folder or inside it
+  fs::remove_all(from, ec);
+  if (ec)
+    std::cerr << "romopt: warning: could not remove " << resume_dir << " (resumed from): " << ec.message() << "\n";
+  else if (!quiet)
+    std::cerr << "romopt: removed " << resume_dir << " (resumed from; the result is in " << out << ")\n";
+}
 
 std::string utc_now() {
   std::time_t t = std::time(nullptr);
@@ -29,7 +65,11 @@ int run_run(int argc, char** argv) {
   auto exp = romopt::experiment::parse_experiment(text, file);
   const auto* spec = romopt::study::find_study(exp.study);
   std::string out = args.value("out").value_or("");
-  if (out.empty()) out = args.value("resume").value_or("");
+  if (out.empty() && args.value("resume")) {
+    // resuming a killed run's leftover (R.partial-XXXXXX, R.checkpoint) writes R
+    const std::string r = leftover_of(*args.value("resume"));
+    out = r.empty() ? *args.value("resume") : r;
+  }
   if (out.empty()) out = "results/" + std::filesystem::path(file).stem().string();
 
   romopt::study::RunContext ctx;
@@ -75,6 +115,7 @@ int run_run(int argc, char** argv) {
                                  {"exit_code", code}});
   result.commit();
   if (!ctx.quiet) std::cerr << "romopt: wrote " << out << " (" << seconds << " s)\n";
+  if (code == 0 && !ctx.resume_dir.empty()) remove_resumed_leftover(ctx.resume_dir, out, ctx.quiet);
   if (code != 0) std::cerr << "romopt: part of study '" << exp.study << "' failed; see " << out << "/result.json\n";
   std::cout << out << "\n";
   return code;
@@ -87,7 +128,9 @@ ROMOPT_CLI_COMMAND("run", "run an experiment's study and write its result folder
                    "Validates FILE, runs its study and writes the result folder DIR\n"
                    "(default results/<FILE stem>): result.json, tables, plots and a copy of the\n"
                    "experiment. The folder appears atomically when the study ends. --resume DIR\n"
-                   "continues a checkpointed run (studies that checkpoint). Exit 0 on success,\n"
+                   "continues a checkpointed run (studies that checkpoint); DIR may be what a\n"
+                   "killed run of --out R left, R.partial-XXXXXX or R.checkpoint: the result then\n"
+                   "goes to R (unless --out) and, on success, DIR is removed. Exit 0 on success,\n"
                    "1 if the study failed, 2 on bad input.\n\n"
                    "With \"executor\": {\"plugin\": \"mpi\"} in FILE, `mpirun -n K romopt run FILE`\n"
                    "spreads the inner solves over K ranks; only rank 0 writes DIR and prints.\n",
