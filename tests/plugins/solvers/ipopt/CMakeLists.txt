@@ -9,7 +9,9 @@ if(TARGET romopt_ipopt_block_ldl)
   # above); a CPU without AVX2 runs the baseline for both.
   foreach(kernel baseline avx2)
     gtest_discover_tests(test_ipopt_block_ldl TEST_SUFFIX .${kernel} DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS "optim;ipopt" ENVIRONMENT ROMOPT_KKT_KERNEL=${kernel})
+      TEST_LIST test_ipopt_block_ldl_${kernel}_TESTS
+      PROPERTIES ENVIRONMENT ROMOPT_KKT_KERNEL=${kernel} TIMEOUT ${ROMOPT_TEST_TIMEOUT})
+    romopt_test_labels(test_ipopt_block_ldl_${kernel}_TESTS "optim;ipopt")
   endforeach()
 endif()
 if(TARGET romopt_ipopt_kkt)
