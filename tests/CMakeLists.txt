@@ -47,6 +47,9 @@ set(ROMOPT_TEST_TIMES
   # 16 uphill runs in MuJoCo through the processes executor: 52 s at -j1, 100 s at -j2
   test_controller_rom_mpc_claims
     RomMpcClaims.TheOptimalRomClimbsAPointTwoRadianSlopeFasterAndCheaperThanTheLip 100
+  # 10 s of walking under the general planner, through the CLI: 15-18 s at -j1 under load
+  test_controller_rom_mpc_claims RomMpcClaims.ATrainedEmbeddingWalksUnderTheGeneralPlanner 36
+  test_controller_rom_mpc_claims RomMpcClaims.TheOptimalRomWalksUnderTheGeneralPlanner 32
   # a quick model optimization, then 10 s of walking: 11-13 s at -j1, 28-33 s at -j2
   test_controller_rom_mpc_walking RomMpcWalking.CassieTurnsWithAnOptimizedRom 33
   test_controller_rom_mpc_walking RomMpcWalking.CassieWalksWithAnOptimizedRom 30
