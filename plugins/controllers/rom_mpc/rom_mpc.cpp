@@ -23,6 +23,7 @@
 #include "romopt/control/rom_prediction_error.h"
 #include "romopt/control/swing_foot_spline.h"
 #include "romopt/control/walking_fsm.h"
+#include "romopt/io/json_file.h"
 #include "romopt/multibody/multibody.h"
 #include "romopt/optim/qp_solver.h"
 #include "romopt/plugin/abi.h"
@@ -611,6 +612,53 @@ class RomMpc final : public control::Controller {
   Eigen::VectorXd u_;
 };
 
+/// What the general planner needs before any work starts: a gait library with the ROM's output
+/// and touchdown states (from gait_library, the LIP's lip_gait_library, or the ROM file's own)
+/// and per-coordinate weights of the ROM's dimension.
+void check_hybrid_library(const nlohmann::json& o, const trajopt::HybridPlannerOptions& ho, std::vector<Issue>& issues) {
+  const std::string rom = o.at("rom").get<std::string>();
+  int ny = 3;
+  nlohmann::json lib;
+  std::string where;
+  try {
+    if (!o.at("gait_library").get<std::string>().empty()) {
+      where = "/gait_library";
+      lib = io::read_json_file(o.at("gait_library").get<std::string>());
+      if (lib.value("schema", "") == "romopt.rom/1") lib = lib.at("metadata").at("gait_library");
+    } else if (rom == "lip") {
+      where = "/lip_gait_library";
+      if (o.at("lip_gait_library").get<std::string>().empty()) {
+        issues.push_back({"/planner_type", "\"hybrid\" with rom \"lip\" needs lip_gait_library (the LIP's gaits, e.g. "
+                                           "models/gait_library_cassie_lip.json) or gait_library"});
+        return;
+      }
+      lib = io::read_json_file(o.at("lip_gait_library").get<std::string>());
+    }
+    if (rom != "lip") {
+      const nlohmann::json r = io::read_json_file(rom);
+      ny = r.value("n_y", 3);
+      if (lib.is_null()) {
+        where = "/rom";
+        if (!r.contains("metadata") || !r["metadata"].contains("gait_library")) {
+          issues.push_back({"/planner_type", "\"hybrid\" needs the ROM's gait library: " + rom +
+                                                 " carries none and gait_library is empty (make one with the gait_library study)"});
+          return;
+        }
+        lib = r["metadata"]["gait_library"];
+      }
+    }
+    const auto& g0 = lib.at("gaits").at(0);
+    if (!g0.contains("rom") || !g0.contains("touchdown"))
+      issues.push_back({where, "the gait library has no ROM output or touchdown states (rebuild it with the gait_library study)"});
+  } catch (const std::exception& e) {
+    issues.push_back({where.empty() ? "/rom" : where, std::string("cannot read the gait library: ") + e.what()});
+    return;
+  }
+  for (auto [key, w] : {std::pair{"/hybrid_planner/w_y", &ho.w_y}, std::pair{"/hybrid_planner/w_ydot", &ho.w_ydot}})
+    if (!w->empty() && static_cast<int>(w->size()) != ny)
+      issues.push_back({key, "must have one weight per ROM coordinate (" + std::to_string(ny) + ")"});
+}
+
 void register_rom_mpc(plugin::Registrar& r) {
   const MpcOptions d;
   r.add<control::Controller>(
@@ -686,9 +734,11 @@ void register_rom_mpc(plugin::Registrar& r) {
              const std::string pt = o.at("planner_type").get<std::string>();
              if (pt != "com" && pt != "hybrid") issues.push_back({"/planner_type", "must be \"com\" or \"hybrid\""});
              try {
-               trajopt::HybridPlannerOptions::from_json(o.at("hybrid_planner"), "/hybrid_planner");
+               const auto ho = trajopt::HybridPlannerOptions::from_json(o.at("hybrid_planner"), "/hybrid_planner");
+               if (pt == "hybrid") check_hybrid_library(o, ho, issues);
              } catch (const InputError& e) {
-               issues.push_back({"/hybrid_planner", e.what()});
+               if (e.issues().empty()) issues.push_back({"/hybrid_planner", e.what()});
+               for (const auto& i : e.issues()) issues.push_back(i);
              }
              const std::string hr = o.at("heading_reference").get<std::string>();
              if (hr != "foot" && hr != "command") issues.push_back({"/heading_reference", "must be \"foot\" or \"command\""});

@@ -63,3 +63,26 @@ TEST(RomMpc, MalformedGainsAreRefusedNamingTheOption) {
     }
   }
 }
+
+// What the general planner needs is checked with the options (so `validate` refuses it before
+// any work): a gait library with touchdown states for the LIP, weights of the ROM's dimension.
+TEST(RomMpc, WhatTheGeneralPlannerNeedsIsCheckedWithTheOptions) {
+  const std::string src = ROMOPT_SOURCE_DIR;
+  const std::vector<std::pair<nlohmann::json, std::string>> bad = {
+      {{{"planner_type", "hybrid"}}, "/planner_type"},  // the LIP without lip_gait_library
+      {{{"planner_type", "hybrid"}, {"rom", src + "/models/cassie_example5.json"}, {"hybrid_planner", {{"w_y", {1, 2}}}}},
+       "/hybrid_planner/w_y"},
+      {{{"planner_type", "hybrid"}, {"rom", src + "/models/cassie_example5.json"}, {"hybrid_planner", {{"goal", "x"}}}},
+       "/hybrid_planner/goal"},
+      {{{"planner_type", "fast"}}, "/planner_type"}};
+  for (const auto& [opt, key] : bad) {
+    try {
+      plugin::Registry::global().create<control::Controller>("rom_mpc", opt);
+      ADD_FAILURE() << "accepted " << opt.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>(
+      "rom_mpc", {{"planner_type", "hybrid"}, {"lip_gait_library", src + "/models/gait_library_cassie_lip.json"}}));
+}
