@@ -2,6 +2,8 @@
 // solution, turning, bad commands, and a closed-loop ROM-only walk.
 #include <gtest/gtest.h>
 
+#include "nlp_differences.h"
+
 #include <cmath>
 #include <random>
 
@@ -50,14 +52,7 @@ rom::Rom lip(int order, double noise = 0.0, unsigned seed = 1) {
   return r;
 }
 
-Eigen::MatrixXd dense_jacobian(const RomPlannerProblem& p, const Eigen::VectorXd& x) {
-  const optim::SparsityPattern s = p.jacobian_structure();
-  Eigen::VectorXd v(s.nnz());
-  EXPECT_TRUE(p.jacobian(x, v));
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(p.num_constraints(), p.num_variables());
-  for (int k = 0; k < s.nnz(); ++k) J(s.rows[k], s.cols[k]) += v[k];
-  return J;
-}
+using romopt::test::dense_jacobian;
 
 RomPlannerParameters generic_parameters(const RomPlannerProblem& pr) {
   RomPlannerParameters p;

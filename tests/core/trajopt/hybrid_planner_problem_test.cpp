@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "nlp_differences.h"
 #include "romopt/common/error.h"
 #include "romopt/optim/nlp_problem.h"
 #include "romopt/plugin/registry.h"
@@ -72,22 +73,8 @@ Eigen::VectorXd test_point(const HybridPlannerProblem& p, const romopt::robot::R
 
 void expect_jacobian_matches(const HybridPlannerProblem& p, const Eigen::VectorXd& x) {
   const int n = p.num_variables(), m = p.num_constraints();
-  const romopt::optim::SparsityPattern pat = p.jacobian_structure();
-  Eigen::VectorXd vals(pat.nnz());
-  ASSERT_TRUE(p.jacobian(x, vals));
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
-  for (int k = 0; k < pat.nnz(); ++k) J(pat.rows[k], pat.cols[k]) = vals(k);
-  Eigen::MatrixXd F(m, n);
-  Eigen::VectorXd gp(m), gm(m);
-  for (int c = 0; c < n; ++c) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x(c)));
-    Eigen::VectorXd xp = x, xm = x;
-    xp(c) += h;
-    xm(c) -= h;
-    ASSERT_TRUE(p.constraints(xp, gp));
-    ASSERT_TRUE(p.constraints(xm, gm));
-    F.col(c) = (gp - gm) / (2 * h);
-  }
+  const Eigen::MatrixXd J = romopt::test::dense_jacobian(p, x);
+  const Eigen::MatrixXd F = romopt::test::central_difference_jacobian(p, x);
   // every entry outside the pattern must be zero in the differences too
   const double scale = std::max(1.0, F.cwiseAbs().maxCoeff());
   double worst = 0;

@@ -1,6 +1,8 @@
 // WalkingProblem: structure, exact Jacobians against central differences, and the nominal gait.
 #include <gtest/gtest.h>
 
+#include "nlp_differences.h"
+
 #include <random>
 
 #include "romopt/common/error.h"
@@ -35,22 +37,8 @@ Task task_for(const std::string& robot) {
 /// Max over entries of |J − J_fd| / max(1, |J_fd|), with the worst block's name.
 std::pair<double, std::string> jacobian_error(const WalkingProblem& p, const Eigen::VectorXd& x) {
   const int n = p.num_variables(), m = p.num_constraints();
-  const auto pat = p.jacobian_structure();
-  Eigen::VectorXd vals(pat.nnz());
-  EXPECT_TRUE(p.jacobian(x, vals));
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
-  for (int k = 0; k < pat.nnz(); ++k) J(pat.rows[k], pat.cols[k]) = vals(k);
-  Eigen::MatrixXd Jfd(m, n);
-  Eigen::VectorXd ga(m), gb(m);
-  for (int i = 0; i < n; ++i) {
-    const double e = 1e-6 * std::max(1.0, std::abs(x(i)));
-    Eigen::VectorXd a = x, b = x;
-    a(i) += e;
-    b(i) -= e;
-    EXPECT_TRUE(p.constraints(a, ga));
-    EXPECT_TRUE(p.constraints(b, gb));
-    Jfd.col(i) = (ga - gb) / (2 * e);
-  }
+  const Eigen::MatrixXd J = romopt::test::dense_jacobian(p, x);
+  const Eigen::MatrixXd Jfd = romopt::test::central_difference_jacobian(p, x);
   double worst = 0;
   int worst_row = 0;
   for (int r = 0; r < m; ++r)
