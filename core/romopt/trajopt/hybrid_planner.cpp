@@ -283,8 +283,8 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
       start.lambda_x = Vec::Zero(problem_->num_variables());
       start.lambda_x.head((S - 1) * block) = last_.lambda_x.segment(block, (S - 1) * block);
     }
-    start.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = Vec::Zero(2 * rom_->n_y());  // fixed by its bounds
   }
+  start.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = problem_->first_knot();  // the measurement
   optim::NlpResult r = solver_->solve(*problem_, start);
   bool converged = r.ok();
   if (!r.ok() && r.status == optim::NlpStatus::kIterationLimit && opt_.accept_violation > 0 && r.x.size() == problem_->num_variables()) {

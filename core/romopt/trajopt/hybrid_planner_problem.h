@@ -91,6 +91,8 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   /// Sets the per-solve data; throws InputError for wrong sizes or non-finite values.
   void set_parameters(const HybridPlannerParameters& p);
   const HybridPlannerParameters& parameters() const { return p_; }
+  /// z_{0,0}: the embedding of the measured full state (its bounds fix it).
+  const Eigen::VectorXd& first_knot() const { return z00_; }
 
   int n_strides() const { return S_; }
   int knots_per_stride() const { return K_; }
