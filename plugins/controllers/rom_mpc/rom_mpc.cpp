@@ -128,6 +128,12 @@ class RomMpc final : public control::Controller {
     hybrid_.reset();
     planner_.reset();
     prediction_.reset();
+    {  // the command limits (the CoM planner's options, whichever planner runs)
+      const auto lim = control::RomPlannerOptions::from_json(o_.planner, "rom_mpc/planner");
+      limits_.forward_velocity = lim.max_forward_speed;
+      limits_.lateral_velocity = lim.max_lateral_speed;
+      limits_.turning_rate = lim.max_turning_rate;
+    }
     if (o_.planner_type == "hybrid") {
       if (!library)
         throw InputError("rom_mpc/planner_type", "\"hybrid\" needs the ROM's gait library: the ROM file carries none and "
@@ -249,11 +255,7 @@ class RomMpc final : public control::Controller {
   }
 
   control::CommandCheck set_command(const control::WalkingCommand& c) override {
-    control::CommandLimits lim;
-    lim.forward_velocity = planner_ ? planner_->options().max_forward_speed : 1.5;
-    lim.lateral_velocity = planner_ ? planner_->options().max_lateral_speed : 0.5;
-    lim.turning_rate = planner_ ? planner_->options().max_turning_rate : 1.5;
-    auto check = control::check_command(c, lim, command_);
+    auto check = control::check_command(c, limits_, command_);
     command_ = check.applied;
     return check;
   }
@@ -578,6 +580,14 @@ class RomMpc final : public control::Controller {
   std::shared_ptr<rom::Rom> rom_;
   std::unique_ptr<control::RomPlanner> planner_;
   std::unique_ptr<trajopt::HybridPlanner> hybrid_;
+  /// The command limits: the planner options' max_forward_speed etc. (before start: 1.5, 0.5, 1.5).
+  control::CommandLimits limits_ = [] {
+    control::CommandLimits l;
+    l.forward_velocity = 1.5;
+    l.lateral_velocity = 0.5;
+    l.turning_rate = 1.5;
+    return l;
+  }();
   control::RomPlan hybrid_plan_;
   control::Gait hybrid_gait_;
   long hybrid_solves_ = 0;
