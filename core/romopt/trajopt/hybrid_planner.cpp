@@ -189,7 +189,7 @@ control::Gait HybridPlanner::gait(const HybridPlannerInput& in) const {
   return library_->at(query);
 }
 
-HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in) const {
+HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in, const control::Gait& g) const {
   const int S = opt_.n_strides, K = opt_.knots_per_stride, ny = rom_->n_y();
   const double T = opt_.stride_duration;
   const auto& spec = robot_->spec();
@@ -198,7 +198,6 @@ HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in) 
   p.v0 = in.v;
   p.ground_normal = in.ground_normal.normalized();
   p.ground_offset = in.ground_offset / in.ground_normal.norm();
-  const control::Gait g = gait(in);
   const double t_in = std::clamp(in.time_in_stride, 0.0, T);
   const double s0 = t_in / T;
   for (int j = 0; j < S; ++j) p.durations.push_back(j == 0 ? std::max(T - t_in, opt_.min_first_stride) : T);
@@ -267,7 +266,8 @@ Vec HybridPlanner::cold_start(const HybridPlannerParameters& p) const {
 
 optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& out) {
   out = HybridPlan{};
-  const HybridPlannerParameters p = parameters(in);
+  const control::Gait g = gait(in);
+  const HybridPlannerParameters p = parameters(in, g);
   problem_->set_parameters(p);
   optim::NlpStart start(cold_start(p));
   const int S = opt_.n_strides;
@@ -302,7 +302,7 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
   out.parameters = p;
   out.stance = in.stance;
   out.time = in.time_in_stride;
-  out.gait = gait(in);
+  out.gait = g;
   out.converged = converged;
   out.x = r.x;
   out.lambda_g = r.lambda_g;

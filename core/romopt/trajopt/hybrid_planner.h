@@ -114,7 +114,9 @@ class HybridPlanner {
   /// successful plan when it exists (shifted by a stride when the stance changed).
   optim::NlpResult plan(const HybridPlannerInput& in, HybridPlan& plan);
   /// The parameters and the cold start (the regularization targets) for `in`.
-  HybridPlannerParameters parameters(const HybridPlannerInput& in) const;
+  HybridPlannerParameters parameters(const HybridPlannerInput& in) const { return parameters(in, gait(in)); }
+  /// The same with the gait already looked up.
+  HybridPlannerParameters parameters(const HybridPlannerInput& in, const control::Gait& g) const;
   /// The library's gait at the task `in` commands.
   control::Gait gait(const HybridPlannerInput& in) const;
   Eigen::VectorXd cold_start(const HybridPlannerParameters& p) const;

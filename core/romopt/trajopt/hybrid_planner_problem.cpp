@@ -14,15 +14,11 @@ using Mat = Eigen::MatrixXd;
 using Vec = Eigen::VectorXd;
 using control::Side;
 
-namespace {
-
-int foot_index(const robot::RobotSpec& spec, const std::string& side) {
+int foot_named(const robot::RobotSpec& spec, const std::string& side) {
   for (size_t f = 0; f < spec.feet.size(); ++f)
     if (spec.feet[f].name.find(side) != std::string::npos) return static_cast<int>(f);
   return -1;
 }
-
-}  // namespace
 
 Vec configuration_in_frame(const Vec& qh, const Eigen::Vector3d& o, double psi) {
   Vec q = qh;
@@ -44,7 +40,7 @@ HybridPlannerProblem::HybridPlannerProblem(std::shared_ptr<const robot::Robot> r
     : robot_(std::move(robot)),
       rom_(std::move(rom)),
       cmap_(robot_->model()),
-      signals_left_(*robot_, signals, std::max(0, foot_index(robot_->spec(), "left")), "hybrid planner"),
+      signals_left_(*robot_, signals, std::max(0, foot_named(robot_->spec(), "left")), "hybrid planner"),
       signals_right_(signals_left_.mirrored()),
       S_(n_strides),
       K_(knots_per_stride),
@@ -54,8 +50,8 @@ HybridPlannerProblem::HybridPlannerProblem(std::shared_ptr<const robot::Robot> r
   const std::string where = "hybrid planner";
   if (spec.base_type != robot::BaseType::kFloating)
     throw InputError(where, "needs a floating-base robot (the planar and fixed bases are not supported)");
-  left_foot_ = foot_index(spec, "left");
-  right_foot_ = foot_index(spec, "right");
+  left_foot_ = foot_named(spec, "left");
+  right_foot_ = foot_named(spec, "right");
   if (left_foot_ < 0 || right_foot_ < 0 || left_foot_ == right_foot_)
     throw InputError(where, "needs a robot with a foot named '...left...' and one named '...right...'");
   if (S_ < 1) throw InputError(where, "n_strides must be >= 1");

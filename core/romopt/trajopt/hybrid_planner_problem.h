@@ -58,6 +58,9 @@
 
 namespace romopt::trajopt {
 
+/// The index of the first foot of `spec` whose name contains `side` ("left", "right"), or −1.
+int foot_named(const robot::RobotSpec& spec, const std::string& side);
+
 /// F⁻¹ q for a frame F = (origin o, yaw ψ): the floating base of `q` (unit quaternion) moved
 /// into the frame, p → R_z(ψ)ᵀ(p − o), R → R_z(ψ)ᵀ R.
 Eigen::VectorXd configuration_in_frame(const Eigen::VectorXd& q, const Eigen::Vector3d& origin, double yaw);

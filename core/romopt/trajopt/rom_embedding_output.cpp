@@ -1,5 +1,7 @@
 #include "romopt/trajopt/rom_embedding_output.h"
 
+#include <algorithm>
+
 #include "romopt/common/error.h"
 #include "romopt/trajopt/hybrid_planner_problem.h"
 
@@ -8,10 +10,7 @@ namespace romopt::trajopt {
 namespace {
 
 EmbeddingSignals side_signals(const robot::Robot& robot, const rom::Rom& rom, control::Side side) {
-  int left = 0;
-  for (size_t f = 0; f < robot.spec().feet.size(); ++f)
-    if (robot.spec().feet[f].name.find("left") != std::string::npos) left = static_cast<int>(f);
-  EmbeddingSignals s(robot, rom.embedding_signals, left, "rom_embedding_output");
+  EmbeddingSignals s(robot, rom.embedding_signals, std::max(0, foot_named(robot.spec(), "left")), "rom_embedding_output");
   if (s.size() != rom.n_q())
     throw InputError("rom_embedding_output", "the ROM's embedding takes " + std::to_string(rom.n_q()) +
                                                  " inputs but its signals give " + std::to_string(s.size()));

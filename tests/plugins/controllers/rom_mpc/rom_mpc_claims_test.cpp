@@ -75,7 +75,7 @@ nlohmann::json run_simulate(const std::string& name) {
 
 // A trained embedding walks: the Example 1 ROM (y = Θe φe(q) over the CoM, the base height and
 // every joint) under the general-ROM planner, the OSC tracking its own y, 10 s in MuJoCo at a
-// commanded 0.5 m/s (measured 0.355 m/s; the CoM planner refuses this ROM).
+// commanded 0.5 m/s (measured 0.304 m/s; the CoM planner refuses this ROM).
 TEST(RomMpcClaims, ATrainedEmbeddingWalksUnderTheGeneralPlanner) {
   const auto res = run_simulate("simulate_cassie_walk_example1_hybrid_mujoco");
   EXPECT_FALSE(res["fell"].get<bool>());
@@ -85,7 +85,7 @@ TEST(RomMpcClaims, ATrainedEmbeddingWalksUnderTheGeneralPlanner) {
   EXPECT_LT(std::abs(res["speed"]["lateral_velocity"].get<double>()), 0.05) << res["speed"].dump();
 }
 
-// The Example 5 ROM under the general planner: 10 s at 0.5 m/s in MuJoCo (measured 0.461 m/s,
+// The Example 5 ROM under the general planner: 10 s at 0.5 m/s in MuJoCo (measured 0.456 m/s,
 // steps 0.25 m apart as its gaits'), no planner failure.
 TEST(RomMpcClaims, TheOptimalRomWalksUnderTheGeneralPlanner) {
   const auto res = run_simulate("simulate_cassie_walk_hybrid_mujoco");
