@@ -1,7 +1,8 @@
 #include "romopt/optim/nlp_problem.h"
 
 #include <cmath>
-#include <set>
+#include <algorithm>
+#include <cstdint>
 #include <utility>
 
 namespace romopt::optim {
@@ -21,19 +22,30 @@ void check_pattern(const SparsityPattern& s, int rows, int cols, bool lower, con
     out.push_back(std::string(what) + " pattern: rows and cols differ in length");
     return;
   }
-  std::set<std::pair<int, int>> seen;
+  // Solvers check every problem they are given, warm re-solves of a real-time planner included:
+  // the message is built only for a bad entry, and duplicates are found by one sort.
+  auto at = [&](std::size_t k) {
+    return std::string(what) + " entry " + std::to_string(k) + " (" + std::to_string(s.rows[k]) + ", " +
+           std::to_string(s.cols[k]) + ")";
+  };
+  std::vector<std::pair<std::int64_t, std::size_t>> keys;
+  keys.reserve(s.rows.size());
   for (std::size_t k = 0; k < s.rows.size(); ++k) {
     const int r = s.rows[k], c = s.cols[k];
-    const std::string at = std::string(what) + " entry " + std::to_string(k) + " (" +
-                           std::to_string(r) + ", " + std::to_string(c) + ")";
     if (r < 0 || r >= rows || c < 0 || c >= cols) {
-      out.push_back(at + " out of range " + std::to_string(rows) + "x" + std::to_string(cols));
+      out.push_back(at(k) + " out of range " + std::to_string(rows) + "x" + std::to_string(cols));
     } else if (lower && c > r) {
-      out.push_back(at + " is above the diagonal (declare the lower triangle)");
-    } else if (!seen.insert({r, c}).second) {
-      out.push_back(at + " is a duplicate");
+      out.push_back(at(k) + " is above the diagonal (declare the lower triangle)");
+    } else {
+      keys.emplace_back(static_cast<std::int64_t>(r) * cols + c, k);
     }
   }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::size_t> duplicates;
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i].first == keys[i - 1].first) duplicates.push_back(keys[i].second);
+  std::sort(duplicates.begin(), duplicates.end());  // reported in entry order, as they are declared
+  for (std::size_t k : duplicates) out.push_back(at(k) + " is a duplicate");
 }
 void check_bounds(const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const char* what,
                   std::vector<std::string>& out) {

@@ -9,7 +9,7 @@ namespace mb = romopt::multibody;
 
 EmbeddingSignals::EmbeddingSignals(const robot::Robot& robot, std::vector<std::string> signals, int stance_foot,
                                    const std::string& where)
-    : robot_(robot), signals_(std::move(signals)), stance_foot_(stance_foot), ws_(robot.model()) {
+    : robot_(robot), signals_(std::move(signals)), stance_foot_(stance_foot), ws_(robot.model()), data_(robot.model()) {
   const auto& spec = robot.spec();
   const auto& model = robot.model();
   const bool planar = spec.base_type == robot::BaseType::kPlanar;
@@ -68,10 +68,49 @@ EmbeddingSignals EmbeddingSignals::mirrored() const {
 }
 
 Eigen::VectorXd EmbeddingSignals::values(const Eigen::VectorXd& q) const {
-  SignalMotion m;
-  const Eigen::VectorXd z = Eigen::VectorXd::Zero(robot_.nv());
-  motion(q, z, z, m);
-  return m.s;
+  Eigen::VectorXd s, sd;
+  velocities(q, Eigen::VectorXd::Zero(robot_.nv()), s, sd);
+  return s;
+}
+
+void EmbeddingSignals::velocities(const Eigen::VectorXd& q_in, const Eigen::VectorXd& v_in, Eigen::VectorXd& s,
+                                  Eigen::VectorXd& sd) const {
+  const auto& spec = robot_.spec();
+  const Eigen::VectorXd q = mirrored_ ? spec.mirror_q.apply(q_in) : q_in;
+  const Eigen::VectorXd v = mirrored_ ? spec.mirror_v.apply(v_in) : v_in;
+  const auto& model = robot_.model();
+  mb::forwardKinematics<double>(model, data_, q, v);
+  s.resize(size_);
+  sd.resize(size_);
+  for (const auto& e : entries_) {
+    const int o = e.offset;
+    auto point_rows = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& pd, const std::vector<int>& axes) {
+      for (size_t r = 0; r < axes.size(); ++r) s(o + r) = p(axes[r]), sd(o + r) = pd(axes[r]);
+    };
+    switch (e.kind) {
+      case Kind::kComRelFoot:
+        point_rows(mb::centerOfMass<double>(model, data_) - mb::pointPosition<double>(model, data_, foot_frame_, foot_point_),
+                   mb::centerOfMassVelocity<double>(model, data_) -
+                       mb::pointVelocity<double>(model, data_, foot_frame_, foot_point_),
+                   axes_);
+        break;
+      case Kind::kBasePosition:
+      case Kind::kBaseHeight: {
+        const Eigen::Vector3d z = Eigen::Vector3d::Zero();
+        point_rows(mb::pointPosition<double>(model, data_, base_frame_, z), mb::pointVelocity<double>(model, data_, base_frame_, z),
+                   e.kind == Kind::kBaseHeight ? std::vector<int>{2} : axes_);
+        break;
+      }
+      case Kind::kJoints:
+      case Kind::kQ: {
+        const int q0 = e.kind == Kind::kJoints ? spec.base_nq : 0;
+        const int v0 = e.kind == Kind::kJoints ? spec.base_nv : 0;
+        s.segment(o, e.size) = q.segment(q0, e.size);
+        sd.segment(o, e.size) = v.segment(v0, e.size);
+        break;
+      }
+    }
+  }
 }
 
 void EmbeddingSignals::motion(const Eigen::VectorXd& q_in, const Eigen::VectorXd& v_in, const Eigen::VectorXd& vd_in,

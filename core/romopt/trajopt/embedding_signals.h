@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "romopt/multibody/data.h"
 #include "romopt/multibody/derivatives.h"
 #include "romopt/robot/robot.h"
 
@@ -46,6 +47,9 @@ class EmbeddingSignals {
 
   /// s(q) only.
   Eigen::VectorXd values(const Eigen::VectorXd& q) const;
+  /// s and ṡ at (q, v) without derivatives (a constraint evaluation's cheap path); q must have a
+  /// unit quaternion.
+  void velocities(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& s, Eigen::VectorXd& sd) const;
   /// Everything at (q, v, v̇); q must have a unit quaternion.
   void motion(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
               SignalMotion& out) const;
@@ -70,6 +74,7 @@ class EmbeddingSignals {
   int size_ = 0;
   mutable multibody::DerivativeWorkspace ws_;
   mutable multibody::PointDerivatives com_, foot_, base_;
+  mutable multibody::Data<double> data_;
 };
 
 }  // namespace romopt::trajopt

@@ -70,6 +70,12 @@ control::RomPlan to_rom_plan(const HybridPlan& plan, const HybridPlannerProblem&
   return out;
 }
 
+nlohmann::json HybridPlannerOptions::default_solver_options(const std::string& solver) {
+  nlohmann::json o = {{"tol", 1e-2}, {"constr_viol_tol", 1e-4}, {"print_level", 0}, {"max_iter", 100}};
+  if (solver == "ipopt") o.update({{"mumps_permuting_scaling", 0}, {"mumps_scaling", 0}});
+  return o;
+}
+
 HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, const std::string& where) {
   HybridPlannerOptions o;
   if (!j.is_object()) throw InputError(where, "must be an object");
@@ -114,9 +120,10 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
     if (!j["solver"].is_string()) throw InputError(where + "/solver", "must be an nlp_solver plugin's name");
     o.solver = j["solver"].get<std::string>();
   }
+  o.solver_options = default_solver_options(o.solver);
   if (j.contains("solver_options")) {
     if (!j["solver_options"].is_object()) throw InputError(where + "/solver_options", "must be an object");
-    o.solver_options = j["solver_options"];
+    o.solver_options.update(j["solver_options"]);
   }
   if (j.contains("goal")) {
     if (!j["goal"].is_string() || (j["goal"] != "command" && j["goal"] != "gait"))

@@ -51,8 +51,13 @@ struct HybridPlannerOptions {
   double w_impulse = 1e-4;
   double min_step_width = 0.1, max_step_width = 0.6;
   std::string solver = "ipopt";
-  /// The authors' planner tolerance 1e-2 (FACTS.md), the constraints to 1e-4 (as the CoM planner's).
-  nlohmann::json solver_options = {{"tol", 1e-2}, {"constr_viol_tol", 1e-4}, {"print_level", 0}, {"max_iter", 100}};
+  /// default_solver_options(solver), with the JSON's `solver_options` keys over them.
+  nlohmann::json solver_options = default_solver_options("ipopt");
+  /// The authors' planner tolerance 1e-2 (FACTS.md), the constraints to 1e-4 (as the CoM
+  /// planner's), at most 100 iterations; for Ipopt also MUMPS without its MC64 permutation and
+  /// scaling (mumps_permuting_scaling 0, mumps_scaling 0): Ipopt redoes MUMPS's analysis at
+  /// every solve, and MC64 was the largest part of it on these small, well-scaled systems.
+  static nlohmann::json default_solver_options(const std::string& solver);
   /// A solve stopped by its iteration limit whose last iterate satisfies every constraint and
   /// bound to this (the dynamics, the hybrid constraints, the kinematics) is used as the plan: a
   /// feasible, not yet optimal plan, as a real-time iteration scheme would use it (0: never).

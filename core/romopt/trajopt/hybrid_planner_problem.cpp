@@ -154,6 +154,13 @@ Vec HybridPlannerProblem::dynamics(const Vec& z, const Vec& tau) const {
 void HybridPlannerProblem::embed(int frame, Side side, const Vec& q, const Vec& v, Vec& z, Mat* dq, Mat* dv) const {
   const Vec qf = configuration_in_frame(cmap_.normalized(q), p_.origin[frame], p_.heading[frame]);
   const EmbeddingSignals& sig = side == Side::kLeft ? signals_left_ : signals_right_;
+  if (!dq && !dv) {  // values only: the signals without their derivatives in q
+    sig.velocities(qf, v, sm_.s, sm_.sd);
+    rom_->embed_motion(sm_.s, sm_.sd, Vec::Zero(sm_.s.size()), em_);
+    z.resize(nz_);
+    z << em_.y, em_.ydot;
+    return;
+  }
   sig.motion(qf, v, Vec::Zero(nv_), sm_);
   rom_->embed_motion(sm_.s, sm_.sd, Vec::Zero(sm_.s.size()), em_);
   z.resize(nz_);
@@ -313,11 +320,19 @@ void HybridPlannerProblem::eval(const Block& b, const Vec& x, Vec& vals, Mat* J)
       const double h = p_.durations[b.j] / (K_ - 1);
       const Vec zi = in(0), zn = in(1), zc = in(2);
       const Vec ti = nt_ > 0 ? in(3) : Vec(), tn = nt_ > 0 ? in(4) : Vec(), tc = nt_ > 0 ? in(5) : Vec();
+      auto y = [&](const Vec& z) { return z.head(ny); };
+      auto yd = [&](const Vec& z) { return z.tail(ny); };
+      if (!J) {  // values only: ÿ without its derivatives
+        const Vec ai = rom_->ydd(y(zi), yd(zi), ti), an = rom_->ydd(y(zn), yd(zn), tn), ac = rom_->ydd(y(zc), yd(zc), tc);
+        vals.segment(0, ny) = y(zc) - 0.5 * (y(zi) + y(zn)) - h / 8.0 * (yd(zi) - yd(zn));
+        vals.segment(ny, ny) = yd(zc) - 0.5 * (yd(zi) + yd(zn)) - h / 8.0 * (ai - an);
+        vals.segment(2 * ny, ny) = y(zn) - y(zi) - h / 6.0 * (yd(zi) + 4.0 * yd(zc) + yd(zn));
+        vals.segment(3 * ny, ny) = yd(zn) - yd(zi) - h / 6.0 * (ai + 4.0 * ac + an);
+        break;
+      }
       const rom::RomDynamicsDerivatives gi = rom_->ydd_derivatives(zi.head(ny), zi.tail(ny), ti);
       const rom::RomDynamicsDerivatives gn = rom_->ydd_derivatives(zn.head(ny), zn.tail(ny), tn);
       const rom::RomDynamicsDerivatives gc = rom_->ydd_derivatives(zc.head(ny), zc.tail(ny), tc);
-      auto y = [&](const Vec& z) { return z.head(ny); };
-      auto yd = [&](const Vec& z) { return z.tail(ny); };
       vals.segment(0, ny) = y(zc) - 0.5 * (y(zi) + y(zn)) - h / 8.0 * (yd(zi) - yd(zn));
       vals.segment(ny, ny) = yd(zc) - 0.5 * (yd(zi) + yd(zn)) - h / 8.0 * (gi.ydd - gn.ydd);
       vals.segment(2 * ny, ny) = y(zn) - y(zi) - h / 6.0 * (yd(zi) + 4.0 * yd(zc) + yd(zn));

@@ -2,6 +2,7 @@
 
 #include "ipopt_kkt_solver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <coin/IpIpoptApplication.hpp>
@@ -75,14 +76,17 @@ class Tnlp : public Ipopt::TNLP {
   bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
     return ev_.constraints(x, g);
   }
-  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* iRow, Index* jCol,
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele, Index* iRow, Index* jCol,
                   Number* values) override {
     if (!values) {
       const SparsityPattern s = ev_.problem().jacobian_structure();
       for (int k = 0; k < s.nnz(); ++k) iRow[k] = s.rows[k], jCol[k] = s.cols[k];
       return true;
     }
-    return ev_.jacobian(x, values);
+    if (!ev_.jacobian(x, values)) return false;
+    last_jac_x.assign(x, x + n);
+    last_jac.assign(values, values + nele);
+    return true;
   }
   bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
               Index, Index* iRow, Index* jCol, Number* values) override {
@@ -127,6 +131,8 @@ class Tnlp : public Ipopt::TNLP {
 
   int iterations = 0;
   bool finalized = false;
+  /// The last Jacobian Ipopt asked for and its point: the solution's, at a converged solve.
+  std::vector<double> last_jac_x, last_jac;
 
  private:
   NlpEvaluator ev_;
@@ -179,14 +185,21 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
 }
 
 /// Ipopt 3.11 reports zero bound multipliers for fixed variables (x_lb == x_ub, removed as
-/// parameters): recover them from stationarity, λ_x,j = −(∇f + Jᵀλ_g)_j.
-void fix_fixed_variable_multipliers(const NlpProblem& p, const NlpBounds& b, NlpResult& r) {
+/// parameters): recover them from stationarity, λ_x,j = −(∇f + Jᵀλ_g)_j. `jac`: the Jacobian
+/// Ipopt last evaluated and its point, used when that point is the solution's.
+void fix_fixed_variable_multipliers(const NlpProblem& p, const NlpBounds& b, NlpResult& r,
+                                    const std::vector<double>& jac_x, const std::vector<double>& jac) {
   bool any = false;
   for (int j = 0; j < b.x_lb.size(); ++j) any |= (b.x_lb[j] == b.x_ub[j]);
   if (!any) return;
   NlpEvaluator ev(p);
   Eigen::VectorXd grad(ev.n()), jv(ev.jac_nnz());
-  if (!ev.gradient(r.x.data(), grad.data()) || !ev.jacobian(r.x.data(), jv.data())) return;
+  if (!ev.gradient(r.x.data(), grad.data())) return;
+  const bool same_point = static_cast<int>(jac_x.size()) == r.x.size() &&
+                          static_cast<int>(jac.size()) == jv.size() &&
+                          std::equal(jac_x.begin(), jac_x.end(), r.x.data());
+  if (same_point) jv = Eigen::Map<const Eigen::VectorXd>(jac.data(), jv.size());
+  else if (!ev.jacobian(r.x.data(), jv.data())) return;
   const SparsityPattern s = p.jacobian_structure();
   for (int k = 0; k < s.nnz(); ++k) grad[s.cols[k]] += jv[k] * r.lambda_g[s.rows[k]];
   for (int j = 0; j < b.x_lb.size(); ++j)
@@ -194,6 +207,10 @@ void fix_fixed_variable_multipliers(const NlpProblem& p, const NlpBounds& b, Nlp
 }
 
 }  // namespace
+
+struct IpoptNlpSolver::Session {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+};
 
 IpoptNlpSolver::IpoptNlpSolver(nlohmann::json options) : options_(std::move(options)) {
   std::vector<Issue> issues;
@@ -237,23 +254,28 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
   }
 
   std::lock_guard<std::mutex> lock(solve_mutex());
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  if (!session_) {
+    session_ = std::make_shared<Session>();
+    session_->app = IpoptApplicationFactory();
+  }
+  // Every option a solve sets is set at every solve (the application keeps them between solves).
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = session_->app;
   auto ol = app->Options();
   ol->SetStringValue("sb", "yes");  // no banner
   ol->SetIntegerValue("print_level", 0);
-  if (!problem.has_hessian()) ol->SetStringValue("hessian_approximation", "limited-memory");
+  ol->SetStringValue("hessian_approximation", problem.has_hessian() ? "exact" : "limited-memory");
   // MUMPS's extra workspace: Ipopt's default, 1000 %, has MUMPS allocate and clear 11x its estimate
   // at every factorization (a fifth of a Cassie walking solve went into memset and page faults);
   // 100 % is MUMPS's own default scale, and Ipopt still raises it when a factorization runs out.
   ol->SetIntegerValue("mumps_mem_percent", 100);
-  if (start.has_duals()) {
-    // Start close to the given primal-dual point (Ipopt's recommended warm-start settings).
-    ol->SetStringValue("warm_start_init_point", "yes");
-    ol->SetNumericValue("warm_start_bound_push", 1e-9);
-    ol->SetNumericValue("warm_start_slack_bound_push", 1e-9);
-    ol->SetNumericValue("warm_start_mult_bound_push", 1e-9);
-    ol->SetNumericValue("mu_init", 1e-6);
-  }
+  // Start close to a given primal-dual point (Ipopt's recommended warm-start settings), else
+  // Ipopt's defaults.
+  const bool warm = start.has_duals();
+  ol->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  ol->SetNumericValue("warm_start_bound_push", warm ? 1e-9 : 1e-3);
+  ol->SetNumericValue("warm_start_slack_bound_push", warm ? 1e-9 : 1e-3);
+  ol->SetNumericValue("warm_start_mult_bound_push", warm ? 1e-9 : 1e-3);
+  ol->SetNumericValue("mu_init", warm ? 1e-6 : 0.1);
   std::string err;
   const bool block_ldl = options_.value("kkt_solver", std::string("mumps")) == "block_ldl";
   r.details["kkt_solver"] = block_ldl ? "block_ldl" : "mumps";
@@ -321,7 +343,7 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     double f = 0;
     if (post.constraints(r.x.data(), g.data())) r.g = g;
     if (post.objective(r.x.data(), f)) r.f = f;
-    if (r.ok()) fix_fixed_variable_multipliers(problem, NlpBounds(problem), r);
+    if (r.ok()) fix_fixed_variable_multipliers(problem, NlpBounds(problem), r, tnlp->last_jac_x, tnlp->last_jac);
   }
   return finish(r);
 }

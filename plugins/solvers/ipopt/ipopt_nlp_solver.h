@@ -1,5 +1,6 @@
 #pragma once
 // romopt::optim::NlpSolver on Ipopt 3.11's C++ TNLP interface.
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,6 +20,10 @@ class IpoptNlpSolver : public optim::NlpSolver {
  private:
   nlohmann::json options_;
   double time_limit_ = 0.0;
+  /// The IpoptApplication, kept across solves: building one registers Ipopt's ~300 options, a
+  /// measurable share of a warm real-time re-solve (Ipopt rebuilds the algorithm per problem).
+  struct Session;
+  std::shared_ptr<Session> session_;
 };
 
 }  // namespace romopt::plugins::ipopt

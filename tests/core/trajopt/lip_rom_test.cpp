@@ -183,4 +183,25 @@ TEST(EmbeddingSignals, MirroredSignalsAndDerivatives) {
   EXPECT_NEAR(a.s(2), rel.z(), 1e-3);
 }
 
+// The value-only path (a constraint evaluation's) against the full motion, for every signal kind
+// and for the mirror.
+TEST(EmbeddingSignals, VelocitiesEqualTheMotionsValues) {
+  auto robot = make_robot("cassie");
+  const auto& model = robot->model();
+  const Eigen::VectorXd q = mb::randomConfiguration(model, 4);
+  const Eigen::VectorXd v = Eigen::VectorXd::Random(model.nv);
+  const EmbeddingSignals all(*robot, {"com_rel_stance_foot", "base_position", "base_height", "joints"}, 1);
+  const EmbeddingSignals mirrored = all.mirrored();
+  for (const EmbeddingSignals* sig : {&all, &mirrored}) {
+    SignalMotion m;
+    sig->motion(q, v, Eigen::VectorXd::Zero(model.nv), m);
+    Eigen::VectorXd s, sd;
+    sig->velocities(q, v, s, sd);
+    ASSERT_EQ(s.size(), sig->size());
+    EXPECT_LT((s - m.s).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((sd - m.sd).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((sig->values(q) - m.s).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
 }  // namespace
