@@ -303,7 +303,10 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
       if (v <= opt_.accept_violation) r.status = optim::NlpStatus::kAcceptable;
     }
   }
-  if (!r.ok()) return r;
+  if (!r.ok()) {
+    if (r.x.size() == problem_->num_variables()) r.message += "; the largest violation: " + problem_->worst_violation(r.x);
+    return r;
+  }
   const int K = opt_.knots_per_stride, nz = 2 * rom_->n_y();
   out.valid = true;
   out.parameters = p;

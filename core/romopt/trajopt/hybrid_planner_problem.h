@@ -120,6 +120,9 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   /// block of stride/touchdown j gets the multipliers of the same block of j + 1; blocks without
   /// a successor get zeros.
   Eigen::VectorXd shift_constraint_duals(const Eigen::VectorXd& lambda) const;
+  /// Where x violates the problem most: "<size> in <the constraint or variable> (stride/touchdown
+  /// j)", e.g. for a planner failure's message.
+  std::string worst_violation(const Eigen::VectorXd& x) const;
   /// Mean of a foot's contact points at q (planning frame).
   Eigen::Vector3d foot_centre(int foot, const Eigen::VectorXd& q) const;
   /// ÿ = g(y, ẏ, τ).

@@ -130,6 +130,21 @@ TEST(HybridPlannerProblem, RefusesWhatItCannotPlan) {
   EXPECT_THROW(p.set_parameters(h), romopt::InputError);
 }
 
+// A planner failure names what is violated most: a joint far past its limit at the second
+// touchdown, then (within bounds again) the unit quaternion there.
+TEST(HybridPlannerProblem, NamesItsWorstViolation) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));
+  HybridPlannerProblem p(robot, rom, rom->embedding_signals, 2, 3);
+  p.set_parameters(parameters(p, *robot, 9));
+  Eigen::VectorXd x = test_point(p, *robot, 9);
+  x(p.td_q(1) + 10) = 1e3;
+  EXPECT_NE(p.worst_violation(x).find("the bound of q[10] (stride/touchdown 1)"), std::string::npos) << p.worst_violation(x);
+  x(p.td_q(1) + 10) = robot->standing_pose()(10);
+  x.segment<4>(p.td_q(1) + 3) *= 1e2;
+  EXPECT_NE(p.worst_violation(x).find("unit quaternion (stride/touchdown 1"), std::string::npos) << p.worst_violation(x);
+}
+
 }  // namespace
 
 namespace {

@@ -94,3 +94,20 @@ TEST(RomMpcClaims, TheOptimalRomWalksUnderTheGeneralPlanner) {
   EXPECT_GT(res["speed"]["forward_velocity"].get<double>(), 0.42) << res["speed"].dump();
   EXPECT_LT(std::abs(res["speed"]["lateral_velocity"].get<double>()), 0.05) << res["speed"].dump();
 }
+
+// A closed-loop claim the LIP fails: commanded 2.6 m/s up a 0.2 rad slope in MuJoCo under the
+// general planner (the fastest task of experiments/evaluate_cassie_uphill_speed_hybrid.json), the
+// Example 5 ROM keeps walking for 8 s (measured 1.91 m/s) and the LIP, under the same controller
+// and planner with its own gaits, falls (measured at 5.4 s). The same assertion on both.
+TEST(RomMpcClaims, TheOptimalRomClimbsAtTwoPointSixMetresPerSecondWhereTheLipFalls) {
+  const auto rom = run_simulate("simulate_cassie_uphill_fast_hybrid_mujoco");
+  const auto lip = run_simulate("simulate_cassie_uphill_fast_hybrid_lip_mujoco");
+  auto climbs = [](const nlohmann::json& r) {
+    return !r["fell"].get<bool>() && std::abs(r["duration_simulated"].get<double>() - 8.0) < 1e-6 &&
+           r["speed"]["forward_velocity"].get<double>() > 1.5;
+  };
+  EXPECT_TRUE(climbs(rom)) << "ROM: fell " << rom["fell"] << ", speed " << rom["speed"].dump();
+  EXPECT_FALSE(climbs(lip)) << "LIP: fell " << lip["fell"] << ", speed " << lip["speed"].dump();
+  EXPECT_EQ(rom["controller_statistics"]["planner_type"], "hybrid");
+  EXPECT_EQ(lip["controller_statistics"]["planner_type"], "hybrid");
+}
