@@ -17,6 +17,8 @@ PACKAGES=(
   python3-matplotlib
   libdart-dev libdart-utils-urdf-dev  # robots: cross-engine dynamics check (tests/plugins/robots/cross_engine)
   libmujoco-dev  # sims/mujoco: the mujoco simulator plugin (plugins/sims/mujoco)
+  libjs-three  # viewer: three.js, inlined into every result's viewer.html (core/romopt/viewer)
+  chromium  # viewer: the headless browser of the viewer tests (tests/core/viewer)
 )
 
 missing=()

@@ -1,0 +1,2 @@
+romopt_add_test(NAME test_viewer SOURCES viewer_test.cpp LABELS viewer)
+add_dependencies(test_viewer romopt romopt_plugin_cassie romopt_plugin_five_link)
