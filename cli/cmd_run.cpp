@@ -7,6 +7,9 @@
 #include <system_error>
 #include <unistd.h>
 
+#include <utility>
+#include <vector>
+
 #include "command.h"
 #include "romopt/common/error.h"
 #include "romopt/exec/create_executor.h"
@@ -114,7 +117,16 @@ int run_run(int argc, char** argv) {
                                  {"wall_time_s", seconds},
                                  {"exit_code", code}});
   result.commit();
-  if (!ctx.quiet) std::cerr << "romopt: wrote " << out << " (" << seconds << " s)\n";
+  if (!ctx.quiet) {
+    std::cerr << "romopt: wrote " << out << " (" << seconds << " s)\n";
+    // where the main outputs are
+    for (const auto& [name, what] : std::vector<std::pair<std::string, std::string>>{
+             {"iterations.csv", "cost curve"}, {"model_optimization.png", "cost curve plot"}, {"rom.json", "ROM"},
+             {"viewer.html", "viewer"}})
+      if (fs::exists(fs::path(out) / name)) std::cerr << "romopt:   " << what << ": " << (fs::path(out) / name).string() << "\n";
+    if (fs::exists(fs::path(out) / "viewer.html"))
+      std::cerr << "romopt: open the viewer in a browser, or serve it: romopt view " << out << "\n";
+  }
   if (code == 0 && !ctx.resume_dir.empty()) remove_resumed_leftover(ctx.resume_dir, out, ctx.quiet);
   if (code != 0) std::cerr << "romopt: part of study '" << exp.study << "' failed; see " << out << "/result.json\n";
   std::cout << out << "\n";

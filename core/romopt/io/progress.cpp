@@ -38,6 +38,10 @@ void Progress::update(long done, const std::string& detail) {
   std::fflush(stderr);
 }
 
+void Progress::keep() {
+  if (!quiet_ && tty_) std::fprintf(stderr, "\n");
+}
+
 void Progress::finish(const std::string& detail) {
   if (quiet_) return;
   if (!detail.empty()) update(total_, detail);

@@ -12,6 +12,8 @@ class Progress {
   Progress(std::string label, long total, bool quiet = false);
   /// Reports that `done` units are complete; `detail` is appended (e.g. "cost 1.23").
   void update(long done, const std::string& detail = "");
+  /// Keeps the last update's line on screen (on a terminal, the next update starts a new line).
+  void keep();
   /// Ends the line.
   void finish(const std::string& detail = "");
 

@@ -28,6 +28,7 @@
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/walking_solution.h"
 #include "romopt/trajopt/warm_start.h"
+#include "romopt/viewer/viewer.h"
 
 namespace romopt::study {
 
@@ -160,6 +161,13 @@ json trajopt_job(const json& in, const std::shared_ptr<const robot::Robot>& robo
     out["reason"] = why;
   } else {
     out["solution"] = WarmStart::of(t, sol.result, nominal_q).to_json();
+    // the gait for the task's viewer page (taken out of the entry before it is stored)
+    viewer::Motion m = viewer::stride_motion(
+        problem, sol.result.x,
+        r.label + " " + (r.name == "none" ? std::string("full model") : r.name == "lip" ? std::string("LIP")
+                                                                         : fs::path(r.name).stem().string()));
+    m.info = {{"cost", sol.cost}};
+    out["viewer"] = {{"motion", viewer::motion_data(*robot, m)}, {"terrain", viewer::stride_terrain(problem)}};
   }
   return out;
 }
@@ -206,6 +214,7 @@ json closed_loop_experiment(const experiment::Experiment& exp, const ClosedLoopS
   settings["duration"] = cl.duration;
   settings["record_rate"] = cl.record_rate;
   settings["plot"] = false;
+  settings["viewer_three_js"] = "../three.min.js";  // one copy for the kept runs' pages (closed_loop/)
   settings["terrain"] = t.ground_incline == 0.0 ? json{{"flat", 0.0}} : json{{"incline", t.ground_incline}};
   // stand, half the command from command_start, the whole command from 2 × command_start
   settings["commands"] = json::array({json{{"t", 0.0}},
@@ -466,6 +475,9 @@ StudySpec evaluate_study() {
     io::Progress progress("evaluate " + robot->spec().name, total, quiet);
     long job_errors = 0;
     auto count_done = [&]() { return static_cast<long>(done.size()); };
+    // C1 gaits for the viewer pages, "i_j" -> {terrain, motions by ROM index} (this run's solves only)
+    std::map<std::string, std::map<size_t, json>> gaits;
+    json gait_terrain = json::object();
     const int batch = std::max(1, executor->workers());
 
     // Runs `inputs` in batches of one job per worker; `finish(k, result)` stores each.
@@ -511,6 +523,12 @@ StudySpec evaluate_study() {
             entry = {{"status", "failed"}, {"reason", "the job failed: " + res.error}, {"cost", nullptr}};
           } else {
             entry = res.output;
+            if (entry.contains("viewer")) {
+              const std::string g = std::to_string(in["i"].get<int>()) + "_" + std::to_string(j);
+              gaits[g][r] = std::move(entry["viewer"]["motion"]);
+              gait_terrain[g] = std::move(entry["viewer"]["terrain"]);
+              entry.erase("viewer");
+            }
             if (entry.contains("solution")) {
               json w = entry["solution"];
               w["i"] = in["i"];
@@ -649,10 +667,24 @@ StudySpec evaluate_study() {
                                        : "none (nominal gait)"},
                    {"job_errors", job_errors}};
     if (do_c1) result["trajopt_options"] = options.to_json();
+    // the viewer: per task of the grid, its gaits (one per ROM) in gaits/<i>_<j>.html
+    json gait_pages = json::object();
+    for (const auto& [g, by_rom] : gaits) {
+      viewer::Scene sc;
+      sc.title = "evaluate " + robot->spec().name + ": task " + g;
+      sc.terrain = gait_terrain[g];
+      json motions = json::array();
+      for (const auto& [r, m] : by_rom) motions.push_back(m);
+      if (viewer::write_viewer_data(out.path("gaits/" + g + ".html"), viewer::scene_data(*robot, sc, motions), {"three.min.js"}))
+        gait_pages[g] = "gaits/" + g + ".html";
+    }
+    if (!gait_pages.empty()) result["gait_pages"] = gait_pages;
     out.write_json("result.json", result);
     io::write_json_atomic(out.path("checkpoint.json"), {{"schema", kCheckpointSchema}, {"fingerprint", fp}, {"done", done}, {"warm", warm_pool}}, -1);
-    if (do_c2 && cl.keep_runs && fs::exists(live_dir + "/closed_loop"))
+    if (do_c2 && cl.keep_runs && fs::exists(live_dir + "/closed_loop")) {
       fs::copy(live_dir + "/closed_loop", out.path("closed_loop"), fs::copy_options::recursive);
+      if (const auto three = viewer::three_js()) io::write_file_atomic(out.path("closed_loop/three.min.js"), *three);
+    }
     if (st["plot"].get<bool>()) io::run_plot("evaluate.py", {out.path("result.json"), out.path("")});
     std::error_code ec;
     fs::remove_all(live_dir, ec);

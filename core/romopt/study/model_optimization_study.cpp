@@ -27,6 +27,7 @@
 #include "romopt/study/checkpoint_fingerprint.h"
 #include "romopt/study/gait_library_study.h"
 #include "romopt/trajopt/lip_rom.h"
+#include "romopt/viewer/viewer.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_solution.h"
 #include "romopt/trajopt/warm_start.h"
@@ -93,7 +94,7 @@ struct State {
 /// budget, the stopping tolerance, plotting and the ROM snapshots).
 json fingerprint(const experiment::Experiment& exp, const rom::Rom* initial_rom) {
   json s = exp.settings;
-  for (const char* k : {"iterations", "gradient_tolerance", "plot", "rom_every", "gait_library"}) s.erase(k);
+  for (const char* k : {"iterations", "gradient_tolerance", "plot", "rom_every", "gait_library", "viewer"}) s.erase(k);
   json fp = {{"robot", exp.raw.value("robot", json())}, {"solver", exp.raw.value("solver", json())}, {"settings", s}};
   if (initial_rom) fp["initial_rom"] = initial_rom->to_json();
   return fp;
@@ -261,6 +262,9 @@ const plugin::OptionSpecs& model_optimization_settings() {
       {"warm_start_shift", OptionType::kBool, true,
        "move a warm start's knot configurations by the nominal gait's change between the two tasks "
        "(docs/trajopt.md)"},
+      {"viewer", OptionType::kObject, json::object(),
+       "at the end, viewer.html: one stride of {\"task\": {...}} solved with the initial ROM and with the "
+       "optimized one ({}: no viewer; docs/viewer.md)"},
   };
   return specs;
 }
@@ -302,6 +306,13 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     }
     rom::Rom rom = initial_rom ? *initial_rom : lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
     rom.origin = "model_optimization of " + exp.file;
+    const auto start_rom = std::make_shared<const rom::Rom>(rom);  // for the viewer
+    std::optional<Task> viewer_task;
+    if (const json& v = exp.settings["viewer"]; !v.empty()) {
+      for (auto it = v.begin(); it != v.end(); ++it)
+        if (it.key() != "task") throw InputError(at + "/viewer/" + it.key(), "unknown (known: task)");
+      viewer_task = Task::from_json(v.value("task", json::object()), at + "/viewer/task");
+    }
     const json fp = fingerprint(exp, initial_rom);
 
     // The live checkpoint survives a killed run (the result folder appears only at the end).
@@ -495,6 +506,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
           << samples << " | |g| " << std::setprecision(3) << g.norm();
       if (step.rejected) msg << " | rejected: cost rose, back along the last step";
       progress.update(st.iteration - first_iteration, msg.str());
+      progress.keep();  // one line per iteration: the cost curve as it falls
     }
     progress.finish();
     if (st.iteration == first_iteration) write_outputs();  // nothing ran (e.g. resumed at the budget)
@@ -517,6 +529,29 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
                      "carries no library\n";
         exit_code = kExitStudyFailed;
       }
+    }
+    if (viewer_task) {  // one stride with the initial ROM and with the optimized one
+      viewer::Scene scene;
+      scene.title = "model_optimization " + robot->spec().name + ": initial against optimized ROM, task " +
+                    viewer_task->to_json().dump();
+      const std::string first = initial_rom ? "initial ROM" : "LIP (initial ROM)";
+      const std::vector<std::pair<std::string, std::shared_ptr<const rom::Rom>>> models = {
+          {first, start_rom}, {"optimized ROM (" + std::to_string(st.iteration) + " iterations)", std::make_shared<const rom::Rom>(rom)}};
+      for (const auto& [name, r] : models) {
+        WalkingProblem problem(robot, *viewer_task, options, r);
+        NominalGait nominal(problem);
+        const WalkingSolution sol = solve_walking(problem, *solver, optim::NlpStart(nominal.x()));
+        if (!sol.solved) {
+          std::cerr << "model_optimization: the viewer's stride with the " << name << " did not solve ("
+                    << optim::to_string(sol.result.status) << "); the page leaves it out\n";
+          continue;
+        }
+        viewer::Motion m = viewer::stride_motion(problem, sol.result.x, name);
+        m.info = {{"cost", sol.cost}};
+        scene.terrain = viewer::stride_terrain(problem);
+        scene.motions.push_back(std::move(m));
+      }
+      if (!scene.motions.empty()) viewer::write_viewer(out.path("viewer.html"), *robot, scene);
     }
     if (exp.settings["plot"].get<bool>() && !st.history.empty())
       io::run_plot("model_optimization.py", {out.path("iterations.csv"), out.path("model_optimization.png")});

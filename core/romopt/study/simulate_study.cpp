@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -18,6 +19,7 @@
 #include "romopt/sim/gait_analysis.h"
 #include "romopt/sim/simulate.h"
 #include "romopt/sim/simulator.h"
+#include "romopt/viewer/viewer.h"
 
 namespace romopt::study {
 
@@ -142,6 +144,9 @@ StudySpec simulate_study() {
       {"off_track", OptionType::kNumber, 0.0,
        "with a path: the run stops as off-track when the pelvis is farther from the path, m (0: never)"},
       {"stop_at_end", OptionType::kBool, true, "with a path: the run stops when the pelvis passes the path's end"},
+      {"viewer_three_js", OptionType::kString, "",
+       "where viewer.html gets three.js: \"\" inlines it (the page stands alone), else a relative URL "
+       "(e.g. \"../three.min.js\", one copy for many runs; docs/viewer.md)"},
   };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const auto& st = exp.settings;
@@ -223,6 +228,7 @@ StudySpec simulate_study() {
     std::map<std::string, ErrorStats> tracking;  // per output name
     std::vector<Eigen::VectorXd> q_rec, v_rec, u_rec;
     std::vector<double> cmd_rec;
+    std::vector<std::vector<viewer::Motion::Force>> force_rec;  // contact forces per recorded sample
     std::vector<sim::GaitSample> gait;
     std::vector<double> u2;  // ‖u‖² per control tick
     std::vector<double> tick_t;
@@ -297,6 +303,10 @@ StudySpec simulate_study() {
         v_rec.push_back(s.v);
         u_rec.push_back(u);
         cmd_rec.push_back(current.forward_velocity);
+        std::vector<viewer::Motion::Force> f;
+        for (const auto& c : s.contacts)
+          if (c.in_contact) f.push_back({c.position, c.force});
+        force_rec.push_back(std::move(f));
         if (follower) {
           path_s_rec.push_back(follower->progress());
           cross_rec.push_back(follower->cross_track());
@@ -355,7 +365,7 @@ StudySpec simulate_study() {
 
     // trajectory.csv
     std::ostringstream csv;
-    csv.precision(10);
+    csv.precision(17);  // round-trip exact: the viewer's pose test compares with these
     csv << "t,command_forward_velocity";
     for (const auto& n : spec.q_names) csv << ",q_" << n;
     for (const auto& n : spec.v_names) csv << ",v_" << n;
@@ -437,6 +447,31 @@ StudySpec simulate_study() {
                        for (const auto& x : spec.actuators) a.push_back(x.name);
                        return a;
                      }()}});
+    {  // the viewer, at most kViewerRate frames per second of the recorded samples
+      constexpr double kViewerRate = 50.0;
+      const size_t every = static_cast<size_t>(std::max(1.0, std::ceil(record_rate / kViewerRate - 1e-9)));
+      const auto& c = exp.section("controller");
+      std::string name = c.plugin;
+      if (c.options.contains("rom") && c.options["rom"].is_string()) {
+        const std::string rom = c.options["rom"].get<std::string>();
+        name += rom == "lip" ? std::string(" LIP") : " " + std::filesystem::path(rom).stem().string();
+      }
+      viewer::Motion m;
+      m.name = name;
+      m.info = {{"engine", simulator->engine()}, {"fell", fell}};
+      for (size_t i = 0; i < t_rec.size(); i += every) {
+        m.t.push_back(t_rec[i]);
+        m.q.push_back(q_rec[i]);
+        m.forces.push_back(force_rec[i]);
+      }
+      for (const auto& f : steps) m.footsteps.push_back({f.t, spec.feet[f.foot].name, f.position});
+      viewer::Scene scene;
+      scene.title = "simulate " + spec.name + " (" + simulator->engine() + ", " + name + ")";
+      scene.terrain = terrain.to_json();
+      if (follower) scene.path = viewer::sample_path(follower->path());
+      scene.motions.push_back(std::move(m));
+      viewer::write_viewer(out.path("viewer.html"), *robot, scene, {st["viewer_three_js"].get<std::string>()});
+    }
     if (st["plot"].get<bool>())
       io::run_plot("simulate.py", {out.path("result.json"), out.path("trajectory.csv"), out.path("solve_times.json"),
                                    out.path("simulate.png")});

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "romopt/experiment/experiment.h"
 #include "romopt/io/plot.h"
 #include "romopt/study/simulate_study.h"
+#include "romopt/viewer/viewer.h"
 
 namespace romopt::study {
 
@@ -249,6 +251,25 @@ StudySpec track_study() {
                       {"planner_time", res["planner_time"]},
                       {"speed_scale", scale},
                       {"rows", rows}});
+    }
+    // the viewer: every run's walk (its own page, <dir>/viewer.html) in one page, the first solid
+    {
+      std::vector<nlohmann::json> pages;
+      std::vector<std::string> labels;
+      for (const auto& r : runs) {
+        const std::string page = out.path(r["dir"].get<std::string>() + "/viewer.html");
+        if (!std::filesystem::exists(page)) continue;
+        std::ifstream in(page);
+        std::stringstream text;
+        text << in.rdbuf();
+        pages.push_back(viewer::read_page_data(text.str(), page));
+        labels.push_back(r["name"].get<std::string>());
+      }
+      if (!pages.empty()) {
+        nlohmann::json data = viewer::merge_pages(pages, labels);
+        data["title"] = "track: " + data["title"].get<std::string>();
+        viewer::write_viewer_data(out.path("viewer.html"), data);
+      }
     }
     // the table (CSV): one line per row, one time column per ROM, and the improvement of the last ROM
     // over the first (first time / last time − 1, as the paper's "speed improvement")

@@ -14,6 +14,7 @@
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/walking_solution.h"
 #include "romopt/trajopt/warm_start.h"
+#include "romopt/viewer/viewer.h"
 
 namespace romopt::study {
 
@@ -131,6 +132,7 @@ StudySpec trajopt_study() {
     io::Progress progress("trajopt " + robot->spec().name, static_cast<long>(tasks.size() * roms.size()), ctx.quiet);
     nlohmann::json solves = nlohmann::json::array();
     std::vector<std::optional<WarmStart>> previous(roms.size());
+    std::vector<viewer::Scene> scenes(tasks.size());  // per task: its solved strides
     int failed = 0;
     long done = 0;
     for (size_t t = 0; t < tasks.size(); ++t) {
@@ -160,6 +162,15 @@ StudySpec trajopt_study() {
           previous[r] = WarmStart::of(tasks[t], sol.result, nominal_q);
           if (!roms[r].rom) full_cost = sol.cost;
           j["paths"] = paths(problem, sol.result.x);
+          viewer::Motion m = viewer::stride_motion(
+              problem, sol.result.x,
+              roms[r].label + " " +
+                  (roms[r].name == "none"  ? std::string("full model")
+                   : roms[r].name == "lip" ? std::string("LIP")
+                                           : std::filesystem::path(roms[r].name).stem().string()));
+          m.info = {{"cost", sol.cost}};
+          scenes[t].motions.push_back(std::move(m));
+          scenes[t].terrain = viewer::stride_terrain(problem);
         } else {
           ++failed;
         }
@@ -186,6 +197,13 @@ StudySpec trajopt_study() {
                                    {"options", options.to_json()},
                                    {"solves", solves},
                                    {"failed", failed}});
+    // the viewer: viewer.html for the first task, viewer_task<i>.html for the others
+    for (size_t t = 0; t < tasks.size(); ++t) {
+      if (scenes[t].motions.empty()) continue;
+      scenes[t].title = "trajopt " + spec.name + ": task " + std::to_string(t) + " " + tasks[t].to_json().dump();
+      viewer::write_viewer(out.path(t == 0 ? "viewer.html" : "viewer_task" + std::to_string(t) + ".html"), *robot,
+                           scenes[t]);
+    }
     if (exp.settings["plot"].get<bool>() && failed < static_cast<int>(solves.size()))
       io::run_plot("trajopt.py", {out.path("result.json"), out.path("")});
     if (failed == static_cast<int>(solves.size()))

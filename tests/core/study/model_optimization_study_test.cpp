@@ -262,3 +262,28 @@ TEST(ModelOptimizationStudy, TheTrainedRomCarriesItsGaitLibrary) {
   EXPECT_NE(r.out.find("/settings/gait_library/grid/stride_length"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out / "result.json"));
 }
+
+// The README's first command (experiments/main_five_link.json), shortened to 5 of its 60
+// iterations: one line per iteration with its cost, the cost lower at the end than at the LIP,
+// and the paths of the cost curve, the ROM and the viewer printed (the viewer's page itself:
+// tests/core/viewer).
+TEST(ModelOptimizationStudy, TheMainJobPrintsItsFallingCostAndWhereItsOutputsAre) {
+  json e = json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/main_five_link.json"));
+  EXPECT_EQ(e["settings"]["iterations"], 60);
+  e["settings"]["iterations"] = 5;
+  e["settings"]["plot"] = false;
+  const fs::path exp = temp_dir() / "main.json", out = temp_dir() / "main_out";
+  std::ofstream(exp) << e.dump(2);
+  fs::remove_all(out);
+  const CliRun r = romopt::test::romopt("run " + exp.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (int k = 0; k < 5; ++k) EXPECT_NE(r.out.find("iter " + std::to_string(k) + ": cost "), std::string::npos) << r.out;
+  const json h = result(out)["history"];
+  ASSERT_EQ(h.size(), 5u);
+  EXPECT_LT(h.back()["mean_normalized_cost"].get<double>(), h.front()["mean_normalized_cost"].get<double>());
+  for (const std::string f : {"iterations.csv", "rom.json", "viewer.html"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_NE(r.out.find((out / f).string()), std::string::npos) << f << " not printed:\n" << r.out;
+  }
+  EXPECT_NE(r.out.find("romopt view " + out.string()), std::string::npos) << r.out;
+}

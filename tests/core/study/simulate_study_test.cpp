@@ -68,6 +68,7 @@ TEST(SimulateStudy, SquatsAndRefusesToWalk) {
   EXPECT_GT(res["qp_time"]["count"].get<long>(), 2000);
   EXPECT_TRUE(res["footsteps"].empty());
   EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+  EXPECT_TRUE(fs::exists(out / "viewer.html"));
   EXPECT_LT(std::abs(res["speed"]["forward_velocity"].get<double>()), 0.01);
 }
 

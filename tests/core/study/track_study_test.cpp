@@ -91,6 +91,8 @@ TEST(TrackStudy, QuickCourseIsCompletedWithTimesPerRow) {
   EXPECT_TRUE(fs::exists(out / "track.csv"));
   EXPECT_TRUE(fs::exists(out / "course.json"));
   EXPECT_TRUE(fs::exists(out / "LIP" / "trajectory.csv"));
+  EXPECT_TRUE(fs::exists(out / "viewer.html"));  // the runs in one page (the page: tests/core/viewer)
+  EXPECT_TRUE(fs::exists(out / "LIP" / "viewer.html"));
   const auto sim = nlohmann::json::parse(std::ifstream(out / "LIP" / "result.json"));
   EXPECT_TRUE(sim["path"]["completed"].get<bool>());
   EXPECT_GT(sim["terrain"]["planes"].size(), 3u);  // pads, the straight and the turn's tiles

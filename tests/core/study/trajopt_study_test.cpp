@@ -65,6 +65,7 @@ TEST(TrajoptStudy, FiveLinkFullModelAndLip) {
   // y = CoM − stance foot: its height stays constant under the LIP (ÿ_z = 0, ẏ_z periodic)
   const double z0 = r2["trajectory"]["y"][0][1], z9 = r2["trajectory"]["y"][9][1];
   EXPECT_NEAR(z0, z9, 1e-3);
+  EXPECT_TRUE(fs::exists(out / "viewer.html"));  // both strides (the page: tests/core/viewer)
 }
 
 TEST(TrajoptStudy, WarmStartsAreMovedUnlessTurnedOff) {
