@@ -1,4 +1,4 @@
-romopt_add_test(NAME test_cli SOURCES cli_test.cpp resume_cli_test.cpp LABELS cli)
+romopt_add_test(NAME test_cli SOURCES cli_test.cpp resume_cli_test.cpp view_cli_test.cpp LABELS cli)
 target_compile_definitions(test_cli PRIVATE
   ROMOPT_FIXTURE_DIR="${CMAKE_BINARY_DIR}/tests/core/plugin/fixtures")
 # resume_cli_test.cpp runs the quick five-link model optimization
