@@ -58,6 +58,12 @@ set(ROMOPT_TEST_TIMES
   test_trajopt WalkingHessianSolve.AnExactSolveThatCrawlsIsRetriedWithoutTheHessian 15
   test_cassie_examples "TableI/CassieExample.QuickVariantRuns/Example5  # GetParam() = 5" 14
   test_sim_cross_walking CrossSimWalking.CassieWalksAtHalfAMetrePerSecondInBulletAndInMujoco 13
+  # headless Chromium, two launches per page (tests/core/viewer), at -j2 beside another build: 11-41 s
+  test_viewer_browser ViewerBrowser.TrajoptPageDrawsTheSolvedStridesOfResultJson 13
+  test_viewer_browser ViewerBrowser.SimulatePageDrawsTheWalkOfTrajectoryCsv 22
+  test_viewer_browser ViewerBrowser.TrackPageDrawsThePathAndViewOverlaysTwoResults 41
+  test_viewer_browser ViewerBrowser.ModelOptimizationPageDrawsTheLipAndTheOptimizedRom 24
+  test_viewer_browser ViewerBrowser.EvaluateGaitPageDrawsEachRomsStride 21
 )
 list(LENGTH ROMOPT_TEST_TIMES _n)
 math(EXPR _rem "${_n} % 3")
