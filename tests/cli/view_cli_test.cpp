@@ -61,12 +61,15 @@ TEST(ViewCommand, WritesServesAndRefuses) {
   const std::string served =
       "(" + std::string(ROMOPT_CLI) + " view " + (d / "a").string() + " --port 0 --seconds 10 > " + (d / "addr").string() +
       " 2>/dev/null &) ; for i in $(seq 100); do [ -s " + (d / "addr").string() + " ] && break; sleep 0.1; done; "
-      "/usr/bin/python3 -c \"import sys,urllib.request; u=open(sys.argv[1]).read().split()[0]; "
-      "sys.stdout.write(urllib.request.urlopen(u, timeout=10).read().decode())\" " + (d / "addr").string() + " > " +
-      (d / "got.html").string();
+      "/usr/bin/python3 -c \"import sys,urllib.request as r; u=open(sys.argv[1]).read().split()[0]; "
+      "open(sys.argv[2],'wb').write(r.urlopen(u, timeout=10).read()); "
+      "open(sys.argv[3],'wb').write(r.urlopen(u.replace('viewer.html','three.min.js'), timeout=10).read())\" " +
+      (d / "addr").string() + " " + (d / "got.html").string() + " " + (d / "got.js").string();
   run = romopt::test::shell(served);
   ASSERT_EQ(run.code, 0) << run.out;
   EXPECT_EQ(read(d / "got.html"), read(d / "a/viewer.html"));
+  // a page that shares three.js (e.g. "../three.min.js", evaluate's kept runs) gets the toolkit's copy
+  EXPECT_EQ(read(d / "got.js"), *romopt::viewer::three_js());
   EXPECT_EQ(read(d / "addr").rfind("http://127.0.0.1:", 0), 0u);
   // bad input: exit 2 with what is wrong
   run = romopt::test::romopt("view " + (d / "nowhere").string());
