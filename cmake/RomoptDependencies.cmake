@@ -112,14 +112,14 @@ endif()
 # The result viewer (romopt/viewer) inlines Debian's three.js into every page it writes, read at
 # run time from this file; without it the studies write no viewer (a warning).
 find_file(ROMOPT_THREE_JS three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
-if(NOT ROMOPT_THREE_JS)
+if(NOT ROMOPT_THREE_JS OR NOT EXISTS "${ROMOPT_THREE_JS}")
   set(ROMOPT_THREE_JS /usr/share/javascript/three/three.min.js)
   romopt_missing("three.js (/usr/share/javascript/three/three.min.js)" libjs-three
     "the studies write no viewer pages and the viewer tests skip")
 endif()
 # The viewer's browser tests (tests/core/viewer) load the pages in headless Chromium.
 find_program(ROMOPT_CHROMIUM NAMES chromium chromium-browser PATHS /usr/bin)
-if(ROMOPT_BUILD_TESTS AND NOT ROMOPT_CHROMIUM)
+if(ROMOPT_BUILD_TESTS AND (NOT ROMOPT_CHROMIUM OR NOT EXISTS "${ROMOPT_CHROMIUM}"))
   romopt_missing("Chromium (headless, for the viewer's browser tests)" chromium
     "the viewer's browser tests skip")
 endif()

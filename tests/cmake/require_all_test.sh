@@ -38,8 +38,12 @@ expect_log dart "libdart-dev libdart-utils-urdf-dev"
 configure both fail -DROMOPT_REQUIRE_ALL=ON -DMUJOCO_LIBRARY=/nonexistent/libmujoco.so -DCMAKE_DISABLE_FIND_PACKAGE_DART=ON
 expect_log both "libmujoco-dev"
 expect_log both "libdart-dev"
+# the viewer's three.js and the browser of its tests
+configure viewer fail -DROMOPT_REQUIRE_ALL=ON -DROMOPT_THREE_JS=/nonexistent/three.min.js -DROMOPT_CHROMIUM=/nonexistent/chromium
+expect_log viewer "libjs-three"
+expect_log viewer "Debian: chromium"
 # without the option the same configure passes and says what it leaves out
 configure user pass -DROMOPT_REQUIRE_ALL=OFF -DMUJOCO_LIBRARY=/nonexistent/libmujoco.so -DCMAKE_DISABLE_FIND_PACKAGE_DART=ON
 expect_log user "the mujoco simulator plugin and the tests that use it are not built"
 expect_log user "test_robot_cross_engine skips"
-echo "PASS: ROMOPT_REQUIRE_ALL stops a configure that lacks MuJoCo or DART; without it the configure passes"
+echo "PASS: ROMOPT_REQUIRE_ALL stops a configure that lacks MuJoCo, DART, three.js or Chromium; without it the configure passes"
