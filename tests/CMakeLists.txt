@@ -50,7 +50,7 @@ set(ROMOPT_TEST_TIMES
   # 10 s of walking under the general planner, through the CLI: 15-18 s at -j1 under load
   test_controller_rom_mpc_claims RomMpcClaims.ATrainedEmbeddingWalksUnderTheGeneralPlanner 36
   test_controller_rom_mpc_claims RomMpcClaims.TheOptimalRomWalksUnderTheGeneralPlanner 32
-  # 8 s up a slope at 2.6 m/s, twice (the ROM, the LIP): 23 + 27 CPU-s under load
+  # 8 s up a slope at 2.6 m/s, twice (the ROM, the LIP): 47-48 s at -j2
   test_controller_rom_mpc_claims RomMpcClaims.TheOptimalRomClimbsAtTwoPointSixMetresPerSecondWhereTheLipFalls 60
   # a quick model optimization, then 10 s of walking: 11-13 s at -j1, 28-33 s at -j2
   test_controller_rom_mpc_walking RomMpcWalking.CassieTurnsWithAnOptimizedRom 33

@@ -61,13 +61,14 @@ TEST(RomMpcClaims, TheOptimalRomClimbsAPointTwoRadianSlopeFasterAndCheaperThanTh
 
 namespace {
 
-nlohmann::json run_simulate(const std::string& name) {
+/// `falls`: the run is expected to fall, which `simulate` reports with exit code 1.
+nlohmann::json run_simulate(const std::string& name, bool falls = false) {
   const fs::path out = romopt::test::temp_dir("romopt_rom_mpc_claims_") / name;
   fs::remove_all(out);
   const std::string exp = std::string(ROMOPT_SOURCE_DIR) + "/experiments/" + name + ".json";
   const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " + exp +
                                      " --out " + out.string() + " --quiet");
-  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.code, falls ? 1 : 0) << r.out;
   return nlohmann::json::parse(std::ifstream(out / "result.json"));
 }
 
@@ -101,7 +102,7 @@ TEST(RomMpcClaims, TheOptimalRomWalksUnderTheGeneralPlanner) {
 // and planner with its own gaits, falls (measured at 5.4 s). The same assertion on both.
 TEST(RomMpcClaims, TheOptimalRomClimbsAtTwoPointSixMetresPerSecondWhereTheLipFalls) {
   const auto rom = run_simulate("simulate_cassie_uphill_fast_hybrid_mujoco");
-  const auto lip = run_simulate("simulate_cassie_uphill_fast_hybrid_lip_mujoco");
+  const auto lip = run_simulate("simulate_cassie_uphill_fast_hybrid_lip_mujoco", true);
   auto climbs = [](const nlohmann::json& r) {
     return !r["fell"].get<bool>() && std::abs(r["duration_simulated"].get<double>() - 8.0) < 1e-6 &&
            r["speed"]["forward_velocity"].get<double>() > 1.5;
