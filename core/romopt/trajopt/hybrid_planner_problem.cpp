@@ -1,9 +1,9 @@
 // HybridPlannerProblem: the general-ROM planner's NLP (hybrid_planner_problem.h).
-#include <cstdio>
 #include "romopt/trajopt/hybrid_planner_problem.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 
 #include "romopt/common/error.h"
 #include "romopt/multibody/kinematics.h"

@@ -35,7 +35,9 @@ class Tnlp : public Ipopt::TNLP {
   Tnlp(const NlpProblem& p, const NlpStart& start, NlpResult& result, Clock::time_point deadline,
        bool has_deadline)
       : ev_(p), bounds_(p), start_(start), r_(result), deadline_(deadline),
-        has_deadline_(has_deadline) {}
+        has_deadline_(has_deadline) {
+    for (int j = 0; j < bounds_.x_lb.size(); ++j) has_fixed_ |= bounds_.x_lb[j] == bounds_.x_ub[j];
+  }
 
   bool user_stopped = false;
   bool timed_out = false;
@@ -84,8 +86,10 @@ class Tnlp : public Ipopt::TNLP {
       return true;
     }
     if (!ev_.jacobian(x, values)) return false;
-    last_jac_x.assign(x, x + n);
-    last_jac.assign(values, values + nele);
+    if (has_fixed_) {  // only fix_fixed_variable_multipliers needs it
+      last_jac_x.assign(x, x + n);
+      last_jac.assign(values, values + nele);
+    }
     return true;
   }
   bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
@@ -141,6 +145,7 @@ class Tnlp : public Ipopt::TNLP {
   NlpResult& r_;
   Clock::time_point deadline_;
   bool has_deadline_;
+  bool has_fixed_ = false;  ///< a variable with x_lb == x_ub
 };
 
 NlpStatus map_status(Ipopt::ApplicationReturnStatus s) {
