@@ -56,6 +56,10 @@ set(ROMOPT_TEST_TIMES
   test_controller_rom_mpc_walking RomMpcWalking.CassieTurnsWithAnOptimizedRom 33
   test_controller_rom_mpc_walking RomMpcWalking.CassieWalksWithAnOptimizedRom 30
   test_controller_rom_mpc_walking RomMpcWalking.CassieWalksUpTheSlopeWithAnOptimizedRom 28
+  # three quick Cassie model optimizations (2, 1 and 1 more iterations), four closed-loop validations
+  # in MuJoCo: 53 s at -j1 at load 3, 122 s at load 5
+  test_model_optimization_closed_loop
+    ModelOptimizationClosedLoop.ValidatesEveryIterateKeepsTheBestAndResumesExactly 65
   # 8 / 15 s, 8 / 14 s, 7 / 13 s
   test_trajopt WalkingHessianSolve.AnExactSolveThatCrawlsIsRetriedWithoutTheHessian 15
   test_cassie_examples "TableI/CassieExample.QuickVariantRuns/Example5  # GetParam() = 5" 14

@@ -1,7 +1,6 @@
 #include "romopt/study/evaluate_study.h"
 
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -24,7 +23,7 @@
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/robot/robot.h"
 #include "romopt/study/checkpoint_fingerprint.h"
-#include "romopt/study/simulate_study.h"
+#include "romopt/study/closed_loop_run.h"
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/walking_solution.h"
 #include "romopt/trajopt/warm_start.h"
@@ -172,112 +171,11 @@ json trajopt_job(const json& in, const std::shared_ptr<const robot::Robot>& robo
   return out;
 }
 
-struct ClosedLoopSettings {
-  double duration = 12.0, command_start = 1.5, record_rate = 20.0;
-  bool keep_runs = true;
-  json pass = json::object();  ///< settings handed to simulate unchanged
-};
-
-ClosedLoopSettings parse_closed_loop(const json& j, const std::string& at) {
-  ClosedLoopSettings c;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string k = it.key(), where = at + "/" + k;
-    if (k == "duration" || k == "command_start" || k == "record_rate") {
-      if (!it.value().is_number() || !(it.value().get<double>() > 0)) throw InputError(where, "must be a positive number");
-      const double x = it.value().get<double>();
-      (k == "duration" ? c.duration : k == "command_start" ? c.command_start : c.record_rate) = x;
-    } else if (k == "keep_runs") {
-      if (!it.value().is_boolean()) throw InputError(where, "must be true or false");
-      c.keep_runs = it.value().get<bool>();
-    } else if (k == "fall_height" || k == "speed_window" || k == "pelvis_height" || k == "gait_criteria") {
-      c.pass[k] = it.value();  // simulate checks these (its messages name the sub-run)
-    } else {
-      throw InputError(where, "unknown (known: duration, command_start, record_rate, keep_runs, fall_height, "
-                              "speed_window, pelvis_height, gait_criteria)");
-    }
-  }
-  if (!(c.duration > 2 * c.command_start)) throw InputError(at + "/duration", "must be longer than 2 × command_start");
-  return c;
-}
-
-/// The `simulate` experiment of one grid point and ROM (C2).
-json closed_loop_experiment(const experiment::Experiment& exp, const ClosedLoopSettings& cl, const RomEntry& r,
-                            const LipRomConfig& lip, const Task& t) {
-  json controller = {{"plugin", exp.section("controller").plugin}, {"options", exp.section("controller").options}};
-  controller["options"]["rom"] = r.name == "lip" ? std::string("lip") : r.path;
-  if (r.name == "lip") {
-    controller["options"]["lip_embedding_order"] = lip.embedding_order;
-    controller["options"]["lip_dynamics_order"] = lip.dynamics_order;
-  }
-  const double v = t.stride_length / t.duration;
-  json settings = cl.pass;
-  settings["duration"] = cl.duration;
-  settings["record_rate"] = cl.record_rate;
-  settings["plot"] = false;
-  settings["viewer_three_js"] = "../three.min.js";  // one copy for the kept runs' pages (closed_loop/)
-  settings["terrain"] = t.ground_incline == 0.0 ? json{{"flat", 0.0}} : json{{"incline", t.ground_incline}};
-  // stand, half the command from command_start, the whole command from 2 × command_start
-  settings["commands"] = json::array({json{{"t", 0.0}},
-                                      json{{"t", cl.command_start}, {"forward_velocity", 0.5 * v}, {"turning_rate", 0.5 * t.turning_rate}},
-                                      json{{"t", 2 * cl.command_start}, {"forward_velocity", v}, {"turning_rate", t.turning_rate}}});
-  // at the task's pelvis height, the height the ROM was trained and C1 solved at: stand there and keep it
-  if (t.has_pelvis_height()) {
-    if (!settings.contains("pelvis_height")) settings["pelvis_height"] = t.pelvis_height;
-    for (auto& c : settings["commands"]) c["pelvis_height"] = t.pelvis_height;
-  }
-  return {{"study", "simulate"},
-          {"description", "evaluate: closed loop with " + r.label + " (" + r.name + ") at " + t.to_json().dump()},
-          {"robot", exp.raw.at("robot")},
-          {"simulator", exp.raw.at("simulator")},
-          {"controller", controller},
-          {"settings", settings}};
-}
-
-/// C2 job: one closed-loop `simulate` run, written to in["dir"].
-///   out: {status, cost, torque_cost, fell, fall_time, reason?, speed, periodic_gait, wall_seconds, dir?,
-///         rom_prediction_error? (the controller's statistic, rom_prediction_error.h)}
-json closed_loop_job(const json& in, bool keep) {
-  const std::string text = in.at("experiment").dump(2);
-  const std::string dir = in.at("dir").get<std::string>();
-  const auto sub = experiment::parse_experiment(text, in.at("name").get<std::string>());
-  const auto t0 = std::chrono::steady_clock::now();
-  json r;
-  {
-    fs::create_directories(fs::path(dir).parent_path());
-    io::ResultDir rd(dir);
-    rd.write_text("experiment.json", text);
-    RunContext ctx;
-    ctx.quiet = true;
-    simulate_study().run(sub, rd, ctx);
-    r = io::read_json_file(rd.path("result.json"));
-    rd.commit();
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!keep) fs::remove_all(dir);
-  json out = {{"fell", r.at("fell")}, {"fall_time", r.at("fall_time")}, {"speed", r.at("speed")},
-              {"periodic_gait", r.at("periodic_gait")}, {"commands", r.at("commands")},
-              {"planner_failures", r.at("planner_failures")}, {"wall_seconds", wall}};
-  if (keep) out["dir"] = in.at("rel_dir");
-  // how well the controller's ROM predicted the measured CoM acceleration (rom_mpc)
-  if (r.contains("controller_statistics") && r["controller_statistics"].contains("rom_prediction_error"))
-    out["rom_prediction_error"] = r["controller_statistics"]["rom_prediction_error"];
-  if (r.at("fell").get<bool>()) {
-    out["status"] = "failed";
-    std::string why = "fell at t = ";
-    why += r.at("fall_time").dump();
-    why += " s";
-    out["reason"] = why;
-    out["cost"] = nullptr;
-  } else if (r.at("periodic_gait").is_null()) {
-    out["status"] = "failed";
-    out["reason"] = "no periodic gait found";
-    out["cost"] = nullptr;
-  } else {
-    out["status"] = "ok";
-    out["cost"] = r["periodic_gait"]["torque_cost_per_second"];
-    out["torque_cost"] = r["periodic_gait"]["torque_cost"];
-  }
-  return out;
+/// The controller options that select ROM `r` (the LIP by its bases, a file by its path).
+json controller_rom(const RomEntry& r, const LipRomConfig& lip) {
+  if (r.name == "lip")
+    return {{"rom", "lip"}, {"lip_embedding_order", lip.embedding_order}, {"lip_dynamics_order", lip.dynamics_order}};
+  return {{"rom", r.path}};
 }
 
 std::string key(const std::string& eval, size_t rom, int i, int j) {
@@ -558,7 +456,9 @@ StudySpec evaluate_study() {
             rel += "_y";
             rel += std::to_string(j);
             inputs.push_back({{"i", i}, {"j", j}, {"rom", r},
-                              {"experiment", closed_loop_experiment(exp, cl, roms[r], lip, task_at(i, j))},
+                              {"experiment", closed_loop_experiment(exp, cl, controller_rom(roms[r], lip), task_at(i, j),
+                                                                    "evaluate: closed loop with " + roms[r].label + " (" +
+                                                                        roms[r].name + ") at " + task_at(i, j).to_json().dump())},
                               {"name", exp.file + " (closed_loop " + rel + ")"},
                               {"dir", live_dir + "/" + rel},
                               {"rel_dir", rel}});

@@ -25,6 +25,7 @@
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/robot/robot.h"
 #include "romopt/study/checkpoint_fingerprint.h"
+#include "romopt/study/closed_loop_run.h"
 #include "romopt/study/gait_library_study.h"
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/viewer/viewer.h"
@@ -41,6 +42,7 @@ using namespace romopt::trajopt;
 using nlohmann::json;
 
 constexpr const char* kCheckpointSchema = "romopt.model_optimization.checkpoint/1";
+constexpr const char* kValidationDir = "closed_loop_validation";  ///< its ROMs and runs, in the result
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 constexpr auto vec_json = io::vector_to_json;
@@ -58,6 +60,8 @@ struct State {
   std::vector<WarmStart> r1_pool;         ///< the latest full-model (R1) solutions, oldest first
   json history = json::array();
   bool converged = false;
+  json validation = json::array();            ///< closed-loop validations done, in order
+  json validation_reference = json::array();  ///< per validation task: its first closed-loop cost (null: none yet)
 
   json to_json(const json& fingerprint) const {
     std::ostringstream r;
@@ -70,7 +74,8 @@ struct State {
     return {{"schema", kCheckpointSchema}, {"fingerprint", fingerprint}, {"iteration", iteration},
             {"theta", vec_json(theta)},    {"step_state", step.to_json()}, {"rng", r.str()},
             {"warm_starts", p},            {"r1_costs", c},                 {"r1_warm_starts", p1},
-            {"history", history},          {"converged", converged}};
+            {"history", history},          {"converged", converged},
+            {"validation", validation},    {"validation_reference", validation_reference}};
   }
   static State from_json(const json& j) {
     State s;
@@ -86,6 +91,8 @@ struct State {
       s.r1_cost[c.at("task").dump()] = c.at("cost").is_null() ? kNaN : c.at("cost").get<double>();
     s.history = j.at("history");
     s.converged = j.value("converged", false);
+    s.validation = j.value("validation", json::array());
+    s.validation_reference = j.value("validation_reference", json::array());
     return s;
   }
 };
@@ -96,6 +103,8 @@ json fingerprint(const experiment::Experiment& exp, const rom::Rom* initial_rom)
   json s = exp.settings;
   for (const char* k : {"iterations", "gradient_tolerance", "plot", "rom_every", "gait_library", "viewer"}) s.erase(k);
   json fp = {{"robot", exp.raw.value("robot", json())}, {"solver", exp.raw.value("solver", json())}, {"settings", s}};
+  if (!s.value("closed_loop_validation", json::object()).empty())
+    for (const char* k : {"simulator", "controller"}) fp[k] = exp.raw.value(k, json());
   if (initial_rom) fp["initial_rom"] = initial_rom->to_json();
   return fp;
 }
@@ -232,6 +241,181 @@ std::string history_csv(const json& history, int samples) {
   return o.str();
 }
 
+
+/// Model optimization's closed-loop validation (settings.closed_loop_validation): every `every`
+/// iterations, and after the last, the current ROM gets its own gait library on `grid` and walks
+/// the held-out `tasks` in the simulator under the experiment's controller (C2, through the
+/// executor). A task's score is its closed-loop cost over the first cost any validated ROM
+/// reached on it (iteration 0's, unless the initial ROM did not walk it); a task not walked
+/// scores `fall_penalty`. The ROM with the lowest mean score is kept as rom_closed_loop_best.json.
+/// The cost is C2's torque cost per second, or per metre walked (`per_metre`: a ROM that falls
+/// short of the commanded speed does not look cheaper for it).
+struct ClosedLoopValidation {
+  int every = 10;
+  std::vector<Task> tasks;
+  GaitGrid grid;
+  ClosedLoopSettings cl;
+  double fall_penalty = 2.0;
+  bool per_metre = false;
+
+  static std::optional<ClosedLoopValidation> parse(const experiment::Experiment& exp, const std::string& at) {
+    const json& j = exp.settings["closed_loop_validation"];
+    if (j.empty()) return std::nullopt;
+    ClosedLoopValidation v;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string k = it.key();
+      if (k != "every" && k != "tasks" && k != "gait_library" && k != "closed_loop" && k != "fall_penalty" && k != "cost")
+        throw InputError(at + "/" + k, "unknown (known: every, tasks, gait_library, closed_loop, fall_penalty, cost)");
+    }
+    if (!j.contains("every") || !j["every"].is_number_integer() || j["every"].get<long long>() < 1 ||
+        j["every"].get<long long>() > 100000)
+      throw InputError(at + "/every", "give the iterations between validations, an integer in [1, 100000]");
+    v.every = j["every"].get<int>();
+    if (!j.contains("tasks") || !j["tasks"].is_array() || j["tasks"].empty())
+      throw InputError(at + "/tasks", "give the held-out closed-loop tasks, a non-empty array of tasks");
+    for (size_t i = 0; i < j["tasks"].size(); ++i)
+      v.tasks.push_back(Task::from_json(j["tasks"][i], at + "/tasks/" + std::to_string(i)));
+    const json gl = j.value("gait_library", json());
+    if (!gl.is_object() || !gl.contains("grid"))
+      throw InputError(at + "/gait_library", "give {\"grid\": {axes}, \"task\": {...}}: the validated ROMs' gait library "
+                                             "(the controller's regularization) as in the gait_library study");
+    for (auto it = gl.begin(); it != gl.end(); ++it)
+      if (it.key() != "grid" && it.key() != "task")
+        throw InputError(at + "/gait_library/" + it.key(), "unknown (known: grid, task)");
+    v.grid = read_gait_grid(gl["grid"], gl.value("task", json::object()), at + "/gait_library");
+    v.cl = parse_closed_loop(j.value("closed_loop", json::object()), at + "/closed_loop");
+    if (j.contains("fall_penalty")) {
+      const json& f = j["fall_penalty"];
+      if (!f.is_number() || !(f.get<double>() >= 1) || !(f.get<double>() <= 1e6))
+        throw InputError(at + "/fall_penalty", "must be a number in [1, 1e6] (the score of a task not walked)");
+      v.fall_penalty = f.get<double>();
+    }
+    if (j.contains("cost")) {
+      if (j["cost"] != "per_second" && j["cost"] != "per_metre")
+        throw InputError(at + "/cost", "must be \"per_second\" (C2's torque cost per second) or \"per_metre\"");
+      v.per_metre = j["cost"] == "per_metre";
+      if (v.per_metre)
+        for (size_t i = 0; i < v.tasks.size(); ++i)
+          if (!(v.tasks[i].stride_length > 0))
+            throw InputError(at + "/tasks/" + std::to_string(i) + "/stride_length",
+                             "\"per_metre\" needs every task to walk forward (stride_length > 0)");
+    }
+    if (!exp.has("simulator"))
+      throw InputError(exp.file + ":/simulator", "closed_loop_validation needs a simulator section (e.g. mujoco)");
+    if (!exp.has("controller"))
+      throw InputError(exp.file + ":/controller", "closed_loop_validation needs a controller section (rom_mpc)");
+    if (!exp.section("controller").options.contains("rom"))
+      throw InputError(exp.file + ":/controller", "the controller has no \"rom\" option (use rom_mpc)");
+    return v;
+  }
+
+  /// Validates `rom` after `iteration` iterations and returns its record; `reference` holds the
+  /// tasks' first costs (set here where still null). The root writes the ROM with its library to
+  /// `dir`/rom_<iteration>.json; the runs go to `dir`/it<iteration>_task<i> (kept if keep_runs).
+  json run(int iteration, const rom::Rom& rom, const experiment::Experiment& exp,
+           const std::shared_ptr<const robot::Robot>& robot, const WalkingOptions& options, optim::NlpSolver& solver,
+           exec::Executor& executor, const std::string& dir, json& reference) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    json rec = {{"iteration", iteration}};
+    json solves = json::array();
+    auto lib = build_gait_library(robot, std::make_shared<const rom::Rom>(rom), options, solver, grid, true, solves);
+    int lib_failed = 0;
+    for (const auto& r : solves) lib_failed += !r["solved"].get<bool>();
+    rec["gait_library_failed"] = lib_failed;
+    rec["gait_library_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (reference.size() != tasks.size()) reference = json(std::vector<json>(tasks.size(), json(nullptr)));
+    if (!lib) {  // the controller cannot run this ROM: every task counts as not walked
+      rec["score"] = fall_penalty;
+      rec["walked"] = 0;
+      rec["runs"] = json::array();
+      rec["reason"] = "its gait library: " + std::to_string(lib_failed) + " of " + std::to_string(solves.size()) +
+                      " tasks not solved";
+      return rec;
+    }
+    rom::Rom carried = rom;
+    carried.origin = rom.origin + " after " + std::to_string(iteration) + " iterations";
+    lib->info["closed_loop_validation"] = true;
+    carried.metadata["gait_library"] = lib->to_json();
+    const json rom_json = carried.to_json();
+    const std::string name = snapshot_name(iteration);
+    if (executor.is_root()) {
+      fs::create_directories(dir);
+      io::write_json_atomic(dir + "/" + name, rom_json);
+    }
+    std::vector<json> inputs;
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      const std::string rel = "it" + std::to_string(iteration) + "_task" + std::to_string(i);
+      const std::string what = "model_optimization: closed-loop validation of the ROM after " +
+                               std::to_string(iteration) + " iterations at " + tasks[i].to_json().dump();
+      inputs.push_back({{"experiment", closed_loop_experiment(exp, cl, json::object(), tasks[i], what)},
+                        {"name", exp.file + " (closed_loop_validation " + rel + ")"},
+                        {"dir", dir + "/" + rel},
+                        {"rel_dir", rel},
+                        {"rom", rom_json}});
+    }
+    const bool keep = cl.keep_runs;
+    const auto results = executor.map(inputs, [keep](const json& in) { return closed_loop_job(in, keep); });
+    json runs = json::array();
+    double sum = 0;
+    int walked = 0;
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      json r = results[i].ok ? results[i].output
+                             : json{{"status", "failed"}, {"reason", "the job failed: " + results[i].error}, {"cost", nullptr}};
+      r.erase("commands");
+      double score = fall_penalty;
+      if (r.at("status") == "ok" && per_metre) {  // per metre at the measured speed (none: not walked)
+        const double speed = r.at("speed").value("forward_velocity", 0.0);
+        if (speed > 0.05 * tasks[i].stride_length / tasks[i].duration) {
+          r["cost"] = r.at("cost").get<double>() / speed;
+        } else {
+          r["status"] = "failed";
+          r["reason"] = "did not walk forward";
+          r["cost"] = nullptr;
+        }
+      }
+      if (r.at("status") == "ok") {
+        ++walked;
+        if (reference[i].is_null()) reference[i] = r.at("cost");
+        score = r.at("cost").get<double>() / reference[i].get<double>();
+      }
+      r["score"] = score;
+      sum += score;
+      runs.push_back(r);
+    }
+    rec["runs"] = runs;
+    rec["walked"] = walked;
+    rec["score"] = sum / static_cast<double>(tasks.size());
+    rec["rom"] = name;
+    rec["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return rec;
+  }
+};
+
+/// The validation record with the lowest score (the earliest of equal ones) that has a ROM file, or null.
+const json* best_validation(const json& validation) {
+  const json* best = nullptr;
+  for (const auto& r : validation)
+    if (r.contains("rom") && (!best || r["score"].get<double>() < (*best)["score"].get<double>())) best = &r;
+  return best;
+}
+
+std::string validation_csv(const json& validation, size_t tasks) {
+  std::ostringstream o;
+  o << "iteration,score,walked";
+  for (size_t i = 0; i < tasks; ++i) o << ",cost_" << i << ",score_" << i;
+  o << "\n";
+  for (const auto& r : validation) {
+    o << r["iteration"].get<int>() << "," << csv_number(r["score"].get<double>()) << "," << r["walked"].get<int>();
+    for (size_t i = 0; i < tasks; ++i) {
+      const json c = i < r["runs"].size() ? r["runs"][i].value("cost", json()) : json();
+      const json sc = i < r["runs"].size() ? r["runs"][i].value("score", json()) : json();
+      o << "," << (c.is_number() ? csv_number(c.get<double>()) : "") << ","
+        << (sc.is_number() ? csv_number(sc.get<double>()) : "");
+    }
+    o << "\n";
+  }
+  return o.str();
+}
 }  // namespace
 
 const plugin::OptionSpecs& model_optimization_settings() {
@@ -265,6 +449,12 @@ const plugin::OptionSpecs& model_optimization_settings() {
       {"viewer", OptionType::kObject, json::object(),
        "at the end, viewer.html: one stride of {\"task\": {...}} solved with the initial ROM and with the "
        "optimized one ({}: no viewer; docs/viewer.md)"},
+      {"closed_loop_validation", OptionType::kObject, json::object(),
+       "held-out closed-loop tasks: {\"every\": k, \"tasks\": [task...], \"gait_library\": {\"grid\": {axes}, "
+       "\"task\": {...}}, \"closed_loop\": {as in evaluate}, \"fall_penalty\": 2, \"cost\": \"per_second\" or "
+       "\"per_metre\"}: every k iterations and after the "
+       "last, the ROM walks them in the simulator section under the controller section; the best is kept as "
+       "rom_closed_loop_best.json ({}: none; docs/modelopt.md)"},
   };
   return specs;
 }
@@ -304,6 +494,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
           throw InputError(at + "/gait_library/" + it.key(), "unknown (known: grid, task)");
       gait_grid = read_gait_grid(gl.value("grid", json()), gl.value("task", json::object()), at + "/gait_library");
     }
+    const std::optional<ClosedLoopValidation> validation = ClosedLoopValidation::parse(exp, at + "/closed_loop_validation");
     rom::Rom rom = initial_rom ? *initial_rom : lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
     rom.origin = "model_optimization of " + exp.file;
     const auto start_rom = std::make_shared<const rom::Rom>(rom);  // for the viewer
@@ -343,23 +534,60 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
         throw InputError("--resume " + ctx.resume_dir, "the checkpoint's θ has another size than the ROM's");
       rom.set_theta(st.theta);
       if (!quiet) std::cerr << "model_optimization: resuming at iteration " << st.iteration << "\n";
-      // the earlier snapshots (rom_every), from the resumed result or its live checkpoint
+      // the earlier snapshots (rom_every) and closed-loop validations, from the resumed result or
+      // its live checkpoint
       if (root)
-        for (const std::string& d : {ctx.resume_dir + "/roms", fs::absolute(ctx.resume_dir).string() + ".checkpoint/roms"}) {
-          std::error_code ec;
-          if (!fs::is_directory(d, ec)) continue;
-          for (const auto& f : fs::directory_iterator(d)) {
-            const std::string name = f.path().filename().string();
-            for (const std::string& to : {out.path("roms"), live_dir + "/roms"}) {
-              fs::create_directories(to);
-              if (!fs::exists(to + "/" + name)) fs::copy_file(f.path(), to + "/" + name);
+        for (const char* sub : {"roms", kValidationDir})
+          for (const std::string& d : {ctx.resume_dir + "/" + sub, fs::absolute(ctx.resume_dir).string() + ".checkpoint/" + sub}) {
+            std::error_code ec;
+            if (!fs::is_directory(d, ec)) continue;
+            for (const auto& f : fs::directory_iterator(d)) {
+              const std::string name = f.path().filename().string();
+              for (const std::string& to : {out.path(sub), live_dir + "/" + sub}) {
+                fs::create_directories(to);
+                if (!fs::exists(to + "/" + name))
+                  fs::copy(f.path(), to + "/" + name, fs::copy_options::recursive);
+              }
             }
           }
-        }
     }
 
     const json executor_info = {{"plugin", exp.has("executor") ? exp.section("executor").plugin : exec::kDefaultExecutor},
                                 {"workers", executor->workers()}};
+    auto validation_json = [&]() -> json {
+      if (!validation) return nullptr;
+      const json* best = best_validation(st.validation);
+      json tasks = json::array();
+      for (const auto& t : validation->tasks) tasks.push_back(t.to_json());
+      return {{"every", validation->every},
+              {"tasks", tasks},
+              {"fall_penalty", validation->fall_penalty},
+              {"cost", validation->per_metre ? "per_metre" : "per_second"},
+              {"reference_costs", st.validation_reference},
+              {"best_iteration", best ? json((*best)["iteration"]) : json(nullptr)},
+              {"best_score", best ? json((*best)["score"]) : json(nullptr)},
+              {"best_rom", best ? json(std::string(kValidationDir) + "/" + (*best)["rom"].get<std::string>()) : json(nullptr)},
+              {"history", st.validation}};
+    };
+    // The closed-loop validation of the current ROM after st.iteration iterations (once per
+    // iteration count: a resumed run does not repeat it).
+    auto validate = [&]() {
+      if (!validation) return;
+      for (const auto& r : st.validation)
+        if (r["iteration"].get<int>() == st.iteration) return;
+      json rec = validation->run(st.iteration, rom, exp, robot, options, *solver, *executor,
+                                 live_dir + "/" + kValidationDir, st.validation_reference);
+      st.validation.push_back(rec);
+      if (!quiet) {
+        const json* best = best_validation(st.validation);
+        std::ostringstream msg;
+        msg << "closed-loop validation after " << st.iteration << " iterations: walked " << rec["walked"].get<int>()
+            << " of " << validation->tasks.size() << ", score " << std::setprecision(4) << rec["score"].get<double>()
+            << " (best: after " << (best ? (*best)["iteration"].get<int>() : -1) << " iterations), "
+            << std::setprecision(3) << rec.value("wall_seconds", 0.0) << " s";
+        std::cerr << "model_optimization: " << msg.str() << "\n";
+      }
+    };
     auto write_outputs = [&]() {
       if (!root) return;  // MPI ranks other than 0 write nothing
       if (rom_every > 0 && st.iteration > 0 && st.iteration % rom_every == 0) {
@@ -376,6 +604,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       fs::create_directories(live_dir);
       io::write_json_atomic(live, ck);
       out.write_text("iterations.csv", history_csv(st.history, samples));
+      if (validation) out.write_text("closed_loop_validation.csv", validation_csv(st.validation, validation->tasks.size()));
       rom.save(out.path("rom.json"));
       json first = st.history.empty() ? json() : st.history.front()["mean_normalized_cost"];
       json last = st.history.empty() ? json() : st.history.back()["mean_normalized_cost"];
@@ -391,13 +620,18 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
                                      {"first_mean_normalized_cost", first},
                                      {"last_mean_normalized_cost", last},
                                      {"theta", vec_json(st.theta)},
-                                     {"history", st.history}});
+                                     {"history", st.history},
+                                     {"closed_loop_validation", validation_json()}});
     };
 
     io::Progress progress("model_optimization " + robot->spec().name, std::max(0, iterations - st.iteration), quiet);
     const int first_iteration = st.iteration;
     int total_failures = 0;
     while (st.iteration < iterations && !st.converged) {
+      if (validation && st.iteration % validation->every == 0) {
+        validate();
+        write_outputs();
+      }
       const int k = st.iteration;
       auto current = std::make_shared<const rom::Rom>(rom);
       std::vector<Task> tasks;
@@ -509,7 +743,8 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       progress.keep();  // one line per iteration: the cost curve as it falls
     }
     progress.finish();
-    if (st.iteration == first_iteration) write_outputs();  // nothing ran (e.g. resumed at the budget)
+    if (validation) validate();  // the final ROM (plain training's result) is always validated
+    if (st.iteration == first_iteration || validation) write_outputs();  // nothing ran (e.g. resumed at the budget)
     if (!root) return 0;
     int exit_code = 0;
     if (gait_grid) {  // the trained ROM's own gaits, carried by rom.json
@@ -555,6 +790,14 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     }
     if (exp.settings["plot"].get<bool>() && !st.history.empty())
       io::run_plot("model_optimization.py", {out.path("iterations.csv"), out.path("model_optimization.png")});
+    if (validation) {  // the validated ROMs (and kept runs) and the best of them, into the result
+      fs::copy(live_dir + "/" + kValidationDir, out.path(kValidationDir),
+               fs::copy_options::recursive | fs::copy_options::update_existing);
+      if (const auto three = viewer::three_js()) io::write_file_atomic(out.path(std::string(kValidationDir) + "/three.min.js"), *three);
+      if (const json* best = best_validation(st.validation))
+        fs::copy_file(out.path(std::string(kValidationDir) + "/" + (*best)["rom"].get<std::string>()),
+                      out.path("rom_closed_loop_best.json"), fs::copy_options::overwrite_existing);
+    }
     std::error_code ec;
     fs::remove_all(live_dir, ec);  // the result folder (committed next) holds the checkpoint now
     (void)total_failures;  // failed samples are part of Algorithm 1 (left out, recorded): not an error
@@ -568,7 +811,9 @@ StudySpec model_optimization_study() {
   s.sections = {{"robot", "robot", true, "the robot that walks"},
                 {"solver", "nlp_solver", true, "the NLP solver of the inner trajectory optimizations (e.g. ipopt)"},
                 {"executor", "executor", false,
-                 "where the N inner solves of an iteration run: processes (default, one worker per core), mpi, serial"}};
+                 "where the N inner solves of an iteration run: processes (default, one worker per core), mpi, serial"},
+                {"simulator", "simulator", false, "the physics engine of closed_loop_validation"},
+                {"controller", "controller", false, "the ROM controller of closed_loop_validation (rom_mpc; its \"rom\" is set)"}};
   s.settings = model_optimization_settings();
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     return run_model_optimization(exp, out, ctx);

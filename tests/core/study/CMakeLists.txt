@@ -34,3 +34,12 @@ endif()
 romopt_add_test(NAME test_gait_library_study SOURCES gait_library_study_test.cpp LABELS trajopt)
 add_dependencies(test_gait_library_study romopt romopt_plugin_cassie romopt_plugin_ipopt romopt_plugin_monomial
   romopt_plugin_lip_dynamics romopt_plugin_composite)
+# Model optimization's closed-loop validation (Cassie in MuJoCo under the general-ROM planner).
+romopt_add_test(NAME test_model_optimization_closed_loop SOURCES model_optimization_closed_loop_test.cpp
+  LABELS "modelopt;control")
+add_dependencies(test_model_optimization_closed_loop romopt romopt_plugin_cassie romopt_plugin_rom_mpc romopt_plugin_ipopt
+  romopt_plugin_processes romopt_plugin_active_set_qp romopt_plugin_monomial romopt_plugin_lip_dynamics romopt_plugin_composite)
+if(TARGET romopt_plugin_mujoco)
+  add_dependencies(test_model_optimization_closed_loop romopt_plugin_mujoco)
+  target_compile_definitions(test_model_optimization_closed_loop PRIVATE ROMOPT_HAVE_MUJOCO=1)
+endif()
