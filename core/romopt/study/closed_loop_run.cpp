@@ -73,8 +73,8 @@ json closed_loop_job(const json& in, bool keep) {
   {
     fs::create_directories(fs::path(dir).parent_path());
     io::ResultDir rd(dir);
-    if (in.contains("rom")) {  // the controller's ROM travels in the input: write it beside the run
-      rd.write_json("rom.json", in.at("rom"));
+    if (in.contains("controller_rom")) {  // the controller's ROM travels in the input: write it beside the run
+      rd.write_json("rom.json", in.at("controller_rom"));
       experiment["controller"]["options"]["rom"] = rd.path("rom.json");
     }
     const std::string text = experiment.dump(2);

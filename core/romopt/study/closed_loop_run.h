@@ -28,7 +28,7 @@ nlohmann::json closed_loop_experiment(const experiment::Experiment& exp, const C
                                       const std::string& description);
 
 /// A job (exec::Job) that runs one closed-loop experiment, written to in["dir"].
-///   in:  {experiment, name, dir, rel_dir, rom?: a ROM file's JSON, written into the run's folder
+///   in:  {experiment, name, dir, rel_dir, controller_rom?: a ROM file's JSON, written into the run's folder
 ///        and made the controller's "rom" (so the job does not depend on files of the caller)}
 ///   out: {status, cost, torque_cost, fell, fall_time, reason?, speed, periodic_gait, commands,
 ///         planner_failures, wall_seconds, dir? (rel_dir, when kept), rom_prediction_error?}

@@ -351,7 +351,7 @@ struct ClosedLoopValidation {
                         {"name", exp.file + " (closed_loop_validation " + rel + ")"},
                         {"dir", dir + "/" + rel},
                         {"rel_dir", rel},
-                        {"rom", rom_json}});
+                        {"controller_rom", rom_json}});
     }
     const bool keep = cl.keep_runs;
     const auto results = executor.map(inputs, [keep](const json& in) { return closed_loop_job(in, keep); });
