@@ -107,6 +107,10 @@ json closed_loop_job(const json& in, bool keep) {
     out["status"] = "ok";
     out["cost"] = r["periodic_gait"]["torque_cost_per_second"];
     out["torque_cost"] = r["periodic_gait"]["torque_cost"];
+    // per metre walked at the measured speed: a run that falls short of the commanded speed does
+    // not look cheaper for it (none where it hardly walks forward)
+    const double v = r["speed"].value("forward_velocity", 0.0), vc = r["speed"].value("command_forward_velocity", 0.0);
+    out["cost_per_metre"] = vc > 0 && v > 0.05 * vc ? json(out["cost"].get<double>() / v) : json(nullptr);
   }
   return out;
 }

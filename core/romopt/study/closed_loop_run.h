@@ -30,7 +30,8 @@ nlohmann::json closed_loop_experiment(const experiment::Experiment& exp, const C
 /// A job (exec::Job) that runs one closed-loop experiment, written to in["dir"].
 ///   in:  {experiment, name, dir, rel_dir, controller_rom?: a ROM file's JSON, written into the run's folder
 ///        and made the controller's "rom" (so the job does not depend on files of the caller)}
-///   out: {status, cost, torque_cost, fell, fall_time, reason?, speed, periodic_gait, commands,
+///   out: {status, cost (torque per second), cost_per_metre (at the measured forward speed; null
+///         below 5 % of the commanded one), torque_cost, fell, fall_time, reason?, speed, periodic_gait, commands,
 ///         planner_failures, wall_seconds, dir? (rel_dir, when kept), rom_prediction_error?}
 nlohmann::json closed_loop_job(const nlohmann::json& in, bool keep);
 

@@ -364,9 +364,8 @@ struct ClosedLoopValidation {
       r.erase("commands");
       double score = fall_penalty;
       if (r.at("status") == "ok" && per_metre) {  // per metre at the measured speed (none: not walked)
-        const double speed = r.at("speed").value("forward_velocity", 0.0);
-        if (speed > 0.05 * tasks[i].stride_length / tasks[i].duration) {
-          r["cost"] = r.at("cost").get<double>() / speed;
+        if (r.at("cost_per_metre").is_number()) {
+          r["cost"] = r.at("cost_per_metre");
         } else {
           r["status"] = "failed";
           r["reason"] = "did not walk forward";
