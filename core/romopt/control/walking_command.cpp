@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "romopt/common/error.h"
+#include "romopt/common/physical_range.h"
 
 namespace romopt::control {
 
@@ -62,16 +63,19 @@ WalkingCommand command_from_json(const nlohmann::json& j, const std::string& whe
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string at = where + "/" + it.key();
     double* dst = nullptr;
-    if (it.key() == "forward_velocity") dst = &c.forward_velocity;
-    else if (it.key() == "lateral_velocity") dst = &c.lateral_velocity;
-    else if (it.key() == "turning_rate") dst = &c.turning_rate;
-    else if (it.key() == "pelvis_height") dst = &c.pelvis_height;
+    const PhysicalRange* range = nullptr;
+    if (it.key() == "forward_velocity") dst = &c.forward_velocity, range = &physical_range::kSpeed;
+    else if (it.key() == "lateral_velocity") dst = &c.lateral_velocity, range = &physical_range::kSpeed;
+    else if (it.key() == "turning_rate") dst = &c.turning_rate, range = &physical_range::kTurningRate;
+    else if (it.key() == "pelvis_height") dst = &c.pelvis_height, range = &physical_range::kPelvisHeight;
     else if (it.key() == "t") continue;
     else
       throw InputError(at, "unknown command entry (known: t, forward_velocity, lateral_velocity, turning_rate, "
                            "pelvis_height)");
     if (!it.value().is_number()) throw InputError(at, "must be a number");
     *dst = it.value().get<double>();
+    // a controller clamps a command to its limits; a value beyond any walk is a typo, refused
+    if (!range->contains(*dst)) throw InputError(at, range->describe());
   }
   return c;
 }

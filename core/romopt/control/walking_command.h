@@ -32,7 +32,8 @@ struct CommandCheck {
 CommandCheck check_command(const WalkingCommand& command, const CommandLimits& limits, const WalkingCommand& previous);
 
 /// {"forward_velocity": ..., "lateral_velocity": ..., "turning_rate": ..., "pelvis_height": ...}
-/// (all optional; unknown keys and non-numbers are InputErrors naming `where`).
+/// (all optional; unknown keys, non-numbers and values outside their physical_range are
+/// InputErrors naming `where`).
 WalkingCommand command_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json to_json(const WalkingCommand& c);
 

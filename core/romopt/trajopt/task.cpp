@@ -5,6 +5,7 @@
 #include <string>
 
 #include "romopt/common/error.h"
+#include "romopt/common/physical_range.h"
 
 namespace romopt::trajopt {
 
@@ -45,14 +46,19 @@ nlohmann::json Task::to_json() const {
 
 namespace {
 
+/// The physical range of task parameter i.
+const PhysicalRange& parameter_range(int i) {
+  static const PhysicalRange r[Task::kNumParameters] = {physical_range::kStrideLength, physical_range::kPelvisHeight,
+                                                       physical_range::kGroundIncline, physical_range::kTurningRate,
+                                                       physical_range::kStrideDuration};
+  return r[i];
+}
+
 void check_task(const Task& t, const std::string& where) {
   std::vector<Issue> issues;
-  if (!(t.duration > 0 && std::isfinite(t.duration))) issues.push_back({where + "/duration", "must be > 0 (s)"});
-  if (!std::isfinite(t.stride_length)) issues.push_back({where + "/stride_length", "must be a finite number (m)"});
-  if (t.has_pelvis_height() && !(t.pelvis_height > 0))
-    issues.push_back({where + "/pelvis_height", "must be > 0 (m), or null for free"});
-  if (!(std::abs(t.ground_incline) < 1.2)) issues.push_back({where + "/ground_incline", "must be within ±1.2 rad"});
-  if (!std::isfinite(t.turning_rate)) issues.push_back({where + "/turning_rate", "must be a finite number (rad/s)"});
+  for (int i = 0; i < Task::kNumParameters; ++i)
+    if (const std::string why = Task::parameter_issue(i, t.parameter(i)); !why.empty())
+      issues.push_back({where + "/" + Task::parameter_names()[i], why});
   if (!issues.empty()) throw InputError(issues);
 }
 
@@ -73,6 +79,12 @@ std::string known_parameters() {
 }
 
 }  // namespace
+
+std::string Task::parameter_issue(int i, double v) {
+  if (i == 1 && std::isnan(v)) return "";
+  if (parameter_range(i).contains(v)) return "";
+  return parameter_range(i).describe() + (i == 1 ? ", or null for free" : "");
+}
 
 Task Task::from_json(const nlohmann::json& j, const std::string& where, const Task& defaults) {
   if (!j.is_object()) throw InputError(where, "a task must be an object with keys " + known_parameters());
@@ -113,6 +125,9 @@ TaskDistribution TaskDistribution::from_json(const nlohmann::json& j, const std:
       p.kind = Kind::kUniform;
       p.lo = u[0].get<double>();
       p.hi = u[1].get<double>();
+      for (int k = 0; k < 2; ++k)
+        if (const std::string why = Task::parameter_issue(i, u[k].get<double>()); !why.empty())
+          throw InputError(at + "/uniform/" + std::to_string(k), why);
       p.value = 0.5 * (p.lo + p.hi);
       if (v.contains("cells")) {
         const auto& c = v["cells"];
@@ -125,6 +140,8 @@ TaskDistribution TaskDistribution::from_json(const nlohmann::json& j, const std:
       if (!g.is_array() || g.empty()) throw InputError(at + "/grid", "must be a non-empty array of numbers");
       for (size_t k = 0; k < g.size(); ++k) {
         if (!g[k].is_number()) throw InputError(at + "/grid/" + std::to_string(k), "must be a number");
+        if (const std::string why = Task::parameter_issue(i, g[k].get<double>()); !why.empty())
+          throw InputError(at + "/grid/" + std::to_string(k), why);
         p.grid.push_back(g[k].get<double>());
       }
       p.kind = Kind::kGrid;

@@ -27,6 +27,10 @@ struct Task {
   double parameter(int i) const;
   void set_parameter(int i, double value);
 
+  /// "" when `value` may be parameter i (within its physical_range; a pelvis height may also be
+  /// NaN, free), else what it must be, e.g. "must be within [-5, 5] m".
+  static std::string parameter_issue(int i, double value);
+
   nlohmann::json to_json() const;
   /// Keys are parameter names; missing keys keep `defaults`. InputError naming `where`.
   static Task from_json(const nlohmann::json& j, const std::string& where, const Task& defaults);

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "romopt/common/error.h"
 #include "romopt/trajopt/task.h"
 
@@ -20,6 +24,38 @@ TEST(Task, ParsesAndRejectsBadInput) {
   } catch (const romopt::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("exp.json:/task/stride_length"), std::string::npos) << e.what();
   }
+}
+
+/// The message of the InputError that `f` throws ("" if none).
+template <class F>
+std::string input_error(F f) {
+  try {
+    f();
+  } catch (const romopt::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Task, PhysicallyAbsurdValuesAreRefusedWithTheirRange) {
+  // a 3 m stride is beyond most legs but a task (its solve fails); 1e308 m is a typo
+  EXPECT_NO_THROW(Task::from_json({{"stride_length", 3.0}}, "x"));
+  const std::string stride = input_error([] { Task::from_json({{"stride_length", 1e308}}, "exp.json:/task"); });
+  EXPECT_NE(stride.find("exp.json:/task/stride_length"), std::string::npos) << stride;
+  EXPECT_NE(stride.find("[-5, 5] m"), std::string::npos) << stride;
+  for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{
+           {"pelvis_height", 40.0}, {"pelvis_height", -0.1}, {"ground_incline", 1.3}, {"turning_rate", 7.0},
+           {"duration", 11.0}, {"duration", 0.0}})
+    EXPECT_NE(input_error([&] { Task::from_json({{key, value}}, "t"); }).find("t/" + key), std::string::npos)
+        << key << " = " << value;
+  // a distribution's bounds and grid values, not only its centre
+  const std::string lo = input_error(
+      [] { TaskDistribution::from_json({{"stride_length", {{"uniform", {-1e9, 1e9}}}}}, "d", Task{}); });
+  EXPECT_NE(lo.find("d/stride_length/uniform/0"), std::string::npos) << lo;
+  const std::string grid = input_error(
+      [] { TaskDistribution::from_json({{"turning_rate", {{"grid", {0.0, 100.0, 0.5}}}}}, "d", Task{}); });
+  EXPECT_NE(grid.find("d/turning_rate/grid/1"), std::string::npos) << grid;
+  EXPECT_NE(grid.find("rad/s"), std::string::npos) << grid;
 }
 
 TEST(TaskDistribution, SamplesAreSeededAndInRange) {
