@@ -12,7 +12,6 @@
 
 #include "command.h"
 #include "romopt/common/error.h"
-#include "romopt/exec/create_executor.h"
 #include "romopt/exec/executor.h"
 #include "romopt/experiment/experiment.h"
 #include "romopt/io/json_file.h"
@@ -66,7 +65,9 @@ int run_run(int argc, char** argv) {
   const std::string& file = args.require(0, "FILE (an experiment JSON file)");
   const std::string text = romopt::io::read_text_file(file);
   auto exp = romopt::experiment::parse_experiment(text, file);
-  const auto* spec = romopt::study::find_study(exp.study);
+  // bad input is refused here, before the result folder or any work (the checks of `validate`)
+  const romopt::study::RunStart run_start = romopt::study::start_run(exp);
+  const auto* spec = run_start.spec;
   std::string out = args.value("out").value_or("");
   if (out.empty() && args.value("resume")) {
     // resuming a killed run's leftover (R.partial-XXXXXX, R.checkpoint) writes R
@@ -84,10 +85,9 @@ int run_run(int argc, char** argv) {
     throw romopt::InputError("--resume " + ctx.resume_dir, "no such result folder (nor " + ctx.resume_dir +
                                                                ".checkpoint) to resume from");
 
-  // A study with an executor gets it from here, before any output: under mpirun this initializes
-  // MPI, and the ranks other than 0 run the study silently into a scratch folder they discard.
-  for (const auto& sec : spec->sections)
-    if (sec.kind == romopt::exec::Executor::kKind) ctx.executor = romopt::exec::create_executor(exp);
+  // A study with an executor gets it from start_run, before any output: under mpirun the ranks
+  // other than 0 run the study silently into a scratch folder they discard.
+  ctx.executor = run_start.executor;
   const bool root = !ctx.executor || ctx.executor->is_root();
   if (!root) {
     ctx.quiet = true;

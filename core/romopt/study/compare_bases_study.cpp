@@ -10,8 +10,10 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "romopt/common/error.h"
+#include "romopt/common/physical_range.h"
 #include "romopt/control/lip_walk.h"
 #include "romopt/control/rom_planner.h"
 #include "romopt/exec/create_executor.h"
@@ -158,6 +160,109 @@ void copy_dir(const fs::path& from, const fs::path& to) {
   fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
 }
 
+/// The settings as the run uses them: read and checked before anything runs, with every
+/// configuration's initial ROM.
+struct CompareBasesInput {
+  json base_mo;  ///< the base model optimization's settings, with their defaults
+  json planner;  ///< the planner timing run's settings, with their defaults
+  std::shared_ptr<const robot::Robot> robot;
+  std::vector<Configuration> configs;
+};
+
+CompareBasesInput read_compare_bases(const experiment::Experiment& exp) {
+  const std::string at = exp.file + ":/settings";
+  CompareBasesInput in;
+  // The base model optimization's settings, validated as that study validates them.
+  std::vector<Issue> issues;
+  json& base_mo = in.base_mo;
+  base_mo = plugin::validate_options(model_optimization_settings(), exp.settings["model_optimization"],
+                                          at + "/model_optimization", false, issues);
+  if (!issues.empty()) throw InputError(issues);
+  json& ps = in.planner;
+  ps = exp.settings["planner"];
+  {
+    const json defaults = {{"enabled", true}, {"duration", 2.0}, {"tick", 0.05}, {"vx", 0.4},
+                           {"turning_rate", 0.0}, {"com_height", 0.9}, {"plant", "rom"},
+                           {"options", json::object()}};
+    for (auto it = ps.begin(); it != ps.end(); ++it)
+      if (!defaults.contains(it.key()))
+        throw InputError(at + "/planner/" + it.key(), "unknown (known: enabled, duration, tick, vx, turning_rate, com_height, plant, options)");
+    for (auto it = defaults.begin(); it != defaults.end(); ++it) {
+      if (!ps.contains(it.key())) ps[it.key()] = *it;
+      const bool ok = it->is_boolean()  ? ps[it.key()].is_boolean()
+                      : it->is_object() ? ps[it.key()].is_object()
+                      : it->is_string() ? ps[it.key()].is_string()
+                                        : ps[it.key()].is_number();
+      if (!ok) throw InputError(at + "/planner/" + it.key(), std::string("must be ") + it->type_name());
+    }
+    if (ps["plant"] != "rom" && ps["plant"] != "lip")
+      throw InputError(at + "/planner/plant", "must be \"rom\" (the ROM itself walks) or \"lip\" (the LIP walks)");
+    if (!(ps["duration"].get<double>() > 0 && ps["duration"].get<double>() <= 600))
+      throw InputError(at + "/planner/duration", "must be within (0, 600] s");
+    if (!(ps["tick"].get<double>() > 0 && ps["tick"].get<double>() <= ps["duration"].get<double>()))
+      throw InputError(at + "/planner/tick", "must be > 0 s and at most the duration");
+    for (const auto& [key, range] : {std::pair{"vx", physical_range::kSpeed}, std::pair{"turning_rate", physical_range::kTurningRate},
+                                     std::pair{"com_height", physical_range::kPelvisHeight}})
+      if (!range.contains(ps[key].get<double>())) throw InputError(at + "/planner/" + key, range.describe());
+    control::RomPlannerOptions::from_json(ps["options"], at + "/planner/options");  // fail before running
+  }
+
+  in.robot = exp.create<robot::Robot>("robot");
+  const robot::Robot& robot = *in.robot;
+  const json& cj = exp.settings["configurations"];
+  if (!cj.is_array() || cj.empty()) throw InputError(at + "/configurations", "give at least one configuration");
+  std::vector<Configuration>& configs = in.configs;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < cj.size(); ++i) {
+    const std::string ci = at + "/configurations/" + std::to_string(i);
+    const json& c = cj[i];
+    if (!c.is_object()) throw InputError(ci, "must be an object {\"name\", \"lip\", \"embedding_basis\", \"dynamics_basis\"}");
+    for (auto it = c.begin(); it != c.end(); ++it)
+      if (it.key() != "name" && it.key() != "lip" && it.key() != "embedding_basis" && it.key() != "dynamics_basis")
+        throw InputError(ci + "/" + it.key(), "unknown (known: name, lip, embedding_basis, dynamics_basis)");
+    if (!c.contains("name") || !c["name"].is_string() ||
+        !std::regex_match(c["name"].get<std::string>(), std::regex("[A-Za-z0-9_.-]+")))
+      throw InputError(ci + "/name", "give a name of letters, digits, '_', '-', '.' (it names the subfolder)");
+    const std::string name = c["name"].get<std::string>();
+    if (!names.insert(name).second) throw InputError(ci + "/name", "'" + name + "' is used twice");
+    json lip = base_mo["lip"].is_object() ? base_mo["lip"] : json::object();
+    if (c.contains("lip")) {
+      if (!c["lip"].is_object()) throw InputError(ci + "/lip", "must be an object");
+      for (auto it = c["lip"].begin(); it != c["lip"].end(); ++it) lip[it.key()] = *it;
+    }
+    std::string eb = "monomial", db = "monomial";
+    for (const char* k : {"embedding_basis", "dynamics_basis"})
+      if (c.contains(k)) {
+        if (!c[k].is_string()) throw InputError(ci + "/" + k, "must be a basis plugin name (monomial, trigonometric)");
+        (std::string(k) == "embedding_basis" ? eb : db) = c[k].get<std::string>();
+      }
+    const trajopt::LipRomConfig cfg = trajopt::LipRomConfig::from_json(lip, ci + "/lip");
+    rom::Rom r = lip_rom_with_bases(robot, cfg, eb, db, ci + "/embedding_basis", ci + "/dynamics_basis");
+    configs.push_back({name, lip, eb, db, std::move(r)});
+  }
+  return in;
+}
+
+/// The model_optimization experiment of configuration `c`.
+experiment::Experiment configuration_experiment(const experiment::Experiment& exp, const json& base_mo,
+                                                const Configuration& c) {
+  experiment::Experiment sub = exp;
+  sub.study = "model_optimization";
+  sub.file = exp.file + " (configuration " + c.name + ")";
+  sub.settings = base_mo;
+  sub.settings["lip"] = c.lip;
+  sub.settings["plot"] = exp.settings["plot"].get<bool>() && base_mo["plot"].get<bool>();
+  sub.raw = {{"study", "model_optimization"},
+             {"description", "compare_bases configuration '" + c.name + "' of " + exp.file +
+                                 " (embedding extra features: " + c.embedding_basis + ", dynamics extra features: " +
+                                 c.dynamics_basis + ")"},
+             {"robot", exp.raw.value("robot", json())},
+             {"solver", exp.raw.value("solver", json())},
+             {"settings", sub.settings}};
+  if (exp.raw.contains("executor")) sub.raw["executor"] = exp.raw["executor"];
+  return sub;
+}
+
 }  // namespace
 
 StudySpec compare_bases_study() {
@@ -181,73 +286,21 @@ StudySpec compare_bases_study() {
        "\"com_height\": 0.9, \"plant\": \"rom\" | \"lip\", \"options\": {RomPlannerOptions}}"},
       {"plot", OptionType::kBool, true, "draw compare_bases.png"},
   };
+  s.check = [](const experiment::Experiment& exp) {
+    const CompareBasesInput in = read_compare_bases(exp);
+    for (const Configuration& c : in.configs) check_model_optimization(configuration_experiment(exp, in.base_mo, c), &c.rom);
+  };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const std::string at = exp.file + ":/settings";
     const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : exec::create_executor(exp);
     const bool root = executor->is_root();
     const bool quiet = ctx.quiet || !root;
 
-    // The base model optimization's settings, validated as that study validates them.
-    std::vector<Issue> issues;
-    json base_mo = plugin::validate_options(model_optimization_settings(), exp.settings["model_optimization"],
-                                            at + "/model_optimization", false, issues);
-    if (!issues.empty()) throw InputError(issues);
-    json ps = exp.settings["planner"];
-    {
-      const json defaults = {{"enabled", true}, {"duration", 2.0}, {"tick", 0.05}, {"vx", 0.4},
-                             {"turning_rate", 0.0}, {"com_height", 0.9}, {"plant", "rom"},
-                             {"options", json::object()}};
-      for (auto it = ps.begin(); it != ps.end(); ++it)
-        if (!defaults.contains(it.key()))
-          throw InputError(at + "/planner/" + it.key(), "unknown (known: enabled, duration, tick, vx, turning_rate, com_height, plant, options)");
-      for (auto it = defaults.begin(); it != defaults.end(); ++it) {
-        if (!ps.contains(it.key())) ps[it.key()] = *it;
-        const bool ok = it->is_boolean()  ? ps[it.key()].is_boolean()
-                        : it->is_object() ? ps[it.key()].is_object()
-                        : it->is_string() ? ps[it.key()].is_string()
-                                          : ps[it.key()].is_number();
-        if (!ok) throw InputError(at + "/planner/" + it.key(), std::string("must be ") + it->type_name());
-      }
-      if (ps["plant"] != "rom" && ps["plant"] != "lip")
-        throw InputError(at + "/planner/plant", "must be \"rom\" (the ROM itself walks) or \"lip\" (the LIP walks)");
-      if (ps["duration"].get<double>() <= 0 || ps["tick"].get<double>() <= 0)
-        throw InputError(at + "/planner", "duration and tick must be > 0");
-      control::RomPlannerOptions::from_json(ps["options"], at + "/planner/options");  // fail before running
-    }
-
-    // Every configuration's initial ROM, before anything runs (bad ones fail here).
-    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
-    const json& cj = exp.settings["configurations"];
-    if (!cj.is_array() || cj.empty()) throw InputError(at + "/configurations", "give at least one configuration");
-    std::vector<Configuration> configs;
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < cj.size(); ++i) {
-      const std::string ci = at + "/configurations/" + std::to_string(i);
-      const json& c = cj[i];
-      if (!c.is_object()) throw InputError(ci, "must be an object {\"name\", \"lip\", \"embedding_basis\", \"dynamics_basis\"}");
-      for (auto it = c.begin(); it != c.end(); ++it)
-        if (it.key() != "name" && it.key() != "lip" && it.key() != "embedding_basis" && it.key() != "dynamics_basis")
-          throw InputError(ci + "/" + it.key(), "unknown (known: name, lip, embedding_basis, dynamics_basis)");
-      if (!c.contains("name") || !c["name"].is_string() ||
-          !std::regex_match(c["name"].get<std::string>(), std::regex("[A-Za-z0-9_.-]+")))
-        throw InputError(ci + "/name", "give a name of letters, digits, '_', '-', '.' (it names the subfolder)");
-      const std::string name = c["name"].get<std::string>();
-      if (!names.insert(name).second) throw InputError(ci + "/name", "'" + name + "' is used twice");
-      json lip = base_mo["lip"].is_object() ? base_mo["lip"] : json::object();
-      if (c.contains("lip")) {
-        if (!c["lip"].is_object()) throw InputError(ci + "/lip", "must be an object");
-        for (auto it = c["lip"].begin(); it != c["lip"].end(); ++it) lip[it.key()] = *it;
-      }
-      std::string eb = "monomial", db = "monomial";
-      for (const char* k : {"embedding_basis", "dynamics_basis"})
-        if (c.contains(k)) {
-          if (!c[k].is_string()) throw InputError(ci + "/" + k, "must be a basis plugin name (monomial, trigonometric)");
-          (std::string(k) == "embedding_basis" ? eb : db) = c[k].get<std::string>();
-        }
-      const trajopt::LipRomConfig cfg = trajopt::LipRomConfig::from_json(lip, ci + "/lip");
-      rom::Rom r = lip_rom_with_bases(*robot, cfg, eb, db, ci + "/embedding_basis", ci + "/dynamics_basis");
-      configs.push_back({name, lip, eb, db, std::move(r)});
-    }
+    CompareBasesInput in = read_compare_bases(exp);
+    const json& base_mo = in.base_mo;
+    const json& ps = in.planner;
+    const std::shared_ptr<const robot::Robot> robot = in.robot;
+    std::vector<Configuration>& configs = in.configs;
 
     // Each configuration's model optimization: into <out>.checkpoint/<name> (a stable place, so
     // a killed run resumes), then copied into the result.
@@ -262,20 +315,7 @@ StudySpec compare_bases_study() {
     std::vector<double> first_costs;  // the first configuration's mean normalized cost per iteration
     for (std::size_t i = 0; i < configs.size(); ++i) {
       Configuration& c = configs[i];
-      experiment::Experiment sub = exp;
-      sub.study = "model_optimization";
-      sub.file = exp.file + " (configuration " + c.name + ")";
-      sub.settings = base_mo;
-      sub.settings["lip"] = c.lip;
-      sub.settings["plot"] = exp.settings["plot"].get<bool>() && base_mo["plot"].get<bool>();
-      sub.raw = {{"study", "model_optimization"},
-                 {"description", "compare_bases configuration '" + c.name + "' of " + exp.file +
-                                     " (embedding extra features: " + c.embedding_basis + ", dynamics extra features: " +
-                                     c.dynamics_basis + ")"},
-                 {"robot", exp.raw.value("robot", json())},
-                 {"solver", exp.raw.value("solver", json())},
-                 {"settings", sub.settings}};
-      if (exp.raw.contains("executor")) sub.raw["executor"] = exp.raw["executor"];
+      const experiment::Experiment sub = configuration_experiment(exp, base_mo, c);
       RunContext sc;
       sc.quiet = ctx.quiet;
       sc.executor = executor;

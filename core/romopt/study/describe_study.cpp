@@ -29,6 +29,7 @@ StudySpec describe_study() {
       {"controller", "controller", false, "a controller"},
       {"executor", "executor", false, "an executor"},
   };
+  s.check = [](const experiment::Experiment&) {};  // no settings; loading the plugins is its work
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     nlohmann::json plugins = nlohmann::json::array();
     for (const auto& [key, ref] : exp.sections) plugins.push_back(instantiate(exp, key));

@@ -82,6 +82,8 @@ Axis parse_axis(const json& j, const std::string& at) {
     if (!j["values"].is_array() || j["values"].empty()) throw InputError(at + "/values", "give a non-empty list of numbers");
     for (size_t i = 0; i < j["values"].size(); ++i) {
       if (!j["values"][i].is_number()) throw InputError(at + "/values/" + std::to_string(i), "must be a number");
+      if (const std::string why = Task::parameter_issue(a.parameter, j["values"][i].get<double>()); !why.empty())
+        throw InputError(at + "/values/" + std::to_string(i), why);
       a.values.push_back(j["values"][i].get<double>());
     }
   } else {
@@ -90,8 +92,12 @@ Axis parse_axis(const json& j, const std::string& at) {
       throw InputError(at + "/range", "give [lo, hi] (or values instead)");
     const double lo = j["range"][0].get<double>(), hi = j["range"][1].get<double>();
     if (!(lo <= hi)) throw InputError(at + "/range", "must be [lo, hi] with lo <= hi");
-    if (!j.contains("points") || !j["points"].is_number_integer() || j["points"].get<int>() < 1)
-      throw InputError(at + "/points", "give the number of grid points (>= 1)");
+    for (int k = 0; k < 2; ++k)
+      if (const std::string why = Task::parameter_issue(a.parameter, k == 0 ? lo : hi); !why.empty())
+        throw InputError(at + "/range/" + std::to_string(k), why);
+    if (!j.contains("points") || !j["points"].is_number_integer() || j["points"].get<long>() < 1 ||
+        j["points"].get<long>() > 1000)
+      throw InputError(at + "/points", "give the number of grid points (1 to 1000)");
     const int n = j["points"].get<int>();
     if (n == 1 && lo != hi) throw InputError(at + "/points", "one point needs lo == hi");
     for (int i = 0; i < n; ++i) a.values.push_back(n == 1 ? lo : lo + (hi - lo) * i / (n - 1));
@@ -305,6 +311,110 @@ std::string csv_number(const json& v) {
   return o.str();
 }
 
+/// The settings as the run uses them: read and checked before anything is solved or simulated.
+struct EvaluateInput {
+  Axis ax, ay;
+  Task fixed;
+  bool do_c1 = false, do_c2 = false, warm = true, shift = true;
+  LipRomConfig lip;
+  ClosedLoopSettings cl;
+  std::shared_ptr<const robot::Robot> robot;
+  std::vector<RomEntry> roms;
+  json rom_hashes;  ///< the R3 files' hashes (the checkpoint's fingerprint)
+  int r2 = -1;               ///< the LIP's index in `roms`
+  std::vector<size_t> r3s;   ///< the ROM files' indices in `roms`
+  std::shared_ptr<optim::NlpSolver> solver;  ///< C1's
+  WalkingOptions options;                    ///< C1's
+  /// The task at grid point (i, j).
+  Task task_at(int i, int j) const {
+    Task t = fixed;
+    t.set_parameter(ax.parameter, ax.values[i]);
+    t.set_parameter(ay.parameter, ay.values[j]);
+    return t;
+  }
+};
+
+EvaluateInput read_evaluate(const experiment::Experiment& exp) {
+  const std::string at = exp.file + ":/settings";
+  const auto& st = exp.settings;
+  EvaluateInput in;
+  const json& g = st["grid"];
+  for (auto it = g.begin(); it != g.end(); ++it)
+    if (it.key() != "x" && it.key() != "y") throw InputError(at + "/grid/" + it.key(), "unknown (known: x, y)");
+  if (!g.contains("x") || !g.contains("y")) throw InputError(at + "/grid", "give both axes, x and y");
+  in.ax = parse_axis(g["x"], at + "/grid/x");
+  in.ay = parse_axis(g["y"], at + "/grid/y");
+  const Axis &ax = in.ax, &ay = in.ay;
+  if (ax.parameter == ay.parameter) throw InputError(at + "/grid/y/parameter", "the two axes must vary different parameters");
+  in.fixed = Task::from_json(st["task"], at + "/task");
+  std::set<std::string> evals;
+  for (size_t k = 0; k < st["evaluations"].size(); ++k) {
+    const auto& e = st["evaluations"][k];
+    if (!e.is_string() || (e != kTrajopt && e != kClosedLoop))
+      throw InputError(at + "/evaluations/" + std::to_string(k), "must be \"trajopt\" or \"closed_loop\"");
+    evals.insert(e.get<std::string>());
+  }
+  if (evals.empty()) throw InputError(at + "/evaluations", "give \"trajopt\" and/or \"closed_loop\"");
+  const bool do_c1 = in.do_c1 = evals.count(kTrajopt) > 0, do_c2 = in.do_c2 = evals.count(kClosedLoop) > 0;
+  if (do_c1 && !exp.has("solver")) throw InputError(exp.file + ":/solver", "\"trajopt\" needs a solver section (e.g. ipopt)");
+  if (do_c2 && !exp.has("simulator")) throw InputError(exp.file + ":/simulator", "\"closed_loop\" needs a simulator section (e.g. bullet)");
+  if (do_c2 && !exp.has("controller")) throw InputError(exp.file + ":/controller", "\"closed_loop\" needs a controller section (rom_mpc)");
+  if (do_c2 && !exp.section("controller").options.contains("rom"))
+    throw InputError(exp.file + ":/controller", "the controller has no \"rom\" option (use rom_mpc)");
+  const LipRomConfig lip = in.lip = LipRomConfig::from_json(st["lip"], at + "/lip");
+  in.cl = parse_closed_loop(st["closed_loop"], at + "/closed_loop");
+  in.warm = st["warm_start"].get<bool>();
+  in.shift = st["warm_start_shift"].get<bool>();
+
+  in.robot = exp.create<robot::Robot>("robot");
+  const std::shared_ptr<const robot::Robot>& robot = in.robot;
+  std::vector<RomEntry>& roms = in.roms;
+  json& rom_hashes = in.rom_hashes;
+  rom_hashes = json::array();
+  int& r2 = in.r2;
+  for (size_t k = 0; k < st["rom"].size(); ++k) {
+    const std::string where = at + "/rom/" + std::to_string(k);
+    if (!st["rom"][k].is_string()) throw InputError(where, "must be \"none\", \"lip\" or a ROM file");
+    const std::string n = st["rom"][k].get<std::string>();
+    RomEntry e{n, "", "", nullptr};
+    if (n == "none") {
+      e.label = "R1";
+    } else if (n == "lip") {
+      if (r2 >= 0) throw InputError(where, "\"lip\" is given twice");
+      r2 = static_cast<int>(k);
+      e.label = "R2";
+      e.rom = std::make_shared<const rom::Rom>(lip_rom(*robot, lip));
+    } else {
+      // relative to the working directory, else to the experiment's folder
+      fs::path p(n);
+      if (p.is_relative() && !fs::exists(p)) p = fs::path(exp.file).parent_path() / p;
+      if (!fs::exists(p)) throw InputError(where, "ROM file '" + n + "' not found (relative paths: from the working directory or the experiment's folder)");
+      e.path = fs::absolute(p).lexically_normal().string();
+      e.label = "R3";
+      auto r = std::make_shared<const rom::Rom>(rom::Rom::load(e.path));
+      if (!r->robot.empty() && r->robot != robot->spec().name)
+        throw InputError(e.path, "this ROM is for robot '" + r->robot + "', the experiment's robot is '" + robot->spec().name + "'");
+      e.rom = r;
+      rom_hashes.push_back({{"file", n}, {"fnv1a", file_hash(e.path)}});
+    }
+    roms.push_back(std::move(e));
+  }
+  if (r2 < 0) throw InputError(at + "/rom", "include \"lip\" (R2): the ratios are R3/R2");
+  std::vector<size_t>& r3s = in.r3s;
+  for (size_t k = 0; k < roms.size(); ++k)
+    if (roms[k].label == "R3") r3s.push_back(k);
+  if (r3s.empty()) throw InputError(at + "/rom", "give at least one ROM file (R3) to compare with the LIP");
+
+  in.options = WalkingOptions::defaults_for(*robot);
+  if (do_c1) {
+    in.solver = exp.create<optim::NlpSolver>("solver");
+    in.options.apply_json(st["trajopt"], *robot, at + "/trajopt");
+    // each problem's own checks (the robot, the options, a ROM's inputs) do not depend on the task
+    for (const RomEntry& r : roms) WalkingProblem check(robot, in.task_at(0, 0), in.options, r.rom);
+  }
+  return in;
+}
+
 }  // namespace
 
 StudySpec evaluate_study() {
@@ -343,6 +453,20 @@ StudySpec evaluate_study() {
        "pelvis_height, gait_criteria} (docs/evaluation.md)"},
       {"plot", OptionType::kBool, true, "draw the heat maps"},
   };
+  s.check = [](const experiment::Experiment& exp) {
+    const EvaluateInput in = read_evaluate(exp);
+    if (!in.do_c2) return;
+    // every closed-loop run's simulate experiment, as its job will read it
+    std::vector<experiment::Experiment> runs;
+    for (size_t i = 0; i < in.ax.values.size(); ++i)
+      for (size_t j = 0; j < in.ay.values.size(); ++j)
+        for (const RomEntry& r : in.roms)
+          if (r.label != "R1")
+            runs.push_back(experiment::parse_experiment(
+                closed_loop_experiment(exp, in.cl, r, in.lip, in.task_at(static_cast<int>(i), static_cast<int>(j))).dump(),
+                exp.file + " (closed_loop " + std::to_string(i) + "_" + std::to_string(j) + ", " + r.label + ")"));
+    check_simulate_runs(runs);
+  };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const std::string at = exp.file + ":/settings";
     const auto& st = exp.settings;
@@ -351,82 +475,21 @@ StudySpec evaluate_study() {
     const bool quiet = ctx.quiet || !root;
 
     // --- settings
-    const json& g = st["grid"];
-    for (auto it = g.begin(); it != g.end(); ++it)
-      if (it.key() != "x" && it.key() != "y") throw InputError(at + "/grid/" + it.key(), "unknown (known: x, y)");
-    if (!g.contains("x") || !g.contains("y")) throw InputError(at + "/grid", "give both axes, x and y");
-    const Axis ax = parse_axis(g["x"], at + "/grid/x"), ay = parse_axis(g["y"], at + "/grid/y");
-    if (ax.parameter == ay.parameter) throw InputError(at + "/grid/y/parameter", "the two axes must vary different parameters");
-    const Task fixed = Task::from_json(st["task"], at + "/task");
-    std::set<std::string> evals;
-    for (size_t k = 0; k < st["evaluations"].size(); ++k) {
-      const auto& e = st["evaluations"][k];
-      if (!e.is_string() || (e != kTrajopt && e != kClosedLoop))
-        throw InputError(at + "/evaluations/" + std::to_string(k), "must be \"trajopt\" or \"closed_loop\"");
-      evals.insert(e.get<std::string>());
-    }
-    if (evals.empty()) throw InputError(at + "/evaluations", "give \"trajopt\" and/or \"closed_loop\"");
-    const bool do_c1 = evals.count(kTrajopt) > 0, do_c2 = evals.count(kClosedLoop) > 0;
-    if (do_c1 && !exp.has("solver")) throw InputError(exp.file + ":/solver", "\"trajopt\" needs a solver section (e.g. ipopt)");
-    if (do_c2 && !exp.has("simulator")) throw InputError(exp.file + ":/simulator", "\"closed_loop\" needs a simulator section (e.g. bullet)");
-    if (do_c2 && !exp.has("controller")) throw InputError(exp.file + ":/controller", "\"closed_loop\" needs a controller section (rom_mpc)");
-    if (do_c2 && !exp.section("controller").options.contains("rom"))
-      throw InputError(exp.file + ":/controller", "the controller has no \"rom\" option (use rom_mpc)");
-    const LipRomConfig lip = LipRomConfig::from_json(st["lip"], at + "/lip");
-    const ClosedLoopSettings cl = parse_closed_loop(st["closed_loop"], at + "/closed_loop");
-    const bool warm = st["warm_start"].get<bool>();
-    const bool shift = st["warm_start_shift"].get<bool>();
-
-    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
-    std::vector<RomEntry> roms;
-    json rom_hashes = json::array();
-    int r2 = -1;
-    for (size_t k = 0; k < st["rom"].size(); ++k) {
-      const std::string where = at + "/rom/" + std::to_string(k);
-      if (!st["rom"][k].is_string()) throw InputError(where, "must be \"none\", \"lip\" or a ROM file");
-      const std::string n = st["rom"][k].get<std::string>();
-      RomEntry e{n, "", "", nullptr};
-      if (n == "none") {
-        e.label = "R1";
-      } else if (n == "lip") {
-        if (r2 >= 0) throw InputError(where, "\"lip\" is given twice");
-        r2 = static_cast<int>(k);
-        e.label = "R2";
-        e.rom = std::make_shared<const rom::Rom>(lip_rom(*robot, lip));
-      } else {
-        // relative to the working directory, else to the experiment's folder
-        fs::path p(n);
-        if (p.is_relative() && !fs::exists(p)) p = fs::path(exp.file).parent_path() / p;
-        if (!fs::exists(p)) throw InputError(where, "ROM file '" + n + "' not found (relative paths: from the working directory or the experiment's folder)");
-        e.path = fs::absolute(p).lexically_normal().string();
-        e.label = "R3";
-        auto r = std::make_shared<const rom::Rom>(rom::Rom::load(e.path));
-        if (!r->robot.empty() && r->robot != robot->spec().name)
-          throw InputError(e.path, "this ROM is for robot '" + r->robot + "', the experiment's robot is '" + robot->spec().name + "'");
-        e.rom = r;
-        rom_hashes.push_back({{"file", n}, {"fnv1a", file_hash(e.path)}});
-      }
-      roms.push_back(std::move(e));
-    }
-    if (r2 < 0) throw InputError(at + "/rom", "include \"lip\" (R2): the ratios are R3/R2");
-    std::vector<size_t> r3s;
-    for (size_t k = 0; k < roms.size(); ++k)
-      if (roms[k].label == "R3") r3s.push_back(k);
-    if (r3s.empty()) throw InputError(at + "/rom", "give at least one ROM file (R3) to compare with the LIP");
-
-    std::shared_ptr<optim::NlpSolver> solver;
-    WalkingOptions options = WalkingOptions::defaults_for(*robot);
-    if (do_c1) {
-      solver = exp.create<optim::NlpSolver>("solver");
-      options.apply_json(st["trajopt"], *robot, at + "/trajopt");
-    }
+    const EvaluateInput in = read_evaluate(exp);
+    const Axis &ax = in.ax, &ay = in.ay;
+    const Task& fixed = in.fixed;
+    const bool do_c1 = in.do_c1, do_c2 = in.do_c2, warm = in.warm, shift = in.shift;
+    const LipRomConfig& lip = in.lip;
+    const ClosedLoopSettings& cl = in.cl;
+    const std::shared_ptr<const robot::Robot> robot = in.robot;
+    const std::vector<RomEntry>& roms = in.roms;
+    const json& rom_hashes = in.rom_hashes;
+    const int r2 = in.r2;
+    const std::vector<size_t>& r3s = in.r3s;
+    const std::shared_ptr<optim::NlpSolver> solver = in.solver;
+    const WalkingOptions& options = in.options;
     const int nx = static_cast<int>(ax.values.size()), ny = static_cast<int>(ay.values.size());
-    auto task_at = [&](int i, int j) {
-      Task t = fixed;
-      t.set_parameter(ax.parameter, ax.values[i]);
-      t.set_parameter(ay.parameter, ay.values[j]);
-      return t;
-    };
+    auto task_at = [&in](int i, int j) { return in.task_at(i, j); };
 
     // --- checkpoint (the live one beside the result survives a killed run)
     json fp_settings = st;
@@ -584,7 +647,7 @@ StudySpec evaluate_study() {
     // --- results: per evaluation the grid, ratios, gained / lost, the largest reduction
     json evaluations = json::object();
     for (const std::string eval : {kTrajopt, kClosedLoop}) {
-      if (!evals.count(eval)) continue;
+      if (!(eval == kTrajopt ? do_c1 : do_c2)) continue;
       json points = json::array();
       json summary = json::object();
       std::map<size_t, json> best;  // per R3: {ratio, i, j}

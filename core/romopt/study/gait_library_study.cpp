@@ -115,9 +115,14 @@ GaitGrid read_gait_grid(const nlohmann::json& j, const nlohmann::json& task, con
     if (!a.is_array() || a.empty() || !std::all_of(a.begin(), a.end(), [](const auto& x) { return x.is_number(); }))
       throw InputError(at + "/" + name, "must be a non-empty array of numbers");
     const auto v = a.get<std::vector<double>>();
-    for (size_t i = 0; i < v.size(); ++i)
+    const auto& names = Task::parameter_names();
+    const int p = static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+    for (size_t i = 0; i < v.size(); ++i) {
       if (!std::isfinite(v[i]) || (i > 0 && !(v[i] > v[i - 1])))
         throw InputError(at + "/" + name, "must be finite and strictly increasing");
+      if (const std::string why = Task::parameter_issue(p, v[i]); !why.empty())
+        throw InputError(at + "/" + name + "/" + std::to_string(i), why);
+    }
     g.axes.push_back({name, v});
   }
   for (auto it = j.begin(); it != j.end(); ++it)
@@ -203,6 +208,44 @@ std::optional<control::GaitLibrary> build_gait_library(std::shared_ptr<const rob
   return lib;
 }
 
+namespace {
+
+/// The settings as the run uses them: read and checked before anything is solved.
+struct GaitLibraryInput {
+  std::shared_ptr<const robot::Robot> robot;
+  std::shared_ptr<optim::NlpSolver> solver;
+  WalkingOptions options;
+  GaitGrid grid;
+  std::string rom_name;
+  std::shared_ptr<const rom::Rom> rom;
+};
+
+GaitLibraryInput read_gait_library(const experiment::Experiment& exp) {
+  GaitLibraryInput in;
+  in.robot = exp.create<robot::Robot>("robot");
+  in.solver = exp.create<optim::NlpSolver>("solver");
+  const std::string at = exp.file + ":/settings";
+  in.options = WalkingOptions::defaults_for(*in.robot);
+  in.options.apply_json(exp.settings["trajopt"], *in.robot, at + "/trajopt");
+  in.grid = read_gait_grid(exp.settings["grid"], exp.settings["task"], at);
+  in.rom_name = exp.settings["rom"].get<std::string>();
+  if (in.rom_name == "lip") {
+    in.rom = std::make_shared<const rom::Rom>(lip_rom(*in.robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip")));
+  } else {
+    if (!std::filesystem::exists(in.rom_name)) throw InputError(at + "/rom", "ROM file '" + in.rom_name + "' not found");
+    in.rom = std::make_shared<const rom::Rom>(rom::Rom::load(in.rom_name));
+    if (!in.rom->robot.empty() && in.rom->robot != in.robot->spec().name)
+      throw InputError(at + "/rom", "this ROM is for robot '" + in.rom->robot + "', the experiment's robot is '" +
+                                        in.robot->spec().name + "'");
+  }
+  // the problem's own checks (the robot, the options, the ROM's inputs) do not depend on the task,
+  // whose values read_gait_grid checked
+  WalkingProblem check(in.robot, in.grid.tasks().front(), in.options, in.rom);
+  return in;
+}
+
+}  // namespace
+
 StudySpec gait_library_study() {
   using plugin::OptionType;
   StudySpec s;
@@ -223,27 +266,16 @@ StudySpec gait_library_study() {
       {"trajopt", OptionType::kObject, nlohmann::json::object(), "transcription and cost options (docs/trajopt.md)"},
       {"plot", OptionType::kBool, true, "draw the gaits"},
   };
+  s.check = [](const experiment::Experiment& exp) { (void)read_gait_library(exp); };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
-    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
-    auto solver = exp.create<optim::NlpSolver>("solver");
-    const std::string at = exp.file + ":/settings";
-    WalkingOptions options = WalkingOptions::defaults_for(*robot);
-    options.apply_json(exp.settings["trajopt"], *robot, at + "/trajopt");
-    const GaitGrid grid = read_gait_grid(exp.settings["grid"], exp.settings["task"], at);
-    // the ROM
-    const std::string rom_name = exp.settings["rom"].get<std::string>();
-    std::shared_ptr<const rom::Rom> rom;
-    if (rom_name == "lip") {
-      rom = std::make_shared<const rom::Rom>(lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip")));
-    } else {
-      if (!std::filesystem::exists(rom_name)) throw InputError(at + "/rom", "ROM file '" + rom_name + "' not found");
-      rom = std::make_shared<const rom::Rom>(rom::Rom::load(rom_name));
-      if (!rom->robot.empty() && rom->robot != robot->spec().name)
-        throw InputError(at + "/rom", "this ROM is for robot '" + rom->robot + "', the experiment's robot is '" +
-                                          robot->spec().name + "'");
-    }
+    const GaitLibraryInput in = read_gait_library(exp);
+    const std::shared_ptr<const robot::Robot> robot = in.robot;
+    const auto solver = in.solver;
+    const WalkingOptions& options = in.options;
+    const GaitGrid& grid = in.grid;
+    const std::string& rom_name = in.rom_name;
+    const std::shared_ptr<const rom::Rom> rom = in.rom;
     const std::vector<Task> tasks = grid.tasks();
-    for (const Task& t : tasks) WalkingProblem check(robot, t, options, rom);  // bad tasks: before any solve
 
     nlohmann::json solves = nlohmann::json::array();
     std::optional<control::GaitLibrary> lib = build_gait_library(robot, rom, options, *solver, grid, ctx.quiet, solves);

@@ -232,6 +232,64 @@ std::string history_csv(const json& history, int samples) {
   return o.str();
 }
 
+/// The settings as the run uses them: read and checked before anything is solved.
+struct ModelOptimizationInput {
+  std::shared_ptr<const robot::Robot> robot;
+  std::shared_ptr<optim::NlpSolver> solver;
+  WalkingOptions options;
+  TaskDistribution dist;
+  int samples = 0, iterations = 0, r1_warm_starts = 0, rom_every = 0;
+  double gtol = 0;
+  bool shift = true;
+  modelopt::StepRule rule;
+  std::optional<GaitGrid> gait_grid;
+  rom::Rom rom;  ///< iteration 0
+  std::optional<Task> viewer_task;
+};
+
+ModelOptimizationInput read_model_optimization(const experiment::Experiment& exp, const rom::Rom* initial_rom) {
+  const std::string at = exp.file + ":/settings";
+  std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
+  auto solver = exp.create<optim::NlpSolver>("solver");
+  WalkingOptions options = WalkingOptions::defaults_for(*robot);
+  options.apply_json(exp.settings["trajopt"], *robot, at + "/trajopt");
+  const TaskDistribution dist = TaskDistribution::from_json(exp.settings["tasks"], at + "/tasks", Task{});
+  const int samples = exp.settings["samples"].get<int>();
+  const int iterations = exp.settings["iterations"].get<int>();
+  const double gtol = exp.settings["gradient_tolerance"].get<double>();
+  const int r1_warm_starts = exp.settings["r1_warm_starts"].get<int>();
+  const int rom_every = exp.settings["rom_every"].get<int>();
+  if (rom_every < 0) throw InputError(at + "/rom_every", "must be >= 0");
+  const bool shift = exp.settings["warm_start_shift"].get<bool>();
+  if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
+  if (samples % dist.strata() != 0)
+    throw InputError(at + "/samples", "must be a multiple of the tasks' " + std::to_string(dist.strata()) +
+                                          " strata (the product of the \"cells\" given), so that every iteration "
+                                          "draws the same number of samples from each");
+  if (r1_warm_starts < 0) throw InputError(at + "/r1_warm_starts", "must be >= 0");
+  if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
+  const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
+  std::optional<GaitGrid> gait_grid;  // read now: bad input is refused before any work
+  if (const json& gl = exp.settings["gait_library"]; !gl.empty()) {
+    for (auto it = gl.begin(); it != gl.end(); ++it)
+      if (it.key() != "grid" && it.key() != "task")
+        throw InputError(at + "/gait_library/" + it.key(), "unknown (known: grid, task)");
+    gait_grid = read_gait_grid(gl.value("grid", json()), gl.value("task", json::object()), at + "/gait_library");
+  }
+  rom::Rom rom = initial_rom ? *initial_rom : lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
+  rom.origin = "model_optimization of " + exp.file;
+  // the problem's own checks (the robot, the options, the ROM's inputs) do not depend on the task
+  WalkingProblem check(robot, dist.center(), options, std::make_shared<const rom::Rom>(rom));
+  std::optional<Task> viewer_task;
+  if (const json& v = exp.settings["viewer"]; !v.empty()) {
+    for (auto it = v.begin(); it != v.end(); ++it)
+      if (it.key() != "task") throw InputError(at + "/viewer/" + it.key(), "unknown (known: task)");
+    viewer_task = Task::from_json(v.value("task", json::object()), at + "/viewer/task");
+  }
+  return {robot, solver, options, dist, samples, iterations, r1_warm_starts, rom_every, gtol, shift, rule,
+          gait_grid, rom, viewer_task};
+}
+
 }  // namespace
 
 const plugin::OptionSpecs& model_optimization_settings() {
@@ -269,6 +327,10 @@ const plugin::OptionSpecs& model_optimization_settings() {
   return specs;
 }
 
+void check_model_optimization(const experiment::Experiment& exp, const rom::Rom* initial_rom) {
+  (void)read_model_optimization(exp, initial_rom);
+}
+
 int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx,
                            const rom::Rom* initial_rom) {
     const std::string at = exp.file + ":/settings";
@@ -277,42 +339,20 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : exec::create_executor(exp);
     const bool root = executor->is_root();
     const bool quiet = ctx.quiet || !root;
-    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
-    auto solver = exp.create<optim::NlpSolver>("solver");
-    WalkingOptions options = WalkingOptions::defaults_for(*robot);
-    options.apply_json(exp.settings["trajopt"], *robot, at + "/trajopt");
-    const TaskDistribution dist = TaskDistribution::from_json(exp.settings["tasks"], at + "/tasks", Task{});
-    const int samples = exp.settings["samples"].get<int>();
-    const int iterations = exp.settings["iterations"].get<int>();
-    const double gtol = exp.settings["gradient_tolerance"].get<double>();
-    const int r1_warm_starts = exp.settings["r1_warm_starts"].get<int>();
-    const int rom_every = exp.settings["rom_every"].get<int>();
-    if (rom_every < 0) throw InputError(at + "/rom_every", "must be >= 0");
-    const bool shift = exp.settings["warm_start_shift"].get<bool>();
-    if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
-    if (samples % dist.strata() != 0)
-      throw InputError(at + "/samples", "must be a multiple of the tasks' " + std::to_string(dist.strata()) +
-                                            " strata (the product of the \"cells\" given), so that every iteration "
-                                            "draws the same number of samples from each");
-    if (r1_warm_starts < 0) throw InputError(at + "/r1_warm_starts", "must be >= 0");
-    if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
-    const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
-    std::optional<GaitGrid> gait_grid;  // read now: bad input is refused before any work
-    if (const json& gl = exp.settings["gait_library"]; !gl.empty()) {
-      for (auto it = gl.begin(); it != gl.end(); ++it)
-        if (it.key() != "grid" && it.key() != "task")
-          throw InputError(at + "/gait_library/" + it.key(), "unknown (known: grid, task)");
-      gait_grid = read_gait_grid(gl.value("grid", json()), gl.value("task", json::object()), at + "/gait_library");
-    }
-    rom::Rom rom = initial_rom ? *initial_rom : lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
-    rom.origin = "model_optimization of " + exp.file;
+    ModelOptimizationInput in = read_model_optimization(exp, initial_rom);
+    const std::shared_ptr<const robot::Robot> robot = in.robot;
+    const auto solver = in.solver;
+    const WalkingOptions& options = in.options;
+    const TaskDistribution& dist = in.dist;
+    const int samples = in.samples, iterations = in.iterations, r1_warm_starts = in.r1_warm_starts;
+    const int rom_every = in.rom_every;
+    const double gtol = in.gtol;
+    const bool shift = in.shift;
+    const modelopt::StepRule& rule = in.rule;
+    const std::optional<GaitGrid>& gait_grid = in.gait_grid;
+    rom::Rom& rom = in.rom;
     const auto start_rom = std::make_shared<const rom::Rom>(rom);  // for the viewer
-    std::optional<Task> viewer_task;
-    if (const json& v = exp.settings["viewer"]; !v.empty()) {
-      for (auto it = v.begin(); it != v.end(); ++it)
-        if (it.key() != "task") throw InputError(at + "/viewer/" + it.key(), "unknown (known: task)");
-      viewer_task = Task::from_json(v.value("task", json::object()), at + "/viewer/task");
-    }
+    const std::optional<Task>& viewer_task = in.viewer_task;
     const json fp = fingerprint(exp, initial_rom);
 
     // The live checkpoint survives a killed run (the result folder appears only at the end).
@@ -570,6 +610,7 @@ StudySpec model_optimization_study() {
                 {"executor", "executor", false,
                  "where the N inner solves of an iteration run: processes (default, one worker per core), mpi, serial"}};
   s.settings = model_optimization_settings();
+  s.check = [](const experiment::Experiment& exp) { check_model_optimization(exp); };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     return run_model_optimization(exp, out, ctx);
   };

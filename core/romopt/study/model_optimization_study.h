@@ -17,6 +17,9 @@ StudySpec model_optimization_study();
 /// studies that run model optimizations themselves (compare_bases).
 const plugin::OptionSpecs& model_optimization_settings();
 
+/// The study's check (StudySpec::check) of `exp`, with `initial_rom` as in run_model_optimization.
+void check_model_optimization(const experiment::Experiment& exp, const rom::Rom* initial_rom = nullptr);
+
 /// The study's run: `exp` has the sections robot, solver (and optionally executor) and
 /// model_optimization_settings() validated in `exp.settings`. `initial_rom`, if given, replaces
 /// the LIP of `settings.lip` as iteration 0 (and is part of the resume fingerprint). Writes

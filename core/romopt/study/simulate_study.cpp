@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "romopt/common/error.h"
+#include "romopt/common/physical_range.h"
 #include "romopt/control/controller.h"
 #include "romopt/control/path_follower.h"
 #include "romopt/io/plot.h"
@@ -42,7 +43,7 @@ std::vector<TimedCommand> parse_commands(const nlohmann::json& j, const std::str
     const std::string at = where + "/" + std::to_string(i);
     TimedCommand c;
     if (j[i].is_object() && j[i].contains("t")) {
-      if (!j[i]["t"].is_number() || !(j[i]["t"].get<double>() >= 0))
+      if (!j[i]["t"].is_number() || !(j[i]["t"].get<double>() >= 0) || !std::isfinite(j[i]["t"].get<double>()))
         throw InputError(at + "/t", "must be a time >= 0 s");
       c.t = j[i]["t"].get<double>();
     }
@@ -111,7 +112,96 @@ Eigen::VectorXd initial_pose(const robot::Robot& robot, double height, const sim
   return q;
 }
 
+/// The plugins of a simulate experiment, created: the controller reads its ROM and gait files.
+struct SimulatePlugins {
+  std::shared_ptr<const robot::Robot> robot;
+  std::shared_ptr<sim::Simulator> simulator;
+  std::shared_ptr<control::Controller> controller;
+};
+
+SimulatePlugins create_plugins(const experiment::Experiment& exp) {
+  return {exp.create<robot::Robot>("robot"), exp.create<sim::Simulator>("simulator"),
+          exp.create<control::Controller>("controller")};
+}
+
+/// The settings as the run uses them: read and checked before anything is simulated.
+struct SimulateInput {
+  double duration = 0;
+  sim::Terrain terrain;
+  std::vector<TimedCommand> commands;
+  std::unique_ptr<control::PathFollower> follower;  ///< the path source (empty: the timed commands)
+  double off_track = 0, fall_height = 0, record_rate = 0, speed_window = 0;
+  bool stop_at_end = true;
+  sim::GaitCriteria criteria;
+  SimulatePlugins plugins;
+  double height = 0;  ///< the initial standing pelvis height
+};
+
+SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins plugins) {
+  const auto& st = exp.settings;
+  const std::string at = exp.file + ":/settings";
+  SimulateInput in;
+  in.duration = st["duration"].get<double>();
+  if (!(in.duration > 0) || !std::isfinite(in.duration)) throw InputError(at + "/duration", "must be a positive time");
+  in.terrain = sim::Terrain::from_json(st["terrain"], at + "/terrain");
+  in.commands = parse_commands(st["commands"], at + "/commands");
+  if (!st["path"].empty()) {
+    if (!st["commands"].empty()) throw InputError(at + "/commands", "give either `commands` or `path`, not both");
+    in.follower = std::make_unique<control::PathFollower>(
+        control::Path::from_json(st["path"], at + "/path"),
+        control::PathFollowerOptions::from_json(st["path_follower"], at + "/path_follower"));
+  }
+  in.off_track = st["off_track"].get<double>();
+  if (!(in.off_track >= 0) || !std::isfinite(in.off_track))
+    throw InputError(at + "/off_track", "must be a distance >= 0 m (0: no check)");
+  in.stop_at_end = st["stop_at_end"].get<bool>();
+  in.fall_height = st["fall_height"].get<double>();
+  constexpr PhysicalRange kFallHeight{-physical_range::kPelvisHeight.hi, physical_range::kPelvisHeight.hi, false, false, "m"};
+  if (!kFallHeight.contains(in.fall_height)) throw InputError(at + "/fall_height", kFallHeight.describe());
+  in.record_rate = st["record_rate"].get<double>();
+  if (!(in.record_rate > 0) || !std::isfinite(in.record_rate)) throw InputError(at + "/record_rate", "must be positive");
+  in.speed_window = st["speed_window"].get<double>();
+  if (!(in.speed_window > 0) || !std::isfinite(in.speed_window))
+    throw InputError(at + "/speed_window", "must be a positive time");
+  for (auto it = st["gait_criteria"].begin(); it != st["gait_criteria"].end(); ++it) {
+    const std::string k = it.key(), where = at + "/gait_criteria/" + k;
+    if (!it.value().is_number()) throw InputError(where, "must be a number");
+    const double x = it.value().get<double>();
+    if (k == "window") {
+      if (!(x >= 1 && x <= 1000)) throw InputError(where, "must be a number of footsteps in [1, 1000]");
+      in.criteria.window = static_cast<int>(x);
+    } else if (k == "stride_length") in.criteria.stride_length = x;
+    else if (k == "side_step") in.criteria.side_step = x;
+    else if (k == "pelvis_height") in.criteria.pelvis_height = x;
+    else if (k == "pelvis_yaw") in.criteria.pelvis_yaw = x;
+    else throw InputError(where, "unknown criterion (known: window, stride_length, side_step, pelvis_height, pelvis_yaw)");
+  }
+  in.plugins = std::move(plugins);
+  const auto& spec = in.plugins.robot->spec();
+  if (spec.base_type != multibody::BaseType::kFloating)
+    throw InputError(exp.file + ":/robot", "the simulate study runs floating-base robots");
+  in.height = spec.standing.pelvis_height;
+  if (st["pelvis_height"].get<double>() != 0.0) {
+    in.height = st["pelvis_height"].get<double>();
+    if (!physical_range::kPelvisHeight.contains(in.height))
+      throw InputError(at + "/pelvis_height", physical_range::kPelvisHeight.describe() + " (0: the robot's)");
+  }
+  return in;
+}
+
 }  // namespace
+
+void check_simulate_runs(const std::vector<experiment::Experiment>& runs) {
+  // the same checks as each run's, with each distinct set of plugin sections created once
+  std::map<std::string, SimulatePlugins> created;
+  for (const auto& exp : runs) {
+    const std::string key = nlohmann::json{exp.raw.value("robot", nlohmann::json()), exp.raw.value("simulator", nlohmann::json()),
+                                           exp.raw.value("controller", nlohmann::json())}.dump();
+    auto it = created.find(key);
+    if (it == created.end()) it = created.emplace(key, create_plugins(exp)).first;
+    (void)read_simulate(exp, it->second);
+  }
+}
 
 StudySpec simulate_study() {
   using plugin::OptionType;
@@ -148,53 +238,22 @@ StudySpec simulate_study() {
        "where viewer.html gets three.js: \"\" inlines it (the page stands alone), else a relative URL "
        "(e.g. \"../three.min.js\", one copy for many runs; docs/viewer.md)"},
   };
+  s.check = [](const experiment::Experiment& exp) { (void)read_simulate(exp, create_plugins(exp)); };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const auto& st = exp.settings;
-    const std::string at = exp.file + ":/settings";
-    const double duration = st["duration"].get<double>();
-    if (!(duration > 0) || !std::isfinite(duration)) throw InputError(at + "/duration", "must be a positive time");
-    sim::Terrain terrain = sim::Terrain::from_json(st["terrain"], at + "/terrain");
-    const auto commands = parse_commands(st["commands"], at + "/commands");
-    // the path source (empty: the timed commands)
-    std::unique_ptr<control::PathFollower> follower;
-    if (!st["path"].empty()) {
-      if (!st["commands"].empty())
-        throw InputError(at + "/commands", "give either `commands` or `path`, not both");
-      follower = std::make_unique<control::PathFollower>(
-          control::Path::from_json(st["path"], at + "/path"),
-          control::PathFollowerOptions::from_json(st["path_follower"], at + "/path_follower"));
-    }
-    const double off_track = st["off_track"].get<double>();
-    if (!(off_track >= 0)) throw InputError(at + "/off_track", "must be a distance >= 0 m (0: no check)");
-    const bool stop_at_end = st["stop_at_end"].get<bool>();
-    const double fall_height = st["fall_height"].get<double>();
-    const double record_rate = st["record_rate"].get<double>();
-    if (!(record_rate > 0)) throw InputError(at + "/record_rate", "must be positive");
-    const double speed_window = st["speed_window"].get<double>();
-    sim::GaitCriteria criteria;
-    for (auto it = st["gait_criteria"].begin(); it != st["gait_criteria"].end(); ++it) {
-      const std::string k = it.key(), where = at + "/gait_criteria/" + k;
-      if (!it.value().is_number()) throw InputError(where, "must be a number");
-      const double x = it.value().get<double>();
-      if (k == "window") criteria.window = static_cast<int>(x);
-      else if (k == "stride_length") criteria.stride_length = x;
-      else if (k == "side_step") criteria.side_step = x;
-      else if (k == "pelvis_height") criteria.pelvis_height = x;
-      else if (k == "pelvis_yaw") criteria.pelvis_yaw = x;
-      else throw InputError(where, "unknown criterion (known: window, stride_length, side_step, pelvis_height, pelvis_yaw)");
-    }
-
-    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
-    auto simulator = exp.create<sim::Simulator>("simulator");
-    auto controller = exp.create<control::Controller>("controller");
+    SimulateInput in = read_simulate(exp, create_plugins(exp));
+    const double duration = in.duration;
+    const sim::Terrain& terrain = in.terrain;
+    const auto& commands = in.commands;
+    std::unique_ptr<control::PathFollower> follower = std::move(in.follower);
+    const double off_track = in.off_track, fall_height = in.fall_height, record_rate = in.record_rate;
+    const double speed_window = in.speed_window, height = in.height;
+    const bool stop_at_end = in.stop_at_end;
+    const sim::GaitCriteria criteria = in.criteria;
+    const std::shared_ptr<const robot::Robot> robot = in.plugins.robot;
+    const std::shared_ptr<sim::Simulator> simulator = in.plugins.simulator;
+    const std::shared_ptr<control::Controller> controller = in.plugins.controller;
     const auto& spec = robot->spec();
-    if (spec.base_type != multibody::BaseType::kFloating)
-      throw InputError(exp.file + ":/robot", "the simulate study runs floating-base robots");
-    double height = spec.standing.pelvis_height;
-    if (st["pelvis_height"].get<double>() != 0.0) {
-      height = st["pelvis_height"].get<double>();
-      if (!(height > 0)) throw InputError(at + "/pelvis_height", "must be a positive height (0: the robot's)");
-    }
     const Eigen::VectorXd q0 = initial_pose(*robot, height, terrain);
     const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(robot->nv());
     simulator->load(*robot, terrain);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "romopt/common/error.h"
+#include "romopt/common/physical_range.h"
 #include "romopt/io/plot.h"
 #include "romopt/io/progress.h"
 #include "romopt/multibody/multibody.h"
@@ -75,6 +76,20 @@ nlohmann::json stand_at(const robot::Robot& robot, double height) {
   return r;
 }
 
+std::vector<double> read_heights(const experiment::Experiment& exp) {
+  std::vector<double> heights;
+  const auto& hs = exp.settings["pelvis_heights"];
+  for (size_t i = 0; i < hs.size(); ++i) {
+    const std::string at = exp.file + ":/settings/pelvis_heights/" + std::to_string(i);
+    if (!hs[i].is_number()) throw InputError(at, "expected a number of metres, got " + hs[i].dump());
+    if (!physical_range::kPelvisHeight.contains(hs[i].get<double>()))
+      throw InputError(at, physical_range::kPelvisHeight.describe() + ", got " + hs[i].dump());
+    heights.push_back(hs[i].get<double>());
+  }
+  if (heights.empty()) throw InputError(exp.file + ":/settings/pelvis_heights", "give at least one height");
+  return heights;
+}
+
 }  // namespace
 
 StudySpec standing_study() {
@@ -88,18 +103,9 @@ StudySpec standing_study() {
        "pelvis heights above the ground to stand at [m]"},
       {"plot", OptionType::kBool, true, "draw standing.png"},
   };
+  s.check = [](const experiment::Experiment& exp) { (void)read_heights(exp); };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
-    std::vector<double> heights;
-    const auto& hs = exp.settings["pelvis_heights"];
-    for (size_t i = 0; i < hs.size(); ++i) {
-      if (!hs[i].is_number() || !std::isfinite(hs[i].get<double>()) || hs[i].get<double>() <= 0)
-        throw InputError(exp.file + ":/settings/pelvis_heights/" + std::to_string(i),
-                         "expected a positive number of metres, got " + hs[i].dump());
-      heights.push_back(hs[i].get<double>());
-    }
-    if (heights.empty())
-      throw InputError(exp.file + ":/settings/pelvis_heights", "give at least one height");
-
+    const std::vector<double> heights = read_heights(exp);
     auto robot = exp.create<robot::Robot>("robot");
     const auto& spec = robot->spec();
     io::Progress progress("standing " + spec.name, static_cast<long>(heights.size()), ctx.quiet);

@@ -1,5 +1,11 @@
 #include "romopt/study/study.h"
 
+#include <cassert>
+
+#include "romopt/common/error.h"
+#include "romopt/exec/create_executor.h"
+#include "romopt/exec/executor.h"
+
 #include "romopt/study/compare_bases_study.h"
 #include "romopt/study/describe_study.h"
 #include "romopt/study/evaluate_study.h"
@@ -33,6 +39,22 @@ const StudySpec* find_study(const std::string& name) {
   for (const auto& s : studies())
     if (s.name == name) return &s;
   return nullptr;
+}
+
+const StudySpec& check_experiment(const experiment::Experiment& exp) {
+  const StudySpec* spec = find_study(exp.study);
+  if (!spec) throw InputError(exp.file + ":/study", "unknown study '" + exp.study + "'");
+  assert(spec->check && "every study declares its check");
+  spec->check(exp);
+  return *spec;
+}
+
+RunStart start_run(const experiment::Experiment& exp) {
+  RunStart r;
+  r.spec = &check_experiment(exp);
+  for (const auto& sec : r.spec->sections)
+    if (sec.kind == exec::Executor::kKind) r.executor = exec::create_executor(exp);
+  return r;
 }
 
 }  // namespace romopt::study

@@ -1,7 +1,8 @@
 #pragma once
 // Studies: what `romopt run` does with an experiment. A study is a function from a validated
-// experiment to a result directory. Each declares the plugin sections it takes and its settings,
-// so experiments are validated before anything runs.
+// experiment to a result directory. Each declares the plugin sections it takes, its settings and
+// the check of their values, so experiments are validated before anything runs: `romopt validate`
+// and `romopt run` both call check_experiment(), so they refuse the same bad input.
 #include <functional>
 #include <memory>
 #include <string>
@@ -38,6 +39,10 @@ struct StudySpec {
   std::string description;
   std::vector<SectionSpec> sections;
   plugin::OptionSpecs settings;
+  /// Reads and checks every setting's value (and what they refer to: ROM files, the robot's
+  /// parts) as `run` reads them, by the same code, without solving or simulating anything;
+  /// throws InputError naming the file and JSON pointer. `run` may assume it passed.
+  std::function<void(const experiment::Experiment&)> check;
   /// Writes into `out` (which the CLI commits afterwards) and returns the exit code: 0, or
   /// kExitStudyFailed when part of the work failed but its results are written (e.g. an
   /// infeasible task among several). Throws StudyError when the study fails on valid input with
@@ -49,5 +54,18 @@ struct StudySpec {
 const std::vector<StudySpec>& studies();
 /// nullptr if unknown.
 const StudySpec* find_study(const std::string& name);
+
+/// The front door of `romopt validate` and `romopt run`: the study's check of an experiment that
+/// parse_experiment() accepted. Throws InputError; returns the study.
+const StudySpec& check_experiment(const experiment::Experiment& exp);
+
+/// What `romopt run` does with an experiment before its study starts: check_experiment(), then,
+/// for a study with an executor section, the executor (under mpirun this initializes MPI, before
+/// any output). Throws InputError on bad input.
+struct RunStart {
+  const StudySpec* spec = nullptr;
+  std::shared_ptr<exec::Executor> executor;  ///< empty for a study without an executor section
+};
+RunStart start_run(const experiment::Experiment& exp);
 
 }  // namespace romopt::study

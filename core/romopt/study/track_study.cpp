@@ -126,6 +126,69 @@ Course build_course(const nlohmann::json& course, const std::string& where) {
   return c;
 }
 
+namespace {
+
+/// One ROM's run of the course: its `roms` entry and the `simulate` experiment that walks it.
+struct TrackRun {
+  nlohmann::json entry;
+  std::string name;
+  double speed_scale = 1;
+  experiment::Experiment sub;  ///< checked by the simulate study's check
+};
+
+std::vector<TrackRun> track_runs(const experiment::Experiment& exp, const Course& course) {
+  const auto& st = exp.settings;
+  const std::string at = exp.file + ":/settings";
+  if (!st["roms"].is_array() || st["roms"].empty()) throw InputError(at + "/roms", "list at least one ROM");
+  std::vector<TrackRun> out;
+  for (size_t r = 0; r < st["roms"].size(); ++r) {
+    const auto& rj = st["roms"][r];
+    const std::string w = at + "/roms/" + std::to_string(r);
+    if (!rj.is_object() || !rj.contains("rom") || !rj["rom"].is_string())
+      throw InputError(w, "expected {\"name\": label, \"rom\": \"lip\" or a ROM file}");
+    for (auto it = rj.begin(); it != rj.end(); ++it)
+      if (it.key() != "name" && it.key() != "rom" && it.key() != "speed_scale" && it.key() != "path_follower" &&
+          it.key() != "controller")
+        throw InputError(w + "/" + it.key(), "unknown key (known: name, rom, speed_scale, path_follower, controller)");
+    if (rj.contains("name") && !rj["name"].is_string()) throw InputError(w + "/name", "expected a string (the run's label)");
+    const std::string name = rj.value("name", rj["rom"].get<std::string>());
+    const double scale = num(rj, "speed_scale", 1.0, w);
+    if (!(scale > 0)) throw InputError(w + "/speed_scale", "must be positive");
+    nlohmann::json path = course.path;
+    for (auto& g : path["segments"]) g["speed"] = g["speed"].get<double>() * scale;
+    nlohmann::json follower = st["path_follower"];
+    const double height = st["pelvis_height"].get<double>();
+    if (height != 0 && !(height > 0.3)) throw InputError(at + "/pelvis_height", "must be 0 (the robot's) or a pelvis height in m");
+    if (height > 0) follower["pelvis_height"] = height;
+    if (rj.contains("path_follower")) follower.merge_patch(rj["path_follower"]);
+    nlohmann::json controller = exp.raw.at("controller");
+    if (!controller.contains("options")) controller["options"] = nlohmann::json::object();
+    if (rj.contains("controller")) controller["options"].merge_patch(rj["controller"]);
+    controller["options"]["rom"] = rj["rom"];
+    nlohmann::json e = {{"study", "simulate"},
+                        {"description", "track: " + name},
+                        {"robot", exp.raw.at("robot")},
+                        {"simulator", exp.raw.at("simulator")},
+                        {"controller", controller},
+                        {"settings",
+                         {{"duration", st["duration"]},
+                          {"terrain", course.terrain.to_json()},
+                          {"path", path},
+                          {"path_follower", follower},
+                          {"off_track", st["off_track"]},
+                          {"fall_height", st["fall_height"]},
+                          {"record_rate", st["record_rate"]},
+                          {"speed_window", 2.0},
+                          {"pelvis_height", height},
+                          {"plot", false}}}};
+    const auto sub_exp = experiment::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
+    out.push_back({rj, name, scale, sub_exp});
+  }
+  return out;
+}
+
+}  // namespace
+
 StudySpec track_study() {
   using plugin::OptionType;
   StudySpec s;
@@ -152,55 +215,25 @@ StudySpec track_study() {
        "use the height the optimized ROM was trained at"},
       {"plot", OptionType::kBool, true, "draw track.png"},
   };
+  s.check = [](const experiment::Experiment& exp) {
+    const Course course = build_course(exp.settings["course"], exp.file + ":/settings/course");
+    std::vector<experiment::Experiment> runs;
+    for (const TrackRun& tr : track_runs(exp, course)) runs.push_back(tr.sub);
+    check_simulate_runs(runs);
+  };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const auto& st = exp.settings;
     const std::string at = exp.file + ":/settings";
     const Course course = build_course(st["course"], at + "/course");
-    if (!st["roms"].is_array() || st["roms"].empty()) throw InputError(at + "/roms", "list at least one ROM");
     out.write_json("course.json", {{"path", course.path}, {"terrain", course.terrain.to_json()}, {"rows", course.rows}});
     const StudySpec sim = simulate_study();
     nlohmann::json runs = nlohmann::json::array();
     int code = 0;
-    for (size_t r = 0; r < st["roms"].size(); ++r) {
-      const auto& rj = st["roms"][r];
-      const std::string w = at + "/roms/" + std::to_string(r);
-      if (!rj.is_object() || !rj.contains("rom") || !rj["rom"].is_string())
-        throw InputError(w, "expected {\"name\": label, \"rom\": \"lip\" or a ROM file}");
-      for (auto it = rj.begin(); it != rj.end(); ++it)
-        if (it.key() != "name" && it.key() != "rom" && it.key() != "speed_scale" && it.key() != "path_follower" &&
-            it.key() != "controller")
-          throw InputError(w + "/" + it.key(), "unknown key (known: name, rom, speed_scale, path_follower, controller)");
-      const std::string name = rj.value("name", rj["rom"].get<std::string>());
-      const double scale = num(rj, "speed_scale", 1.0, w);
-      if (!(scale > 0)) throw InputError(w + "/speed_scale", "must be positive");
-      nlohmann::json path = course.path;
-      for (auto& g : path["segments"]) g["speed"] = g["speed"].get<double>() * scale;
-      nlohmann::json follower = st["path_follower"];
-      const double height = st["pelvis_height"].get<double>();
-      if (height != 0 && !(height > 0.3)) throw InputError(at + "/pelvis_height", "must be 0 (the robot's) or a pelvis height in m");
-      if (height > 0) follower["pelvis_height"] = height;
-      if (rj.contains("path_follower")) follower.merge_patch(rj["path_follower"]);
-      nlohmann::json controller = exp.raw.at("controller");
-      if (!controller.contains("options")) controller["options"] = nlohmann::json::object();
-      if (rj.contains("controller")) controller["options"].merge_patch(rj["controller"]);
-      controller["options"]["rom"] = rj["rom"];
-      nlohmann::json e = {{"study", "simulate"},
-                          {"description", "track: " + name},
-                          {"robot", exp.raw.at("robot")},
-                          {"simulator", exp.raw.at("simulator")},
-                          {"controller", controller},
-                          {"settings",
-                           {{"duration", st["duration"]},
-                            {"terrain", course.terrain.to_json()},
-                            {"path", path},
-                            {"path_follower", follower},
-                            {"off_track", st["off_track"]},
-                            {"fall_height", st["fall_height"]},
-                            {"record_rate", st["record_rate"]},
-                            {"speed_window", 2.0},
-                            {"pelvis_height", height},
-                            {"plot", false}}}};
-      const auto sub_exp = experiment::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
+    for (const TrackRun& tr : track_runs(exp, course)) {
+      const nlohmann::json& rj = tr.entry;
+      const std::string& name = tr.name;
+      const double scale = tr.speed_scale;
+      const auto& sub_exp = tr.sub;
       const std::string dir = slug(name);
       io::ResultDir sub(out.path(dir));
       if (!ctx.quiet) std::fprintf(stderr, "track: %s (%s)\n", name.c_str(), rj["rom"].get<std::string>().c_str());

@@ -62,13 +62,7 @@ std::vector<RomSetting> rom_settings(const experiment::Experiment& exp, const ro
       names.push_back(s[i].get<std::string>());
     }
   if (names.empty()) throw InputError(at, "give \"none\", \"lip\", a ROM file, or a list of these");
-  const auto& lc = exp.settings["lip"];
-  LipRomConfig cfg;
-  cfg.embedding_order = lc.value("embedding_order", 2);
-  cfg.dynamics_order = lc.value("dynamics_order", 2);
-  for (auto it = lc.begin(); it != lc.end(); ++it)
-    if (it.key() != "embedding_order" && it.key() != "dynamics_order")
-      throw InputError(exp.file + ":/settings/lip/" + it.key(), "unknown (known: embedding_order, dynamics_order)");
+  const LipRomConfig cfg = LipRomConfig::from_json(exp.settings["lip"], exp.file + ":/settings/lip");
   std::vector<RomSetting> out;
   for (const auto& n : names) {
     if (n == "none") {
@@ -87,6 +81,34 @@ std::vector<RomSetting> rom_settings(const experiment::Experiment& exp, const ro
     }
   }
   return out;
+}
+
+/// The settings as the run uses them: read and checked before anything is solved.
+struct TrajoptInput {
+  std::shared_ptr<const robot::Robot> robot;
+  std::shared_ptr<optim::NlpSolver> solver;
+  WalkingOptions options;
+  std::vector<Task> tasks;
+  std::vector<RomSetting> roms;
+  bool warm = true, shift = true;
+};
+
+TrajoptInput read_trajopt(const experiment::Experiment& exp) {
+  TrajoptInput in;
+  in.robot = exp.create<robot::Robot>("robot");
+  in.solver = exp.create<optim::NlpSolver>("solver");
+  in.options = WalkingOptions::defaults_for(*in.robot);
+  in.options.apply_json(exp.settings["trajopt"], *in.robot, exp.file + ":/settings/trajopt");
+  const auto& ts = exp.settings["tasks"];
+  for (size_t i = 0; i < ts.size(); ++i)
+    in.tasks.push_back(Task::from_json(ts[i], exp.file + ":/settings/tasks/" + std::to_string(i)));
+  if (in.tasks.empty()) throw InputError(exp.file + ":/settings/tasks", "give at least one task");
+  in.roms = rom_settings(exp, *in.robot);
+  // each problem's own checks (the robot, the options, a ROM's inputs) do not depend on the task
+  for (const RomSetting& r : in.roms) WalkingProblem check(in.robot, in.tasks.front(), in.options, r.rom);
+  in.warm = exp.settings["warm_start"].get<bool>();
+  in.shift = exp.settings["warm_start_shift"].get<bool>();
+  return in;
 }
 
 }  // namespace
@@ -115,19 +137,15 @@ StudySpec trajopt_study() {
        "(docs/trajopt.md)"},
       {"plot", OptionType::kBool, true, "draw a figure per solve"},
   };
+  s.check = [](const experiment::Experiment& exp) { (void)read_trajopt(exp); };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
-    std::shared_ptr<const robot::Robot> robot = exp.create<robot::Robot>("robot");
-    auto solver = exp.create<optim::NlpSolver>("solver");
-    WalkingOptions options = WalkingOptions::defaults_for(*robot);
-    options.apply_json(exp.settings["trajopt"], *robot, exp.file + ":/settings/trajopt");
-    std::vector<Task> tasks;
-    const auto& ts = exp.settings["tasks"];
-    for (size_t i = 0; i < ts.size(); ++i)
-      tasks.push_back(Task::from_json(ts[i], exp.file + ":/settings/tasks/" + std::to_string(i)));
-    if (tasks.empty()) throw InputError(exp.file + ":/settings/tasks", "give at least one task");
-    const auto roms = rom_settings(exp, *robot);
-    const bool warm = exp.settings["warm_start"].get<bool>();
-    const bool shift = exp.settings["warm_start_shift"].get<bool>();
+    const TrajoptInput in = read_trajopt(exp);
+    const std::shared_ptr<const robot::Robot> robot = in.robot;
+    const auto solver = in.solver;
+    const WalkingOptions& options = in.options;
+    const std::vector<Task>& tasks = in.tasks;
+    const auto& roms = in.roms;
+    const bool warm = in.warm, shift = in.shift;
 
     io::Progress progress("trajopt " + robot->spec().name, static_cast<long>(tasks.size() * roms.size()), ctx.quiet);
     nlohmann::json solves = nlohmann::json::array();

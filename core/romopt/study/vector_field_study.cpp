@@ -144,6 +144,110 @@ std::array<double, 2> range(const json& j, const std::string& at) {
   return {j[0].get<double>(), j[1].get<double>()};
 }
 
+/// The settings as the run uses them: read and checked before anything is evaluated.
+struct VectorFieldInput {
+  Field main;
+  std::optional<Field> other;
+  Coords c;
+  Eigen::VectorXd ydot;
+  std::vector<double> xs, zs, ys;
+};
+
+VectorFieldInput read_vector_field(const experiment::Experiment& exp) {
+  const std::string at = exp.file + ":/settings";
+  const json& st = exp.settings;
+  VectorFieldInput in;
+  std::shared_ptr<const robot::Robot> robot;
+  auto need_robot = [&](const std::string& where) {
+    if (!robot) {
+      if (!exp.has("robot")) throw InputError(where, "\"lip\" needs a robot section (the robot whose LIP ROM to build)");
+      robot = exp.create<robot::Robot>("robot");
+    }
+  };
+  Field& main = in.main;
+  const std::string rom_name = st["rom"].get<std::string>();
+  if (rom_name == "lip") {
+    need_robot(at + "/rom");
+    main = {"lip_rom", std::make_shared<const rom::Rom>(trajopt::lip_rom(
+                           *robot, trajopt::LipRomConfig::from_json(st["lip"], at + "/lip")))};
+  } else {
+    const std::string p = internal::resolve_rom_path(rom_name, exp, at + "/rom");
+    main = {p, std::make_shared<const rom::Rom>(rom::Rom::load(p))};
+  }
+  const rom::Rom& r = *main.rom;
+  if (exp.has("robot") && !r.robot.empty()) {
+    need_robot(at + "/rom");
+    if (r.robot != robot->spec().name)
+      throw InputError(at + "/rom", "this ROM is for robot '" + r.robot + "', the robot section's is '" +
+                                        robot->spec().name + "'");
+  }
+  std::optional<Field>& other = in.other;
+  const std::string cmp = st["compare"].get<std::string>();
+  if (cmp == "lip") other = Field{"lip", nullptr};
+  else if (cmp != "none") {
+    const std::string p = internal::resolve_rom_path(cmp, exp, at + "/compare");
+    other = Field{p, std::make_shared<const rom::Rom>(rom::Rom::load(p))};
+  }
+
+  // coordinates
+  Coords& c = in.c;
+  const json& cj = st["coordinates"];
+  if (cj.empty()) {
+    if (r.n_y() == 3) c = {0, 1, 2};
+    else if (r.n_y() == 2) c = {0, -1, 1};
+    else throw InputError(at + "/coordinates", "the ROM has n_y = " + std::to_string(r.n_y()) +
+                                                   ": name the plotted coordinates [ix, iy, iz] (iy = -1: none)");
+  } else {
+    if (cj.size() != 3) throw InputError(at + "/coordinates", "must be [ix, iy, iz]");
+    int v[3];
+    for (int i = 0; i < 3; ++i) {
+      if (!cj[i].is_number_integer()) throw InputError(at + "/coordinates/" + std::to_string(i), "must be an integer");
+      v[i] = cj[i].get<int>();
+    }
+    c = {v[0], v[1], v[2]};
+  }
+  auto check_coords = [&](const rom::Rom& m, const std::string& where) {
+    const int n = m.n_y();
+    if (c.x < 0 || c.x >= n || c.z < 0 || c.z >= n || c.y < -1 || c.y >= n || c.x == c.z || c.x == c.y || c.z == c.y)
+      throw InputError(where, "the coordinates [" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
+                                  std::to_string(c.z) + "] are not distinct indices of this ROM's y (n_y = " +
+                                  std::to_string(n) + ")");
+  };
+  check_coords(r, at + "/coordinates");
+  if (other && other->rom) check_coords(*other->rom, at + "/compare");
+
+  Eigen::VectorXd& ydot = in.ydot;
+  ydot = Eigen::VectorXd::Zero(r.n_y());
+  const json& yd = st["ydot"];
+  if (!yd.empty()) {
+    if (static_cast<int>(yd.size()) != r.n_y()) throw InputError(at + "/ydot", "must have n_y = " + std::to_string(r.n_y()) + " values");
+    for (int i = 0; i < r.n_y(); ++i) {
+      if (!yd[i].is_number()) throw InputError(at + "/ydot/" + std::to_string(i), "must be a number");
+      ydot[i] = yd[i].get<double>();
+    }
+  }
+  if (other && other->rom && other->rom->n_y() != r.n_y())
+    throw InputError(at + "/compare", "the compared ROM has another n_y (" + std::to_string(other->rom->n_y()) + ")");
+  const auto xr = range(st["x_range"], at + "/x_range");
+  const auto zr = range(st["z_range"], at + "/z_range");
+  const json& gj = st["grid"];
+  if (!gj.is_array() || gj.size() != 2 || !gj[0].is_number_integer() || !gj[1].is_number_integer() ||
+      gj[0].get<int>() < 2 || gj[1].get<int>() < 2 || gj[0].get<int>() * gj[1].get<int>() > 1000000)
+    throw InputError(at + "/grid", "must be [nx, nz], integers >= 2 (at most 10^6 points)");
+  in.xs = linspace(xr[0], xr[1], gj[0].get<int>());
+  in.zs = linspace(zr[0], zr[1], gj[1].get<int>());
+  std::vector<double>& ys = in.ys;
+  if (c.y < 0) ys = {0.0};
+  else {
+    if (!st["y"].is_array() || st["y"].empty()) throw InputError(at + "/y", "give at least one slice");
+    for (std::size_t i = 0; i < st["y"].size(); ++i) {
+      if (!st["y"][i].is_number()) throw InputError(at + "/y/" + std::to_string(i), "must be a number");
+      ys.push_back(st["y"][i].get<double>());
+    }
+  }
+  return in;
+}
+
 }  // namespace
 
 StudySpec vector_field_study() {
@@ -168,95 +272,15 @@ StudySpec vector_field_study() {
        "[0, -1, 1] for n_y = 2 (the CoM relative to the stance foot, lip_rom's order)"},
       {"plot", OptionType::kBool, true, "draw vector_field.png and vector_field_magnitude.png"},
   };
+  s.check = [](const experiment::Experiment& exp) { (void)read_vector_field(exp); };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
-    const std::string at = exp.file + ":/settings";
     const json& st = exp.settings;
-    std::shared_ptr<const robot::Robot> robot;
-    auto need_robot = [&](const std::string& where) {
-      if (!robot) {
-        if (!exp.has("robot")) throw InputError(where, "\"lip\" needs a robot section (the robot whose LIP ROM to build)");
-        robot = exp.create<robot::Robot>("robot");
-      }
-    };
-    Field main;
-    const std::string rom_name = st["rom"].get<std::string>();
-    if (rom_name == "lip") {
-      need_robot(at + "/rom");
-      main = {"lip_rom", std::make_shared<const rom::Rom>(trajopt::lip_rom(
-                             *robot, trajopt::LipRomConfig::from_json(st["lip"], at + "/lip")))};
-    } else {
-      const std::string p = internal::resolve_rom_path(rom_name, exp, at + "/rom");
-      main = {p, std::make_shared<const rom::Rom>(rom::Rom::load(p))};
-    }
-    const rom::Rom& r = *main.rom;
-    if (exp.has("robot") && !r.robot.empty()) {
-      need_robot(at + "/rom");
-      if (r.robot != robot->spec().name)
-        throw InputError(at + "/rom", "this ROM is for robot '" + r.robot + "', the robot section's is '" +
-                                          robot->spec().name + "'");
-    }
-    std::optional<Field> other;
-    const std::string cmp = st["compare"].get<std::string>();
-    if (cmp == "lip") other = Field{"lip", nullptr};
-    else if (cmp != "none") {
-      const std::string p = internal::resolve_rom_path(cmp, exp, at + "/compare");
-      other = Field{p, std::make_shared<const rom::Rom>(rom::Rom::load(p))};
-    }
-
-    // coordinates
-    Coords c;
-    const json& cj = st["coordinates"];
-    if (cj.empty()) {
-      if (r.n_y() == 3) c = {0, 1, 2};
-      else if (r.n_y() == 2) c = {0, -1, 1};
-      else throw InputError(at + "/coordinates", "the ROM has n_y = " + std::to_string(r.n_y()) +
-                                                     ": name the plotted coordinates [ix, iy, iz] (iy = -1: none)");
-    } else {
-      if (cj.size() != 3) throw InputError(at + "/coordinates", "must be [ix, iy, iz]");
-      int v[3];
-      for (int i = 0; i < 3; ++i) {
-        if (!cj[i].is_number_integer()) throw InputError(at + "/coordinates/" + std::to_string(i), "must be an integer");
-        v[i] = cj[i].get<int>();
-      }
-      c = {v[0], v[1], v[2]};
-    }
-    auto check_coords = [&](const rom::Rom& m, const std::string& where) {
-      const int n = m.n_y();
-      if (c.x < 0 || c.x >= n || c.z < 0 || c.z >= n || c.y < -1 || c.y >= n || c.x == c.z || c.x == c.y || c.z == c.y)
-        throw InputError(where, "the coordinates [" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
-                                    std::to_string(c.z) + "] are not distinct indices of this ROM's y (n_y = " +
-                                    std::to_string(n) + ")");
-    };
-    check_coords(r, at + "/coordinates");
-    if (other && other->rom) check_coords(*other->rom, at + "/compare");
-
-    Eigen::VectorXd ydot = Eigen::VectorXd::Zero(r.n_y());
-    const json& yd = st["ydot"];
-    if (!yd.empty()) {
-      if (static_cast<int>(yd.size()) != r.n_y()) throw InputError(at + "/ydot", "must have n_y = " + std::to_string(r.n_y()) + " values");
-      for (int i = 0; i < r.n_y(); ++i) {
-        if (!yd[i].is_number()) throw InputError(at + "/ydot/" + std::to_string(i), "must be a number");
-        ydot[i] = yd[i].get<double>();
-      }
-    }
-    if (other && other->rom && other->rom->n_y() != r.n_y())
-      throw InputError(at + "/compare", "the compared ROM has another n_y (" + std::to_string(other->rom->n_y()) + ")");
-    const auto xr = range(st["x_range"], at + "/x_range");
-    const auto zr = range(st["z_range"], at + "/z_range");
-    const json& gj = st["grid"];
-    if (!gj.is_array() || gj.size() != 2 || !gj[0].is_number_integer() || !gj[1].is_number_integer() ||
-        gj[0].get<int>() < 2 || gj[1].get<int>() < 2 || gj[0].get<int>() * gj[1].get<int>() > 1000000)
-      throw InputError(at + "/grid", "must be [nx, nz], integers >= 2 (at most 10^6 points)");
-    const std::vector<double> xs = linspace(xr[0], xr[1], gj[0].get<int>()), zs = linspace(zr[0], zr[1], gj[1].get<int>());
-    std::vector<double> ys;
-    if (c.y < 0) ys = {0.0};
-    else {
-      if (!st["y"].is_array() || st["y"].empty()) throw InputError(at + "/y", "give at least one slice");
-      for (std::size_t i = 0; i < st["y"].size(); ++i) {
-        if (!st["y"][i].is_number()) throw InputError(at + "/y/" + std::to_string(i), "must be a number");
-        ys.push_back(st["y"][i].get<double>());
-      }
-    }
+    const VectorFieldInput in = read_vector_field(exp);
+    const Field& main = in.main;
+    const std::optional<Field>& other = in.other;
+    const Coords& c = in.c;
+    const Eigen::VectorXd& ydot = in.ydot;
+    const std::vector<double>&xs = in.xs, &zs = in.zs, &ys = in.ys;
 
     std::ostringstream csv;
     csv << "slice,y,x,z,rom_gx,rom_gy,rom_gz,compare_gx,compare_gy,compare_gz,difference_gx,difference_gy,difference_gz\n";
