@@ -66,6 +66,9 @@ set(ROMOPT_TEST_TIMES
   test_viewer_browser ViewerBrowser.TrackPageDrawsThePathAndViewOverlaysTwoResults 41
   test_viewer_browser ViewerBrowser.ModelOptimizationPageDrawsTheLipAndTheOptimizedRom 24
   test_viewer_browser ViewerBrowser.EvaluateGaitPageDrawsEachRomsStride 21
+  # 300 mutations of the shipped experiments, each checked twice, and 16 CLI calls: 19 s at -j1,
+  # 45 s at -j2 beside the rest of the suite
+  test_cli_mutations ValidateMutations.ValidateAndRunAgreeOnOneValueMutationsOfTheShippedExperiments 45
 )
 list(LENGTH ROMOPT_TEST_TIMES _n)
 math(EXPR _rem "${_n} % 3")

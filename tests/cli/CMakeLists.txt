@@ -4,3 +4,7 @@ target_compile_definitions(test_cli PRIVATE
 # resume_cli_test.cpp runs the quick five-link model optimization
 add_dependencies(test_cli romopt romopt_fixture_good romopt_plugin_five_link romopt_plugin_ipopt romopt_plugin_serial
   romopt_plugin_composite romopt_plugin_monomial romopt_plugin_lip_dynamics)
+# every shipped experiment, mutated: every plugin they name
+romopt_add_test(NAME test_cli_mutations SOURCES mutation_test.cpp LABELS cli)
+get_property(romopt_plugin_targets GLOBAL PROPERTY ROMOPT_PLUGIN_TARGETS)
+add_dependencies(test_cli_mutations romopt ${romopt_plugin_targets})
