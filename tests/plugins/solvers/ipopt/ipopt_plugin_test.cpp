@@ -132,7 +132,8 @@ TEST(IpoptKktSolver, BlockLdlReachesMumpssOptimaOnTheConformanceProblems) {
     if (!ra.ok()) continue;
     ASSERT_TRUE(rb.ok()) << p.name << ": " << rb.message;
     EXPECT_EQ(rb.details["kkt_solver"], "block_ldl") << p.name;
-    EXPECT_TRUE(rb.details.contains("kkt_fallbacks")) << p.name;
+    ASSERT_TRUE(rb.details.contains("kkt_fallbacks")) << p.name;
+    EXPECT_EQ(rb.details["kkt_fallbacks"], 0) << p.name;
     EXPECT_LT((ra.x - rb.x).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + ra.x.lpNorm<Eigen::Infinity>())) << p.name;
     EXPECT_NEAR(ra.f, rb.f, 1e-7 * (1 + std::abs(ra.f))) << p.name;
     ++compared;

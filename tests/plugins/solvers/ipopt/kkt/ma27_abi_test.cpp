@@ -18,6 +18,7 @@ using Ma27bd = void (*)(int*, int*, const int*, const int*, double*, int*, int*,
                         double*, int*);
 using Ma27cd = void (*)(int*, double*, int*, int*, int*, double*, int*, double*, int*, int*, int*, double*);
 using SetLayout = void (*)(int, int);
+using Fallbacks = long (*)();
 
 struct Library {
   void* handle = dlopen(ROMOPT_IPOPT_KKT_LIB, RTLD_NOW | RTLD_LOCAL);
@@ -152,5 +153,88 @@ TEST(BlockLdlAsMa27, ASystemOfAnotherSizeThanTheLayoutIsRefused) {
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_LT(iflag, 0);
   EXPECT_NE(err.find("kkt_solver"), std::string::npos) << err;
+  dlclose(lib.handle);
+}
+
+namespace {
+
+struct Factored {
+  int iflag = 0;
+  int negative = -1;  ///< INFO(15)
+  Eigen::VectorXd x;  ///< the solve of b
+};
+
+/// MA27AD, MA27BD (workspaces grown on IFLAG −3/−4, as Ipopt grows them) and MA27CD on `s`.
+Factored factor_and_solve(const Library& lib, const System& s, const Eigen::VectorXd& b) {
+  const auto set_layout = lib.get<SetLayout>("romopt_kkt_set_layout");
+  const auto ma27ad = lib.get<Ma27ad>("ma27ad_");
+  const auto ma27bd = lib.get<Ma27bd>("ma27bd_");
+  const auto ma27cd = lib.get<Ma27cd>("ma27cd_");
+  Factored r;
+  int n = s.n, nz = static_cast<int>(s.a.size());
+  set_layout(n, s.primal);
+  int icntl[30] = {}, info[20] = {}, nsteps = 0, iflag = 0, maxfrt = 0;
+  double cntl[5] = {}, ops = 0;
+  std::vector<int> ikeep(3 * n), iw1(2 * n), iw(2 * (2 * nz + 3 * n + 1));
+  int liw = static_cast<int>(iw.size());
+  ma27ad(&n, &nz, s.irn.data(), s.icn.data(), iw.data(), &liw, ikeep.data(), iw1.data(), &nsteps, &iflag, icntl, cntl,
+         info, &ops);
+  r.iflag = iflag;
+  if (iflag != 0) return r;
+  int la = info[4];
+  liw = info[5];
+  std::vector<double> a;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    a.assign(la, 0.0);
+    std::copy(s.a.begin(), s.a.end(), a.begin());
+    iw.assign(liw, 0);
+    ma27bd(&n, &nz, s.irn.data(), s.icn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt,
+           iw1.data(), icntl, cntl, info);
+    if (info[0] == -3) liw = info[1];
+    else if (info[0] == -4) la = info[1];
+    else break;
+  }
+  r.iflag = info[0];
+  if (info[0] != 0) return r;
+  r.negative = info[14];
+  r.x = b;
+  std::vector<double> w(std::max(maxfrt, 1));
+  ma27cd(&n, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, r.x.data(), iw1.data(), &nsteps, icntl, cntl);
+  return r;
+}
+
+}  // namespace
+
+// The fall-back to MUMPS is taken exactly when the block LDLᵀ's fixed pivots are not accurate
+// enough: none on well-conditioned saddle-point systems, one for ε I with ε = 1e-13, whose pivots
+// (below the block LDLᵀ's 1e-12) become its δ = 1e-8: the solve is δ/ε times too small and a
+// refinement step only halves the residual. MUMPS then gives that system's inertia and solve.
+TEST(BlockLdlAsMa27, FallsBackToMumpsExactlyWhenItsPivotsAreInaccurate) {
+  const Library lib;
+  ASSERT_NE(lib.handle, nullptr) << dlerror();
+  const auto fallbacks = lib.get<Fallbacks>("romopt_kkt_fallbacks");
+  ASSERT_TRUE(fallbacks && lib.get<SetLayout>("romopt_kkt_set_layout") && lib.get<Ma27ad>("ma27ad_"));
+  const long before = fallbacks();
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const System s = saddle_point(12 + 2 * static_cast<int>(seed), 3 + static_cast<int>(seed), seed);
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(s.n, -1.0, 2.0);
+    const Factored f = factor_and_solve(lib, s, b);
+    ASSERT_EQ(f.iflag, 0) << seed;
+    EXPECT_LT((s.dense * f.x - b).lpNorm<Eigen::Infinity>(), 1e-9 * (1 + b.lpNorm<Eigen::Infinity>())) << seed;
+  }
+  EXPECT_EQ(fallbacks() - before, 0) << "a well-conditioned saddle-point system went to MUMPS";
+
+  System tiny;
+  const double eps = 1e-13;
+  tiny.n = 2, tiny.primal = 2;
+  tiny.irn = {1, 2}, tiny.icn = {1, 2}, tiny.a = {eps, eps};
+  tiny.dense = eps * Eigen::MatrixXd::Identity(2, 2);
+  const Eigen::VectorXd b = (Eigen::VectorXd(2) << 1.0, 2.0).finished();
+  const Factored f = factor_and_solve(lib, tiny, b);
+  ASSERT_EQ(f.iflag, 0);
+  EXPECT_EQ(fallbacks() - before, 1);
+  EXPECT_EQ(f.negative, 0);
+  const Eigen::VectorXd exact = b / eps;
+  EXPECT_LT((f.x - exact).lpNorm<Eigen::Infinity>(), 1e-9 * exact.lpNorm<Eigen::Infinity>()) << f.x.transpose();
   dlclose(lib.handle);
 }
