@@ -68,12 +68,39 @@ Eigen::VectorXd perturbed_nominal(const WalkingProblem& p, unsigned seed) {
   return x;
 }
 
-// The ROM rows' Jacobian (third derivatives of the embedding through the basis' motion) and the
-// θ-Jacobian of those rows against central differences.
-TEST(LipRomConstraint, JacobiansMatchCentralDifferences) {
+/// The LIP ROM of `robot` in one of the layouts the walking problem takes: θ = [Θe; Θd] ("both")
+/// or Θd alone ("dynamics_only"), and n_τ ROM inputs (ÿ = Θd φd + B τ, B dense, so that the τ
+/// variables enter every ROM row).
+std::shared_ptr<romopt::rom::Rom> rom_layout(const romopt::robot::Robot& robot, romopt::rom::Trainable trainable,
+                                             int n_tau) {
+  const romopt::rom::Rom lip = lip_rom(robot, {2, 2, trainable});
+  auto rom = std::make_shared<romopt::rom::Rom>(lip.n_y(), n_tau, lip.embedding_basis(), lip.dynamics_basis(), trainable);
+  rom->embedding_signals = lip.embedding_signals;
+  rom->set_theta_e(lip.theta_e());
+  rom->set_theta_d(lip.theta_d());
+  Eigen::MatrixXd B(lip.n_y(), n_tau);
+  for (int i = 0; i < B.size(); ++i) B(i) = 0.3 + 0.1 * i;
+  rom->set_B(B);
+  return rom;
+}
+
+struct RomLayout {
+  romopt::rom::Trainable trainable;
+  int n_tau;
+};
+
+class LipRomConstraint : public ::testing::TestWithParam<RomLayout> {};
+
+// The ROM rows' Jacobian (third derivatives of the embedding through the basis' motion; the τ
+// columns with n_τ > 0) and the θ-Jacobian of those rows (Θd only for dynamics_only) against
+// central differences.
+TEST_P(LipRomConstraint, JacobiansMatchCentralDifferences) {
+  const RomLayout layout = GetParam();
   for (const std::string name : {"five_link", "cassie"}) {
     auto robot = make_robot(name);
-    auto rom = std::make_shared<romopt::rom::Rom>(lip_rom(*robot, {2, 2, romopt::rom::Trainable::kBoth}));
+    auto rom = rom_layout(*robot, layout.trainable, layout.n_tau);
+    ASSERT_EQ(rom->n_theta(), (layout.trainable == romopt::rom::Trainable::kBoth ? rom->n_y() * rom->n_phi_e() : 0) +
+                                  rom->n_y() * rom->n_phi_d());
     // move θ off the LIP so every feature matters
     Eigen::VectorXd theta = rom->theta();
     std::mt19937 rng(3);
@@ -135,6 +162,15 @@ TEST(LipRomConstraint, JacobiansMatchCentralDifferences) {
     EXPECT_LT(worst, 1e-6) << name << " (theta)";
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Layouts, LipRomConstraint,
+                         ::testing::Values(RomLayout{romopt::rom::Trainable::kBoth, 0},
+                                           RomLayout{romopt::rom::Trainable::kDynamicsOnly, 0},
+                                           RomLayout{romopt::rom::Trainable::kBoth, 2}),
+                         [](const auto& info) {
+                           return std::string(info.param.trainable == romopt::rom::Trainable::kBoth ? "Both" : "DynamicsOnly") +
+                                  "_tau" + std::to_string(info.param.n_tau);
+                         });
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include "romopt/multibody/multibody.h"
 #include "romopt/optim/nlp_problem.h"
 #include "romopt/plugin/registry.h"
+#include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/nominal_gait.h"
 #include "romopt/trajopt/walking_problem.h"
 
@@ -98,6 +99,49 @@ TEST_P(WalkingProblemTest, NominalGaitHoldsTheStanceFoot) {
       const int m = p.stance_set().dim();
       EXPECT_LT(g.segment(b.row, m).lpNorm<Eigen::Infinity>(), 1e-9) << b.name;  // position level
     }
+}
+
+// The objective's gradient against central differences, every cost term on (u, v, v̇, λ, the
+// input rate, Cassie's hip roll/yaw), without a ROM (R1) and with one whose inputs τ (n_τ = 2)
+// move every variable after the first knot's; the cost is quadratic, so the differences are exact
+// to rounding.
+TEST_P(WalkingProblemTest, ObjectiveGradientMatchesCentralDifferences) {
+  auto robot = make_robot(GetParam());
+  WalkingOptions o = WalkingOptions::defaults_for(*robot);
+  o.knots = 5;
+  o.weights.u = 0.1, o.weights.v = 1.0, o.weights.vdot = 0.01, o.weights.lambda = 1e-3, o.weights.input_rate = 1e-2;
+  o.weights.hip_roll_yaw = GetParam() == "cassie" ? 5.0 : 0.0;
+  const romopt::rom::Rom lip = lip_rom(*robot, {2, 2, romopt::rom::Trainable::kBoth});
+  auto with_tau = std::make_shared<romopt::rom::Rom>(lip.n_y(), 2, lip.embedding_basis(), lip.dynamics_basis());
+  with_tau->embedding_signals = lip.embedding_signals;
+  with_tau->set_theta_e(lip.theta_e());
+  with_tau->set_theta_d(lip.theta_d());
+  for (const std::shared_ptr<const romopt::rom::Rom>& rom : {std::shared_ptr<const romopt::rom::Rom>(),
+                                                             std::shared_ptr<const romopt::rom::Rom>(with_tau)}) {
+    WalkingProblem p(robot, task_for(GetParam()), o, rom);
+    Eigen::VectorXd x = nominal_gait(p);
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    for (int i = 0; i < x.size(); ++i) x(i) += u(rng);
+    Eigen::VectorXd g(p.num_variables());
+    ASSERT_TRUE(p.gradient(x, g));
+    double worst = 0, f_plus = 0, f_minus = 0;
+    int worst_i = 0;
+    for (int i = 0; i < x.size(); ++i) {
+      const double h = 1e-5 * std::max(1.0, std::abs(x(i)));
+      Eigen::VectorXd a = x, b = x;
+      a(i) += h;
+      b(i) -= h;
+      ASSERT_TRUE(p.objective(a, f_plus));
+      ASSERT_TRUE(p.objective(b, f_minus));
+      const double fd = (f_plus - f_minus) / (2 * h);
+      const double err = std::abs(g(i) - fd) / std::max(1.0, std::abs(fd));
+      if (err > worst) worst = err, worst_i = i;
+    }
+    EXPECT_LT(worst, 1e-7) << (rom ? "with a ROM (n_tau = 2)" : "R1") << ": variable " << worst_i << ", gradient "
+                           << g(worst_i);
+    EXPECT_GT(g.cwiseAbs().maxCoeff(), 1e-3);  // the cost terms are on at this x
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, WalkingProblemTest, ::testing::Values("five_link", "cassie"));
