@@ -6,7 +6,8 @@
 # fails instead of blocking CI; the cases measured slower get theirs, and the label "slow", from
 # ROMOPT_TEST_TIMES below. The tests are compiled with ROMOPT_REQUIRE_ALL=0/1 (the CMake option)
 # and see tests/support/ (romopt_require.h: ROMOPT_SKIP_MISSING).
-set(ROMOPT_TEST_TIMEOUT 60)
+# (A cache variable, so that a slower build, e.g. scripts/sanitize.sh's, can raise it.)
+set(ROMOPT_TEST_TIMEOUT 60 CACHE STRING "default per-test timeout (s)")
 
 # romopt_test_labels(<test list variable> <labels>): gives the gtest cases that a
 # gtest_discover_tests(... TEST_LIST <variable>) call of this folder discovers their labels.
