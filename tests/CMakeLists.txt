@@ -6,7 +6,8 @@
 # fails instead of blocking CI; the cases measured slower get theirs, and the label "slow", from
 # ROMOPT_TEST_TIMES below. The tests are compiled with ROMOPT_REQUIRE_ALL=0/1 (the CMake option)
 # and see tests/support/ (romopt_require.h: ROMOPT_SKIP_MISSING).
-set(ROMOPT_TEST_TIMEOUT 60)
+# (A cache variable, so that a slower build, e.g. scripts/sanitize.sh's, can raise it.)
+set(ROMOPT_TEST_TIMEOUT 60 CACHE STRING "default per-test timeout (s)")
 
 # romopt_test_labels(<test list variable> <labels>): gives the gtest cases that a
 # gtest_discover_tests(... TEST_LIST <variable>) call of this folder discovers their labels.
@@ -70,6 +71,9 @@ set(ROMOPT_TEST_TIMES
   test_viewer_browser ViewerBrowser.TrackPageDrawsThePathAndViewOverlaysTwoResults 41
   test_viewer_browser ViewerBrowser.ModelOptimizationPageDrawsTheLipAndTheOptimizedRom 24
   test_viewer_browser ViewerBrowser.EvaluateGaitPageDrawsEachRomsStride 21
+  # 300 mutations of the shipped experiments, each checked twice, and 16 CLI calls: 19 s at -j1,
+  # 45 s at -j2 beside the rest of the suite
+  test_cli_mutations ValidateMutations.ValidateAndRunAgreeOnOneValueMutationsOfTheShippedExperiments 45
 )
 list(LENGTH ROMOPT_TEST_TIMES _n)
 math(EXPR _rem "${_n} % 3")

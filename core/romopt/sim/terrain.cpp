@@ -222,8 +222,12 @@ Terrain Terrain::from_json(const nlohmann::json& j, const std::string& where) {
     }
   } else if (j.contains("incline")) {
     if (!j.at("incline").is_number()) throw InputError(where + "/incline", "expected a number (rad)");
-    const double h = j.value("heading", 0.0);
-    t = incline(j.at("incline").get<double>(), h);
+    if (j.contains("heading") && !j.at("heading").is_number()) throw InputError(where + "/heading", "expected a number (rad)");
+    const double a = j.at("incline").get<double>(), h = j.value("heading", 0.0);
+    if (!std::isfinite(a) || std::abs(a) >= M_PI / 2)
+      throw InputError(where + "/incline", "must be finite with |angle| < pi/2 rad (got " + std::to_string(a) + ")");
+    if (!std::isfinite(h)) throw InputError(where + "/heading", "must be finite");
+    t = incline(a, h);
   } else if (j.contains("flat")) {
     if (!j.at("flat").is_number()) throw InputError(where + "/flat", "expected a number (height, m)");
     t = flat(j.at("flat").get<double>());

@@ -128,9 +128,11 @@ TEST(ModelOptimizationClosedLoop, BadValidationSettingsAreRefusedBeforeAnyWork) 
     const fs::path p = temp_dir() / "bad.json", out = temp_dir() / "bad_out";
     std::ofstream(p) << e.dump(2);
     fs::remove_all(out);
-    CliRun r = romopt("run " + p.string() + " --quiet --out " + out.string());
-    EXPECT_EQ(r.code, 2) << pointer << ": " << r.out;
-    EXPECT_NE(r.out.find(pointer), std::string::npos) << r.out;
+    for (const std::string cmd : {"validate " + p.string(), "run " + p.string() + " --quiet --out " + out.string()}) {
+      CliRun r = romopt(cmd);
+      EXPECT_EQ(r.code, 2) << cmd << ": " << pointer << ": " << r.out;
+      EXPECT_NE(r.out.find(pointer), std::string::npos) << cmd << ": " << r.out;
+    }
     EXPECT_FALSE(fs::exists(out / "result.json"));
   };
   json e = read(src);
@@ -142,6 +144,9 @@ TEST(ModelOptimizationClosedLoop, BadValidationSettingsAreRefusedBeforeAnyWork) 
   e = read(src);
   e.erase("simulator");
   refused(e, "/simulator");
+  e = read(src);  // a setting of the validation's simulate runs, refused by their own check
+  e["settings"]["closed_loop_validation"]["closed_loop"]["gait_criteria"] = {{"window", "two"}};
+  refused(e, "/settings/gait_criteria/window");
   e = read(src);
   e["settings"]["closed_loop_validation"]["gait_library"]["grid"]["stride_length"] = {0.14, 0.0};
   refused(e, "/settings/closed_loop_validation/gait_library/grid/stride_length");
