@@ -561,6 +561,7 @@ StudySpec evaluate_study() {
         for (int i = 0; i < nx; ++i) {
           json p = {{"i", i}, {"j", j}, {"task", task_at(i, j).to_json()}};
           json res = json::object(), ratios = json::object(), gained = json::object(), lost = json::object();
+          json per_metre = json::object(), speed = json::object();  // C2: per metre walked, measured speeds
           const json& e2 = done.at(key(eval, static_cast<size_t>(r2), i, j));
           const bool ok2 = e2.value("status", "") == "ok";
           for (size_t r = 0; r < roms.size(); ++r) {
@@ -575,6 +576,13 @@ StudySpec evaluate_study() {
               gain = ok && !ok2;
               loss = !ok && ok2;
               ratios[roms[r].name] = ratio;
+              if (eval == kClosedLoop) {
+                const json m = e.value("cost_per_metre", json()), m2 = e2.value("cost_per_metre", json());
+                per_metre[roms[r].name] = ok && ok2 && m.is_number() && m2.is_number() ? json(m.get<double>() / m2.get<double>()) : json();
+                speed[roms[r].name] = ok && ok2 ? json(e["speed"]["forward_velocity"].get<double>() /
+                                                       e2["speed"]["forward_velocity"].get<double>())
+                                                : json();
+              }
               gained[roms[r].name] = gain;
               lost[roms[r].name] = loss;
               auto& c = counts[r];
@@ -591,6 +599,10 @@ StudySpec evaluate_study() {
           }
           p["results"] = res;
           p["ratio"] = ratios;
+          if (eval == kClosedLoop) {
+            p["ratio_per_metre"] = per_metre;
+            p["speed_ratio"] = speed;
+          }
           p["gained"] = gained;
           p["lost"] = lost;
           points.push_back(std::move(p));
@@ -610,6 +622,18 @@ StudySpec evaluate_study() {
               ++n;
             }
           sm["mean_ratio"] = sum / n;
+          // C2 also per metre walked and as measured speed R3/R2, over the tasks both walk: a ROM
+          // that falls short of the command is cheaper per second partly for walking slower
+          for (const char* k : {"ratio_per_metre", "speed_ratio"}) {
+            double m = 0;
+            int c = 0;
+            for (const auto& pt : points)
+              if (pt.contains(k) && pt[k].value(roms[r].name, json()).is_number()) {
+                m += pt[k][roms[r].name].get<double>();
+                ++c;
+              }
+            if (c > 0) sm[std::string("mean_") + k] = m / c;
+          }
         } else {
           sm["max_reduction"] = nullptr;
         }

@@ -243,11 +243,18 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
     EXPECT_GT(res["rom_prediction_error"]["samples"].get<int>(), 100);
     if (res["status"] == "ok") {
       EXPECT_EQ(res["cost"], sim["periodic_gait"]["torque_cost_per_second"]);
+      // per metre at the speed the run measured
+      EXPECT_DOUBLE_EQ(res["cost_per_metre"].get<double>(),
+                       res["cost"].get<double>() / sim["speed"]["forward_velocity"].get<double>());
     }
   }
   // the same model, deterministic simulation: the same periodic gait (measured: ratio exactly 1)
   ASSERT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
   ASSERT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
   EXPECT_NEAR(p["ratio"][rom].get<double>(), 1.0, 1e-6);
+  // per metre = per second over the speed ratio, in the point and in the summary
+  EXPECT_NEAR(p["ratio_per_metre"][rom].get<double>(), p["ratio"][rom].get<double>() / p["speed_ratio"][rom].get<double>(), 1e-12);
+  EXPECT_EQ(ev["summary"][rom]["mean_ratio_per_metre"], p["ratio_per_metre"][rom]);
+  EXPECT_EQ(ev["summary"][rom]["mean_speed_ratio"], p["speed_ratio"][rom]);
 }
 #endif
