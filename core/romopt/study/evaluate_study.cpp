@@ -577,11 +577,13 @@ StudySpec evaluate_study() {
               loss = !ok && ok2;
               ratios[roms[r].name] = ratio;
               if (eval == kClosedLoop) {
+                // where both walk forward (cost_per_metre: at least 5 % of a forward command)
                 const json m = e.value("cost_per_metre", json()), m2 = e2.value("cost_per_metre", json());
-                per_metre[roms[r].name] = ok && ok2 && m.is_number() && m2.is_number() ? json(m.get<double>() / m2.get<double>()) : json();
-                speed[roms[r].name] = ok && ok2 ? json(e["speed"]["forward_velocity"].get<double>() /
-                                                       e2["speed"]["forward_velocity"].get<double>())
-                                                : json();
+                const bool forward = ok && ok2 && m.is_number() && m2.is_number();
+                per_metre[roms[r].name] = forward ? json(m.get<double>() / m2.get<double>()) : json();
+                speed[roms[r].name] = forward ? json(e["speed"]["forward_velocity"].get<double>() /
+                                                     e2["speed"]["forward_velocity"].get<double>())
+                                              : json();
               }
               gained[roms[r].name] = gain;
               lost[roms[r].name] = loss;
