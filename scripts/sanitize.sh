@@ -4,6 +4,8 @@
 # ctest there without the slow cases, the headless-browser pages (Chromium under ASan) and the
 # MPI runs (mpirun under ASan). Any sanitizer report fails its test (halt_on_error); leaks are
 # reported too. Exit status: ctest's.
+#   scripts/sanitize.sh [TARGET...]: only these test executables (with the CLI and every plugin)
+#   and their tests, e.g. test_multibody test_trajopt.
 #   BUILD_DIR (build-asan), JOBS (nproc), NICE (0) change where, how wide and how nicely.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +19,14 @@ nice -n "$NICE" cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DR
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined"
-nice -n "$NICE" cmake --build "$BUILD_DIR" -j "$JOBS"
+if [ $# -gt 0 ]; then
+  plugins=$(cmake --build "$BUILD_DIR" --target help | sed -n 's/^\.\.\. \(romopt_plugin_[a-z0-9_]*\).*/\1/p')
+  # shellcheck disable=SC2086
+  nice -n "$NICE" cmake --build "$BUILD_DIR" -j "$JOBS" --target romopt $plugins "$@"
+else
+  nice -n "$NICE" cmake --build "$BUILD_DIR" -j "$JOBS"
+fi
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
-nice -n "$NICE" ctest --test-dir "$BUILD_DIR" -j "$JOBS" -LE 'slow|mpi' -E 'ViewerBrowser' --output-on-failure
+# (the executables not built register a *_NOT_BUILT test each)
+nice -n "$NICE" ctest --test-dir "$BUILD_DIR" -j "$JOBS" -LE 'slow|mpi' -E 'ViewerBrowser|_NOT_BUILT' --output-on-failure
