@@ -68,10 +68,17 @@ Terrain Terrain::flat(double height) {
   return t;
 }
 
+namespace {
+/// Why an incline cannot be built ("" when it can): from_json names the entry, incline() the call.
+std::string incline_angle_issue(double angle) {
+  if (std::isfinite(angle) && std::abs(angle) < M_PI / 2) return "";
+  return "incline angle must be finite with |angle| < pi/2 rad (got " + std::to_string(angle) + ")";
+}
+}  // namespace
+
 Terrain Terrain::incline(double angle, double heading) {
-  if (!std::isfinite(angle) || !std::isfinite(heading) || std::abs(angle) >= M_PI / 2)
-    throw InputError("terrain", "incline angle must be finite with |angle| < pi/2 and the heading finite (got angle " +
-                                    std::to_string(angle) + ", heading " + std::to_string(heading) + ")");
+  if (const std::string why = incline_angle_issue(angle); !why.empty()) throw InputError("terrain", why);
+  if (!std::isfinite(heading)) throw InputError("terrain", "the incline's heading must be finite");
   Terrain t;
   const Eigen::Vector3d uphill(std::cos(heading), std::sin(heading), 0.0);
   // normal = (−sin a · uphill) + cos a · z
@@ -224,8 +231,7 @@ Terrain Terrain::from_json(const nlohmann::json& j, const std::string& where) {
     if (!j.at("incline").is_number()) throw InputError(where + "/incline", "expected a number (rad)");
     if (j.contains("heading") && !j.at("heading").is_number()) throw InputError(where + "/heading", "expected a number (rad)");
     const double a = j.at("incline").get<double>(), h = j.value("heading", 0.0);
-    if (!std::isfinite(a) || std::abs(a) >= M_PI / 2)
-      throw InputError(where + "/incline", "must be finite with |angle| < pi/2 rad (got " + std::to_string(a) + ")");
+    if (const std::string why = incline_angle_issue(a); !why.empty()) throw InputError(where + "/incline", why);
     if (!std::isfinite(h)) throw InputError(where + "/heading", "must be finite");
     t = incline(a, h);
   } else if (j.contains("flat")) {

@@ -242,6 +242,12 @@ std::string history_csv(const json& history, int samples) {
   return o.str();
 }
 
+/// A {"grid": {axes}, "task": {...}} setting (as in the gait_library study) at JSON pointer `at`.
+GaitGrid read_gait_library_setting(const json& gl, const std::string& at) {
+  for (auto it = gl.begin(); it != gl.end(); ++it)
+    if (it.key() != "grid" && it.key() != "task") throw InputError(at + "/" + it.key(), "unknown (known: grid, task)");
+  return read_gait_grid(gl.value("grid", json()), gl.value("task", json::object()), at);
+}
 
 /// Model optimization's closed-loop validation (settings.closed_loop_validation): every `every`
 /// iterations, and after the last, the current ROM gets its own gait library on `grid` and walks
@@ -280,10 +286,7 @@ struct ClosedLoopValidation {
     if (!gl.is_object() || !gl.contains("grid"))
       throw InputError(at + "/gait_library", "give {\"grid\": {axes}, \"task\": {...}}: the validated ROMs' gait library "
                                              "(the controller's regularization) as in the gait_library study");
-    for (auto it = gl.begin(); it != gl.end(); ++it)
-      if (it.key() != "grid" && it.key() != "task")
-        throw InputError(at + "/gait_library/" + it.key(), "unknown (known: grid, task)");
-    v.grid = read_gait_grid(gl["grid"], gl.value("task", json::object()), at + "/gait_library");
+    v.grid = read_gait_library_setting(gl, at + "/gait_library");
     v.cl = parse_closed_loop(j.value("closed_loop", json::object()), at + "/closed_loop");
     if (j.contains("fall_penalty")) {
       const json& f = j["fall_penalty"];
@@ -455,12 +458,8 @@ ModelOptimizationInput read_model_optimization(const experiment::Experiment& exp
   if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
   const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
   std::optional<GaitGrid> gait_grid;  // read now: bad input is refused before any work
-  if (const json& gl = exp.settings["gait_library"]; !gl.empty()) {
-    for (auto it = gl.begin(); it != gl.end(); ++it)
-      if (it.key() != "grid" && it.key() != "task")
-        throw InputError(at + "/gait_library/" + it.key(), "unknown (known: grid, task)");
-    gait_grid = read_gait_grid(gl.value("grid", json()), gl.value("task", json::object()), at + "/gait_library");
-  }
+  if (const json& gl = exp.settings["gait_library"]; !gl.empty())
+    gait_grid = read_gait_library_setting(gl, at + "/gait_library");
   rom::Rom rom = initial_rom ? *initial_rom : lip_rom(*robot, LipRomConfig::from_json(exp.settings["lip"], at + "/lip"));
   rom.origin = "model_optimization of " + exp.file;
   // the problem's own checks (the robot, the options, the ROM's inputs) do not depend on the task
