@@ -53,6 +53,8 @@ set(ROMOPT_TEST_TIMES
   test_controller_rom_mpc_claims RomMpcClaims.TheOptimalRomWalksUnderTheGeneralPlanner 32
   # 8 s up a slope at 2.6 m/s, twice (the ROM, the LIP): 47-48 s at -j2
   test_controller_rom_mpc_claims RomMpcClaims.TheOptimalRomClimbsAtTwoPointSixMetresPerSecondWhereTheLipFalls 60
+  # 8 s at 1.0 m/s on flat ground, twice (without and with speed feedback): 14 CPU-s, 57 s wall at load 5
+  test_controller_rom_mpc_claims RomMpcClaims.SpeedFeedbackMakesTheGeneralPlannerWalkTheCommandedSpeed 40
   # a quick model optimization, then 10 s of walking: 11-13 s at -j1, 28-33 s at -j2
   test_controller_rom_mpc_walking RomMpcWalking.CassieTurnsWithAnOptimizedRom 33
   test_controller_rom_mpc_walking RomMpcWalking.CassieWalksWithAnOptimizedRom 30

@@ -251,6 +251,7 @@ HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in, 
   p.w_impulse = opt_.w_impulse;
   p.min_step_width = opt_.min_step_width;
   p.max_step_width = opt_.max_step_width;
+  p.post_impact_velocity_change = in.post_impact_velocity_change;
   return p;
 }
 

@@ -84,6 +84,8 @@ struct HybridPlannerInput {
   double pelvis_height = std::numeric_limits<double>::quiet_NaN();  ///< the library's lookup (NaN: its middle)
   Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();  ///< the ground plane n·p = d (world)
   double ground_offset = 0.0;
+  /// The parameters' post_impact_velocity_change (n_y, ROM coordinates; empty: none).
+  Eigen::VectorXd post_impact_velocity_change;
 };
 
 struct HybridPlan {

@@ -200,6 +200,9 @@ void HybridPlannerProblem::set_parameters(const HybridPlannerParameters& p) {
              p.vm_reg[j].allFinite() && p.vp_reg[j].allFinite(), "q_reg/vm_reg/vp_reg: wrong size or non-finite");
   need(p.ground_normal.allFinite() && p.ground_normal.norm() > 1e-9 && std::isfinite(p.ground_offset), "bad ground plane");
   need(p.min_step_width <= p.max_step_width, "min_step_width > max_step_width");
+  need(p.post_impact_velocity_change.size() == 0 ||
+           (p.post_impact_velocity_change.size() == ny_ && p.post_impact_velocity_change.allFinite()),
+       "post_impact_velocity_change must be empty or n_y finite numbers");
   p_ = p;
   p_.ground_normal.normalize();
   embed(0, p_.stance[0], p_.q0, p_.v0, z00_);
@@ -391,6 +394,7 @@ void HybridPlannerProblem::eval(const Block& b, const Vec& x, Vec& vals, Mat* J)
       Mat dq, dv;
       embed(frame, p_.stance[frame], q, v, e, J ? &dq : nullptr, J ? &dv : nullptr);
       vals = z - e;
+      if (!pre && p_.post_impact_velocity_change.size() > 0) vals.tail(ny_) -= p_.post_impact_velocity_change;
       if (J) {
         J->block(0, 0, nz, nz).setIdentity();
         J->block(0, nz, nz, nq) = -dq;

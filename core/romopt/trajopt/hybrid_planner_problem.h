@@ -22,7 +22,8 @@
 // Constraints, per stride: Hermite–Simpson collocation of ÿ = Θd φd(y, ẏ) + B τ as in
 // rom_planner_problem.h (midpoint 2 n_y rows, Simpson 2 n_y rows per interval); per touchdown j:
 //   pre-impact    z_{j,K−1} − (r_j(q_j), ∂r_j/∂q · q̇⁻_j)                   2 n_y
-//   post-impact   z_{j+1,0} − (r_{j+1}(q_j), ∂r_{j+1}/∂q · q̇⁺_j)  (j < n_s−1)  2 n_y
+//   post-impact   z_{j+1,0} − (r_{j+1}(q_j), ∂r_{j+1}/∂q · q̇⁺_j + Δẏ)  (j < n_s−1)  2 n_y
+//                 (Δẏ: the parameters' post_impact_velocity_change, zero by default)
 //   impact map    M(q_j)(v⁺ − v⁻) − J_Lᵀ Λ,  J_L v⁺                        n_v + m_L
 //   stance fixed  J_S(q_j) v⁻ (stance foot + loops), and the stance foot's points at q_j where
 //                 they were: the measured foot for j = 0, the landing at q_{j−1} after that
@@ -81,6 +82,11 @@ struct HybridPlannerParameters {
   Eigen::VectorXd w_q, w_v;             ///< n_q (raw coordinates), n_v
   double w_impulse = 1e-4;              ///< on Λ²
   double min_step_width = 0.1, max_step_width = 0.6;  ///< lateral distance of the feet [m]
+  /// n_y or empty (none): added to the post-impact ROM velocity ∂r/∂q·q̇⁺ of every touchdown, in
+  /// ROM coordinates. A correction of the rigid impact map for what the real touchdown loses
+  /// beyond it (a foot that lands early, the stance blend), learned in closed loop by rom_mpc's
+  /// impact_adaptation.
+  Eigen::VectorXd post_impact_velocity_change;
 };
 
 class HybridPlannerProblem final : public optim::NlpProblem {

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "romopt/common/error.h"
 #include "romopt/control/controller.h"
@@ -76,9 +77,19 @@ struct MpcOptions {
   /// The impact's CoM velocity change at touchdown, learned from the touchdowns: after each one,
   /// the measured ROM velocity `impact_window` s into the stride against the plan made before
   /// it, and the planner's touchdown velocity change moved by this gain times the difference
-  /// (0: off, Eq. 15's impact-free touchdown).
-  double impact_adaptation = 0.0;
+  /// (0: off, Eq. 15's impact-free touchdown). Per ROM coordinate (x, y, z); one number in the
+  /// JSON sets all three. Under "hybrid" the change is the planner's post_impact_velocity_change,
+  /// added to its impact map's.
+  Eigen::Vector3d impact_adaptation = Eigen::Vector3d::Zero();
   double impact_window = 0.03;
+  /// Forward-speed feedback: after each stride the CoM's mean velocity along the heading over
+  /// it is compared with the command at the stride's start, and a scale on the forward velocity
+  /// the planners are given moves by this gain times the relative shortfall (strides commanded
+  /// at least 0.1 m/s; the scale within [0.5, 1.5]; 0: off). It removes a steady speed error
+  /// whatever its cause (an impact, a ROM the robot does not follow exactly), so that two ROMs
+  /// compared in closed loop walk the commanded speed. A scale, not an offset: the error grows
+  /// with the speed, and what was learned at one segment's speed carries over to the next one's.
+  double speed_feedback = 0.0;
   /// Keep freed heap memory in the process (mallopt) so the planner's solver does not page its
   /// work arrays in and out on every solve. Process-wide.
   bool keep_heap = true;
@@ -248,6 +259,7 @@ class RomMpc final : public control::Controller {
     command_ = {};
     touchdown_dv_.setZero();
     impact_pending_ = false;
+    speed_scale_ = 1.0;
     heading_set_ = false;
     last_plan_t_ = -1e300;
     stride_ = -1;
@@ -320,10 +332,21 @@ class RomMpc final : public control::Controller {
     const int stance = st.stance == control::Side::kLeft ? left_ : 1 - left_;
     const int swing = 1 - stance;
     if (st.stride != stride_) {  // a new stride: the swing foot lifts off from where it is
-      if (o_.impact_adaptation > 0 && planner_ && planner_->has_plan() && stride_ >= 0) {
+      if (adapting() && have_plan() && stride_ >= 0) {
         // what the plan made before the touchdown expects a little into the new stride
-        impact_prediction_ = planner_->plan().sample_rom(st.stride_start + o_.impact_window).ydot;
+        impact_prediction_ = current_plan().sample_rom(st.stride_start + o_.impact_window).ydot;
         impact_pending_ = true;
+      }
+      if (o_.speed_feedback > 0) {
+        if (stride_ >= 0 && t > speed_t_ + 1e-6 && std::abs(speed_command_) >= 0.1) {
+          const Eigen::Vector2d along(std::cos(speed_heading_), std::sin(speed_heading_));
+          const double v_mean = along.dot((com - speed_com_).head<2>()) / (t - speed_t_);
+          speed_scale_ = std::clamp(speed_scale_ + o_.speed_feedback * (speed_command_ - v_mean) / speed_command_, 0.5, 1.5);
+        }
+        speed_com_ = com;
+        speed_t_ = t;
+        speed_heading_ = heading_;
+        speed_command_ = command_.forward_velocity;
       }
       stride_ = st.stride;
       liftoff_ = foot_pos(swing);
@@ -339,12 +362,13 @@ class RomMpc final : public control::Controller {
       in.stance = st.stance;
       in.time_in_stride = st.time_in_stride;
       in.stance_heading = stance_yaw_;
-      in.forward_velocity = command_.forward_velocity;
+      in.forward_velocity = speed_scale_ * command_.forward_velocity;
       in.turning_rate = command_.turning_rate;
       in.pelvis_height = std::isfinite(command_.pelvis_height) ? command_.pelvis_height : pelvis0_;
       const Eigen::Vector3d sf = foot_pos(stance);
       in.ground_normal = terrain_.normal(sf.x(), sf.y());
       in.ground_offset = in.ground_normal.dot(Eigen::Vector3d(sf.x(), sf.y(), terrain_.height(sf.x(), sf.y())));
+      if (adapting()) in.post_impact_velocity_change = touchdown_dv_;
       const auto t_start = std::chrono::steady_clock::now();
       std::string failure;
       bool ok = false;
@@ -359,6 +383,14 @@ class RomMpc final : public control::Controller {
         else failure = "hybrid planner: " + std::string(optim::to_string(r.status)) + " " + r.message;
       } catch (const std::exception& e) {
         failure = std::string("hybrid planner: ") + e.what();
+      }
+      if (adapting() && impact_pending_ && st.time_in_stride >= o_.impact_window - 1e-9 &&
+          hybrid_->problem().first_knot().size() == 6) {
+        // the measured ROM velocity (the plan's first knot: the embedding of the measured state)
+        // against what the plan before the touchdown expected; the next plans use the update
+        impact_pending_ = false;
+        const Eigen::Vector3d miss = hybrid_->problem().first_knot().tail<3>() - impact_prediction_;
+        touchdown_dv_ = (touchdown_dv_ + o_.impact_adaptation.cwiseProduct(miss)).cwiseMax(-0.5).cwiseMin(0.5);
       }
       ++hybrid_solves_;
       tick_.planner_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -390,11 +422,11 @@ class RomMpc final : public control::Controller {
         if (impact_pending_ && st.time_in_stride >= o_.impact_window - 1e-9) {
           impact_pending_ = false;
           const Eigen::Vector3d miss = zr.tail<3>() - impact_prediction_;
-          touchdown_dv_ = (touchdown_dv_ + o_.impact_adaptation * miss).cwiseMax(-0.5).cwiseMin(0.5);
+          touchdown_dv_ = (touchdown_dv_ + o_.impact_adaptation.cwiseProduct(miss)).cwiseMax(-0.5).cwiseMin(0.5);
         }
       }
       in.touchdown_velocity_change = touchdown_dv_;
-      in.command.vx = command_.forward_velocity;
+      in.command.vx = speed_scale_ * command_.forward_velocity;
       in.command.vy = command_.lateral_velocity;
       in.command.turning_rate = command_.turning_rate;
       in.command.com_height = com_height_target();
@@ -537,10 +569,12 @@ class RomMpc final : public control::Controller {
             {"last_planner_failure", last_failure_},
             {"stride_duration", o_.stride_duration},
             {"touchdown_velocity_change", {touchdown_dv_.x(), touchdown_dv_.y(), touchdown_dv_.z()}},
+            {"speed_scale", speed_scale_},
             {"rom_prediction_error", prediction_ ? prediction_->to_json() : nlohmann::json()}};
   }
 
  private:
+  bool adapting() const { return o_.impact_adaptation.maxCoeff() > 0; }
   bool have_plan() const { return hybrid_ ? hybrid_plan_.valid : planner_->has_plan(); }
   const control::RomPlan& current_plan() const { return hybrid_ ? hybrid_plan_ : planner_->plan(); }
   void finish(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
@@ -613,6 +647,8 @@ class RomMpc final : public control::Controller {
   Eigen::Vector3d liftoff_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d touchdown_dv_ = Eigen::Vector3d::Zero(), impact_prediction_ = Eigen::Vector3d::Zero();
   bool impact_pending_ = false;
+  double speed_scale_ = 1, speed_t_ = 0, speed_heading_ = 0, speed_command_ = 0;  ///< speed_feedback's state
+  Eigen::Vector3d speed_com_ = Eigen::Vector3d::Zero();
   double heading_ = 0, heading_t_ = 0;  ///< the commanded heading (heading_reference "command") and its time
   bool heading_set_ = false;
   long planner_failures_ = 0;
@@ -621,6 +657,21 @@ class RomMpc final : public control::Controller {
   control::ControllerTick tick_;
   Eigen::VectorXd u_;
 };
+
+/// impact_adaptation's gains: one number for all three ROM coordinates or one per coordinate,
+/// each within [0, 1]; nullopt otherwise.
+std::optional<Eigen::Vector3d> impact_gains(const nlohmann::json& j) {
+  Eigen::Vector3d g;
+  if (j.is_number()) {
+    g.setConstant(j.get<double>());
+  } else if (j.is_array() && j.size() == 3 && std::all_of(j.begin(), j.end(), [](const auto& x) { return x.is_number(); })) {
+    for (int i = 0; i < 3; ++i) g(i) = j[i].get<double>();
+  } else {
+    return std::nullopt;
+  }
+  if (!(g.minCoeff() >= 0 && g.maxCoeff() <= 1)) return std::nullopt;
+  return g;
+}
 
 /// What the general planner needs before any work starts: a gait library with the ROM's output
 /// and touchdown states (from gait_library, the LIP's lip_gait_library, or the ROM file's own)
@@ -703,8 +754,12 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"heading_reference", OptionType::kString, d.heading_reference,
                     "\"command\" (the commanded turning rate integrated; pelvis yaw K_p 50) or \"foot\" (each stride's frame "
                     "and the pelvis from the stance foot's measured heading; yaw K_p 0, Table II); docs/control.md"},
-                   {"impact_adaptation", OptionType::kNumber, d.impact_adaptation,
-                    "gain of the learned touchdown velocity change (0: the impact-free touchdown of Eq. 15; docs/control.md)"},
+                   {"impact_adaptation", OptionType::kAny, 0.0,
+                    "gain of the learned touchdown velocity change, one number or [x, y, z] per ROM coordinate, each in "
+                    "[0, 1] (0: the impact-free touchdown of Eq. 15; docs/control.md)"},
+                   {"speed_feedback", OptionType::kNumber, d.speed_feedback,
+                    "gain per stride of the scale on the planners' forward velocity that makes the walked speed the "
+                    "commanded one, in [0, 1] (0: off; docs/control.md)"},
                    {"impact_window", OptionType::kNumber, d.impact_window,
                     "how far into a stride the impact's velocity change is measured, s"},
                    {"keep_heap", OptionType::kBool, d.keep_heap,
@@ -752,8 +807,11 @@ void register_rom_mpc(plugin::Registrar& r) {
              }
              const std::string hr = o.at("heading_reference").get<std::string>();
              if (hr != "foot" && hr != "command") issues.push_back({"/heading_reference", "must be \"foot\" or \"command\""});
-             const double ia = o.at("impact_adaptation").get<double>(), iw = o.at("impact_window").get<double>();
-             if (!(ia >= 0 && ia <= 1)) issues.push_back({"/impact_adaptation", "must be within [0, 1]"});
+             const double iw = o.at("impact_window").get<double>();
+             if (!impact_gains(o.at("impact_adaptation")))
+               issues.push_back({"/impact_adaptation", "must be a number or an array of 3 numbers, each within [0, 1]"});
+             const double sf = o.at("speed_feedback").get<double>();
+             if (!(sf >= 0 && sf <= 1)) issues.push_back({"/speed_feedback", "must be within [0, 1]"});
              if (!(iw > 0 && iw < o.at("stride_duration").get<double>()))
                issues.push_back({"/impact_window", "must be within (0, stride_duration) s"});
            },
@@ -777,9 +835,10 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.start_duration = o.get<double>("start_duration");
              m.regulate_height = o.get<bool>("regulate_height");
              m.keep_heap = o.get<bool>("keep_heap");
-             m.impact_adaptation = o.get<double>("impact_adaptation");
+             m.impact_adaptation = *impact_gains(o.json().at("impact_adaptation"));
              m.heading_reference = o.get<std::string>("heading_reference");
              m.impact_window = o.get<double>("impact_window");
+             m.speed_feedback = o.get<double>("speed_feedback");
              m.start_shift = o.get<double>("start_shift");
              m.start_velocity = o.get<double>("start_velocity");
              m.gains = o.json().at("gains");

@@ -130,6 +130,36 @@ TEST(HybridPlannerProblem, RefusesWhatItCannotPlan) {
   EXPECT_THROW(p.set_parameters(h), romopt::InputError);
 }
 
+// The learned impact correction moves the post-impact ROM velocity rows by exactly −Δẏ (the
+// constraint is z₊ − (r, ṙ + Δẏ)) and nothing else, the Jacobian stays the same, and a wrong
+// size is refused.
+TEST(HybridPlannerProblem, PostImpactVelocityChangeShiftsOnlyThePostImpactVelocity) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));
+  HybridPlannerProblem p(robot, rom, rom->embedding_signals, 2, 3);
+  HybridPlannerParameters h = parameters(p, *robot, 11);
+  const Eigen::VectorXd x = test_point(p, *robot, 12);
+  p.set_parameters(h);
+  Eigen::VectorXd g0(p.num_constraints()), g1(p.num_constraints());
+  ASSERT_TRUE(p.constraints(x, g0));
+  const Eigen::MatrixXd J0 = romopt::test::dense_jacobian(p, x);
+  const Eigen::Vector3d dv(0.1, -0.2, 0.3);
+  h.post_impact_velocity_change = dv;
+  p.set_parameters(h);
+  ASSERT_TRUE(p.constraints(x, g1));
+  std::vector<int> moved;
+  for (int r = 0; r < p.num_constraints(); ++r)
+    if (g1(r) != g0(r)) moved.push_back(r);
+  ASSERT_EQ(moved.size(), 3u);  // one touchdown with a successor stride, its 3 velocity rows
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(moved[i], moved[0] + i);
+    EXPECT_NEAR(g1(moved[i]) - g0(moved[i]), -dv(i), 1e-12);
+  }
+  EXPECT_EQ((romopt::test::dense_jacobian(p, x) - J0).cwiseAbs().maxCoeff(), 0.0);
+  h.post_impact_velocity_change = Eigen::Vector2d(0.1, 0.2);
+  EXPECT_THROW(p.set_parameters(h), romopt::InputError);
+}
+
 // A planner failure names what is violated most: a joint far past its limit at the second
 // touchdown, then (within bounds again) the unit quaternion there.
 TEST(HybridPlannerProblem, NamesItsWorstViolation) {

@@ -112,3 +112,21 @@ TEST(RomMpcClaims, TheOptimalRomClimbsAtTwoPointSixMetresPerSecondWhereTheLipFal
   EXPECT_EQ(rom["controller_statistics"]["planner_type"], "hybrid");
   EXPECT_EQ(lip["controller_statistics"]["planner_type"], "hybrid");
 }
+
+// Speed feedback makes the general planner walk the commanded speed: the Example 5 ROM commanded
+// 1.0 m/s on flat ground in MuJoCo walks 0.88 m/s without it (the touchdowns lose more forward
+// velocity than the planner's impact map predicts, docs/control.md) and within 3 % of the
+// command with rom_mpc's speed_feedback 0.3 (measured 1.011 m/s), steps lengthened to match.
+TEST(RomMpcClaims, SpeedFeedbackMakesTheGeneralPlannerWalkTheCommandedSpeed) {
+  const auto plain = run_simulate("simulate_cassie_walk_fast_hybrid_mujoco");
+  const auto fed = run_simulate("simulate_cassie_walk_fast_hybrid_speed_feedback_mujoco");
+  for (const auto* r : {&plain, &fed}) {
+    EXPECT_FALSE((*r)["fell"].get<bool>());
+    EXPECT_GE((*r)["speed"]["window_s"].get<double>(), 3.9);
+  }
+  const double v0 = plain["speed"]["forward_velocity"].get<double>(), v1 = fed["speed"]["forward_velocity"].get<double>();
+  EXPECT_NEAR(v1, 1.0, 0.03) << fed["speed"].dump();
+  EXPECT_GT(std::abs(v0 - 1.0), 3 * std::abs(v1 - 1.0)) << "without feedback " << v0 << ", with " << v1;
+  EXPECT_GT(fed["controller_statistics"]["speed_scale"].get<double>(), 1.05);
+  EXPECT_EQ(plain["controller_statistics"]["speed_scale"].get<double>(), 1.0);
+}

@@ -74,7 +74,11 @@ TEST(RomMpc, WhatTheGeneralPlannerNeedsIsCheckedWithTheOptions) {
        "/hybrid_planner/w_y"},
       {{{"planner_type", "hybrid"}, {"rom", src + "/models/cassie_example5.json"}, {"hybrid_planner", {{"goal", "x"}}}},
        "/hybrid_planner/goal"},
-      {{{"planner_type", "fast"}}, "/planner_type"}};
+      {{{"planner_type", "fast"}}, "/planner_type"},
+      {{{"impact_adaptation", {0.5, 0.0}}}, "/impact_adaptation"},
+      {{{"impact_adaptation", {0.5, 0.0, 1.5}}}, "/impact_adaptation"},
+      {{{"impact_adaptation", "x"}}, "/impact_adaptation"},
+      {{{"speed_feedback", 1.5}}, "/speed_feedback"}};
   for (const auto& [opt, key] : bad) {
     try {
       plugin::Registry::global().create<control::Controller>("rom_mpc", opt);
@@ -85,4 +89,6 @@ TEST(RomMpc, WhatTheGeneralPlannerNeedsIsCheckedWithTheOptions) {
   }
   EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>(
       "rom_mpc", {{"planner_type", "hybrid"}, {"lip_gait_library", src + "/models/gait_library_cassie_lip.json"}}));
+  for (const nlohmann::json& gains : {nlohmann::json(0.5), nlohmann::json{0.5, 0.0, 0.0}})
+    EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>("rom_mpc", {{"impact_adaptation", gains}}));
 }
