@@ -122,7 +122,7 @@ TEST(Cli, RunWritesAResultFolderAtomically) {
 TEST(Cli, AStudyThatFailsExitsOneAndLeavesNoResult) {
   auto f = write_temp("throws.json", "{\"study\": \"describe\", \"controller\": {\"plugin\": \"" +
                                          std::string(ROMOPT_FIXTURE_DIR) +
-                                         "/throwing/romopt_fixture_throwing.so\"}}");
+                                         "/throwing/romopt_controller_fixture_throwing.so\"}}");
   const fs::path out = fs::path(f).parent_path() / "out_throws";
   fs::remove_all(out);
   auto r = cli("run " + f + " --out " + out.string());

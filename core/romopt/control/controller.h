@@ -50,6 +50,8 @@ struct ControllerTick {
 
 class Controller {
  public:
+  /// Plugins built against another version of this class are refused: bump "controller"'s version in
+  /// romopt::plugin::kInterfaces (romopt/plugin/abi.h) on any incompatible change to it.
   static constexpr const char* kKind = "controller";
   virtual ~Controller() = default;
   /// Control period [s].

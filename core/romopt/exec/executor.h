@@ -27,6 +27,8 @@ using Job = std::function<nlohmann::json(const nlohmann::json&)>;
 
 class Executor {
  public:
+  /// Plugins built against another version of this class are refused: bump "executor"'s version in
+  /// romopt::plugin::kInterfaces (romopt/plugin/abi.h) on any incompatible change to it.
   static constexpr const char* kKind = "executor";
   virtual ~Executor() = default;
   /// Number of workers (processes, or MPI ranks).

@@ -90,6 +90,8 @@ nlohmann::json to_json(const NlpResult& r);
 
 class NlpSolver {
  public:
+  /// Plugins built against another version of this class are refused: bump "nlp_solver"'s version in
+  /// romopt::plugin::kInterfaces (romopt/plugin/abi.h) on any incompatible change to it.
   static constexpr const char* kKind = "nlp_solver";
   virtual ~NlpSolver() = default;
 

@@ -84,6 +84,8 @@ struct QpSolverTraits {
 
 class QpSolver {
  public:
+  /// Plugins built against another version of this class are refused: bump "qp_solver"'s version in
+  /// romopt::plugin::kInterfaces (romopt/plugin/abi.h) on any incompatible change to it.
   static constexpr const char* kKind = "qp_solver";
   virtual ~QpSolver() = default;
 

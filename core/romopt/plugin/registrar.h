@@ -10,8 +10,9 @@
 //   ROMOPT_PLUGIN("my_solver", "nlp_solver", "1.0", register_my_solver)
 //
 // Interface is one of the kinds' abstract classes; each declares `static constexpr const char*
-// kKind`. The create/destroy functions are instantiated inside the plugin, so objects are built
-// and deleted by the library that owns their code.
+// kKind`, one of the kinds of romopt::plugin::kInterfaces (abi.h). The create/destroy functions
+// are instantiated inside the plugin, so objects are built and deleted by the library that owns
+// their code.
 #include <functional>
 #include <memory>
 #include <string>
@@ -53,6 +54,8 @@ class Registrar {
   /// factories of several kinds (e.g. an NLP solver that also serves as a QP solver).
   template <class Interface>
   void add(Factory<Interface> f) {
+    static_assert(interface_version(Interface::kKind) != 0,
+                  "Registrar::add: Interface::kKind is not one of romopt::plugin::kInterfaces' kinds");
     FactoryRecord rec;
     rec.kind = Interface::kKind;
     rec.description = std::move(f.description);

@@ -14,8 +14,11 @@ namespace fs = std::filesystem;
 namespace romopt::plugin {
 
 const std::vector<std::string>& known_kinds() {
-  static const std::vector<std::string> kinds{"robot",     "basis",      "nlp_solver", "qp_solver",
-                                              "simulator", "controller", "executor"};
+  static const std::vector<std::string> kinds = [] {
+    std::vector<std::string> k;
+    for (const auto& i : kInterfaces) k.emplace_back(i.kind);
+    return k;
+  }();
   return kinds;
 }
 
@@ -115,8 +118,6 @@ std::string Registry::load_file(const std::string& path) {
   auto lib = Library::open(canon);
   const auto& info = lib->info();
   const std::string name = info.name, kind = info.kind;
-  if (std::find(known_kinds().begin(), known_kinds().end(), kind) == known_kinds().end())
-    throw InputError(canon, "plugin '" + name + "' declares unknown kind '" + kind + "'");
   HostRegistrar registrar;
   try {
     info.register_factories(&registrar);
@@ -125,6 +126,14 @@ std::string Registry::load_file(const std::string& path) {
   }
   if (registrar.records.empty())
     throw InputError(canon, "plugin '" + name + "' registered no factory");
+  if (std::none_of(registrar.records.begin(), registrar.records.end(),
+                   [&](const FactoryRecord& r) { return r.kind == kind; })) {
+    std::string registered;
+    for (const auto& rec : registrar.records) registered += (registered.empty() ? "" : ", ") + rec.kind;
+    throw InputError(canon, "plugin '" + name + "' declares kind " + kind +
+                                " in ROMOPT_PLUGIN(...) but registers factories of kind " +
+                                registered + " only; make the two agree");
+  }
   for (const auto& rec : registrar.records) {
     auto key = std::make_pair(rec.kind, name);
     if (auto it = entries_.find(key); it != entries_.end())
@@ -192,6 +201,14 @@ std::string Registry::resolve(const std::string& kind, const std::string& name_o
       std::vector<Issue> issues;
       for (const auto& i : e.issues()) issues.push_back({where + "/plugin", i.str()});
       throw InputError(issues);
+    }
+    if (!has(kind, name)) {
+      const std::string file = canonical_or_same(name_or_path);
+      std::string provided;
+      for (const auto& [key, e] : entries_)
+        if (e.desc.file == file) provided += (provided.empty() ? "" : ", ") + key.first;
+      throw InputError(where + "/plugin", name_or_path + ": plugin '" + name + "' provides " +
+                                              provided + ", not the " + kind + " asked for here");
     }
   }
   if (!has(kind, name)) throw InputError(where + "/plugin", unknown_message(kind, name));

@@ -23,6 +23,8 @@ namespace romopt::robot {
 
 class Robot {
  public:
+  /// Plugins built against another version of this class are refused: bump "robot"'s version in
+  /// romopt::plugin::kInterfaces (romopt/plugin/abi.h) on any incompatible change to it.
   static constexpr const char* kKind = "robot";
   virtual ~Robot();
 

@@ -42,6 +42,8 @@ struct BasisMotion {
 
 class Basis {
  public:
+  /// Plugins built against another version of this class are refused: bump "basis"'s version in
+  /// romopt::plugin::kInterfaces (romopt/plugin/abi.h) on any incompatible change to it.
   static constexpr const char* kKind = "basis";
   virtual ~Basis() = default;
   /// Length of the input x.

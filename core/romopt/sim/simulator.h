@@ -57,6 +57,8 @@ struct SimState {
 
 class Simulator {
  public:
+  /// Plugins built against another version of this class are refused: bump "simulator"'s version in
+  /// romopt::plugin::kInterfaces (romopt/plugin/abi.h) on any incompatible change to it.
   static constexpr const char* kKind = "simulator";
   Simulator();
   virtual ~Simulator();

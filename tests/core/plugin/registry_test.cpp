@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "romopt/common/error.h"
 #include "romopt/control/controller.h"
 #include "romopt/plugin/registry.h"
@@ -9,6 +11,7 @@
 using romopt::InputError;
 using romopt::plugin::Registry;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace {
 const std::string kFixtures = ROMOPT_FIXTURE_DIR;
@@ -29,7 +32,7 @@ TEST(Registry, LoadsAPluginAndCreatesByName) {
   ASSERT_TRUE(reg.has("controller", "fixture_good"));
   const auto& d = reg.descriptor("controller", "fixture_good");
   EXPECT_EQ(d.version, "1.2.3");
-  EXPECT_THAT(d.file, HasSubstr("romopt_fixture_good.so"));
+  EXPECT_THAT(d.file, HasSubstr("romopt_controller_fixture_good.so"));
   EXPECT_EQ(d.options.size(), 4u);
   auto c = reg.create<romopt::control::Controller>("fixture_good", {{"value", 2.5}});
   Eigen::VectorXd u(3), q(1), v(1);
@@ -42,7 +45,7 @@ TEST(Registry, ObjectsKeepTheirLibraryLoaded) {
   std::shared_ptr<romopt::control::Controller> c;
   {
     Registry reg;
-    reg.load_file(kFixtures + "/good/romopt_fixture_good.so");
+    reg.load_file(kFixtures + "/good/romopt_controller_fixture_good.so");
     c = reg.create<romopt::control::Controller>("fixture_good", {{"period", 0.5}});
   }  // the registry (and its handle) is gone; the object's handle keeps the code mapped
   EXPECT_DOUBLE_EQ(c->period(), 0.5);
@@ -51,8 +54,8 @@ TEST(Registry, ObjectsKeepTheirLibraryLoaded) {
 
 TEST(Registry, LoadingTheSameFileTwiceIsANoOp) {
   Registry reg;
-  reg.load_file(kFixtures + "/good/romopt_fixture_good.so");
-  EXPECT_EQ(reg.load_file(kFixtures + "/good/romopt_fixture_good.so"), "fixture_good");
+  reg.load_file(kFixtures + "/good/romopt_controller_fixture_good.so");
+  EXPECT_EQ(reg.load_file(kFixtures + "/good/romopt_controller_fixture_good.so"), "fixture_good");
   EXPECT_EQ(reg.list("controller").size(), 1u);
 }
 
@@ -68,10 +71,109 @@ TEST(Registry, MissingEntrySymbolNamesTheFile) {
 TEST(Registry, ApiVersionMismatchSaysGotAndExpected) {
   Registry reg;
   const std::string msg =
-      error_of([&] { reg.load_file(kFixtures + "/wrong_api/romopt_fixture_wrong_api.so"); });
-  EXPECT_THAT(msg, HasSubstr("romopt_fixture_wrong_api.so"));
+      error_of([&] { reg.load_file(kFixtures + "/wrong_api/romopt_controller_fixture_wrong_api.so"); });
+  EXPECT_THAT(msg, HasSubstr("romopt_controller_fixture_wrong_api.so"));
   EXPECT_THAT(msg, HasSubstr("got 999, expected " + std::to_string(ROMOPT_PLUGIN_API_VERSION)));
   EXPECT_THAT(msg, HasSubstr("rebuild"));
+}
+
+TEST(Registry, AnotherInterfaceVersionNamesEachKindWithGotAndExpected) {
+  Registry reg;
+  const std::string msg = error_of(
+      [&] { reg.load_file(kFixtures + "/wrong_interface/romopt_controller_fixture_wrong_interface.so"); });
+  const auto basis = romopt::plugin::interface_version("basis");
+  const auto executor = romopt::plugin::interface_version("executor");
+  EXPECT_THAT(msg, HasSubstr("wrong_interface/romopt_controller_fixture_wrong_interface.so: "
+                             "plugin 'fixture_wrong_interface' of kind controller: "
+                             "interface version mismatch: "));
+  EXPECT_THAT(msg, HasSubstr("kind basis: got " + std::to_string(basis + 1) + ", expected " +
+                             std::to_string(basis)));
+  EXPECT_THAT(msg, HasSubstr("kind executor: got none, expected " + std::to_string(executor)));
+  EXPECT_THAT(msg, Not(HasSubstr("kind controller: got")));  // the kinds that match are not listed
+  EXPECT_THAT(msg, HasSubstr("rebuild the plugin against this romopt's headers"));
+  EXPECT_TRUE(reg.list().empty());
+}
+
+TEST(Registry, APluginBuiltWithAnotherEigenAlignmentIsRefusedNamingTheFields) {
+  Registry reg;
+  const std::string msg =
+      error_of([&] { reg.load_file(kFixtures + "/wrong_abi/romopt_controller_fixture_wrong_abi.so"); });
+  EXPECT_THAT(msg, HasSubstr("wrong_abi/romopt_controller_fixture_wrong_abi.so: plugin "
+                             "'fixture_wrong_abi' of kind controller: ABI mismatch: "));
+  EXPECT_THAT(msg, HasSubstr("eigen_max_align_bytes: got 128, expected " ROMOPT_PLUGIN_STR(
+                                 EIGEN_MAX_ALIGN_BYTES)));
+  EXPECT_THAT(msg, HasSubstr("eigen_max_static_align_bytes: got 128, expected " ROMOPT_PLUGIN_STR(
+                                 EIGEN_MAX_STATIC_ALIGN_BYTES)));
+  EXPECT_THAT(msg, Not(HasSubstr("compiler: got")));  // only the fields that differ
+  EXPECT_THAT(msg, HasSubstr(std::string("romopt: '") + romopt::plugin::abi_tag() + "'"));
+  EXPECT_TRUE(reg.list().empty());
+}
+
+TEST(Registry, TheAbiTagNamesCompilerStandardLibraryJsonAndEigenAlignment) {
+  const std::string tag = romopt::plugin::abi_tag();
+  EXPECT_EQ(tag, ROMOPT_PLUGIN_ABI_TAG);  // romopt_core and a plugin built like this test agree
+  for (const char* field : {"compiler=", "stdlib=", "nlohmann_json=", "json_diagnostics=", "eigen=",
+                            "eigen_max_align_bytes=", "eigen_max_static_align_bytes="})
+    EXPECT_THAT(tag, HasSubstr(field));
+#ifdef _GLIBCXX_RELEASE
+  EXPECT_THAT(tag, HasSubstr("cxx11_abi=" ROMOPT_PLUGIN_STR(_GLIBCXX_USE_CXX11_ABI)));
+#endif
+}
+
+TEST(Registry, AnUnknownKindInTheEntryListsTheKnownOnes) {
+  Registry reg;
+  const std::string msg = error_of(
+      [&] { reg.load_file(kFixtures + "/unknown_kind/romopt_gizmo_fixture_unknown_kind.so"); });
+  EXPECT_THAT(msg, HasSubstr("romopt_gizmo_fixture_unknown_kind.so: plugin 'fixture_unknown_kind' "
+                             "of kind gizmo: unknown kind (one of: robot, basis, nlp_solver, "
+                             "qp_solver, simulator, controller, executor)"));
+}
+
+TEST(Registry, AFileNameThatDoesNotMatchTheEntryIsRefused) {
+  for (const std::string f : {"/renamed/romopt_controller_fixture_renamed.so",
+                              "/wrong_kind_file/romopt_basis_fixture_good.so"}) {
+    Registry reg;
+    const std::string msg = error_of([&] { reg.load_file(kFixtures + f); });
+    EXPECT_THAT(msg, HasSubstr(f + ": plugin 'fixture_good' of kind controller: the file name does "
+                                   "not match the entry: expected romopt_controller_fixture_good.so"));
+    EXPECT_TRUE(reg.list().empty()) << f;
+  }
+}
+
+TEST(Registry, AnEntryKindThatNoFactoryProvidesIsRefused) {
+  Registry reg;
+  const std::string msg =
+      error_of([&] { reg.load_file(kFixtures + "/mislabelled/romopt_basis_fixture_mislabelled.so"); });
+  EXPECT_THAT(msg, HasSubstr("romopt_basis_fixture_mislabelled.so: plugin 'fixture_mislabelled' "
+                             "declares kind basis in ROMOPT_PLUGIN(...) but registers factories of "
+                             "kind controller only"));
+  EXPECT_TRUE(reg.list().empty());
+}
+
+TEST(Registry, APluginNamedByPathMustProvideTheKindAskedFor) {
+  Registry reg;
+  const std::string f = kFixtures + "/good/romopt_controller_fixture_good.so";
+  const std::string msg =
+      error_of([&] { reg.create_untyped("basis", f, nlohmann::json::object(), "exp.json:/basis"); });
+  EXPECT_THAT(msg, HasSubstr("exp.json:/basis/plugin: " + f +
+                             ": plugin 'fixture_good' provides controller, not the basis asked for here"));
+}
+
+TEST(Registry, EveryBuiltPluginPassesTheChecksAndIsNamedAfterItsEntry) {
+  Registry reg;
+  reg.load_search_path({ROMOPT_BUILD_PLUGIN_DIR});
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(ROMOPT_BUILD_PLUGIN_DIR)) {
+    if (e.path().extension() != ".so") continue;
+    ++files;
+    const std::string canon = std::filesystem::canonical(e.path()).string();
+    bool named_after_its_entry = false;
+    for (const auto& d : reg.list())
+      if (d.file == canon && romopt::plugin::plugin_file_name(d.kind, d.name) == e.path().filename())
+        named_after_its_entry = true;
+    EXPECT_TRUE(named_after_its_entry) << e.path();
+  }
+  EXPECT_GT(files, 0);
 }
 
 TEST(Registry, ThrowingFactoryReportsItsMessage) {
@@ -81,16 +183,17 @@ TEST(Registry, ThrowingFactoryReportsItsMessage) {
     reg.create<romopt::control::Controller>("fixture_throwing", nlohmann::json::object(), "exp.json:/controller");
   });
   EXPECT_THAT(msg, HasSubstr("factory threw: boom: the fixture refuses to start"));
-  EXPECT_THAT(msg, HasSubstr("romopt_fixture_throwing.so"));
+  EXPECT_THAT(msg, HasSubstr("romopt_controller_fixture_throwing.so"));
   EXPECT_THAT(msg, HasSubstr("exp.json:/controller"));
 }
 
 TEST(Registry, DuplicateNameNamesBothFiles) {
   Registry reg;
-  const std::string msg = error_of([&] { reg.load_search_path({kFixtures + "/dup"}); });
+  const std::string msg =
+      error_of([&] { reg.load_search_path({kFixtures + "/dup/a", kFixtures + "/dup/b"}); });
   EXPECT_THAT(msg, HasSubstr("duplicate plugin name 'fixture_dup'"));
-  EXPECT_THAT(msg, HasSubstr("romopt_fixture_dup_a.so"));
-  EXPECT_THAT(msg, HasSubstr("romopt_fixture_dup_b.so"));
+  EXPECT_THAT(msg, HasSubstr("dup/a/romopt_controller_fixture_dup.so"));
+  EXPECT_THAT(msg, HasSubstr("dup/b/romopt_controller_fixture_dup.so"));
 }
 
 TEST(Registry, UnknownPluginListsTheKnownOnes) {
@@ -106,7 +209,7 @@ TEST(Registry, UnknownPluginListsTheKnownOnes) {
 
 TEST(Registry, APluginMayBeNamedByItsPath) {
   Registry reg;
-  auto c = reg.create<romopt::control::Controller>(kFixtures + "/good/romopt_fixture_good.so");
+  auto c = reg.create<romopt::control::Controller>(kFixtures + "/good/romopt_controller_fixture_good.so");
   EXPECT_DOUBLE_EQ(c->period(), 0.001);
   EXPECT_TRUE(reg.has("controller", "fixture_good"));
 }
