@@ -20,6 +20,15 @@ nlohmann::json describe(const romopt::plugin::PluginDescriptor& d) {
           {"open_options", d.open_options}};
 }
 
+// What a plugin must have been built for to load: the same for every plugin listed.
+nlohmann::json host_abi() {
+  nlohmann::json interfaces = nlohmann::json::object();
+  for (const auto& i : romopt::plugin::kInterfaces) interfaces[i.kind] = i.version;
+  return {{"api_version", ROMOPT_PLUGIN_API_VERSION},
+          {"abi_tag", romopt::plugin::abi_tag()},
+          {"interfaces", interfaces}};
+}
+
 int run_plugins(int argc, char** argv) {
   romopt::cli::Args args(argc, argv, {"kind"}, {"json"});
   const std::string kind = args.value("kind").value_or("");
@@ -35,7 +44,8 @@ int run_plugins(int argc, char** argv) {
   const auto list = reg.list(kind);
   if (args.flag("json")) {
     nlohmann::json out{{"plugins", nlohmann::json::array()},
-                       {"search_path", romopt::plugin::Registry::default_search_path()}};
+                       {"search_path", romopt::plugin::Registry::default_search_path()},
+                       {"abi", host_abi()}};
     for (const auto& d : list) out["plugins"].push_back(describe(d));
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -56,6 +66,14 @@ int run_plugins(int argc, char** argv) {
     }
     if (d.open_options) std::cout << "    (also passes the engine's own options through)\n";
   }
+  std::cout << "\nA plugin loads only if built for\n    plugin API " << ROMOPT_PLUGIN_API_VERSION
+            << "\n    interfaces:";
+  const char* sep = " ";
+  for (const auto& i : romopt::plugin::kInterfaces) {
+    std::cout << sep << i.kind << " " << i.version;
+    sep = ", ";
+  }
+  std::cout << "\n    ABI: " << romopt::plugin::abi_tag() << "\n";
   return 0;
 }
 
@@ -65,5 +83,7 @@ ROMOPT_CLI_COMMAND("plugins", "list the plugins found, with kind, version, file 
                    "usage: romopt plugins [--kind KIND] [--json]\n\n"
                    "Lists every plugin on the search path (the toolkit's plugin folder, then\n"
                    "ROMOPT_PLUGIN_PATH). --kind filters (robot, basis, nlp_solver, qp_solver,\n"
-                   "simulator, controller, executor); --json prints {\"plugins\": [...]}.\n",
+                   "simulator, controller, executor); --json prints {\"plugins\": [...],\n"
+                   "\"search_path\": [...], \"abi\": {...}}, \"abi\" being what a plugin must\n"
+                   "have been built for to load (API version, ABI tag, interface versions).\n",
                    run_plugins)

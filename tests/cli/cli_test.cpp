@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../core/study/cli_runner.h"
+#include "romopt/plugin/library.h"
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -63,6 +64,28 @@ TEST(Cli, PluginsJsonListsEveryBuiltPlugin) {
     if (e.path().extension() == ".so") {
       EXPECT_TRUE(listed.count(e.path().filename().string())) << e.path();
     }
+}
+
+TEST(Cli, PluginsSaysWhatAPluginMustBeBuiltFor) {
+  auto r = cli("plugins --json", "");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto abi = nlohmann::json::parse(r.out)["abi"];
+  EXPECT_EQ(abi["api_version"], ROMOPT_PLUGIN_API_VERSION);
+  EXPECT_EQ(abi["abi_tag"], romopt::plugin::abi_tag());
+  for (const auto& i : romopt::plugin::kInterfaces) EXPECT_EQ(abi["interfaces"][i.kind], i.version) << i.kind;
+  auto text = cli("plugins --kind robot", "");
+  ASSERT_EQ(text.code, 0) << text.out;
+  EXPECT_THAT(text.out, HasSubstr("A plugin loads only if built for\n    plugin API " +
+                                  std::to_string(ROMOPT_PLUGIN_API_VERSION) + "\n    interfaces: robot " +
+                                  std::to_string(romopt::plugin::interface_version("robot")) + ", "));
+  EXPECT_THAT(text.out, HasSubstr(std::string("\n    ABI: ") + romopt::plugin::abi_tag() + "\n"));
+}
+
+TEST(Cli, APluginBuiltForAnotherAbiOnThePluginPathIsBadInput) {
+  auto r = cli("plugins", "ROMOPT_PLUGIN_PATH=" + std::string(ROMOPT_FIXTURE_DIR) + "/wrong_abi");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("romopt_controller_fixture_wrong_abi.so: plugin 'fixture_wrong_abi' "
+                               "of kind controller: ABI mismatch: eigen_max_align_bytes: got 128"));
 }
 
 TEST(Cli, PluginsFromThePluginPathAreListed) {
