@@ -6,6 +6,9 @@ namespace romopt::multibody {
 template <class S>
 Data<S>::Data(const Model& model) : llt(model.nv) {
   const int nb = model.nbodies(), nv = model.nv;
+  // Eigen::LLT leaves its status unset until the first compute(), and copying or moving a Data
+  // reads it; factoring the identity makes a fresh Data's llt a defined (trivial) factorization.
+  llt.compute(MatrixX<S>::Identity(nv, nv));
   oR.assign(nb, Matrix3<S>::Identity());
   op.assign(nb, Vector3<S>::Zero());
   J = Matrix6X<S>::Zero(6, nv);
