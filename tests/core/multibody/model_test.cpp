@@ -52,6 +52,22 @@ TEST(MultibodyModel, Dimensions) {
   EXPECT_EQ(fl.joints[5].name, "right_hip_pin");
 }
 
+// A Data is copied and moved before any dynamics runs (a problem's per-thread workspaces); its
+// Cholesky must then already be a defined factorization, not Eigen's unset state.
+TEST(MultibodyData, FreshDataCopiesAndMovesWithADefinedCholesky) {
+  for (auto& [name, m] : testModels()) {
+    const Data<double> fresh(m);
+    Data<double> copied(fresh);
+    Data<double> moved(std::move(copied));
+    const Eigen::VectorXd b = randomVector(m.nv, 7, 1.0);
+    const Data<double>* checked[] = {&fresh, &moved};
+    for (const Data<double>* d : checked) {
+      ASSERT_EQ(d->llt.info(), Eigen::Success) << name;
+      EXPECT_EQ(d->llt.solve(b), b) << name;  // the identity's factor
+    }
+  }
+}
+
 TEST(MultibodyModel, FixedJointMergingPreservesMassAndCom) {
   // The same chain with the fixed joint replaced by a revolute joint at angle 0.
   std::string xml = floatingChain();
