@@ -12,7 +12,8 @@
 // stance foot, the CoM planner side by side on the same states: every 10 ms of a `simulate`
 // result's trajectory.csv (rom_mpc's FSM: left stance first, strides of S s from the start
 // phase's end), each planner warm-started from its own previous plan, toward the ROM file's gait
-// library. `--hybrid JSON`: HybridPlannerOptions (e.g. {"solver": "sqp"}).
+// library. `--hybrid JSON`: HybridPlannerOptions (e.g. {"solver": "sqp"}). `--verbose 1`: a line per
+// general plan that failed or took over 20 iterations (its time, phase and the solver's message).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -120,7 +121,8 @@ Stats run(const rom::Rom& rom, RomPlannerOptions opt, double tick, double durati
 }  // namespace
 
 /// The replay: both planners on the states of a simulate result (see the file comment).
-int replay(const std::string& dir, const std::string& rom_file, double stride, double start, const nlohmann::json& hopt) {
+int replay(const std::string& dir, const std::string& rom_file, double stride, double start, const nlohmann::json& hopt,
+           bool verbose) {
   auto& reg = plugin::Registry::global();
   std::shared_ptr<const robot::Robot> robot = reg.create<robot::Robot>("cassie");
   auto rom = std::make_shared<const rom::Rom>(rom::Rom::load(rom_file));
@@ -200,6 +202,9 @@ int replay(const std::string& dir, const std::string& rom_file, double stride, d
     hc.push_back(cpu_now() - c0);
     hit += res.iterations;
     hfail += !res.ok();
+    if (verbose && (!res.ok() || res.iterations > 20))
+      std::printf("t %.3f  in stride %.3f  %s after %d iterations%s\n", r.t, st.time_in_stride,
+                  optim::to_string(res.status), res.iterations, res.ok() ? "" : ("; " + res.message).c_str());
     if (com) {
       multibody::forwardKinematics<double>(model, d, r.q, r.v);
       PlannerInput ci;
@@ -238,13 +243,15 @@ int main(int argc, char** argv) {
       std::string rom;
       double stride = 0.35, start = 0.4;
       nlohmann::json hopt = nlohmann::json::object();
+      bool verbose = false;
       for (int k = 1; k + 1 < argc; k += 2) {
         if (!std::strcmp(argv[k], "--rom")) rom = argv[k + 1];
         else if (!std::strcmp(argv[k], "--stride")) stride = std::atof(argv[k + 1]);
         else if (!std::strcmp(argv[k], "--start")) start = std::atof(argv[k + 1]);
         else if (!std::strcmp(argv[k], "--hybrid")) hopt = nlohmann::json::parse(argv[k + 1]);
+        else if (!std::strcmp(argv[k], "--verbose")) verbose = std::atoi(argv[k + 1]) != 0;
       }
-      return replay(argv[i + 1], rom, stride, start, hopt);
+      return replay(argv[i + 1], rom, stride, start, hopt, verbose);
     }
   double tick = 0.01, duration = 6.0, vx = 0.5, turn = 0.0;
   std::string solver = "ipopt";

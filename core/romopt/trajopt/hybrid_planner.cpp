@@ -82,7 +82,8 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
   static const std::vector<std::string> known = {
       "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "w_y",           "w_ydot",
       "w_tau",     "w_base_xy",        "w_base",          "w_joints",         "w_velocity",    "w_impulse",
-      "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start", "hessian", "lateral_dynamics", "goal", "accept_violation"};
+      "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start", "hessian", "lateral_dynamics", "goal", "accept_violation",
+      "first_velocity_weight"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       throw InputError(where + "/" + it.key(), "unknown key");
@@ -114,6 +115,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
     num(k, *v, 0.0);
   num("min_step_width", o.min_step_width, 0.0);
   num("accept_violation", o.accept_violation, 0.0);
+  num("first_velocity_weight", o.first_velocity_weight, 0.0);
   num("max_step_width", o.max_step_width, 0.0);
   if (o.max_step_width < o.min_step_width) throw InputError(where + "/max_step_width", "must be >= min_step_width");
   if (j.contains("solver")) {
@@ -203,6 +205,7 @@ HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in, 
   HybridPlannerParameters p;
   p.q0 = in.q;
   p.v0 = in.v;
+  p.first_velocity_weight = opt_.first_velocity_weight;
   p.ground_normal = in.ground_normal.normalized();
   p.ground_offset = in.ground_offset / in.ground_normal.norm();
   const double t_in = std::clamp(in.time_in_stride, 0.0, T);

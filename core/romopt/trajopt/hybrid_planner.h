@@ -63,6 +63,8 @@ struct HybridPlannerOptions {
   /// feasible, not yet optimal plan, as a real-time iteration scheme would use it (0: never).
   double accept_violation = 1e-3;
   bool warm_start = true;
+  /// HybridPlannerParameters::first_velocity_weight (0: the measured ROM velocity fixed).
+  double first_velocity_weight = 0.0;
   /// What predicts the ROM's lateral coordinate y₂: "rom" (its own row of g) or "lip" (g·y₂/y₃,
   /// RomPlanner::with_lip_lateral_dynamics): the OSC does not track y₂, so it follows the robot's
   /// pendulum-like lateral motion rather than a trained row (rom_planner.h, lateral_dynamics).

@@ -220,7 +220,13 @@ void HybridPlannerProblem::set_parameters(const HybridPlannerParameters& p) {
   xref_.setZero(n_);
   for (int j = 0; j < S_; ++j) {
     for (int k = 0; k < K_; ++k) {
-      if (j == 0 && k == 0) continue;
+      if (j == 0 && k == 0) {
+        if (p_.first_velocity_weight > 0) {  // the measured ROM velocity as a target, not a bound
+          w_.segment(knot(0, 0) + ny_, ny_).setConstant(p_.first_velocity_weight);
+          xref_.segment(knot(0, 0), nz_) = z00_;
+        }
+        continue;
+      }
       w_.segment(knot(j, k), nz_) = p_.w_z;
       xref_.segment(knot(j, k), nz_) = p_.z_reg.col(j * K_ + k);
     }
@@ -246,8 +252,9 @@ void HybridPlannerProblem::bounds(optim::VectorRef x_lb, optim::VectorRef x_ub, 
       if (std::isfinite(qhi(i))) x_ub(td_q(j) + i) = qhi(i);
     }
   }
-  x_lb.segment(knot(0, 0), nz_) = z00_;
-  x_ub.segment(knot(0, 0), nz_) = z00_;
+  const int fixed = p_.first_velocity_weight > 0 ? ny_ : nz_;
+  x_lb.segment(knot(0, 0), fixed) = z00_.head(fixed);
+  x_ub.segment(knot(0, 0), fixed) = z00_.head(fixed);
   g_lb.setZero();
   g_ub.setZero();
   for (const Block& b : blocks_)

@@ -72,6 +72,11 @@ struct HybridPlannerParameters {
   std::vector<double> heading;          ///< n_s + 1 frame yaws ψ_j in the planning frame
   std::vector<Eigen::Vector3d> origin;  ///< n_s + 1 frame origins o_j (the stance feet, predicted)
   Eigen::VectorXd q0, v0;               ///< the measured full state (planning frame)
+  /// 0: the first knot is the embedding of (q0, v0) (equal bounds, the paper's x₀ constraint).
+  /// > 0: its y is, and its ẏ costs this weight times ‖ẏ − ṙ(q0, v0)‖² instead: a measured
+  /// velocity that jolts for a few milliseconds (a contact released, sensor noise) bends the
+  /// plan's start instead of making the NLP infeasible within the stride's rest.
+  double first_velocity_weight = 0.0;
   Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();  ///< the ground plane n·p = d
   double ground_offset = 0.0;
   // Regularization targets and weights.

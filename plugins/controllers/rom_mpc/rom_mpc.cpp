@@ -16,6 +16,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "romopt/common/error.h"
 #include "romopt/control/controller.h"
@@ -60,6 +61,11 @@ struct MpcOptions {
   nlohmann::json hybrid_planner = nlohmann::json::object();
   double swing_height = 0.1;
   double blend_time = 0.03;
+  /// Where the swing foot's spline starts: "stride" (at the stride's start, so when the old stance
+  /// foot's force is blended out after blend_time the spline already asks it to be up and rising:
+  /// the leg kicks off the ground, and the measured state the planners start from jolts) or
+  /// "liftoff" (at the blend's end, from where the foot is then, at rest, over the stride's rest).
+  std::string swing_start = "stride";
   /// Start phase: in double support the CoM is moved toward the first stance foot, reaching
   /// `start_velocity` at `start_shift` (m) from the feet's centre after `start_duration`, so the
   /// first stride begins near the lateral LIP orbit of a periodic gait instead of at rest.
@@ -169,6 +175,10 @@ class RomMpc final : public control::Controller {
     }
     hybrid_plan_ = control::RomPlan{};
     hybrid_solves_ = 0;
+    hybrid_iterations_.clear();
+    hybrid_unconverged_ = 0;
+    failure_kinds_ = nlohmann::json::object();
+    failure_log_ = nlohmann::json::array();
     fsm_ = control::WalkingFsm(o_.stride_duration, control::Side::kLeft, s.t0 + o_.start_duration);
     walk_t0_ = s.t0 + o_.start_duration;
 
@@ -350,6 +360,8 @@ class RomMpc final : public control::Controller {
       }
       stride_ = st.stride;
       liftoff_ = foot_pos(swing);
+      liftoff_t_ = st.stride_start;
+      lifted_ = o_.swing_start == "stride";
       stance_yaw_ = o_.heading_reference == "command" ? heading_ : foot_yaw(stance);
       stride_start_ = st.stride_start;
     }
@@ -376,13 +388,18 @@ class RomMpc final : public control::Controller {
         trajopt::HybridPlan plan;
         const optim::NlpResult r = hybrid_->plan(in, plan);
         ok = r.ok() && plan.valid;
+        hybrid_iterations_.push_back(r.iterations);
         if (ok) {
           hybrid_plan_ = trajopt::to_rom_plan(plan, hybrid_->problem(), t);
           hybrid_gait_ = plan.gait;
+          hybrid_unconverged_ += !plan.converged;
+        } else {
+          failure = "hybrid planner: " + std::string(optim::to_string(r.status)) + " " + r.message;
+          count_failure(std::string(optim::to_string(r.status)), r.message, t, st.time_in_stride, r.iterations);
         }
-        else failure = "hybrid planner: " + std::string(optim::to_string(r.status)) + " " + r.message;
       } catch (const std::exception& e) {
         failure = std::string("hybrid planner: ") + e.what();
+        count_failure("exception", e.what(), t, st.time_in_stride, 0);
       }
       if (adapting() && impact_pending_ && st.time_in_stride >= o_.impact_window - 1e-9 &&
           hybrid_->problem().first_knot().size() == 6) {
@@ -506,7 +523,12 @@ class RomMpc final : public control::Controller {
     // the swing foot along the spline to the planned footstep
     osc_->set_active(swing_idx_[stance], false);
     if (s_in >= o_.blend_time) {
-      const double T = plan.touchdown_time() - stride_start_;
+      if (!lifted_) {  // swing_start "liftoff": the spline starts now, from here
+        lifted_ = true;
+        liftoff_ = foot_pos(swing);
+        liftoff_t_ = t;
+      }
+      const double T = plan.touchdown_time() - liftoff_t_;
       Eigen::Vector3d target = plan.next_footstep();
       // onto the terrain under it, as high above it as the stance foot's point is (the CoM planner
       // places the footstep on the plane of the stance foot's slope, the hybrid one on the plane
@@ -515,7 +537,7 @@ class RomMpc final : public control::Controller {
       target.z() = terrain_.height(target.x(), target.y()) + sf.z() - terrain_.height(sf.x(), sf.y());
       const control::SwingFootSpline spline(liftoff_, target, Eigen::Vector3d::UnitZ(), o_.swing_height,
                                             std::max(T, 1e-3));
-      const double ts = t - stride_start_;
+      const double ts = t - liftoff_t_;
       osc_->set_target(swing_idx_[swing], spline.position(ts), spline.velocity(ts), spline.acceleration(ts));
     } else {
       osc_->set_active(swing_idx_[swing], false);
@@ -570,6 +592,10 @@ class RomMpc final : public control::Controller {
             {"stride_duration", o_.stride_duration},
             {"touchdown_velocity_change", {touchdown_dv_.x(), touchdown_dv_.y(), touchdown_dv_.z()}},
             {"speed_scale", speed_scale_},
+            {"planner_failure_kinds", failure_kinds_},
+            {"planner_failure_log", failure_log_},
+            {"planner_unconverged_accepted", hybrid_unconverged_},
+            {"planner_iterations", iteration_summary()},
             {"rom_prediction_error", prediction_ ? prediction_->to_json() : nlohmann::json()}};
   }
 
@@ -645,6 +671,8 @@ class RomMpc final : public control::Controller {
   double last_plan_t_ = -1e300, stride_start_ = 0, stance_yaw_ = 0, t0_ = 0;
   int stride_ = -1;
   Eigen::Vector3d liftoff_ = Eigen::Vector3d::Zero();
+  double liftoff_t_ = 0;  ///< when the swing spline starts (swing_start)
+  bool lifted_ = true;
   Eigen::Vector3d touchdown_dv_ = Eigen::Vector3d::Zero(), impact_prediction_ = Eigen::Vector3d::Zero();
   bool impact_pending_ = false;
   double speed_scale_ = 1, speed_t_ = 0, speed_heading_ = 0, speed_command_ = 0;  ///< speed_feedback's state
@@ -652,6 +680,36 @@ class RomMpc final : public control::Controller {
   double heading_ = 0, heading_t_ = 0;  ///< the commanded heading (heading_reference "command") and its time
   bool heading_set_ = false;
   long planner_failures_ = 0;
+  /// Why the general planner failed: count per "status" or "status: the most violated constraint's
+  /// kind" (HybridPlannerProblem::worst_violation, without its stride and row), and the solver's
+  /// iterations per plan, failed ones included: they tell an iteration limit on a feasible
+  /// problem from an infeasible one.
+  nlohmann::json failure_kinds_ = nlohmann::json::object();
+  std::vector<int> hybrid_iterations_;
+  long hybrid_unconverged_ = 0;
+  nlohmann::json failure_log_ = nlohmann::json::array();  ///< the first kFailureLog failures: t, phase, kind
+  static constexpr size_t kFailureLog = 200;
+  void count_failure(const std::string& status, const std::string& message, double t, double time_in_stride,
+                     int iterations) {
+    std::string key = status;
+    const std::string tag = "the largest violation: ";
+    if (const auto at = message.find(tag); at != std::string::npos) {
+      std::string w = message.substr(at + tag.size());
+      if (const auto in = w.find(" in "); in != std::string::npos) w = w.substr(in + 4);
+      if (const auto paren = w.find(" ("); paren != std::string::npos) w = w.substr(0, paren);
+      key += ": " + w;
+    }
+    failure_kinds_[key] = failure_kinds_.value(key, 0) + 1;
+    if (failure_log_.size() < kFailureLog)
+      failure_log_.push_back({{"t", t}, {"time_in_stride", time_in_stride}, {"iterations", iterations}, {"why", message}});
+  }
+  nlohmann::json iteration_summary() const {
+    if (hybrid_iterations_.empty()) return nullptr;
+    std::vector<int> it = hybrid_iterations_;
+    std::sort(it.begin(), it.end());
+    const auto at = [&](double f) { return it[std::min(it.size() - 1, static_cast<size_t>(f * it.size()))]; };
+    return {{"median", at(0.5)}, {"p99", at(0.99)}, {"max", it.back()}};
+  }
   std::string first_failure_, last_failure_;
   bool first_failure_set_ = false;
   control::ControllerTick tick_;
@@ -743,6 +801,9 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"hybrid_planner", OptionType::kObject, d.hybrid_planner, "HybridPlannerOptions (docs/control.md)"},
                    {"swing_height", OptionType::kNumber, d.swing_height, "swing-foot apex height, m"},
                    {"blend_time", OptionType::kNumber, d.blend_time, "force blending at a stance change, s"},
+                   {"swing_start", OptionType::kString, d.swing_start,
+                    "where the swing foot's spline starts: \"stride\" (at the stride's start) or \"liftoff\" (at the "
+                    "end of blend_time, from the foot at rest); docs/control.md"},
                    {"start_duration", OptionType::kNumber, d.start_duration,
                     "start phase in double support before the first stride, s"},
                    {"start_shift", OptionType::kNumber, d.start_shift,
@@ -796,6 +857,8 @@ void register_rom_mpc(plugin::Registrar& r) {
                }
              }
              if (!(o.at("blend_time").get<double>() >= 0)) issues.push_back({"/blend_time", "must be >= 0 s"});
+             const std::string ss = o.at("swing_start").get<std::string>();
+             if (ss != "stride" && ss != "liftoff") issues.push_back({"/swing_start", "must be \"stride\" or \"liftoff\""});
              const std::string pt = o.at("planner_type").get<std::string>();
              if (pt != "com" && pt != "hybrid") issues.push_back({"/planner_type", "must be \"com\" or \"hybrid\""});
              try {
@@ -831,6 +894,7 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.hybrid_planner = o.json().at("hybrid_planner");
              m.swing_height = o.get<double>("swing_height");
              m.blend_time = o.get<double>("blend_time");
+             m.swing_start = o.get<std::string>("swing_start");
              m.qp_solver = o.get<std::string>("qp_solver");
              m.start_duration = o.get<double>("start_duration");
              m.regulate_height = o.get<bool>("regulate_height");

@@ -160,6 +160,54 @@ TEST(HybridPlannerProblem, PostImpactVelocityChangeShiftsOnlyThePostImpactVeloci
   EXPECT_THROW(p.set_parameters(h), romopt::InputError);
 }
 
+// A soft first velocity: the first knot's y keeps its equal bounds at the measurement, its ẏ
+// loses them and instead costs w‖ẏ − ṙ(q0, v0)‖² (objective and gradient exactly that term
+// more than with the bound), and the constraints do not change.
+TEST(HybridPlannerProblem, SoftFirstVelocityFreesOnlyTheMeasuredRomVelocity) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));
+  HybridPlannerProblem p(robot, rom, rom->embedding_signals, 2, 3);
+  HybridPlannerParameters h = parameters(p, *robot, 13);
+  const int n = p.num_variables(), m = p.num_constraints(), ny = p.n_y(), k0 = p.knot(0, 0);
+  const Eigen::VectorXd x = test_point(p, *robot, 14);
+  auto evaluate = [&](Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::VectorXd& g, double& f, Eigen::VectorXd& grad) {
+    xl.resize(n), xu.resize(n), g.resize(m), grad.resize(n);
+    Eigen::VectorXd gl(m), gu(m);
+    p.bounds(xl, xu, gl, gu);
+    ASSERT_TRUE(p.constraints(x, g));
+    ASSERT_TRUE(p.objective(x, f));
+    ASSERT_TRUE(p.gradient(x, grad));
+  };
+  Eigen::VectorXd xl0, xu0, g0, grad0, xl1, xu1, g1, grad1;
+  double f0 = 0, f1 = 0;
+  p.set_parameters(h);
+  evaluate(xl0, xu0, g0, f0, grad0);
+  const Eigen::VectorXd z00 = p.first_knot();
+  ASSERT_EQ(xl0.segment(k0, 2 * ny), z00);  // the paper's x₀: the whole first knot fixed
+  ASSERT_EQ(xu0.segment(k0, 2 * ny), z00);
+  const double w = 7.0;
+  h.first_velocity_weight = w;
+  p.set_parameters(h);
+  evaluate(xl1, xu1, g1, f1, grad1);
+  EXPECT_EQ(p.first_knot(), z00);
+  EXPECT_EQ(xl1.segment(k0, ny), z00.head(ny));
+  EXPECT_EQ(xu1.segment(k0, ny), z00.head(ny));
+  for (int i = 0; i < ny; ++i) {
+    EXPECT_EQ(xl1(k0 + ny + i), -romopt::optim::kNlpInfinity);
+    EXPECT_EQ(xu1(k0 + ny + i), romopt::optim::kNlpInfinity);
+  }
+  xl1.segment(k0 + ny, ny) = xl0.segment(k0 + ny, ny);  // nothing else moved
+  xu1.segment(k0 + ny, ny) = xu0.segment(k0 + ny, ny);
+  EXPECT_EQ(xl1, xl0);
+  EXPECT_EQ(xu1, xu0);
+  EXPECT_EQ(g1, g0);
+  const Eigen::VectorXd e = x.segment(k0 + ny, ny) - z00.tail(ny);
+  EXPECT_NEAR(f1 - f0, w * e.squaredNorm(), 1e-9 * (1 + std::abs(f1)));
+  Eigen::VectorXd dgrad = Eigen::VectorXd::Zero(n);
+  dgrad.segment(k0 + ny, ny) = 2 * w * e;
+  EXPECT_LT((grad1 - grad0 - dgrad).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 // A planner failure names what is violated most: a joint far past its limit at the second
 // touchdown, then (within bounds again) the unit quaternion there.
 TEST(HybridPlannerProblem, NamesItsWorstViolation) {

@@ -78,7 +78,11 @@ TEST(RomMpc, WhatTheGeneralPlannerNeedsIsCheckedWithTheOptions) {
       {{{"impact_adaptation", {0.5, 0.0}}}, "/impact_adaptation"},
       {{{"impact_adaptation", {0.5, 0.0, 1.5}}}, "/impact_adaptation"},
       {{{"impact_adaptation", "x"}}, "/impact_adaptation"},
-      {{{"speed_feedback", 1.5}}, "/speed_feedback"}};
+      {{{"speed_feedback", 1.5}}, "/speed_feedback"},
+      {{{"swing_start", "touchdown"}}, "/swing_start"},
+      {{{"planner_type", "hybrid"}, {"rom", src + "/models/cassie_example5.json"},
+        {"hybrid_planner", {{"first_velocity_weight", -1}}}},
+       "/hybrid_planner/first_velocity_weight"}};
   for (const auto& [opt, key] : bad) {
     try {
       plugin::Registry::global().create<control::Controller>("rom_mpc", opt);
@@ -89,6 +93,7 @@ TEST(RomMpc, WhatTheGeneralPlannerNeedsIsCheckedWithTheOptions) {
   }
   EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>(
       "rom_mpc", {{"planner_type", "hybrid"}, {"lip_gait_library", src + "/models/gait_library_cassie_lip.json"}}));
+  EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>("rom_mpc", {{"swing_start", "liftoff"}}));
   for (const nlohmann::json& gains : {nlohmann::json(0.5), nlohmann::json{0.5, 0.0, 0.0}})
     EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>("rom_mpc", {{"impact_adaptation", gains}}));
 }
