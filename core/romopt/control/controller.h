@@ -7,7 +7,7 @@
 //   c->start({robot, terrain, q0, v0, 0.0});        // binds it to the robot (InputError if unsupported)
 //   auto check = c->set_command(cmd);                // clamps or refuses, never throws
 //   c->compute(t, q, v, u);                          // every period()
-//   c->last_tick();                                  // solve times of that call
+//   c->last_tick();                                  // solve times, ROM y and swing target of that call
 #include <Eigen/Core>
 #include <limits>
 #include <memory>
@@ -46,6 +46,15 @@ struct ControllerTick {
   bool planner_failed = false;  ///< the planner failed and the previous plan was used
   bool qp_failed = false;       ///< the QP failed and the previous input was held
   std::vector<TrackingError> tracking;  ///< the outputs tracked in this call (empty: not reported)
+  /// The ROM's measured y as a world point, as the viewer draws it beside the CoM (docs/viewer.md):
+  /// the stance foot's reference point plus y in the stance frame's heading, un-mirrored for right
+  /// stance; for a LIP-like ROM (y = CoM − foot) it sits on the CoM. Reported so that a closed-loop
+  /// run's page can show what the planner saw, which q alone does not say. NaN: the controller has
+  /// no ROM or no plan yet.
+  Eigen::Vector3d rom_y_world = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// Where the current plan lands the swing foot (world, the foot's reference point), so that a
+  /// page can show the planned step against the step taken. NaN: no plan, or no swing foot.
+  Eigen::Vector3d swing_target = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 class Controller {

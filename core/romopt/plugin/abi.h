@@ -61,7 +61,7 @@ constexpr romopt_plugin_interface kInterfaces[] = {
     {"nlp_solver", 1},  // romopt::optim::NlpSolver (romopt/optim/nlp_solver.h)
     {"qp_solver", 1},   // romopt::optim::QpSolver (romopt/optim/qp_solver.h)
     {"simulator", 1},   // romopt::sim::Simulator (romopt/sim/simulator.h)
-    {"controller", 1},  // romopt::control::Controller (romopt/control/controller.h)
+    {"controller", 2},  // romopt::control::Controller (romopt/control/controller.h)
     {"executor", 1},    // romopt::exec::Executor (romopt/exec/executor.h)
 };
 
