@@ -483,9 +483,12 @@ class RomMpc final : public control::Controller {
     else
       osc_->set_contacts({stance}, {}, normals({stance}));
     // ROM output of the stance foot, in its heading frame; y₂ is not tracked (W = 0)
+    Eigen::Vector3d y_origin = foot_pos(stance);  // the output's frame, for the tick's rom_y_world
+    double y_yaw = stance_yaw_;
     if (hybrid_) {
       const auto& s0 = plan.strides[std::min<size_t>(sample.stride, plan.strides.size() - 1)];
       emb_out_[stance]->set_frame(s0.foot, s0.heading);
+      y_origin = s0.foot, y_yaw = s0.heading;
     } else {
       rom_out_[stance]->set_rotation(yaw_rotation(stance_yaw_));
     }
@@ -505,14 +508,15 @@ class RomMpc final : public control::Controller {
                        Eigen::Vector3d::Zero());
     // the swing foot along the spline to the planned footstep
     osc_->set_active(swing_idx_[stance], false);
+    Eigen::Vector3d target = plan.next_footstep();
+    // onto the terrain under it, as high above it as the stance foot's point is (the CoM planner
+    // places the footstep on the plane of the stance foot's slope, the hybrid one on the plane
+    // under the stance foot: no change on flat ground)
+    const Eigen::Vector3d sf = foot_pos(stance);
+    target.z() = terrain_.height(target.x(), target.y()) + sf.z() - terrain_.height(sf.x(), sf.y());
+    tick_.swing_target = target;
     if (s_in >= o_.blend_time) {
       const double T = plan.touchdown_time() - stride_start_;
-      Eigen::Vector3d target = plan.next_footstep();
-      // onto the terrain under it, as high above it as the stance foot's point is (the CoM planner
-      // places the footstep on the plane of the stance foot's slope, the hybrid one on the plane
-      // under the stance foot: no change on flat ground)
-      const Eigen::Vector3d sf = foot_pos(stance);
-      target.z() = terrain_.height(target.x(), target.y()) + sf.z() - terrain_.height(sf.x(), sf.y());
       const control::SwingFootSpline spline(liftoff_, target, Eigen::Vector3d::UnitZ(), o_.swing_height,
                                             std::max(T, 1e-3));
       const double ts = t - stride_start_;
@@ -555,6 +559,12 @@ class RomMpc final : public control::Controller {
       }
     }
     finish(q, v, u);
+    {  // the measured y (evaluated by the OSC) as a world point: its frame's origin plus y in the
+      // frame's heading, the hybrid output's right-support y un-mirrored (the CoM planner's is the CoM)
+      Eigen::Vector3d y = osc_->last_value(rom_idx_[stance]).y;
+      if (hybrid_ && st.stance == control::Side::kRight) y.y() = -y.y();
+      tick_.rom_y_world = y_origin + yaw_rotation(y_yaw) * y;
+    }
   }
 
   control::ControllerTick last_tick() const override { return tick_; }

@@ -7,6 +7,7 @@
 
 #include "romopt/common/error.h"
 #include "romopt/control/controller.h"
+#include "romopt/multibody/multibody.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
 
@@ -50,6 +51,71 @@ TEST(RomMpc, PlansAndGivesFiniteLimitedTorquesOnCassie) {
   const auto stats = c->statistics();
   EXPECT_GE(stats["planner_solves"].get<int>(), 2);
   EXPECT_EQ(stats["planner_failures"].get<int>(), 0) << stats.dump();
+}
+
+// What the tick reports for the viewer's overlays: NaN in the start phase (no plan yet), then the
+// measured y as a world point (for the LIP, y = CoM − stance foot: the CoM itself, in left and in
+// right stance) and the planned landing point of the swing foot, on the ground beside the stance
+// foot within the planners' step bounds. Under both planners.
+TEST(RomMpc, TheTickReportsTheRomYAndTheSwingTargetOnceAPlanExists) {
+  const std::string src = ROMOPT_SOURCE_DIR;
+  auto cassie = plugin::Registry::global().create<robot::Robot>("cassie", nlohmann::json::object());
+  const Eigen::VectorXd q0 = cassie->standing_pose();
+  const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(cassie->nv());
+  const auto& model = cassie->model();
+  multibody::Data<double> d(model);
+  multibody::forwardKinematics<double>(model, d, q0);
+  const Eigen::Vector3d com = multibody::centerOfMass(model, d);
+  auto foot = [&](int f) {  // the foot's reference point: the mean of its contact points
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (const auto& pt : cassie->spec().feet[f].points)
+      p += multibody::pointPosition(model, d, model.frameId(pt.frame), Eigen::Vector3d(pt.point));
+    return Eigen::Vector3d(p / static_cast<double>(cassie->spec().feet[f].points.size()));
+  };
+  // The general planner's right-stance y is the mirrored configuration's (CoM − foot), mirrored
+  // back: Cassie's model is not exactly symmetric, so that is the mirrored robot's CoM reflected,
+  // 0.3 mm from the CoM (a y not un-mirrored would be 0.26 m off, beyond the other foot).
+  const Eigen::Vector3d com_mirrored = [&] {
+    multibody::Data<double> dm(model);
+    multibody::forwardKinematics<double>(model, dm, cassie->mirror_q(q0));
+    const Eigen::Vector3d c = multibody::centerOfMass(model, dm);
+    return Eigen::Vector3d(c.x(), -c.y(), c.z());
+  }();
+  const int left = cassie->spec().feet[0].name.find("left") != std::string::npos ? 0 : 1;
+  const double start = 0.05, stride = 0.35;
+  for (const nlohmann::json& options :
+       {nlohmann::json{{"start_duration", start}},
+        nlohmann::json{{"start_duration", start}, {"planner_type", "hybrid"},
+                       {"lip_gait_library", src + "/models/gait_library_cassie_lip.json"}}}) {
+    SCOPED_TRACE(options.dump());
+    auto c = plugin::Registry::global().create<control::Controller>("rom_mpc", options);
+    c->start({cassie, sim::Terrain::flat(), q0, v0, 0.0});
+    Eigen::VectorXd u(cassie->nu());
+    c->compute(0.0, q0, v0, u);  // the start phase: no plan
+    EXPECT_TRUE(c->last_tick().rom_y_world.array().isNaN().all());
+    EXPECT_TRUE(c->last_tick().swing_target.array().isNaN().all());
+    // the first stride (left stance), then the second (right stance)
+    const bool hybrid = options.contains("planner_type");
+    for (const auto& [t, stance] : {std::pair{start, left}, std::pair{start + stride + 0.01, 1 - left}}) {
+      SCOPED_TRACE("t = " + std::to_string(t));
+      c->compute(t, q0, v0, u);
+      const auto tick = c->last_tick();
+      ASSERT_FALSE(tick.planner_failed);
+      ASSERT_TRUE(tick.rom_y_world.allFinite());
+      ASSERT_TRUE(tick.swing_target.allFinite());
+      const Eigen::Vector3d want = hybrid && stance != left ? com_mirrored : com;
+      EXPECT_LT((tick.rom_y_world - want).norm(), 1e-6) << tick.rom_y_world.transpose() << " vs " << want.transpose();
+      // within the planners' step bounds (both: |x| ≤ 0.6, width in [0.1, 0.6]; the standing
+      // pose's heading is 0), on the ground, toward the swing foot's side
+      const Eigen::Vector3d sf = foot(stance), to = tick.swing_target - sf, side = foot(1 - stance) - sf;
+      const double width = std::abs(to.y()), tol = 1e-3;  // the solvers' constraint tolerance
+      EXPECT_LT(std::abs(tick.swing_target.z()), 0.03) << tick.swing_target.transpose();
+      EXPECT_LE(std::abs(to.x()), 0.6 + tol) << tick.swing_target.transpose() << " vs stance foot " << sf.transpose();
+      EXPECT_GE(width, 0.1 - tol) << tick.swing_target.transpose() << " vs stance foot " << sf.transpose();
+      EXPECT_LE(width, 0.6 + tol) << tick.swing_target.transpose() << " vs stance foot " << sf.transpose();
+      EXPECT_GT(to.y() * side.y(), 0.0) << tick.swing_target.transpose();
+    }
+  }
 }
 
 TEST(RomMpc, MalformedGainsAreRefusedNamingTheOption) {
