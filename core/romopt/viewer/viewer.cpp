@@ -39,6 +39,8 @@ double r6(double x) {
   return std::round(x * scale) / scale;
 }
 json vec3r(const Eigen::Vector3d& v) { return json::array({r6(v.x()), r6(v.y()), r6(v.z())}); }
+/// An overlay's point at one frame: null where it has none (NaN: e.g. a controller before its first plan).
+json point_or_null(const Eigen::Vector3d& v) { return v.allFinite() ? vec3r(v) : json(nullptr); }
 
 /// Capsules along each body: from its origin to every child's joint, to its contact points and,
 /// for a body without children, to twice its CoM (the far end of a limb); radius from the mass.
@@ -124,7 +126,7 @@ json motion_json(const robot::Robot& robot, const Motion& m, const std::string& 
   json j = {{"name", m.name}, {"info", m.info}, {"t", t}, {"q", q}, {"com", com}, {"links", links}};
   if (!m.rom_y.empty()) {
     json y = json::array();
-    for (const auto& p : m.rom_y) y.push_back(vec3r(p));
+    for (const auto& p : m.rom_y) y.push_back(point_or_null(p));
     j["rom_y"] = y;
   }
   if (!m.forces.empty()) {
@@ -139,7 +141,7 @@ json motion_json(const robot::Robot& robot, const Motion& m, const std::string& 
   }
   if (!m.swing_target.empty()) {
     json s = json::array();
-    for (const auto& p : m.swing_target) s.push_back(vec3r(p));
+    for (const auto& p : m.swing_target) s.push_back(point_or_null(p));
     j["swing_target"] = s;
   }
   json steps = json::array();

@@ -35,7 +35,8 @@ struct Motion {
   std::string name;                ///< e.g. "LIP", "ROM"
   std::vector<double> t;           ///< s, increasing
   std::vector<Eigen::VectorXd> q;  ///< configuration per frame (the robot's q)
-  /// The ROM's y drawn as a world point per frame (empty: none), beside the CoM.
+  /// The ROM's y drawn as a world point per frame (empty: none), beside the CoM. A NaN point:
+  /// none at that frame (null in the page's data, the marker hidden), as for swing_target.
   std::vector<Eigen::Vector3d> rom_y;
   struct Force {
     Eigen::Vector3d point, force;  ///< world, N

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "../study/cli_runner.h"  // temp_dir
@@ -102,6 +103,29 @@ TEST(ViewerData, RefusesMotionsThatDoNotFit) {
   s.motions[0] = two_frames(*r, "a");
   s.motions[0].rom_y = {Eigen::Vector3d::Zero()};
   EXPECT_THROW(romopt::viewer::scene_json(*r, s), romopt::InputError);
+}
+
+// A frame's overlay point that is NaN (a controller before its first plan) is written as null,
+// the others as the point; a motion without the overlay has no such entry.
+TEST(ViewerData, AnOverlayPointThatIsNanIsNullAtItsFrame) {
+  const auto r = robot("five_link");
+  romopt::viewer::Scene s;
+  s.motions.push_back(two_frames(*r, "a"));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.motions[0].rom_y = {Eigen::Vector3d::Constant(nan), Eigen::Vector3d(0.25, 0.0, 0.75)};
+  s.motions[0].swing_target = {Eigen::Vector3d(nan, 0.0, 0.0), Eigen::Vector3d(0.5, 0.0, 0.0)};
+  const json d = romopt::viewer::scene_json(*r, s);
+  const auto& m = d["motions"][0];
+  ASSERT_EQ(m["rom_y"].size(), 2u);
+  EXPECT_TRUE(m["rom_y"][0].is_null());
+  EXPECT_EQ(m["rom_y"][1], json::array({0.25, 0.0, 0.75}));
+  ASSERT_EQ(m["swing_target"].size(), 2u);
+  EXPECT_TRUE(m["swing_target"][0].is_null());
+  EXPECT_EQ(m["swing_target"][1], json::array({0.5, 0.0, 0.0}));
+  s.motions[0] = two_frames(*r, "a");
+  const json none = romopt::viewer::scene_json(*r, s);
+  EXPECT_FALSE(none["motions"][0].contains("rom_y"));
+  EXPECT_FALSE(none["motions"][0].contains("swing_target"));
 }
 
 TEST(ViewerPage, CarriesItsDataAndMerges) {
