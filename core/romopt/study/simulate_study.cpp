@@ -288,6 +288,7 @@ StudySpec simulate_study() {
     std::vector<Eigen::VectorXd> q_rec, v_rec, u_rec;
     std::vector<double> cmd_rec;
     std::vector<std::vector<viewer::Motion::Force>> force_rec;  // contact forces per recorded sample
+    std::vector<Eigen::Vector3d> rom_y_rec, target_rec;  // the tick's ROM y and swing target (NaN: none)
     std::vector<sim::GaitSample> gait;
     std::vector<double> u2;  // ‖u‖² per control tick
     std::vector<double> tick_t;
@@ -366,6 +367,8 @@ StudySpec simulate_study() {
         for (const auto& c : s.contacts)
           if (c.in_contact) f.push_back({c.position, c.force});
         force_rec.push_back(std::move(f));
+        rom_y_rec.push_back(tick.rom_y_world);
+        target_rec.push_back(tick.swing_target);
         if (follower) {
           path_s_rec.push_back(follower->progress());
           cross_rec.push_back(follower->cross_track());
@@ -522,7 +525,15 @@ StudySpec simulate_study() {
         m.t.push_back(t_rec[i]);
         m.q.push_back(q_rec[i]);
         m.forces.push_back(force_rec[i]);
+        m.rom_y.push_back(rom_y_rec[i]);
+        m.swing_target.push_back(target_rec[i]);
       }
+      // a controller that reports neither (NaN throughout): no such overlay
+      auto none = [](const std::vector<Eigen::Vector3d>& v) {
+        return std::none_of(v.begin(), v.end(), [](const Eigen::Vector3d& p) { return p.allFinite(); });
+      };
+      if (none(m.rom_y)) m.rom_y.clear();
+      if (none(m.swing_target)) m.swing_target.clear();
       for (const auto& f : steps) m.footsteps.push_back({f.t, spec.feet[f.foot].name, f.position});
       viewer::Scene scene;
       scene.title = "simulate " + spec.name + " (" + simulator->engine() + ", " + name + ")";

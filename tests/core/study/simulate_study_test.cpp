@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_runner.h"
+#include "romopt/viewer/viewer.h"
 
 namespace fs = std::filesystem;
 
@@ -68,7 +70,16 @@ TEST(SimulateStudy, SquatsAndRefusesToWalk) {
   EXPECT_GT(res["qp_time"]["count"].get<long>(), 2000);
   EXPECT_TRUE(res["footsteps"].empty());
   EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
-  EXPECT_TRUE(fs::exists(out / "viewer.html"));
+  ASSERT_TRUE(fs::exists(out / "viewer.html"));
+  {  // osc_balance reports no ROM y and no swing target: the page has neither overlay
+    std::ifstream in(out / "viewer.html");
+    std::stringstream page;
+    page << in.rdbuf();
+    const auto motion = romopt::viewer::read_page_data(page.str(), "viewer.html")["motions"][0];
+    EXPECT_FALSE(motion.contains("rom_y"));
+    EXPECT_FALSE(motion.contains("swing_target"));
+    EXPECT_FALSE(motion["forces"].empty());  // what it does have
+  }
   EXPECT_LT(std::abs(res["speed"]["forward_velocity"].get<double>()), 0.01);
 }
 

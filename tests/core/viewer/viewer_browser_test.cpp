@@ -119,6 +119,70 @@ void expect_poses_match_page(const fs::path& page, const json& got) {
   }
 }
 
+Eigen::Vector3d vec3(const json& a) { return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()); }
+
+/// The overlays rom_mpc reports on a simulate page of the LIP (the quick track's run): the ROM's
+/// y and the swing target at every frame, null only before the first plan (the start phase); y
+/// on the CoM (the LIP's y is CoM − stance foot); the swing target on the ground within a step
+/// of the stance foot (the last touchdown before the frame) and, in the 0.03 s before each
+/// touchdown, within 0.1 m of where the foot landed; and the page draws both where its data puts them.
+void expect_rom_mpc_overlays(const fs::path& page, const json& got) {
+  const json d = romopt::viewer::read_page_data(read_text(page), page.string());
+  const auto& m = d["motions"][0];
+  const auto& poses = got["motions"][0]["poses"];
+  const size_t n = m["t"].size();
+  ASSERT_EQ(poses.size(), n);
+  ASSERT_TRUE(m.contains("rom_y") && m.contains("swing_target")) << page;
+  ASSERT_EQ(m["rom_y"].size(), n);
+  ASSERT_EQ(m["swing_target"].size(), n);
+  const double start_duration = 0.4;  // rom_mpc's default: no plan before it
+  const auto& steps = m["footsteps"];
+  size_t with_y = 0, near_stance = 0, before_touchdown = 0;
+  double worst_landing = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const std::string where = page.string() + " frame " + std::to_string(k);
+    const double t = m["t"][k].get<double>();
+    const auto &y = m["rom_y"][k], &st = m["swing_target"][k];
+    EXPECT_EQ(y.is_null(), st.is_null()) << where;
+    if (y.is_null()) {
+      EXPECT_LT(t, start_duration + 0.02) << where << ": no ROM y after the start phase";
+      EXPECT_TRUE(poses[k]["rom_y"].is_null()) << where << ": a hidden marker";
+      EXPECT_TRUE(poses[k]["swing_target"].is_null()) << where << ": a hidden ring";
+      continue;
+    }
+    ++with_y;
+    EXPECT_LT((vec3(y) - vec3(m["com"][k])).norm(), 1e-4) << where << ": the LIP's y " << y << " is the CoM " << m["com"][k];
+    ASSERT_FALSE(poses[k]["rom_y"].is_null()) << where;
+    EXPECT_LT((vec3(poses[k]["rom_y"]) - vec3(y)).norm(), 1e-9) << where << ": drawn at " << poses[k]["rom_y"];
+    ASSERT_FALSE(poses[k]["swing_target"].is_null()) << where;
+    EXPECT_LT((vec3(poses[k]["swing_target"]) - vec3(st) - Eigen::Vector3d(0, 0, 0.01)).norm(), 1e-9)  // 1 cm up
+        << where << ": drawn at " << poses[k]["swing_target"];
+    const json* stance = nullptr;  // the last touchdown at or before t, and the next one
+    const json* next = nullptr;
+    for (const auto& s : steps) {
+      if (s["t"].get<double>() <= t) stance = &s;
+      else if (!next) next = &s;
+    }
+    // (not in the frame or so after a touchdown: the controller's stance changes on its clock,
+    // up to a frame from the touchdown the simulation detects)
+    if (stance && t - (*stance)["t"].get<double>() >= 0.03) {
+      ++near_stance;
+      const Eigen::Vector3d to = vec3(st) - vec3((*stance)["position"]);
+      EXPECT_LT(std::abs(to.z()), 0.03) << where << ": " << st << " not on the stance foot's ground";
+      EXPECT_GT(to.head<2>().norm(), 0.05) << where << ": " << st << " on the stance foot";
+      EXPECT_LT(to.head<2>().norm(), 0.6) << where << ": " << st << " more than a step from the stance foot";
+    }
+    if (next && next->at("t").get<double>() - t < 0.03) {
+      ++before_touchdown;
+      worst_landing = std::max(worst_landing, (vec3(st) - vec3((*next)["position"])).head<2>().norm());
+    }
+  }
+  EXPECT_GT(with_y, n / 2) << page;
+  EXPECT_GT(near_stance, 20u) << page;
+  EXPECT_GE(before_touchdown, 2u) << page;
+  EXPECT_LT(worst_landing, 0.1) << page << ": the swing target just before a touchdown is that far from where the foot landed";
+}
+
 fs::path write_experiment(const fs::path& dir, const std::string& name, const json& e) {
   const fs::path p = dir / (name + ".json");
   std::ofstream(p) << e.dump(2);
@@ -215,6 +279,7 @@ TEST(ViewerBrowser, SimulatePageDrawsTheWalkOfTrajectoryCsv) {
     ASSERT_NE(it, rows.end()) << "frame " << k << " at t = " << poses[k]["t"] << " is no row of trajectory.csv";
     expect_pose(poses[k], it->second, names, "floating", "frame " + std::to_string(k));
   }
+  expect_rom_mpc_overlays(run / "viewer.html", got);
 }
 
 TEST(ViewerBrowser, TrackPageDrawsThePathAndViewOverlaysTwoResults) {
@@ -230,6 +295,14 @@ TEST(ViewerBrowser, TrackPageDrawsThePathAndViewOverlaysTwoResults) {
   const json got_track = load(out / "viewer.html", d / "browser-track");
   EXPECT_EQ(got_track["motions"].size(), 1u);
   expect_poses_match_page(out / "viewer.html", got_track);
+  // the run's overlays, as its own page has them
+  const json own = romopt::viewer::read_page_data(read_text(run / "viewer.html"), "run");
+  ASSERT_EQ(track["motions"].size(), 1u);
+  for (const char* overlay : {"rom_y", "swing_target"}) {
+    ASSERT_TRUE(track["motions"][0].contains(overlay)) << overlay;
+    EXPECT_EQ(track["motions"][0][overlay], own["motions"][0][overlay]) << overlay;
+  }
+  expect_rom_mpc_overlays(out / "viewer.html", got_track);
 
   // `romopt view A B`: two results in one page, the second a ghost
   const auto v = romopt::test::romopt("view " + run.string() + " " + run.string() + " --out " + (d / "overlay.html").string());
