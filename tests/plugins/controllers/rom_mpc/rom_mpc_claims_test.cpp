@@ -130,3 +130,26 @@ TEST(RomMpcClaims, SpeedFeedbackMakesTheGeneralPlannerWalkTheCommandedSpeed) {
   EXPECT_GT(fed["controller_statistics"]["speed_scale"].get<double>(), 1.05);
   EXPECT_EQ(plain["controller_statistics"]["speed_scale"].get<double>(), 1.0);
 }
+
+namespace {
+
+// With the measured state as the plan's fixed first knot (the paper's x₀) the general planner
+// stops at its iteration limit once a stride, 10 ms after the old stance foot's contact is
+// released (blend_time 0.03 s: the measured state jolts there), on the Example 5 ROM at 1.5 m/s
+// in MuJoCo; with the first ROM velocity a target of weight 10 no plan fails, and the walk still
+// holds the command.
+TEST(RomMpcClaims, ASoftFirstVelocityRemovesThePlannerFailuresAtTheContactRelease) {
+  const auto hard = run_simulate("simulate_cassie_walk_1_5_hybrid_mujoco");
+  const auto soft = run_simulate("simulate_cassie_walk_1_5_hybrid_soft_start_mujoco");
+  for (const auto* r : {&hard, &soft}) EXPECT_FALSE((*r)["fell"].get<bool>());
+  const auto& log = hard["controller_statistics"]["planner_failure_log"];
+  EXPECT_GE(hard["planner_failures"].get<long>(), 8);
+  int at_release = 0;
+  for (const auto& f : log) at_release += std::abs(f["time_in_stride"].get<double>() - 0.04) < 1e-6;
+  EXPECT_GE(at_release, static_cast<int>(log.size()) - 2) << log.dump();
+  EXPECT_EQ(soft["planner_failures"].get<long>(), 0) << soft["controller_statistics"]["planner_failure_log"].dump();
+  EXPECT_NEAR(soft["speed"]["forward_velocity"].get<double>(), 1.5, 0.075) << soft["speed"].dump();
+  EXPECT_LE(soft["controller_statistics"]["planner_iterations"]["p99"].get<int>(), 60);
+}
+
+}  // namespace
