@@ -61,9 +61,8 @@ struct MpcOptions {
   nlohmann::json hybrid_planner = nlohmann::json::object();
   double swing_height = 0.1;
   double blend_time = 0.03;
-  /// Where the swing foot's spline starts: "stride" (at the stride's start, so when the old stance
-  /// foot's force is blended out after blend_time the spline already asks it to be up and rising:
-  /// the leg kicks off the ground, and the measured state the planners start from jolts) or
+  /// Where the swing foot's spline starts: "stride" (at the stride's start, so that when the old
+  /// stance foot is released after blend_time the spline already asks it to be up and rising) or
   /// "liftoff" (at the blend's end, from where the foot is then, at rest, over the stride's rest).
   std::string swing_start = "stride";
   /// Start phase: in double support the CoM is moved toward the first stance foot, reaching
