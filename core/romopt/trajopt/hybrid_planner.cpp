@@ -72,7 +72,9 @@ control::RomPlan to_rom_plan(const HybridPlan& plan, const HybridPlannerProblem&
 
 nlohmann::json HybridPlannerOptions::default_solver_options(const std::string& solver) {
   nlohmann::json o = {{"tol", 1e-2}, {"constr_viol_tol", 1e-4}, {"print_level", 0}, {"max_iter", 100}};
-  if (solver == "ipopt") o.update({{"mumps_permuting_scaling", 0}, {"mumps_scaling", 0}});
+  // One controller plans a problem of one shape 100 times a second: the set-up Ipopt repeats at
+  // every solve (its objects, MUMPS's instance and symbolic analysis) is kept between them.
+  if (solver == "ipopt") o.update({{"mumps_permuting_scaling", 0}, {"mumps_scaling", 0}, {"reuse_structure", true}});
   return o;
 }
 

@@ -9,6 +9,7 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "ipopt_options.h"
@@ -30,62 +31,74 @@ double ipopt_bound(double b) {
   return b;
 }
 
+/// Ipopt's callbacks for one solve at a time. The object outlives a solve: Ipopt's ReOptimizeTNLP
+/// (which keeps the algorithm's objects, the problem's spaces and MUMPS's symbolic factorization)
+/// must be handed the TNLP of the previous solve, so each solve binds its problem to it anew.
 class Tnlp : public Ipopt::TNLP {
  public:
-  Tnlp(const NlpProblem& p, const NlpStart& start, NlpResult& result, Clock::time_point deadline,
-       bool has_deadline)
-      : ev_(p), bounds_(p), start_(start), r_(result), deadline_(deadline),
-        has_deadline_(has_deadline) {
-    for (int j = 0; j < bounds_.x_lb.size(); ++j) has_fixed_ |= bounds_.x_lb[j] == bounds_.x_ub[j];
+  void bind(const NlpProblem& p, const NlpStart& start, NlpResult& result, Clock::time_point deadline,
+            bool has_deadline) {
+    ev_.emplace(p);
+    bounds_.emplace(p);
+    start_ = &start;
+    r_ = &result;
+    deadline_ = deadline;
+    has_deadline_ = has_deadline;
+    has_fixed_ = false;
+    for (int j = 0; j < bounds_->x_lb.size(); ++j) has_fixed_ |= bounds_->x_lb[j] == bounds_->x_ub[j];
+    user_stopped = timed_out = finalized = false;
+    iterations = 0;
+    last_jac_x.clear();
+    last_jac.clear();
   }
 
   bool user_stopped = false;
   bool timed_out = false;
-  NlpEvaluator& evaluator() { return ev_; }
+  NlpEvaluator& evaluator() { return *ev_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
-    n = ev_.n();
-    m = ev_.m();
-    nnz_jac_g = ev_.jac_nnz();
-    nnz_h_lag = ev_.hess_nnz();
+    n = ev_->n();
+    m = ev_->m();
+    nnz_jac_g = ev_->jac_nnz();
+    nnz_h_lag = ev_->hess_nnz();
     index_style = C_STYLE;
     return true;
   }
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
-    for (Index i = 0; i < n; ++i) x_l[i] = ipopt_bound(bounds_.x_lb[i]), x_u[i] = ipopt_bound(bounds_.x_ub[i]);
-    for (Index i = 0; i < m; ++i) g_l[i] = ipopt_bound(bounds_.g_lb[i]), g_u[i] = ipopt_bound(bounds_.g_ub[i]);
+    for (Index i = 0; i < n; ++i) x_l[i] = ipopt_bound(bounds_->x_lb[i]), x_u[i] = ipopt_bound(bounds_->x_ub[i]);
+    for (Index i = 0; i < m; ++i) g_l[i] = ipopt_bound(bounds_->g_lb[i]), g_u[i] = ipopt_bound(bounds_->g_ub[i]);
     return true;
   }
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
                           Index m, bool init_lambda, Number* lambda) override {
     if (init_x)
-      for (Index i = 0; i < n; ++i) x[i] = start_.x0[i];
+      for (Index i = 0; i < n; ++i) x[i] = start_->x0[i];
     if (init_z) {
       for (Index i = 0; i < n; ++i) {
-        const double l = start_.lambda_x.size() == n ? start_.lambda_x[i] : 0.0;
+        const double l = start_->lambda_x.size() == n ? start_->lambda_x[i] : 0.0;
         z_L[i] = std::max(0.0, -l);
         z_U[i] = std::max(0.0, l);
       }
     }
     if (init_lambda)
-      for (Index i = 0; i < m; ++i) lambda[i] = start_.lambda_g.size() == m ? start_.lambda_g[i] : 0.0;
+      for (Index i = 0; i < m; ++i) lambda[i] = start_->lambda_g.size() == m ? start_->lambda_g[i] : 0.0;
     return true;
   }
-  bool eval_f(Index, const Number* x, bool, Number& f) override { return ev_.objective(x, f); }
-  bool eval_grad_f(Index, const Number* x, bool, Number* g) override { return ev_.gradient(x, g); }
+  bool eval_f(Index, const Number* x, bool, Number& f) override { return ev_->objective(x, f); }
+  bool eval_grad_f(Index, const Number* x, bool, Number* g) override { return ev_->gradient(x, g); }
   bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
-    return ev_.constraints(x, g);
+    return ev_->constraints(x, g);
   }
   bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele, Index* iRow, Index* jCol,
                   Number* values) override {
     if (!values) {
-      const SparsityPattern s = ev_.problem().jacobian_structure();
+      const SparsityPattern s = ev_->problem().jacobian_structure();
       for (int k = 0; k < s.nnz(); ++k) iRow[k] = s.rows[k], jCol[k] = s.cols[k];
       return true;
     }
-    if (!ev_.jacobian(x, values)) return false;
+    if (!ev_->jacobian(x, values)) return false;
     if (has_fixed_) {  // only fix_fixed_variable_multipliers needs it
       last_jac_x.assign(x, x + n);
       last_jac.assign(values, values + nele);
@@ -94,13 +107,13 @@ class Tnlp : public Ipopt::TNLP {
   }
   bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
               Index, Index* iRow, Index* jCol, Number* values) override {
-    if (!ev_.problem().has_hessian()) return false;
+    if (!ev_->problem().has_hessian()) return false;
     if (!values) {
-      const SparsityPattern s = ev_.problem().hessian_structure();
+      const SparsityPattern s = ev_->problem().hessian_structure();
       for (int k = 0; k < s.nnz(); ++k) iRow[k] = s.rows[k], jCol[k] = s.cols[k];
       return true;
     }
-    return ev_.hessian(x, obj_factor, lambda, values);
+    return ev_->hessian(x, obj_factor, lambda, values);
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
                              Number inf_du, Number, Number, Number regularization_size, Number, Number, Index,
@@ -112,7 +125,7 @@ class Tnlp : public Ipopt::TNLP {
     }
     bool go = true;
     try {
-      go = ev_.problem().on_iteration({iter, obj_value, inf_pr, inf_du, regularization_size});
+      go = ev_->problem().on_iteration({iter, obj_value, inf_pr, inf_du, regularization_size});
     } catch (...) {
       go = false;
     }
@@ -124,13 +137,13 @@ class Tnlp : public Ipopt::TNLP {
                          Number obj_value, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     finalized = true;
-    r_.x = Eigen::Map<const Eigen::VectorXd>(x, n);
-    r_.lambda_x.resize(n);
-    for (Index i = 0; i < n; ++i) r_.lambda_x[i] = z_U[i] - z_L[i];
-    r_.g = m > 0 ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(g, m)) : Eigen::VectorXd(0);
-    r_.lambda_g = m > 0 ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(lambda, m))
+    r_->x = Eigen::Map<const Eigen::VectorXd>(x, n);
+    r_->lambda_x.resize(n);
+    for (Index i = 0; i < n; ++i) r_->lambda_x[i] = z_U[i] - z_L[i];
+    r_->g = m > 0 ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(g, m)) : Eigen::VectorXd(0);
+    r_->lambda_g = m > 0 ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(lambda, m))
                         : Eigen::VectorXd(0);
-    r_.f = obj_value;
+    r_->f = obj_value;
   }
 
   int iterations = 0;
@@ -139,12 +152,12 @@ class Tnlp : public Ipopt::TNLP {
   std::vector<double> last_jac_x, last_jac;
 
  private:
-  NlpEvaluator ev_;
-  NlpBounds bounds_;
-  const NlpStart& start_;
-  NlpResult& r_;
+  std::optional<NlpEvaluator> ev_;
+  std::optional<NlpBounds> bounds_;
+  const NlpStart* start_ = nullptr;
+  NlpResult* r_ = nullptr;
   Clock::time_point deadline_;
-  bool has_deadline_;
+  bool has_deadline_ = false;
   bool has_fixed_ = false;  ///< a variable with x_lb == x_ub
 };
 
@@ -211,10 +224,72 @@ void fix_fixed_variable_multipliers(const NlpProblem& p, const NlpBounds& b, Nlp
     if (b.x_lb[j] == b.x_ub[j]) r.lambda_x[j] = -grad[j];
 }
 
+/// What Ipopt fixes when it first builds a problem's algorithm: its dimensions and sparsity, which
+/// variables are fixed and which bounds are finite (its spaces), which rows are equalities, and
+/// the options the algorithm is built from. With `reuse_structure`, a solve whose shape equals the
+/// previous one's reuses that algorithm (ReOptimizeTNLP with warm_start_same_structure), MUMPS's
+/// instance and its symbolic factorization; any difference builds it anew. Off by default: some
+/// state survives in Ipopt's objects (a repeated Rosenbrock solve ends 1e-12 away from a fresh
+/// build's), and a study's figures must not depend on which solves a worker process did before.
+struct Shape {
+  int n = 0, m = 0;
+  std::vector<int> jac_rows, jac_cols, hess_rows, hess_cols;
+  std::vector<char> x_kind, g_kind;  ///< bit 0: finite lower bound, bit 1: finite upper, 4: fixed / equality
+  bool has_hessian = false, warm = false;
+  std::string options;
+  bool operator==(const Shape&) const = default;
+};
+
+char bound_kind(double lb, double ub, double lower_inf, double upper_inf) {
+  if (lb == ub) return 4;
+  return static_cast<char>((ipopt_bound(lb) > lower_inf ? 1 : 0) | (ipopt_bound(ub) < upper_inf ? 2 : 0));
+}
+
+Shape shape_of(const NlpProblem& p, const NlpBounds& b, bool warm, const nlohmann::json& options) {
+  Shape s;
+  s.n = p.num_variables();
+  s.m = p.num_constraints();
+  const SparsityPattern j = p.jacobian_structure();
+  s.jac_rows = j.rows;
+  s.jac_cols = j.cols;
+  s.has_hessian = p.has_hessian();
+  if (s.has_hessian) {
+    const SparsityPattern h = p.hessian_structure();
+    s.hess_rows = h.rows;
+    s.hess_cols = h.cols;
+  }
+  // Ipopt's own thresholds for an infinite bound (its options nlp_lower/upper_bound_inf)
+  const double lower_inf = options.value("nlp_lower_bound_inf", -1e19);
+  const double upper_inf = options.value("nlp_upper_bound_inf", 1e19);
+  s.x_kind.resize(s.n);
+  for (int i = 0; i < s.n; ++i) s.x_kind[i] = bound_kind(b.x_lb[i], b.x_ub[i], lower_inf, upper_inf);
+  s.g_kind.resize(s.m);
+  for (int i = 0; i < s.m; ++i) s.g_kind[i] = bound_kind(b.g_lb[i], b.g_ub[i], lower_inf, upper_inf);
+  s.warm = warm;
+  s.options = options.dump();
+  return s;
+}
+
+/// Statuses after which Ipopt's objects may be half built: the next solve builds them anew.
+bool leaves_objects_usable(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Invalid_Option:
+    case Ipopt::Invalid_Problem_Definition:
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+    case Ipopt::Unrecoverable_Exception:
+    case Ipopt::NonIpopt_Exception_Thrown:
+    case Ipopt::Insufficient_Memory:
+    case Ipopt::Internal_Error: return false;
+    default: return true;
+  }
+}
+
 }  // namespace
 
 struct IpoptNlpSolver::Session {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<Tnlp> tnlp;  ///< the last solve's, for ReOptimizeTNLP
+  std::optional<Shape> shape;  ///< the last solve's shape; empty: nothing to reuse
 };
 
 IpoptNlpSolver::IpoptNlpSolver(nlohmann::json options) : options_(std::move(options)) {
@@ -297,24 +372,38 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     return finish(r);
   }
   const long fallbacks_before = block_ldl ? block_ldl_fallbacks() : 0;
-  std::istringstream no_file;
-  Ipopt::ApplicationReturnStatus st = app->Initialize(no_file);
-  if (st != Ipopt::Solve_Succeeded) {
-    r.status = NlpStatus::kFailed;
-    r.message = std::string("Ipopt initialization failed: ") + status_name(st);
-    r.x = start.x0;
-    return finish(r);
+  // The MA27 stand-in behind block_ldl is built for each solve's layout, so only MUMPS reuses.
+  std::optional<Shape> shape;
+  if (!block_ldl && options_.value("reuse_structure", false))
+    shape = shape_of(problem, NlpBounds(problem), warm, options_);
+  const bool reuse = shape && session_->shape && *shape == *session_->shape;
+  ol->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
+  session_->shape.reset();  // set again below once this solve has left Ipopt's objects usable
+  Ipopt::ApplicationReturnStatus st = Ipopt::Solve_Succeeded;
+  if (!reuse) {
+    std::istringstream no_file;
+    st = app->Initialize(no_file);
+    if (st != Ipopt::Solve_Succeeded) {
+      r.status = NlpStatus::kFailed;
+      r.message = std::string("Ipopt initialization failed: ") + status_name(st);
+      r.x = start.x0;
+      return finish(r);
+    }
+    session_->tnlp = new Tnlp;
   }
   const bool has_deadline = time_limit_ > 0;
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(time_limit_));
-  Ipopt::SmartPtr<Tnlp> tnlp = new Tnlp(problem, start, r, deadline, has_deadline);
+  Ipopt::SmartPtr<Tnlp> tnlp = session_->tnlp;
+  tnlp->bind(problem, start, r, deadline, has_deadline);
   try {
-    st = app->OptimizeTNLP(GetRawPtr(tnlp));
+    st = reuse ? app->ReOptimizeTNLP(GetRawPtr(tnlp)) : app->OptimizeTNLP(GetRawPtr(tnlp));
   } catch (const std::exception& e) {
     st = Ipopt::NonIpopt_Exception_Thrown;
     r.message = e.what();
   }
+  r.details["reused_structure"] = reuse;
+  if (shape && leaves_objects_usable(st)) session_->shape = std::move(shape);
   r.details["native_status"] = status_name(st);
   if (block_ldl) r.details["kkt_fallbacks"] = block_ldl_fallbacks() - fallbacks_before;
   r.status = map_status(st);

@@ -23,6 +23,12 @@ romopt::plugin::OptionSpecs declared_options() {
        "the linear solver of Ipopt's KKT systems: \"mumps\" (Ipopt's) or \"block_ldl\" (the project's "
        "fixed-pivot block LDLT, through Ipopt's MA27 loader; faster on the five-link, docs/trajopt.md)",
        {"mumps", "block_ldl"}},
+      {"reuse_structure", OptionType::kBool, false,
+       "a solve with the previous solve's sparsity, bound pattern and options reuses its Ipopt "
+       "algorithm, MUMPS instance and symbolic factorization (Ipopt's ReOptimizeTNLP; mumps only): "
+       "less set-up per solve, but some of Ipopt's state carries over, so a solve's last digits "
+       "depend on the solve before it (off: every solve is independent of the ones before)",
+       {}},
   };
 }
 
@@ -61,6 +67,15 @@ void check_options(const nlohmann::json& options, std::vector<Issue>& issues,
     if (key == "kkt_solver") {
       if (!v.is_string() || !is_kkt_solver(v.get<std::string>()))
         issues.push_back({where, "'kkt_solver' of solver '" + solver + "' must be " + kKktSolvers + ", got " + v.dump()});
+      continue;
+    }
+    if (key == "reuse_structure") {
+      if (!v.is_boolean()) issues.push_back({where, "'reuse_structure' of solver '" + solver + "' must be true or false, got " + v.dump()});
+      continue;
+    }
+    if (key == "warm_start_same_structure") {
+      issues.push_back({where, "option 'warm_start_same_structure' of solver '" + solver +
+                                   "' is set by the plugin for each solve (see 'reuse_structure')"});
       continue;
     }
     if (is_romopt_key(key)) {

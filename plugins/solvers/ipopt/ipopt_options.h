@@ -13,7 +13,7 @@
 namespace romopt::plugins::ipopt {
 
 /// Options handled by the plugin itself, not passed to Ipopt.
-inline const std::vector<std::string> kRomoptKeys = {"time_limit", "kkt_solver"};
+inline const std::vector<std::string> kRomoptKeys = {"time_limit", "kkt_solver", "reuse_structure"};
 
 /// The declared options (shown by `romopt plugins`); every other Ipopt option is accepted too.
 romopt::plugin::OptionSpecs declared_options();

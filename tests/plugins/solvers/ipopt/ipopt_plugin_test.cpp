@@ -1,8 +1,10 @@
 // ipopt plugin specifics: option pass-through and validation against Ipopt's registered options,
-// time limit, fixed-variable multipliers, and the qp_solver factory.
+// time limit, fixed-variable multipliers, reuse of Ipopt's objects between solves of one shape, and
+// the qp_solver factory.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
 #include <vector>
 
 #include "nlp_test_problems.h"
@@ -141,6 +143,68 @@ TEST(IpoptKktSolver, BlockLdlReachesMumpssOptimaOnTheConformanceProblems) {
   EXPECT_GE(compared, 5);
   EXPECT_EQ(mumps->solve(*std::make_unique<TestNlp>(problem("hs071")), NlpStart(problem("hs071").x0)).details["kkt_solver"],
             "mumps");
+}
+
+// reuse_structure: a solve whose problem has the previous solve's dimensions, sparsity, bound
+// pattern and options reuses Ipopt's algorithm and MUMPS's symbolic factorization
+// (ReOptimizeTNLP). It must reach what a fresh build reaches from the same start (the same status
+// and iterations, the iterate within 1e-9 where both solve to tol 1e-10: some state carries in
+// Ipopt's objects, a repeated Rosenbrock ends 1.6e-12 away), say when it reused, and rebuild
+// whenever the shape differs (another problem, a variable fixed, a bound dropped, a warm start
+// with duals after a cold one). Off by default.
+TEST(IpoptSolver, ReusedStructureReachesWhatAFreshBuildReaches) {
+  EXPECT_NE(error_of({{"reuse_structure", 1}}).find("exp.json:/solver/options/reuse_structure"), std::string::npos);
+  EXPECT_NE(error_of({{"warm_start_same_structure", "yes"}}).find("reuse_structure"), std::string::npos);
+  auto reusing = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}, {"reuse_structure", true}});
+  auto fresh = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}});
+  TestProblem fixed = problem("hs071");
+  fixed.x_ub[0] = 1.0;  // x1 fixed: Ipopt removes it, another shape
+  TestProblem unbounded = problem("hs071");
+  unbounded.x_lb[2] = -kNlpBoundInf;  // one bound fewer
+  std::vector<TestProblem> sequence;
+  for (const TestProblem& p : optimal_problems()) sequence.push_back(p), sequence.push_back(p);
+  const TestProblem& hs071 = problem("hs071");
+  sequence.insert(sequence.end(), {hs071, hs071, fixed, fixed, unbounded, hs071});
+  auto close = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size() && (a - b).lpNorm<Eigen::Infinity>() <= 1e-9 * (1 + b.lpNorm<Eigen::Infinity>());
+  };
+  int reused = 0;
+  for (size_t k = 0; k < sequence.size(); ++k) {
+    const TestProblem& p = sequence[k];
+    // the repeat starts elsewhere, so that it is a new solve and not a replay of the first
+    const bool repeat = k > 0 && p.name == sequence[k - 1].name && p.x_lb == sequence[k - 1].x_lb &&
+                        p.x_ub == sequence[k - 1].x_ub;
+    NlpStart start(repeat ? Eigen::VectorXd(p.x0 + 0.01 * Eigen::VectorXd::Ones(p.n)) : p.x0);
+    start.x0 = start.x0.cwiseMax(p.x_lb).cwiseMin(p.x_ub);
+    TestNlp a(p), b(p);
+    const NlpResult ra = reusing->solve(a, start), rb = fresh->solve(b, start);
+    SCOPED_TRACE(p.name + " (solve " + std::to_string(k) + ")");
+    EXPECT_EQ(rb.details["reused_structure"], false);
+    const bool same_dims = k > 0 && p.n == sequence[k - 1].n && p.m == sequence[k - 1].m;
+    if (repeat) EXPECT_EQ(ra.details["reused_structure"], true);
+    else if (!same_dims || p.name == sequence[k - 1].name) EXPECT_EQ(ra.details["reused_structure"], false);
+    reused += ra.details["reused_structure"].get<bool>();
+    EXPECT_EQ(ra.status, rb.status);
+    EXPECT_EQ(ra.iterations, rb.iterations);
+    EXPECT_TRUE(close(ra.x, rb.x)) << (ra.x - rb.x).transpose();
+    EXPECT_TRUE(close(ra.lambda_g, rb.lambda_g)) << (ra.lambda_g - rb.lambda_g).transpose();
+    EXPECT_TRUE(close(ra.lambda_x, rb.lambda_x)) << (ra.lambda_x - rb.lambda_x).transpose();
+    if (ra.ok() && p.x_lb == problem(p.name).x_lb && p.x_ub == problem(p.name).x_ub)
+      EXPECT_LT((ra.x - p.x_star).lpNorm<Eigen::Infinity>(), 1e-5 * (1 + p.x_star.lpNorm<Eigen::Infinity>()));
+  }
+  EXPECT_GE(reused, static_cast<int>(optimal_problems().size()) + 2);
+  // a warm start with duals builds the warm-start initializer: another shape, then reused
+  TestNlp a(hs071), b(hs071);
+  const NlpResult cold = reusing->solve(a, NlpStart(hs071.x0));
+  NlpStart warm(cold.x);
+  warm.lambda_g = cold.lambda_g;
+  warm.lambda_x = cold.lambda_x;
+  const NlpResult w1 = reusing->solve(a, warm), w2 = reusing->solve(a, warm), wf = fresh->solve(b, warm);
+  EXPECT_EQ(w1.details["reused_structure"], false);
+  EXPECT_EQ(w2.details["reused_structure"], true);
+  EXPECT_TRUE(close(w1.x, wf.x));
+  EXPECT_TRUE(close(w2.x, wf.x));
+  EXPECT_EQ(w2.iterations, wf.iterations);
 }
 
 // NlpIteration::regularization carries Ipopt's δw: finite and >= 0 at every iteration, and
