@@ -372,9 +372,8 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     return finish(r);
   }
   const long fallbacks_before = block_ldl ? block_ldl_fallbacks() : 0;
-  // The MA27 stand-in behind block_ldl is built for each solve's layout, so only MUMPS reuses.
   std::optional<Shape> shape;
-  if (!block_ldl && options_.value("reuse_structure", false))
+  if (options_.value("reuse_structure", false))
     shape = shape_of(problem, NlpBounds(problem), warm, options_);
   const bool reuse = shape && session_->shape && *shape == *session_->shape;
   ol->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");

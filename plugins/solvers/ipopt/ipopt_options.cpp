@@ -25,7 +25,7 @@ romopt::plugin::OptionSpecs declared_options() {
        {"mumps", "block_ldl"}},
       {"reuse_structure", OptionType::kBool, false,
        "a solve with the previous solve's sparsity, bound pattern and options reuses its Ipopt "
-       "algorithm, MUMPS instance and symbolic factorization (Ipopt's ReOptimizeTNLP; mumps only): "
+       "algorithm, KKT solver instance and symbolic factorization (Ipopt's ReOptimizeTNLP): "
        "less set-up per solve, but some of Ipopt's state carries over, so a solve's last digits "
        "depend on the solve before it (off: every solve is independent of the ones before)",
        {}},

@@ -152,11 +152,10 @@ TEST(IpoptKktSolver, BlockLdlReachesMumpssOptimaOnTheConformanceProblems) {
 // Ipopt's objects, a repeated Rosenbrock ends 1.6e-12 away), say when it reused, and rebuild
 // whenever the shape differs (another problem, a variable fixed, a bound dropped, a warm start
 // with duals after a cold one). Off by default.
-TEST(IpoptSolver, ReusedStructureReachesWhatAFreshBuildReaches) {
-  EXPECT_NE(error_of({{"reuse_structure", 1}}).find("exp.json:/solver/options/reuse_structure"), std::string::npos);
-  EXPECT_NE(error_of({{"warm_start_same_structure", "yes"}}).find("reuse_structure"), std::string::npos);
-  auto reusing = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}, {"reuse_structure", true}});
-  auto fresh = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}});
+void expect_reuse_reaches_a_fresh_build(const std::string& kkt_solver) {
+  SCOPED_TRACE("kkt_solver " + kkt_solver);
+  auto reusing = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}, {"reuse_structure", true}, {"kkt_solver", kkt_solver}});
+  auto fresh = reg().create<NlpSolver>("ipopt", {{"tol", 1e-10}, {"kkt_solver", kkt_solver}});
   TestProblem fixed = problem("hs071");
   fixed.x_ub[0] = 1.0;  // x1 fixed: Ipopt removes it, another shape
   TestProblem unbounded = problem("hs071");
@@ -205,6 +204,13 @@ TEST(IpoptSolver, ReusedStructureReachesWhatAFreshBuildReaches) {
   EXPECT_TRUE(close(w1.x, wf.x));
   EXPECT_TRUE(close(w2.x, wf.x));
   EXPECT_EQ(w2.iterations, wf.iterations);
+}
+
+TEST(IpoptSolver, ReusedStructureReachesWhatAFreshBuildReaches) {
+  EXPECT_NE(error_of({{"reuse_structure", 1}}).find("exp.json:/solver/options/reuse_structure"), std::string::npos);
+  EXPECT_NE(error_of({{"warm_start_same_structure", "yes"}}).find("reuse_structure"), std::string::npos);
+  expect_reuse_reaches_a_fresh_build("mumps");
+  expect_reuse_reaches_a_fresh_build("block_ldl");
 }
 
 // NlpIteration::regularization carries Ipopt's δw: finite and >= 0 at every iteration, and
