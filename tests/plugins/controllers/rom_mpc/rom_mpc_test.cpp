@@ -1,9 +1,12 @@
-// The `rom_mpc` controller plugin's contract (it does not walk Cassie yet: docs/control.md):
-// it starts on Cassie and plans, refuses a robot it cannot walk, clamps bad commands with a
-// message, and its first ticks give finite torques within the limits, with the planner solving.
+// The `rom_mpc` controller plugin's contract, tick by tick (its walks are in rom_mpc_walking_test
+// and rom_mpc_claims_test): it starts on Cassie and plans, refuses a robot it cannot walk, clamps
+// bad commands with a message, its first ticks give finite torques within the limits with the
+// planner solving, and the swing foot's spline starts where swing_start says.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "romopt/common/error.h"
 #include "romopt/control/controller.h"
@@ -116,6 +119,39 @@ TEST(RomMpc, TheTickReportsTheRomYAndTheSwingTargetOnceAPlanExists) {
       EXPECT_GT(to.y() * side.y(), 0.0) << tick.swing_target.transpose();
     }
   }
+}
+
+// swing_start: with "liftoff" the swing spline starts at the blend's end from where the foot is
+// then, at rest, so the swing foot's tracking error there is nil; with "stride" (the default) the
+// spline started at the stride's start, so at the blend's end it already asks the foot to be up
+// and rising (a clamped cubic to a 0.1 m apex over the stride: over a millimetre after 0.03 s). The
+// robot stands still at q0, so the foot has not moved since the stride began.
+TEST(RomMpc, ALiftoffSwingStartsItsSplineFromTheFootAtTheBlendsEnd) {
+  auto cassie = plugin::Registry::global().create<robot::Robot>("cassie", nlohmann::json::object());
+  const Eigen::VectorXd q0 = cassie->standing_pose();
+  const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(cassie->nv());
+  const double start = 0.05, blend = 0.03;
+  // the swing foot's tracking error at the last of the ticks at start + each of `after`
+  auto swing_error = [&](const std::string& swing_start, std::vector<double> after) {
+    auto c = plugin::Registry::global().create<control::Controller>(
+        "rom_mpc", {{"start_duration", start}, {"blend_time", blend}, {"swing_start", swing_start}});
+    c->start({cassie, sim::Terrain::flat(), q0, v0, 0.0});
+    Eigen::VectorXd u(cassie->nu());
+    c->compute(0.0, q0, v0, u);
+    c->compute(start, q0, v0, u);  // the first stride begins: plan, spline (for "stride")
+    for (double a : after) c->compute(start + a, q0, v0, u);
+    double e = std::numeric_limits<double>::quiet_NaN();
+    int swings = 0;
+    for (const auto& te : c->last_tick().tracking)
+      if (te.output.size() > 6 && te.output.compare(te.output.size() - 6, 6, " swing") == 0) e = te.error, ++swings;
+    EXPECT_EQ(swings, 1) << swing_start;
+    return e;
+  };
+  const double past = blend + 0.002;  // the first tick past the blend
+  EXPECT_LT(swing_error("liftoff", {past}), 1e-9);
+  EXPECT_GT(swing_error("stride", {past}), 1e-3);
+  // 50 ms on, the lift-off spline too asks the standing foot to be up
+  EXPECT_GT(swing_error("liftoff", {past, past + 0.05}), 1e-3);
 }
 
 TEST(RomMpc, MalformedGainsAreRefusedNamingTheOption) {
