@@ -5,7 +5,8 @@
 # ROMOPT_TEST_TIMEOUT, 60 s: at least 5x every case measured under 12 s), so that a hung test
 # fails instead of blocking CI; the cases measured slower get theirs, and the label "slow", from
 # ROMOPT_TEST_TIMES below. The tests are compiled with ROMOPT_REQUIRE_ALL=0/1 (the CMake option)
-# and see tests/support/ (romopt_require.h: ROMOPT_SKIP_MISSING).
+# and see tests/support/ (romopt_require.h: ROMOPT_SKIP_MISSING; temp_dir.h: the per-process temp
+# folders, removed when every test of the process passed).
 # (A cache variable, so that a slower build, e.g. scripts/sanitize.sh's, can raise it.)
 set(ROMOPT_TEST_TIMEOUT 60 CACHE STRING "default per-test timeout (s)")
 

@@ -1,13 +1,14 @@
 #pragma once
-// Running the `romopt` CLI (or any command line) from the tests: exit code and output, and a per-process temp
-// folder.
+// Running the `romopt` CLI (or any command line) from the tests: exit code and output; and the
+// per-process temp folder (temp_dir.h) that the runs write into.
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <cstdio>
-#include <filesystem>
 #include <string>
+
+#include "temp_dir.h"
 
 namespace romopt::test {
 
@@ -29,14 +30,5 @@ inline CliRun shell(const std::string& cmd) {
 
 /// Runs `romopt args`.
 inline CliRun romopt(const std::string& args) { return shell(std::string(ROMOPT_CLI) + " " + args); }
-
-/// <tmp>/<prefix><pid>, created.
-inline std::filesystem::path temp_dir(const char* prefix) {
-  std::string name = prefix;
-  name += std::to_string(getpid());
-  std::filesystem::path d = std::filesystem::temp_directory_path() / name;
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 }  // namespace romopt::test
