@@ -21,8 +21,7 @@ CliRun cli(const std::string& args, const std::string& env = "") {
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  fs::path dir = fs::temp_directory_path() / ("romopt_cli_test_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = romopt::test::temp_dir("romopt_cli_test_");
   std::ofstream(dir / name) << text;
   return (dir / name).string();
 }

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "romopt/common/error.h"
 #include "romopt/control/gait_library.h"
+#include "temp_dir.h"
 
 using namespace romopt;
 using namespace romopt::control;
@@ -114,8 +114,7 @@ TEST(GaitLibrary, JsonRoundTripAndFiles) {
   EXPECT_EQ(back.info["rom"], "test");
   EXPECT_EQ(back.axes()[1].parameter, "turning_rate");
   // a ROM file carrying it, and one that does not
-  const auto dir = std::filesystem::temp_directory_path() / ("gait_library_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = romopt::test::temp_dir("romopt_gait_library_test_");
   const std::string with = (dir / "with.json").string(), without = (dir / "without.json").string();
   std::ofstream(with) << nlohmann::json{{"schema", "romopt.rom/1"}, {"metadata", {{"gait_library", lib.to_json()}}}};
   std::ofstream(without) << nlohmann::json{{"schema", "romopt.rom/1"}, {"metadata", nlohmann::json::object()}};
@@ -126,7 +125,6 @@ TEST(GaitLibrary, JsonRoundTripAndFiles) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("gait_library study"), std::string::npos) << e.what();
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(GaitLibrary, RefusesBadInputNamingWhere) {

@@ -3,13 +3,13 @@
 
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "basis_check.h"
 #include "romopt/common/error.h"
 #include "romopt/io/json_file.h"
 #include "romopt/rom/bases.h"
 #include "romopt/rom/rom.h"
+#include "temp_dir.h"
 
 using namespace romopt::rom;
 using romopt::rom::testing::random_vector;
@@ -59,9 +59,7 @@ Rom make_lip_rom(int n_tau = 0) {
 }
 
 std::string temp_path(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("romopt_rom_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (romopt::test::temp_dir("romopt_rom_test_") / name).string();
 }
 
 }  // namespace

@@ -6,12 +6,12 @@
 
 #include <filesystem>
 #include <set>
-#include <unistd.h>
 
 #include "basis_check.h"
 #include "romopt/common/error.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/rom/rom.h"
+#include "temp_dir.h"
 
 using romopt::plugin::Registry;
 using romopt::rom::Basis;
@@ -183,15 +183,13 @@ TEST_P(BasisConformance, RomFileRoundTrip) {
   rom.set_theta(random_vector(rom.n_theta(), rng));
   rom.set_B(Eigen::MatrixXd::Ones(n_y, 1));
   rom.robot = "none";
-  const auto dir = std::filesystem::temp_directory_path() / ("romopt_basis_conf_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = romopt::test::temp_dir("romopt_basis_conformance_test_");
   const std::string path = (dir / (cfg.plugin + std::to_string(GetParam()) + ".json")).string();
   rom.save(path);
   const auto back = romopt::rom::Rom::load(path);
   EXPECT_EQ(back.to_json(), rom.to_json());
   const Eigen::VectorXd q = sample(rng);
   EXPECT_EQ(back.y(q), rom.y(q));
-  std::filesystem::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(All, BasisConformance, ::testing::Range(0, static_cast<int>(configs().size())), config_name);

@@ -1,14 +1,11 @@
 // `romopt inspect robot|dynamics`: output contents and error handling (exit 2 naming the field).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../../../core/study/cli_runner.h"
 #include "romopt/multibody/multibody.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
@@ -18,24 +15,12 @@ using nlohmann::json;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout and stderr
-};
+using romopt::test::CliRun;
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(ROMOPT_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+CliRun run(const std::string& args) { return romopt::test::romopt(args); }
 
 std::string write_state(const std::string& name, const json& j) {
-  const auto path = std::filesystem::temp_directory_path() / ("romopt_inspect_" + std::to_string(getpid()) + "_" + name);
+  const auto path = romopt::test::temp_dir("romopt_inspect_cli_test_") / name;
   std::ofstream(path) << j.dump();
   return path.string();
 }
