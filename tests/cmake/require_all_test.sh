@@ -4,8 +4,8 @@
 # naming it and its Debian package, and passes without the option (what needs it is left out).
 set -euo pipefail
 src="$1"; cmake="${2:-cmake}"
-work=$(mktemp -d /tmp/romopt_require_all.XXXXXX)
-trap 'rm -rf "$work"' EXIT
+. "$src/tests/support/temp_dir.sh"
+romopt_test_temp_dir romopt_require_all
 fail() { echo "FAIL: $*"; exit 1; }
 
 # configure NAME EXPECTED(pass|fail) ARGS...: the configure's log is $work/NAME.log

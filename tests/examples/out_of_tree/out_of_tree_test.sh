@@ -2,8 +2,8 @@
 # usage: out_of_tree_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build="$1"; src="$2"
-work=$(mktemp -d /tmp/romopt_oot.XXXXXX)
-trap 'rm -rf "$work"' EXIT
+. "$src/tests/support/temp_dir.sh"
+romopt_test_temp_dir romopt_oot
 fail() { echo "FAIL: $*"; exit 1; }
 
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log" || { cat "$work/install.log"; fail "install"; }
