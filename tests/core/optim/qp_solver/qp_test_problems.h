@@ -80,19 +80,28 @@ struct Reference {
   Eigen::VectorXd x, lambda_eq, lambda_in, lambda_x;
 };
 
-/// Solves the equality-constrained QP of the equalities plus the given active rows/bounds
-/// (each at the side given) with a full-pivot LU of the KKT matrix. ok = false when singular.
-inline Reference solve_with_active_set(const QpProblem& p, const QpActiveSet& as) {
-  const int n = p.num_variables(), m_eq = p.num_equalities(), m_in = p.num_inequalities();
+/// The KKT system of the equalities plus the given active rows/bounds (each at the side given):
+/// K [x; λ] = rhs with K = [H Aᵀ; A 0], A the active rows in the order of `rows`.
+struct ActiveSetKkt {
   std::vector<ActiveRow> rows;
+  Eigen::MatrixXd K;
+  Eigen::VectorXd rhs;
+};
+
+inline ActiveSetKkt active_set_kkt(const QpProblem& p, const QpActiveSet& as) {
+  const int n = p.num_variables(), m_eq = p.num_equalities();
+  ActiveSetKkt s;
+  std::vector<ActiveRow>& rows = s.rows;
   for (int i = 0; i < m_eq; ++i) rows.push_back({0, i});
   for (int i = 0; i < static_cast<int>(as.in.size()); ++i)
     if (as.in[i] != QpBound::kInactive) rows.push_back({1, i});
   for (int j = 0; j < static_cast<int>(as.x.size()); ++j)
     if (as.x[j] != QpBound::kInactive) rows.push_back({2, j});
   const int m = static_cast<int>(rows.size());
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
-  Eigen::VectorXd rhs(n + m);
+  Eigen::MatrixXd& K = s.K;
+  Eigen::VectorXd& rhs = s.rhs;
+  K = Eigen::MatrixXd::Zero(n + m, n + m);
+  rhs.resize(n + m);
   K.topLeftCorner(n, n) = p.H;
   rhs.head(n) = -p.g;
   for (int k = 0; k < m; ++k) {
@@ -113,6 +122,18 @@ inline Reference solve_with_active_set(const QpProblem& p, const QpActiveSet& as
     K.block(0, n + k, n, 1) = a.transpose();
     rhs[n + k] = b;
   }
+  return s;
+}
+
+/// Solves the equality-constrained QP of the equalities plus the given active rows/bounds
+/// (each at the side given) with a full-pivot LU of the KKT matrix. ok = false when singular.
+inline Reference solve_with_active_set(const QpProblem& p, const QpActiveSet& as) {
+  const int n = p.num_variables(), m_eq = p.num_equalities(), m_in = p.num_inequalities();
+  const ActiveSetKkt s = active_set_kkt(p, as);
+  const std::vector<ActiveRow>& rows = s.rows;
+  const Eigen::MatrixXd& K = s.K;
+  const Eigen::VectorXd& rhs = s.rhs;
+  const int m = static_cast<int>(rows.size());
   Reference ref;
   Eigen::VectorXd sol;
   Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
