@@ -4,3 +4,7 @@ target_include_directories(test_qp_conformance PRIVATE ${PROJECT_SOURCE_DIR}/tes
 if(TARGET romopt_plugin_active_set_qp)
   add_dependencies(test_qp_conformance romopt_plugin_active_set_qp)
 endif()
+# The independent check against Ipopt needs the ipopt plugin's qp_solver.
+if(TARGET romopt_plugin_ipopt)
+  add_dependencies(test_qp_conformance romopt_plugin_ipopt)
+endif()

@@ -2,13 +2,17 @@
 // strictly convex QPs (equalities, two-sided rows, bounds; up to 60 variables) checked by their
 // KKT conditions to 1e-8 and against independent references (the core Goldfarb–Idnani class and,
 // for active-set solvers, a KKT solve of the reported active set); warm start; infeasible and
-// invalid problems. To run it against a new solver, put its .so on ROMOPT_PLUGIN_PATH (or in the
+// invalid problems. And active_set_qp against an independent solver, Ipopt (the ipopt plugin's
+// qp_solver), within a bound derived from Ipopt's stopping tolerances. To run it against a new solver, put its .so on ROMOPT_PLUGIN_PATH (or in the
 // build tree's plugin folder) and run test_qp_conformance.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include "qp_test_problems.h"
 #include "romopt/common/error.h"
@@ -194,6 +198,108 @@ TEST_P(QpConformance, NanInputIsInvalidProblem) {
     EXPECT_EQ(solver_->solve(bad).status, QpStatus::kInvalidProblem);
   }
   expect_kkt(p, solver_->solve(p));  // still works afterwards
+}
+
+// active_set_qp against a solver that shares neither its algorithm nor its active set: Ipopt's
+// interior-point method, through the ipopt plugin's qp_solver (the QP as an NLP). The references
+// above are the core Goldfarb–Idnani class (active_set_qp's own algorithm) and a KKT solve of the
+// active set active_set_qp reports. The ipopt qp_solver must be loaded: without it the test fails.
+//
+// The tolerance, from Ipopt's stopping test. Ipopt stops with "solved" only where, unscaled, its
+// dual infeasibility, constraint violation and complementarity are each ≤ kIpoptTol (set below;
+// acceptable-point stops are off, so "solved" means that level). Take the active set A of
+// active_set_qp's solution x* and its KKT system K [x; λ_A] = rhs (qp_test_problems.h). Ipopt's
+// point (x̃, λ̃) solves it up to a residual r̃: in the stationarity rows, the dual infeasibility
+// plus the multipliers Ipopt leaves on inactive rows and bounds (each ≤ kIpoptTol / its slack);
+// in the active rows, the constraint violation plus the distance Ipopt stays off an active side
+// (≤ kIpoptTol / its multiplier). So ‖x̃ − x*‖₂ ≤ ‖K⁻¹‖₂ (‖r̃‖₂ + ‖r*‖₂), r* active_set_qp's own
+// residual in K. Slacks and multipliers are those of x*, halved: Ipopt's are within the bound of
+// them, which is checked to be below half of the smallest. The objective then differs by at most
+// ‖∇f(x*)‖₂ d + ½ ‖H‖₂ d², d that bound, plus the rounding of evaluating it.
+constexpr double kIpoptTol = 1e-12;
+
+TEST(QpIndependentCheck, ActiveSetQpAgreesWithIpoptOnRandomConvexQps) {
+  const auto names = qp_plugins();
+  ASSERT_NE(std::find(names.begin(), names.end(), "ipopt"), names.end())
+      << "the ipopt plugin's qp_solver is not loaded (build romopt_plugin_ipopt)";
+  ASSERT_NE(std::find(names.begin(), names.end(), "active_set_qp"), names.end());
+  EXPECT_NE(registry().descriptor(QpSolver::kKind, "ipopt").description.find("Ipopt"), std::string::npos);
+  const auto active_set = registry().create<QpSolver>("active_set_qp");
+  const auto ipopt = registry().create<QpSolver>(
+      "ipopt", {{"tol", kIpoptTol}, {"dual_inf_tol", kIpoptTol}, {"constr_viol_tol", kIpoptTol},
+                {"compl_inf_tol", kIpoptTol}, {"acceptable_iter", 0}});
+  struct Size { int n, m_eq, m_in; };
+  const double eps = std::numeric_limits<double>::epsilon();
+  double worst_ratio = 0.0;
+  for (const Size s : {Size{4, 1, 4}, Size{10, 3, 8}, Size{20, 5, 15}, Size{40, 10, 30}}) {
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      RandomQpSpec spec{s.n, s.m_eq, s.m_in, true, 300 + seed};
+      spec.equal_rows = seed == 5 ? 0.15 : 0.0;
+      const QpProblem p = random_qp(spec);
+      SCOPED_TRACE("n " + std::to_string(s.n) + " seed " + std::to_string(seed));
+      const QpResult a = active_set->solve(p);
+      ASSERT_EQ(a.status, QpStatus::kSolved) << a.message;
+      const QpResult b = ipopt->solve(p);
+      ASSERT_EQ(b.status, QpStatus::kSolved) << b.message;
+
+      const int n = s.n;
+      const testing::ActiveSetKkt kkt = testing::active_set_kkt(p, a.active_set);
+      const int m = static_cast<int>(kkt.rows.size());
+      // the residual bound of Ipopt's point: inactive rows and bounds (slack s: multiplier ≤ tol/s)
+      const Eigen::VectorXd cx = p.C * a.x;
+      double stationarity = kIpoptTol, smallest_slack = kQpInfinity;
+      for (int i = 0; i < s.m_in; ++i) {
+        if (!a.active_set.in.empty() && a.active_set.in[i] != QpBound::kInactive) continue;
+        const double slack = std::min(cx[i] - p.l_in[i], p.u_in[i] - cx[i]);
+        smallest_slack = std::min(smallest_slack, slack);
+        stationarity += p.C.row(i).lpNorm<Eigen::Infinity>() * 2 * kIpoptTol / slack;
+      }
+      double bound_slack = kQpInfinity;
+      for (int j = 0; j < n; ++j)
+        if (a.active_set.x.empty() || a.active_set.x[j] == QpBound::kInactive)
+          bound_slack = std::min(bound_slack, std::min(a.x[j] - p.lx[j], p.ux[j] - a.x[j]));
+      smallest_slack = std::min(smallest_slack, bound_slack);
+      stationarity += 2 * kIpoptTol / bound_slack;
+      // active rows and bounds (multiplier λ: Ipopt stays ≤ tol/λ off the side); equalities: tol
+      double active_sq = 0.0, smallest_multiplier = kQpInfinity;
+      Eigen::VectorXd z(n + m);
+      z.head(n) = a.x;
+      for (int k = 0; k < m; ++k) {
+        const testing::ActiveRow& r = kkt.rows[k];
+        const bool equality = r.type == 0 || (r.type == 1 && p.l_in[r.index] == p.u_in[r.index]);
+        const double lambda = r.type == 0 ? a.lambda_eq[r.index] : r.type == 1 ? a.lambda_in[r.index] : a.lambda_x[r.index];
+        z[n + k] = lambda;
+        double e = kIpoptTol;
+        if (!equality) {
+          smallest_multiplier = std::min(smallest_multiplier, std::abs(lambda));
+          e += 2 * kIpoptTol / std::abs(lambda);
+        }
+        active_sq += e * e;
+      }
+      const double r_ipopt = std::sqrt(n * stationarity * stationarity + active_sq);
+      const double r_active_set = (kkt.K * z - kkt.rhs).norm();
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(kkt.K);
+      const double inv_norm = 1.0 / svd.singularValues()(n + m - 1);
+      const double d = inv_norm * (r_ipopt + r_active_set);
+      // the derivation holds where Ipopt's slacks and multipliers are within half of x*'s
+      const double row_norm = std::max(1.0, p.C.rowwise().norm().maxCoeff());  // bounds: 1
+      ASSERT_LT(d, 0.5 * std::min(smallest_multiplier, smallest_slack / row_norm))
+          << "a near-degenerate QP (smallest multiplier " << smallest_multiplier << ", slack " << smallest_slack
+          << "): choose other seeds";
+
+      const double dx = (b.x - a.x).norm();
+      EXPECT_LE(dx, d) << "bound from kIpoptTol " << d;
+      worst_ratio = std::max(worst_ratio, dx / d);
+      const Eigen::VectorXd grad = p.H * a.x + p.g;
+      // the forward error of evaluating ½ xᵀHx + gᵀx in double, for either point
+      const double rounding =
+          16 * n * eps * (0.5 * a.x.cwiseAbs().dot(p.H.cwiseAbs() * a.x.cwiseAbs()) + p.g.cwiseAbs().dot(a.x.cwiseAbs()));
+      const double df = grad.norm() * d + 0.5 * p.H.norm() * d * d + rounding;  // Frobenius ≥ ‖H‖₂
+      EXPECT_LE(std::abs(p.objective(b.x) - p.objective(a.x)), df);
+      EXPECT_LE(std::abs(b.objective - a.objective), df + rounding);
+    }
+  }
+  std::cout << "[qp_conformance] active_set_qp vs ipopt: largest |x difference| / bound " << worst_ratio << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(Plugins, QpConformance, ::testing::ValuesIn(qp_plugins()),
