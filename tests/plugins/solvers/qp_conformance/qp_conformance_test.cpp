@@ -219,10 +219,9 @@ TEST_P(QpConformance, NanInputIsInvalidProblem) {
 constexpr double kIpoptTol = 1e-12;
 
 TEST(QpIndependentCheck, ActiveSetQpAgreesWithIpoptOnRandomConvexQps) {
-  const auto names = qp_plugins();
-  ASSERT_NE(std::find(names.begin(), names.end(), "ipopt"), names.end())
+  ASSERT_TRUE(registry().has(QpSolver::kKind, "ipopt"))
       << "the ipopt plugin's qp_solver is not loaded (build romopt_plugin_ipopt)";
-  ASSERT_NE(std::find(names.begin(), names.end(), "active_set_qp"), names.end());
+  ASSERT_TRUE(registry().has(QpSolver::kKind, "active_set_qp"));
   EXPECT_NE(registry().descriptor(QpSolver::kKind, "ipopt").description.find("Ipopt"), std::string::npos);
   const auto active_set = registry().create<QpSolver>("active_set_qp");
   const auto ipopt = registry().create<QpSolver>(
