@@ -310,7 +310,12 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
     }
   }
   if (!r.ok()) {
-    if (r.x.size() == problem_->num_variables()) r.message += "; the largest violation: " + problem_->worst_violation(r.x);
+    if (r.x.size() == problem_->num_variables()) {
+      const auto v = problem_->worst_violation(r.x);
+      r.message += "; the largest violation: " + v.text();
+      r.details["worst_violation"] = {{"what", v.what}, {"size", std::isnan(v.size) ? nlohmann::json(nullptr) : nlohmann::json(v.size)},
+                                      {"stride", v.stride}, {"row", v.row}};
+    }
     return r;
   }
   const int K = opt_.knots_per_stride, nz = 2 * rom_->n_y();

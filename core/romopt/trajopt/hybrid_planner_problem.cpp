@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 #include "romopt/common/error.h"
@@ -527,40 +528,46 @@ void HybridPlannerProblem::eval(const Block& b, const Vec& x, Vec& vals, Mat* J)
   }
 }
 
-std::string HybridPlannerProblem::worst_violation(const Vec& x) const {
+HybridPlannerProblem::Violation HybridPlannerProblem::worst_violation(const Vec& x) const {
   static const char* kinds[] = {"collocation", "pre-impact embedding", "post-impact embedding", "impact map",
                                 "stance foot velocity", "stance foot position", "guard", "loop closures",
                                 "unit quaternion", "legs apart"};
   const optim::NlpBounds b(*this);
   Vec g(m_);
-  if (!constraints(x, g)) return "a non-finite constraint value";
-  double worst = 0.0;
-  std::string where = "nothing";
+  Violation worst;
+  worst.what = "nothing";
+  if (!constraints(x, g)) {
+    worst.size = std::numeric_limits<double>::quiet_NaN();
+    worst.what = "a non-finite constraint value";
+    return worst;
+  }
   for (const Block& blk : blocks_)
     for (int r = blk.row; r < blk.row + blk.rows; ++r) {
       const double v = std::max(b.g_lb[r] - g[r], g[r] - b.g_ub[r]);
-      if (v > worst) {
-        worst = v;
-        where = std::string(kinds[static_cast<int>(blk.kind)]) + " (stride/touchdown " + std::to_string(blk.j) + ", row " +
-                std::to_string(r - blk.row) + ")";
-      }
+      if (v > worst.size) worst = {v, kinds[static_cast<int>(blk.kind)], blk.j, r - blk.row};
     }
   for (int i = 0; i < n_; ++i) {
     const double v = std::max(b.x_lb[i] - x[i], x[i] - b.x_ub[i]);
-    if (v > worst) {
-      worst = v;
+    if (v > worst.size) {
       const int j = std::min(i / block_, S_ - 1), o = i - td_q(j);  // o < 0: stride j's ROM variables
       const std::string what = o >= 0 && o < nq_                ? "q[" + std::to_string(o) + "]"
                                : o >= nq_ && o < nq_ + nv_       ? "v-[" + std::to_string(o - nq_) + "]"
                                : o >= nq_ + nv_ && o < nq_ + 2 * nv_ ? "v+[" + std::to_string(o - nq_ - nv_) + "]"
                                : o >= nq_ + 2 * nv_               ? "impulse[" + std::to_string(o - nq_ - 2 * nv_) + "]"
                                                                   : "a ROM variable";
-      where = "the bound of " + what + " (stride/touchdown " + std::to_string(j) + ")";
+      worst = {v, "the bound of " + what, j, -1};
     }
   }
+  return worst;
+}
+
+std::string HybridPlannerProblem::Violation::text() const {
+  if (std::isnan(size)) return what;
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%.3g", worst);
-  return std::string(buf) + " in " + where;
+  std::snprintf(buf, sizeof buf, "%.3g", size);
+  std::string s = std::string(buf) + " in " + what;
+  if (stride >= 0) s += " (stride/touchdown " + std::to_string(stride) + (row >= 0 ? ", row " + std::to_string(row) : "") + ")";
+  return s;
 }
 
 }  // namespace romopt::trajopt

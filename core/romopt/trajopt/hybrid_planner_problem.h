@@ -131,9 +131,16 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   /// block of stride/touchdown j gets the multipliers of the same block of j + 1; blocks without
   /// a successor get zeros.
   Eigen::VectorXd shift_constraint_duals(const Eigen::VectorXd& lambda) const;
-  /// Where x violates the problem most: "<size> in <the constraint or variable> (stride/touchdown
-  /// j)", e.g. for a planner failure's message.
-  std::string worst_violation(const Eigen::VectorXd& x) const;
+  /// Where x violates the problem most, e.g. for a planner failure's message and statistics.
+  struct Violation {
+    double size = 0;     ///< by how much, in the row's or the variable's units (NaN: non-finite constraints)
+    std::string what;    ///< the constraint kind ("impact map", ...) or "the bound of q[10]", ...; "nothing"
+    int stride = -1;     ///< its stride/touchdown j (-1: none)
+    int row = -1;        ///< its row within the constraint block (-1: a bound, or none)
+    /// "<size> in <what> (stride/touchdown j[, row r])"
+    std::string text() const;
+  };
+  Violation worst_violation(const Eigen::VectorXd& x) const;
   /// Mean of a foot's contact points at q (planning frame).
   Eigen::Vector3d foot_centre(int foot, const Eigen::VectorXd& q) const;
   /// ÿ = g(y, ẏ, τ).

@@ -394,11 +394,12 @@ class RomMpc final : public control::Controller {
           hybrid_unconverged_ += !plan.converged;
         } else {
           failure = "hybrid planner: " + std::string(optim::to_string(r.status)) + " " + r.message;
-          count_failure(std::string(optim::to_string(r.status)), r.message, t, st.time_in_stride, r.iterations);
+          count_failure(std::string(optim::to_string(r.status)), r.message, r.details.value("worst_violation", nlohmann::json()),
+                        t, st.time_in_stride, r.iterations);
         }
       } catch (const std::exception& e) {
         failure = std::string("hybrid planner: ") + e.what();
-        count_failure("exception", e.what(), t, st.time_in_stride, 0);
+        count_failure("exception", e.what(), nullptr, t, st.time_in_stride, 0);
       }
       if (adapting() && impact_pending_ && st.time_in_stride >= o_.impact_window - 1e-9 &&
           hybrid_->problem().first_knot().size() == 6) {
@@ -690,7 +691,7 @@ class RomMpc final : public control::Controller {
   bool heading_set_ = false;
   long planner_failures_ = 0;
   /// Why the general planner failed: count per "status" or "status: the most violated constraint's
-  /// kind" (HybridPlannerProblem::worst_violation, without its stride and row), and the solver's
+  /// kind or variable" (HybridPlannerProblem::Violation::what), and the solver's
   /// iterations per plan, failed ones included: they tell an iteration limit on a feasible
   /// problem from an infeasible one.
   nlohmann::json failure_kinds_ = nlohmann::json::object();
@@ -698,16 +699,11 @@ class RomMpc final : public control::Controller {
   long hybrid_unconverged_ = 0;
   nlohmann::json failure_log_ = nlohmann::json::array();  ///< the first kFailureLog failures: t, phase, kind
   static constexpr size_t kFailureLog = 200;
-  void count_failure(const std::string& status, const std::string& message, double t, double time_in_stride,
-                     int iterations) {
+  /// `worst`: the planner's details["worst_violation"] (null when it gave none).
+  void count_failure(const std::string& status, const std::string& message, const nlohmann::json& worst, double t,
+                     double time_in_stride, int iterations) {
     std::string key = status;
-    const std::string tag = "the largest violation: ";
-    if (const auto at = message.find(tag); at != std::string::npos) {
-      std::string w = message.substr(at + tag.size());
-      if (const auto in = w.find(" in "); in != std::string::npos) w = w.substr(in + 4);
-      if (const auto paren = w.find(" ("); paren != std::string::npos) w = w.substr(0, paren);
-      key += ": " + w;
-    }
+    if (worst.is_object() && worst.contains("what")) key += ": " + worst["what"].get<std::string>();
     failure_kinds_[key] = failure_kinds_.value(key, 0) + 1;
     if (failure_log_.size() < kFailureLog)
       failure_log_.push_back({{"t", t}, {"time_in_stride", time_in_stride}, {"iterations", iterations}, {"why", message}});

@@ -208,8 +208,9 @@ TEST(HybridPlannerProblem, SoftFirstVelocityFreesOnlyTheMeasuredRomVelocity) {
   EXPECT_LT((grad1 - grad0 - dgrad).cwiseAbs().maxCoeff(), 1e-9);
 }
 
-// A planner failure names what is violated most: a joint far past its limit at the second
-// touchdown, then (within bounds again) the unit quaternion there.
+// A planner failure names what is violated most, as fields (rom_mpc counts failures by `what`)
+// and as text: a joint far past its limit at the second touchdown, then (within bounds again) the
+// unit quaternion there.
 TEST(HybridPlannerProblem, NamesItsWorstViolation) {
   auto robot = cassie();
   auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));
@@ -217,10 +218,19 @@ TEST(HybridPlannerProblem, NamesItsWorstViolation) {
   p.set_parameters(parameters(p, *robot, 9));
   Eigen::VectorXd x = test_point(p, *robot, 9);
   x(p.td_q(1) + 10) = 1e3;
-  EXPECT_NE(p.worst_violation(x).find("the bound of q[10] (stride/touchdown 1)"), std::string::npos) << p.worst_violation(x);
+  auto v = p.worst_violation(x);
+  EXPECT_EQ(v.what, "the bound of q[10]");
+  EXPECT_EQ(v.stride, 1);
+  EXPECT_EQ(v.row, -1);
+  EXPECT_GT(v.size, 1e2);
+  EXPECT_NE(v.text().find("in the bound of q[10] (stride/touchdown 1)"), std::string::npos) << v.text();
   x(p.td_q(1) + 10) = robot->standing_pose()(10);
   x.segment<4>(p.td_q(1) + 3) *= 1e2;
-  EXPECT_NE(p.worst_violation(x).find("unit quaternion (stride/touchdown 1"), std::string::npos) << p.worst_violation(x);
+  v = p.worst_violation(x);
+  EXPECT_EQ(v.what, "unit quaternion");
+  EXPECT_EQ(v.stride, 1);
+  EXPECT_GE(v.row, 0);
+  EXPECT_NE(v.text().find("in unit quaternion (stride/touchdown 1, row "), std::string::npos) << v.text();
 }
 
 }  // namespace

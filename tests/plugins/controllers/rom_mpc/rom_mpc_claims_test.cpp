@@ -147,6 +147,15 @@ TEST(RomMpcClaims, ASoftFirstVelocityRemovesThePlannerFailuresAtTheContactReleas
   int at_release = 0;
   for (const auto& f : log) at_release += std::abs(f["time_in_stride"].get<double>() - 0.04) < 1e-6;
   EXPECT_GE(at_release, static_cast<int>(log.size()) - 2) << log.dump();
+  // planner_failure_kinds counts every failure once, by status and the planner's worst_violation:
+  // iteration limits, with a named constraint kind or variable bound
+  long counted = 0;
+  for (const auto& [kind, n] : hard["controller_statistics"]["planner_failure_kinds"].items()) {
+    counted += n.get<long>();
+    EXPECT_EQ(kind.rfind("iteration_limit: ", 0), 0u) << kind;
+    EXPECT_GT(kind.size(), std::string("iteration_limit: ").size()) << kind;
+  }
+  EXPECT_EQ(counted, hard["planner_failures"].get<long>());
   EXPECT_EQ(soft["planner_failures"].get<long>(), 0) << soft["controller_statistics"]["planner_failure_log"].dump();
   EXPECT_NEAR(soft["speed"]["forward_velocity"].get<double>(), 1.5, 0.075) << soft["speed"].dump();
   EXPECT_LE(soft["controller_statistics"]["planner_iterations"]["p99"].get<int>(), 60);
