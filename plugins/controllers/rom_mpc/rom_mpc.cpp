@@ -394,8 +394,8 @@ class RomMpc final : public control::Controller {
           hybrid_unconverged_ += !plan.converged;
         } else {
           failure = "hybrid planner: " + std::string(optim::to_string(r.status)) + " " + r.message;
-          count_failure(std::string(optim::to_string(r.status)), r.message, r.details.value("worst_violation", nlohmann::json()),
-                        t, st.time_in_stride, r.iterations);
+          const nlohmann::json worst = r.details.is_object() ? r.details.value("worst_violation", nlohmann::json()) : nullptr;
+          count_failure(std::string(optim::to_string(r.status)), r.message, worst, t, st.time_in_stride, r.iterations);
         }
       } catch (const std::exception& e) {
         failure = std::string("hybrid planner: ") + e.what();

@@ -80,8 +80,11 @@ TEST(ModelOptimizationClosedLoop, ValidatesEveryIterateKeepsTheBestAndResumesExa
     const json rom = read(full / "closed_loop_validation" / rec["rom"].get<std::string>());
     ASSERT_TRUE(rom["metadata"].contains("gait_library"));
     EXPECT_EQ(rom["metadata"]["gait_library"]["gaits"].size(), 2u);
-    if (k == 2) EXPECT_EQ(theta(rom), theta(final_rom));
-    if (k < 2) EXPECT_NE(theta(rom), theta(final_rom));
+    if (k == 2) {
+      EXPECT_EQ(theta(rom), theta(final_rom));
+    } else {
+      EXPECT_NE(theta(rom), theta(final_rom));
+    }
   }
   EXPECT_EQ(h[0]["score"].get<double>(), 1.0);
   // the best: the lowest score, kept as rom_closed_loop_best.json
@@ -128,7 +131,7 @@ TEST(ModelOptimizationClosedLoop, BadValidationSettingsAreRefusedBeforeAnyWork) 
     const fs::path p = temp_dir() / "bad.json", out = temp_dir() / "bad_out";
     std::ofstream(p) << e.dump(2);
     fs::remove_all(out);
-    for (const std::string cmd : {"validate " + p.string(), "run " + p.string() + " --quiet --out " + out.string()}) {
+    for (const std::string& cmd : {"validate " + p.string(), "run " + p.string() + " --quiet --out " + out.string()}) {
       CliRun r = romopt(cmd);
       EXPECT_EQ(r.code, 2) << cmd << ": " << pointer << ": " << r.out;
       EXPECT_NE(r.out.find(pointer), std::string::npos) << cmd << ": " << r.out;

@@ -34,8 +34,10 @@ files = [p["file"] for p in j["plugins"]]
 assert all(f.startswith(sys.argv[2]) for f in files), files
 PY
 # ... and the example through ROMOPT_PLUGIN_PATH, by name ...
-ROMOPT_PLUGIN_PATH="$work/ex" "$romopt" plugins --kind nlp_solver | grep -q "nlp_solver projected_gradient 1.0.0" \
-  || fail "example not listed"
+# (the listing is captured first: `romopt ... | grep -q` under pipefail fails when grep exits on its
+# match before romopt has written the rest, and romopt is killed by SIGPIPE)
+listed=$(ROMOPT_PLUGIN_PATH="$work/ex" "$romopt" plugins --kind nlp_solver) || fail "plugins --kind nlp_solver"
+grep -q "nlp_solver projected_gradient 1.0.0" <<< "$listed" || fail "example not listed: $listed"
 cat > "$work/exp.json" <<JSON
 {"study": "describe", "solver": {"plugin": "projected_gradient", "options": {"tol": 1e-10}}}
 JSON
