@@ -5,7 +5,8 @@
 # MPI runs (mpirun under ASan) and the DART contact-point cross-checks (CrossEngine.*ContactPoints:
 # the report is raised inside DART's own Jacobian code, in the uninstrumented system libdart, not
 # in romopt; the DART mass-matrix and bias cross-checks still run). Any sanitizer report fails its
-# test (halt_on_error); leaks are reported too. Exit status: ctest's.
+# test (halt_on_error); leaks are reported too, and so is a test that leaves files in TMPDIR.
+# Exit status: ctest's, or 1 for such a test.
 #   scripts/sanitize.sh [TARGET...]: only these test executables (with the CLI and every plugin)
 #   and their tests, e.g. test_multibody test_trajopt.
 #   BUILD_DIR (build-asan), JOBS (nproc), NICE (0) change where, how wide and how nicely.
@@ -31,4 +32,7 @@ fi
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 # (the executables not built register a *_NOT_BUILT test each)
-nice -n "$NICE" ctest --test-dir "$BUILD_DIR" -j "$JOBS" -LE 'slow|mpi' -E 'ViewerBrowser|_NOT_BUILT|CrossEngine\.[A-Za-z]*ContactPoints' --output-on-failure
+# (in a fresh TMPDIR, as test.sh runs them: a test that leaves anything there fails the run)
+. scripts/ctest_fresh_tmpdir.sh
+ctest() { nice -n "$NICE" "$(type -P ctest)" "$@"; }
+ctest_fresh_tmpdir --test-dir "$BUILD_DIR" -j "$JOBS" -LE 'slow|mpi' -E 'ViewerBrowser|_NOT_BUILT|CrossEngine\.[A-Za-z]*ContactPoints' --output-on-failure
