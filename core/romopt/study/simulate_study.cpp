@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include "romopt/common/error.h"
@@ -135,6 +136,10 @@ struct SimulateInput {
   sim::GaitCriteria criteria;
   SimulatePlugins plugins;
   double height = 0;  ///< the initial standing pelvis height
+  /// initial_perturbation: each component of the pelvis's initial linear velocity gets N(0, σ²),
+  /// drawn from a generator seeded with `perturb_seed` (σ = 0: none)
+  double perturb_base_velocity = 0;
+  unsigned long perturb_seed = 0;
 };
 
 SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins plugins) {
@@ -175,6 +180,21 @@ SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins p
     else if (k == "pelvis_height") in.criteria.pelvis_height = x;
     else if (k == "pelvis_yaw") in.criteria.pelvis_yaw = x;
     else throw InputError(where, "unknown criterion (known: window, stride_length, side_step, pelvis_height, pelvis_yaw)");
+  }
+  const auto& ip = st["initial_perturbation"];
+  for (auto it = ip.begin(); it != ip.end(); ++it) {
+    const std::string where = at + "/initial_perturbation/" + it.key();
+    if (it.key() == "base_velocity") {
+      const double x = it.value().is_number() ? it.value().get<double>() : -1.0;
+      if (!(x >= 0 && x <= 1.0)) throw InputError(where, "must be a standard deviation in [0, 1] m/s");
+      in.perturb_base_velocity = x;
+    } else if (it.key() == "seed") {
+      if (!it.value().is_number_integer() || it.value().get<long long>() < 0)
+        throw InputError(where, "must be an integer >= 0");
+      in.perturb_seed = it.value().get<unsigned long>();
+    } else {
+      throw InputError(where, "unknown key (known: base_velocity, seed)");
+    }
   }
   in.plugins = std::move(plugins);
   const auto& spec = in.plugins.robot->spec();
@@ -220,6 +240,10 @@ StudySpec simulate_study() {
        "\"turning_rate\": rad/s, \"pelvis_height\": m}, ...] (missing entries: 0; pelvis_height: the "
        "controller's default)"},
       {"pelvis_height", OptionType::kNumber, 0.0, "initial standing pelvis height, m (0: the robot's)"},
+      {"initial_perturbation", OptionType::kObject, nlohmann::json::object(),
+       "a seeded push at the start, {\"base_velocity\": σ, \"seed\": n}: each component of the pelvis's "
+       "initial linear velocity gets N(0, σ²) m/s (empty: none). Runs of one task with other seeds are "
+       "trials from perturbed starts: near a model's limits a closed-loop outcome turns on small differences"},
       {"fall_height", OptionType::kNumber, 0.6, "the run stops as a fall when the pelvis is lower above the ground, m"},
       {"record_rate", OptionType::kNumber, 200.0, "trajectory samples per second in trajectory.csv"},
       {"speed_window", OptionType::kNumber, 4.0, "mean speed and turning rate over the last this many seconds"},
@@ -255,7 +279,15 @@ StudySpec simulate_study() {
     const std::shared_ptr<control::Controller> controller = in.plugins.controller;
     const auto& spec = robot->spec();
     const Eigen::VectorXd q0 = initial_pose(*robot, height, terrain);
-    const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(robot->nv());
+    Eigen::VectorXd v0 = Eigen::VectorXd::Zero(robot->nv());
+    nlohmann::json perturbation = nullptr;
+    if (in.perturb_base_velocity > 0) {  // v's first three: the floating base's linear velocity (base frame)
+      std::mt19937_64 rng(in.perturb_seed);
+      std::normal_distribution<double> n(0.0, in.perturb_base_velocity);
+      for (int i = 0; i < 3; ++i) v0[i] = n(rng);
+      perturbation = {{"base_velocity", in.perturb_base_velocity}, {"seed", in.perturb_seed},
+                      {"applied", {v0[0], v0[1], v0[2]}}};
+    }
     simulator->load(*robot, terrain);
     simulator->set_state(q0, v0);
     controller->start({robot, terrain, q0, v0, 0.0});
@@ -503,6 +535,7 @@ StudySpec simulate_study() {
                     {"real_time_factor_cpu", t_end / std::max(cpu, 1e-9)},
                     {"footsteps", footsteps},
                     {"periodic_gait", periodic},
+                    {"initial_perturbation", perturbation},
                     {"q_names", spec.q_names},
                     {"actuators", [&] {
                        nlohmann::json a = nlohmann::json::array();

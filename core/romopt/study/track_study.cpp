@@ -148,8 +148,9 @@ std::vector<TrackRun> track_runs(const experiment::Experiment& exp, const Course
       throw InputError(w, "expected {\"name\": label, \"rom\": \"lip\" or a ROM file}");
     for (auto it = rj.begin(); it != rj.end(); ++it)
       if (it.key() != "name" && it.key() != "rom" && it.key() != "speed_scale" && it.key() != "path_follower" &&
-          it.key() != "controller")
-        throw InputError(w + "/" + it.key(), "unknown key (known: name, rom, speed_scale, path_follower, controller)");
+          it.key() != "controller" && it.key() != "initial_perturbation")
+        throw InputError(w + "/" + it.key(),
+                         "unknown key (known: name, rom, speed_scale, path_follower, controller, initial_perturbation)");
     if (rj.contains("name") && !rj["name"].is_string()) throw InputError(w + "/name", "expected a string (the run's label)");
     const std::string name = rj.value("name", rj["rom"].get<std::string>());
     const double scale = num(rj, "speed_scale", 1.0, w);
@@ -180,6 +181,7 @@ std::vector<TrackRun> track_runs(const experiment::Experiment& exp, const Course
                           {"record_rate", st["record_rate"]},
                           {"speed_window", 2.0},
                           {"pelvis_height", height},
+                          {"initial_perturbation", rj.value("initial_perturbation", nlohmann::json::object())},
                           {"plot", false}}}};
     const auto sub_exp = experiment::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
     out.push_back({rj, name, scale, sub_exp});
@@ -204,6 +206,7 @@ StudySpec track_study() {
        "\"speed\": m/s, \"slope\": rise/run}, ...]} (docs/evaluation_track.md)"},
       {"roms", OptionType::kArray, nlohmann::json::array({{{"name", "LIP"}, {"rom", "lip"}}}),
        "[{\"name\": label, \"rom\": \"lip\" | ROM file, \"speed_scale\": x, \"path_follower\": {...}, "
+       "\"initial_perturbation\": {\"base_velocity\": σ, \"seed\": n} (simulate's), "
        "\"controller\": {rom_mpc options}}, ...]"},
       {"duration", OptionType::kNumber, 120.0, "simulated time limit per ROM, s"},
       {"path_follower", OptionType::kObject, nlohmann::json::object(), "PathFollowerOptions for every ROM (docs/control.md)"},

@@ -1,12 +1,14 @@
 // The `simulate` study as a user runs it: Cassie under `osc_balance` in Bullet, a squat command,
 // a walking command the controller refuses (clamped, with a message), a fall (exit 1, results
-// written), and bad input (exit 2 naming the JSON pointer).
+// written), a seeded initial perturbation, and bad input (exit 2 naming the JSON pointer).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "cli_runner.h"
 #include "romopt/viewer/viewer.h"
@@ -93,6 +95,53 @@ TEST(SimulateStudy, AFallIsReportedWithExitCode1AndResults) {
   const auto res = read(out / "result.json");
   EXPECT_TRUE(res["fell"].get<bool>());
   EXPECT_LT(res["duration_simulated"].get<double>(), 0.01);
+}
+
+// initial_perturbation: a seeded push of the pelvis's initial linear velocity. The same seed gives
+// the same run to the last digit, another seed another push, and the pushed run differs from the
+// unperturbed one; bad values are refused at their pointer.
+TEST(SimulateStudy, AnInitialPerturbationIsSeededAndChangesTheRun) {
+  auto run = [&](const std::string& name, const nlohmann::json& perturbation) {
+    nlohmann::json settings = {{"duration", 0.5}, {"plot", false}};
+    if (!perturbation.is_null()) settings["initial_perturbation"] = perturbation;
+    const auto exp = write_experiment(name, settings);
+    const fs::path out = exp.parent_path() / (name + "_out");
+    fs::remove_all(out);
+    const auto r = run_cli("run " + exp.string() + " --out " + out.string() + " --quiet");
+    EXPECT_EQ(r.code, 0) << r.out;
+    return read(out / "result.json");
+  };
+  const double sigma = 0.05;
+  const auto a = run("push_a", {{"base_velocity", sigma}, {"seed", 3}});
+  const auto b = run("push_b", {{"base_velocity", sigma}, {"seed", 3}});
+  const auto c = run("push_c", {{"base_velocity", sigma}, {"seed", 4}});
+  const auto none = run("push_none", nullptr);
+  ASSERT_TRUE(a["initial_perturbation"].is_object()) << a["initial_perturbation"].dump();
+  const auto& pa = a["initial_perturbation"]["applied"];
+  ASSERT_EQ(pa.size(), 3u);
+  double norm = 0;
+  for (const auto& x : pa) {
+    EXPECT_LT(std::abs(x.get<double>()), 5 * sigma);
+    norm += x.get<double>() * x.get<double>();
+  }
+  EXPECT_GT(norm, 0.0);
+  EXPECT_EQ(a["initial_perturbation"], b["initial_perturbation"]);
+  EXPECT_EQ(a["speed"], b["speed"]);
+  EXPECT_EQ(a["min_pelvis_height"], b["min_pelvis_height"]);
+  EXPECT_NE(c["initial_perturbation"]["applied"], pa);
+  EXPECT_TRUE(none["initial_perturbation"].is_null());
+  EXPECT_NE(a["speed"], none["speed"]);
+  EXPECT_FALSE(a["fell"].get<bool>());
+  for (const auto& [bad, pointer] : {std::pair{nlohmann::json{{"base_velocity", -0.1}}, "/settings/initial_perturbation/base_velocity"},
+                                     std::pair{nlohmann::json{{"sigma", 0.1}}, "/settings/initial_perturbation/sigma"},
+                                     std::pair{nlohmann::json{{"seed", 1.5}}, "/settings/initial_perturbation/seed"}}) {
+    const auto exp = write_experiment("bad_push", {{"duration", 0.5}, {"initial_perturbation", bad}});
+    for (const std::string& verb : {std::string("validate "), std::string("run ")}) {
+      const auto r = run_cli(verb + exp.string() + (verb == "run " ? " --out " + (exp.parent_path() / "z").string() + " --quiet" : ""));
+      EXPECT_EQ(r.code, 2) << verb << bad.dump() << ": " << r.out;
+      EXPECT_NE(r.out.find(pointer), std::string::npos) << r.out;
+    }
+  }
 }
 
 TEST(SimulateStudy, BadInputNamesTheJsonPointer) {

@@ -115,6 +115,21 @@ TEST(TrackStudy, BadInputNamesTheJsonPointer) {
   const auto h = romopt::test::romopt("run " + exp.string() + " --out " + (d / "bad_out").string() + " --quiet");
   EXPECT_EQ(h.code, 2) << h.out;
   EXPECT_NE(h.out.find("/settings/pelvis_height"), std::string::npos) << h.out;
+
+  // a run's initial_perturbation goes to its simulate run, and is checked there: a valid one
+  // validates, a negative spread is refused naming the run and the key
+  e = nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/track_cassie_quick.json"));
+  e["settings"]["roms"][0]["initial_perturbation"] = {{"base_velocity", 0.02}, {"seed", 1}};
+  std::ofstream(exp) << e.dump(2);
+  const auto ok = romopt::test::romopt("validate " + exp.string());
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  e["settings"]["roms"][0]["initial_perturbation"]["base_velocity"] = -0.02;
+  std::ofstream(exp) << e.dump(2);
+  for (const std::string& cmd : {"validate " + exp.string(), "run " + exp.string() + " --out " + (d / "bad_out").string() + " --quiet"}) {
+    const auto p = romopt::test::romopt(cmd);
+    EXPECT_EQ(p.code, 2) << cmd << ": " << p.out;
+    EXPECT_NE(p.out.find("(roms/0):/settings/initial_perturbation/base_velocity"), std::string::npos) << p.out;
+  }
 }
 
 #endif
