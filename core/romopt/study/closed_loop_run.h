@@ -17,7 +17,7 @@ struct ClosedLoopSettings {
 };
 
 /// {duration, command_start, record_rate, keep_runs, fall_height, speed_window, pelvis_height,
-/// gait_criteria}; `at` is the JSON pointer of the object (for the messages).
+/// gait_criteria, initial_perturbation}; `at` is the JSON pointer of the object (for the messages).
 ClosedLoopSettings parse_closed_loop(const nlohmann::json& j, const std::string& at);
 
 /// The `simulate` experiment of task `t`: `exp`'s robot, simulator and controller sections, the

@@ -218,10 +218,12 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
                            {"y", {{"parameter", "turning_rate"}, {"values", {0.0}}}}};
   e["settings"]["rom"] = {"lip", rom};
   e["settings"]["evaluations"] = {"closed_loop"};
-  // short: 4 s, the command from 1 s; loose periodic-gait criteria over 2 footsteps
+  // short: 4 s, the command from 1 s; loose periodic-gait criteria over 2 footsteps; every run
+  // from the same seeded perturbed start (passed to simulate)
   e["settings"]["closed_loop"] = {{"duration", 4.0}, {"command_start", 1.0},
                                   {"gait_criteria", {{"window", 2}, {"stride_length", 0.1}, {"side_step", 0.1},
-                                                     {"pelvis_height", 0.1}, {"pelvis_yaw", 0.5}}}};
+                                                     {"pelvis_height", 0.1}, {"pelvis_yaw", 0.5}}},
+                                  {"initial_perturbation", {{"base_velocity", 0.01}, {"seed", 2}}}};
   const fs::path out = temp_dir() / "c2";
   fs::remove_all(out);
   CliRun r = cli("run " + write(e, "c2.json") + " --quiet --out " + out.string());
@@ -234,6 +236,7 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
     ASSERT_TRUE(res.contains("dir")) << name;
     const json sim = read(out / res["dir"].get<std::string>() / "result.json");  // the kept simulate run
     EXPECT_EQ(sim["schema"], "romopt.simulate/1");
+    EXPECT_EQ(sim["initial_perturbation"]["seed"], 2) << sim["initial_perturbation"].dump();
     EXPECT_DOUBLE_EQ(sim["commands"].back()["requested"]["forward_velocity"].get<double>(), 0.14 / 0.35);
     // walks at the task's pelvis height (0.8 m in evaluate_cassie_turning.json), not the controller's default
     for (const auto& c : sim["commands"]) EXPECT_DOUBLE_EQ(c["requested"]["pelvis_height"].get<double>(), 0.8);
@@ -248,7 +251,8 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
                        res["cost"].get<double>() / sim["speed"]["forward_velocity"].get<double>());
     }
   }
-  // the same model, deterministic simulation: the same periodic gait (measured: ratio exactly 1)
+  // the same model, deterministic simulation from the same start: the same periodic gait
+  // (measured: ratio exactly 1)
   ASSERT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
   ASSERT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
   EXPECT_NEAR(p["ratio"][rom].get<double>(), 1.0, 1e-6);
