@@ -36,10 +36,10 @@ double ipopt_bound(double b) {
 /// must be handed the TNLP of the previous solve, so each solve binds its problem to it anew.
 class Tnlp : public Ipopt::TNLP {
  public:
-  void bind(const NlpProblem& p, const NlpStart& start, NlpResult& result, Clock::time_point deadline,
-            bool has_deadline) {
+  void bind(const NlpProblem& p, const NlpBounds& bounds, const NlpStart& start, NlpResult& result,
+            Clock::time_point deadline, bool has_deadline) {
     ev_.emplace(p);
-    bounds_.emplace(p);
+    bounds_.emplace(bounds);
     start_ = &start;
     r_ = &result;
     deadline_ = deadline;
@@ -372,9 +372,10 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     return finish(r);
   }
   const long fallbacks_before = block_ldl ? block_ldl_fallbacks() : 0;
+  const NlpBounds bounds(problem);  // one evaluation of the bounds for the whole solve
   std::optional<Shape> shape;
   if (options_.value("reuse_structure", false))
-    shape = shape_of(problem, NlpBounds(problem), warm, options_);
+    shape = shape_of(problem, bounds, warm, options_);
   const bool reuse = shape && session_->shape && *shape == *session_->shape;
   ol->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
   session_->shape.reset();  // set again below once this solve has left Ipopt's objects usable
@@ -394,7 +395,7 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(time_limit_));
   Ipopt::SmartPtr<Tnlp> tnlp = session_->tnlp;
-  tnlp->bind(problem, start, r, deadline, has_deadline);
+  tnlp->bind(problem, bounds, start, r, deadline, has_deadline);
   try {
     st = reuse ? app->ReOptimizeTNLP(GetRawPtr(tnlp)) : app->OptimizeTNLP(GetRawPtr(tnlp));
   } catch (const std::exception& e) {
@@ -436,7 +437,7 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     double f = 0;
     if (post.constraints(r.x.data(), g.data())) r.g = g;
     if (post.objective(r.x.data(), f)) r.f = f;
-    if (r.ok()) fix_fixed_variable_multipliers(problem, NlpBounds(problem), r, tnlp->last_jac_x, tnlp->last_jac);
+    if (r.ok()) fix_fixed_variable_multipliers(problem, bounds, r, tnlp->last_jac_x, tnlp->last_jac);
   }
   return finish(r);
 }
