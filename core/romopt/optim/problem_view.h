@@ -1,5 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
+#include <algorithm>
+#include <limits>
+
 #include "romopt/optim/nlp_problem.h"
 
 namespace romopt::optim {
@@ -42,6 +46,40 @@ class WithoutHessian : public ProblemView {
   bool has_hessian() const override { return false; }
   SparsityPattern hessian_structure() const override { return {}; }
   bool hessian(const ConstVectorRef&, double, const ConstVectorRef&, VectorRef) const override { return false; }
+};
+
+/// A view that remembers, of all the points the solver evaluates the constraints at (iterates and
+/// line-search trials), the one with the lowest objective among those that satisfy every
+/// constraint and bound to `tolerance`. An iteration that cycles (a Gauss–Newton-like SQP where
+/// the curvature it leaves out is large) can end its iteration limit on a poor iterate after
+/// passing feasible ones; a caller that accepts a feasible, not yet optimal point at the limit
+/// (a real-time MPC) can take the best of those instead of the last.
+class BestFeasiblePoint : public ProblemView {
+ public:
+  BestFeasiblePoint(const NlpProblem& p, double tolerance) : ProblemView(p), bounds_(p), tol_(tolerance) {}
+  bool constraints(const ConstVectorRef& x, VectorRef g) const override {
+    const bool ok = p_.constraints(x, g);
+    if (!ok || !g.allFinite()) return ok;
+    const double v = std::max({(bounds_.g_lb - g).maxCoeff(), (g - bounds_.g_ub).maxCoeff(),
+                               (bounds_.x_lb - x).maxCoeff(), (x - bounds_.x_ub).maxCoeff(), 0.0});
+    double f = 0.0;
+    if (v <= tol_ && p_.objective(x, f) && std::isfinite(f) && f < f_) {
+      f_ = f;
+      violation_ = v;
+      x_ = x;
+    }
+    return ok;
+  }
+  bool found() const { return x_.size() > 0; }
+  const Eigen::VectorXd& x() const { return x_; }   ///< empty until found()
+  double objective() const { return f_; }
+  double violation() const { return violation_; }
+
+ private:
+  NlpBounds bounds_;
+  double tol_;
+  mutable Eigen::VectorXd x_;
+  mutable double f_ = std::numeric_limits<double>::infinity(), violation_ = 0.0;
 };
 
 }  // namespace romopt::optim

@@ -4,8 +4,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "romopt/common/error.h"
+#include "romopt/optim/problem_view.h"
 #include "romopt/plugin/registry.h"
 
 namespace romopt::trajopt {
@@ -85,7 +87,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
       "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "w_y",           "w_ydot",
       "w_tau",     "w_base_xy",        "w_base",          "w_joints",         "w_velocity",    "w_impulse",
       "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start", "hessian", "lateral_dynamics", "goal", "accept_violation",
-      "first_velocity_weight"};
+      "first_velocity_weight", "hessian_damping", "accept_point", "footstep_ground"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       throw InputError(where + "/" + it.key(), "unknown key");
@@ -118,6 +120,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
   num("min_step_width", o.min_step_width, 0.0);
   num("accept_violation", o.accept_violation, 0.0);
   num("first_velocity_weight", o.first_velocity_weight, 0.0);
+  num("hessian_damping", o.hessian_damping, 0.0);
   num("max_step_width", o.max_step_width, 0.0);
   if (o.max_step_width < o.min_step_width) throw InputError(where + "/max_step_width", "must be >= min_step_width");
   if (j.contains("solver")) {
@@ -138,6 +141,16 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
     if (!j["lateral_dynamics"].is_string() || (j["lateral_dynamics"] != "rom" && j["lateral_dynamics"] != "lip"))
       throw InputError(where + "/lateral_dynamics", "must be \"rom\" or \"lip\"");
     o.lateral_dynamics = j["lateral_dynamics"].get<std::string>();
+  }
+  if (j.contains("footstep_ground")) {
+    if (!j["footstep_ground"].is_string() || (j["footstep_ground"] != "stance" && j["footstep_ground"] != "terrain"))
+      throw InputError(where + "/footstep_ground", "must be \"stance\" or \"terrain\"");
+    o.footstep_ground = j["footstep_ground"].get<std::string>();
+  }
+  if (j.contains("accept_point")) {
+    if (!j["accept_point"].is_string() || (j["accept_point"] != "last" && j["accept_point"] != "best"))
+      throw InputError(where + "/accept_point", "must be \"last\" or \"best\"");
+    o.accept_point = j["accept_point"].get<std::string>();
   }
   if (j.contains("hessian")) {
     if (!j["hessian"].is_string() || (j["hessian"] != "quasi_newton" && j["hessian"] != "cost"))
@@ -185,7 +198,7 @@ HybridPlanner::HybridPlanner(std::shared_ptr<const robot::Robot> robot, std::sha
   }
   problem_ = std::make_unique<HybridPlannerProblem>(robot_, rom_, rom_->embedding_signals, opt_.n_strides,
                                                     opt_.knots_per_stride);
-  problem_->set_cost_hessian(opt_.hessian == "cost");
+  problem_->set_cost_hessian(opt_.hessian == "cost", opt_.hessian_damping);
   if (!solver_) solver_ = plugin::Registry::global().create<optim::NlpSolver>(opt_.solver, opt_.solver_options, where + "/solver");
 }
 
@@ -243,6 +256,14 @@ HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in, 
     const Eigen::Vector3d step(g.step.x(), right ? -g.step.y() : g.step.y(), 0.0);
     o += yaw_rotation(psi) * step;
     o.z() = plane_height(p.ground_normal, p.ground_offset, o.x(), o.y());
+    if (opt_.footstep_ground == "terrain" && in.terrain) {  // the ground under this footstep
+      Eigen::Vector3d n;
+      double h = o.z();
+      in.terrain(o.x(), o.y(), h, n);
+      o.z() = h;
+      p.landing_normal.push_back(n.normalized());
+      p.landing_offset.push_back(p.landing_normal.back().dot(o));
+    }
     psi += in.turning_rate * T;
     side = control::other(side);
   }
@@ -277,6 +298,32 @@ Vec HybridPlanner::cold_start(const HybridPlannerParameters& p) const {
   return x;
 }
 
+optim::NlpResult HybridPlanner::solve_accepting(const optim::NlpStart& start, bool& converged) const {
+  const bool best = opt_.accept_point == "best" && opt_.accept_violation > 0;
+  std::optional<optim::BestFeasiblePoint> view;
+  if (best) view.emplace(*problem_, opt_.accept_violation);
+  optim::NlpResult r = best ? solver_->solve(*view, start) : solver_->solve(*problem_, start);
+  converged = r.ok();
+  if (!r.ok() && r.status == optim::NlpStatus::kIterationLimit && opt_.accept_violation > 0 && r.x.size() == problem_->num_variables()) {
+    const optim::NlpBounds b(*problem_);
+    Vec g(problem_->num_constraints());
+    if (problem_->constraints(r.x, g)) {
+      const double v = std::max({(b.g_lb - g).maxCoeff(), (g - b.g_ub).maxCoeff(), (b.x_lb - r.x).maxCoeff(),
+                                 (r.x - b.x_ub).maxCoeff(), 0.0});
+      if (v <= opt_.accept_violation) r.status = optim::NlpStatus::kAcceptable;
+    }
+    if (!r.ok() && best && view->found()) {  // the last iterate is not feasible, an earlier point was
+      r.x = view->x();
+      r.f = view->objective();
+      r.g.resize(problem_->num_constraints());
+      problem_->constraints(r.x, r.g);
+      r.status = optim::NlpStatus::kAcceptable;
+      r.details["accepted_best_point"] = {{"objective", view->objective()}, {"violation", view->violation()}};
+    }
+  }
+  return r;
+}
+
 optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& out) {
   out = HybridPlan{};
   const control::Gait g = gait(in);
@@ -298,17 +345,8 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
     }
   }
   start.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = problem_->first_knot();  // the measurement
-  optim::NlpResult r = solver_->solve(*problem_, start);
-  bool converged = r.ok();
-  if (!r.ok() && r.status == optim::NlpStatus::kIterationLimit && opt_.accept_violation > 0 && r.x.size() == problem_->num_variables()) {
-    const optim::NlpBounds b(*problem_);
-    Vec g(problem_->num_constraints());
-    if (problem_->constraints(r.x, g)) {
-      const double v = std::max({(b.g_lb - g).maxCoeff(), (g - b.g_ub).maxCoeff(), (b.x_lb - r.x).maxCoeff(),
-                                 (r.x - b.x_ub).maxCoeff(), 0.0});
-      if (v <= opt_.accept_violation) r.status = optim::NlpStatus::kAcceptable;
-    }
-  }
+  bool converged = false;
+  optim::NlpResult r = solve_accepting(start, converged);
   if (!r.ok()) {
     if (r.x.size() == problem_->num_variables()) {
       const auto v = problem_->worst_violation(r.x);

@@ -14,6 +14,7 @@
 //
 // Everything is in world coordinates; the ROM states are in each stride's frame (ROM coordinates).
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -62,6 +63,14 @@ struct HybridPlannerOptions {
   /// bound to this (the dynamics, the hybrid constraints, the kinematics) is used as the plan: a
   /// feasible, not yet optimal plan, as a real-time iteration scheme would use it (0: never).
   double accept_violation = 1e-3;
+  /// Which point such a solve yields: "last" (its last iterate, used when it satisfies
+  /// accept_violation) or "best" (the last iterate if it does, else the point of lowest cost among
+  /// all those the solver evaluated that do: optim::BestFeasiblePoint).
+  std::string accept_point = "last";
+  /// Where each planned footstep lands: "stance" (on the plane of the ground under the stance
+  /// foot, all of them) or "terrain" (on the input's terrain under the predicted footstep: its
+  /// tangent plane there is that touchdown's guard; the plane under the stance foot otherwise).
+  std::string footstep_ground = "stance";
   bool warm_start = true;
   /// HybridPlannerParameters::first_velocity_weight (0: the measured ROM velocity fixed).
   double first_velocity_weight = 0.0;
@@ -73,6 +82,8 @@ struct HybridPlannerOptions {
   /// few cheap iterations from a warm start) or "quasi_newton" (the solver's, e.g. Ipopt's
   /// L-BFGS: about 8 times slower per plan in closed loop, docs/control.md).
   std::string hessian = "cost";
+  /// With hessian "cost": δ added to the Hessian's diagonal (HybridPlannerProblem::set_cost_hessian).
+  double hessian_damping = 0.0;
   static HybridPlannerOptions from_json(const nlohmann::json& j, const std::string& where = "hybrid_planner");
 };
 
@@ -86,6 +97,9 @@ struct HybridPlannerInput {
   double pelvis_height = std::numeric_limits<double>::quiet_NaN();  ///< the library's lookup (NaN: its middle)
   Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();  ///< the ground plane n·p = d (world)
   double ground_offset = 0.0;
+  /// The ground's height and unit normal at (x, y) (world); used with options' footstep_ground
+  /// "terrain" (empty: the ground plane above everywhere).
+  std::function<void(double x, double y, double& height, Eigen::Vector3d& normal)> terrain;
   /// The parameters' post_impact_velocity_change (n_y, ROM coordinates; empty: none).
   Eigen::VectorXd post_impact_velocity_change;
 };
@@ -138,6 +152,9 @@ class HybridPlanner {
   std::shared_ptr<const rom::Rom> rom_;
   std::shared_ptr<const control::GaitLibrary> library_;
   HybridPlannerOptions opt_;
+  /// One solve from `start`, with the iteration limit's acceptance (accept_violation, accept_point).
+  optim::NlpResult solve_accepting(const optim::NlpStart& start, bool& converged) const;
+
   std::shared_ptr<optim::NlpSolver> solver_;
   std::unique_ptr<HybridPlannerProblem> problem_;
   HybridPlan last_;

@@ -200,12 +200,28 @@ void HybridPlannerProblem::set_parameters(const HybridPlannerParameters& p) {
     need(p.q_reg[j].size() == nq_ && p.vm_reg[j].size() == nv_ && p.vp_reg[j].size() == nv_ && p.q_reg[j].allFinite() &&
              p.vm_reg[j].allFinite() && p.vp_reg[j].allFinite(), "q_reg/vm_reg/vp_reg: wrong size or non-finite");
   need(p.ground_normal.allFinite() && p.ground_normal.norm() > 1e-9 && std::isfinite(p.ground_offset), "bad ground plane");
+  need((p.landing_normal.empty() && p.landing_offset.empty()) ||
+           (static_cast<int>(p.landing_normal.size()) == S_ && static_cast<int>(p.landing_offset.size()) == S_),
+       "landing_normal/landing_offset must be empty or have n_strides entries");
+  for (std::size_t j = 0; j < p.landing_normal.size(); ++j)
+    need(p.landing_normal[j].allFinite() && p.landing_normal[j].norm() > 1e-9 && std::isfinite(p.landing_offset[j]),
+         "bad landing plane");
   need(p.min_step_width <= p.max_step_width, "min_step_width > max_step_width");
   need(p.post_impact_velocity_change.size() == 0 ||
            (p.post_impact_velocity_change.size() == ny_ && p.post_impact_velocity_change.allFinite()),
        "post_impact_velocity_change must be empty or n_y finite numbers");
   p_ = p;
   p_.ground_normal.normalize();
+  if (p_.landing_normal.empty()) {
+    p_.landing_normal.assign(S_, p_.ground_normal);
+    p_.landing_offset.assign(S_, p_.ground_offset);
+  } else {
+    for (int j = 0; j < S_; ++j) {
+      const double norm = p_.landing_normal[j].norm();
+      p_.landing_normal[j] /= norm;
+      p_.landing_offset[j] /= norm;
+    }
+  }
   embed(0, p_.stance[0], p_.q0, p_.v0, z00_);
   stance_sets_.clear();
   land_sets_.clear();
@@ -295,6 +311,7 @@ optim::SparsityPattern HybridPlannerProblem::hessian_structure() const {
 bool HybridPlannerProblem::hessian(const optim::ConstVectorRef& /*x*/, double sigma, const optim::ConstVectorRef& /*lambda*/,
                                    optim::VectorRef values) const {
   values = 2.0 * sigma * w_;
+  if (hessian_damping_ > 0) values.array() += hessian_damping_;
   return true;
 }
 
@@ -477,10 +494,11 @@ void HybridPlannerProblem::eval(const Block& b, const Vec& x, Vec& vals, Mat* J)
       Eigen::Matrix3Xd Jpt(3, nv);
       for (int k = 0; k < b.rows; ++k) {
         const Eigen::Vector3d pt = mb::pointPosition<double>(model, data_, fid, f.points[k].point);
-        vals(k) = p_.ground_normal.dot(pt) - p_.ground_offset;
+        const Eigen::Vector3d& n = p_.landing_normal[b.j];
+        vals(k) = n.dot(pt) - p_.landing_offset[b.j];
         if (J) {
           mb::pointJacobian<double>(model, data_, fid, f.points[k].point, Jpt);
-          const Mat row = p_.ground_normal.transpose() * Jpt;
+          const Mat row = n.transpose() * Jpt;
           cmap_.apply_tangent_map(q, row, J->block(k, 0, 1, nq));
         }
       }

@@ -79,6 +79,11 @@ struct HybridPlannerParameters {
   double first_velocity_weight = 0.0;
   Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();  ///< the ground plane n·p = d
   double ground_offset = 0.0;
+  /// n_s planes (n, d) or empty: the plane touchdown j's landing foot lands on (its guard); empty,
+  /// every touchdown lands on the ground plane above. The terrain under each predicted footstep,
+  /// so that a slope ahead is in the plan before the stance foot reaches it.
+  std::vector<Eigen::Vector3d> landing_normal;
+  std::vector<double> landing_offset;
   // Regularization targets and weights.
   Eigen::MatrixXd z_reg;                ///< 2 n_y × (n_s·K), knot (j, k) in column j·K + k
   Eigen::VectorXd w_z;                  ///< 2 n_y
@@ -160,7 +165,14 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   optim::SparsityPattern hessian_structure() const override;
   bool hessian(const optim::ConstVectorRef& x, double sigma, const optim::ConstVectorRef& lambda,
                optim::VectorRef values) const override;
-  void set_cost_hessian(bool on) { cost_hessian_ = on; }
+  /// `damping` δ ≥ 0 is added to every diagonal entry (2σW + δI): a Levenberg–Marquardt-like
+  /// stand-in for the constraints' curvature the cost Hessian leaves out. Without it the iteration
+  /// can cycle where that curvature is large (the impact map is bilinear in q and (v, Λ), whose
+  /// weights are small) and stop at the iteration limit with the violation oscillating.
+  void set_cost_hessian(bool on, double damping = 0.0) {
+    cost_hessian_ = on;
+    hessian_damping_ = damping;
+  }
   std::string name() const override { return "hybrid_rom_planner"; }
 
  private:
@@ -190,6 +202,7 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   int m_land_ = 0, m_stance_ = 0, n_loops_ = 0;
   int rom_vars_ = 0, block_ = 0, n_ = 0, m_ = 0;
   bool cost_hessian_ = false;
+  double hessian_damping_ = 0.0;
   std::vector<Block> blocks_;
   optim::SparsityPattern pattern_;
   HybridPlannerParameters p_;

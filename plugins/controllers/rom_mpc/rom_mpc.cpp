@@ -379,6 +379,10 @@ class RomMpc final : public control::Controller {
       const Eigen::Vector3d sf = foot_pos(stance);
       in.ground_normal = terrain_.normal(sf.x(), sf.y());
       in.ground_offset = in.ground_normal.dot(Eigen::Vector3d(sf.x(), sf.y(), terrain_.height(sf.x(), sf.y())));
+      in.terrain = [this](double x, double y, double& h, Eigen::Vector3d& n) {
+        h = terrain_.height(x, y);
+        n = terrain_.normal(x, y);
+      };
       if (adapting()) in.post_impact_velocity_change = touchdown_dv_;
       const auto t_start = std::chrono::steady_clock::now();
       std::string failure;

@@ -119,6 +119,41 @@ TEST(HybridPlannerProblem, RomInputJacobianMatchesFiniteDifferences) {
   expect_jacobian_matches(p, test_point(p, *robot, 6));
 }
 
+// Per-touchdown landing planes (the terrain under each predicted footstep): a plane moved by Δ
+// along its normal moves exactly that touchdown's guard rows by −Δ (one per landing point), a
+// tilted one keeps the Jacobian exact, and a wrong count is refused.
+TEST(HybridPlannerProblem, EachTouchdownLandsOnItsOwnPlane) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));
+  HybridPlannerProblem p(robot, rom, rom->embedding_signals, 2, 3);
+  HybridPlannerParameters h = parameters(p, *robot, 11);
+  const Eigen::VectorXd x = test_point(p, *robot, 12);
+  p.set_parameters(h);
+  Eigen::VectorXd g0(p.num_constraints()), g1(p.num_constraints());
+  ASSERT_TRUE(p.constraints(x, g0));
+  const Eigen::Vector3d n = h.ground_normal.normalized();
+  const double d = h.ground_offset / h.ground_normal.norm(), delta = 0.07;
+  h.landing_normal = {n, n};
+  h.landing_offset = {d, d + delta};
+  p.set_parameters(h);
+  ASSERT_TRUE(p.constraints(x, g1));
+  const Eigen::VectorXd dg = g1 - g0;
+  int moved = 0;
+  for (int i = 0; i < dg.size(); ++i) {
+    if (std::abs(dg(i)) < 1e-12) continue;
+    ++moved;
+    EXPECT_NEAR(dg(i), -delta, 1e-12) << "row " << i;
+  }
+  const int landing_points = static_cast<int>(robot->spec().feet[p.foot(h.stance[2])].points.size());
+  EXPECT_EQ(moved, landing_points);
+  h.landing_normal = {n, Eigen::Vector3d(-0.2, 0.1, 1.0)};  // a slope ahead, not unit: normalized
+  h.landing_offset = {d, 0.05};
+  p.set_parameters(h);
+  expect_jacobian_matches(p, x);
+  h.landing_offset.pop_back();
+  EXPECT_THROW(p.set_parameters(h), romopt::InputError);
+}
+
 TEST(HybridPlannerProblem, RefusesWhatItCannotPlan) {
   auto robot = cassie();
   auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));

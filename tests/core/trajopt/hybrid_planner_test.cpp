@@ -1,12 +1,17 @@
 // The general-ROM planner on Cassie: from a state of the ROM's own optimal gait it plans that
-// gait again (its footstep and ROM output), and with the LIP it agrees with the CoM planner.
+// gait again (its footstep and ROM output), with the LIP it agrees with the CoM planner, and on
+// recorded closed-loop states its damped Hessian and best-point acceptance do what they claim.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "romopt/common/error.h"
+#include "romopt/control/gait_library.h"
 #include "romopt/control/rom_planner.h"
+#include "romopt/control/walking_fsm.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/study/gait_library_study.h"
 #include "romopt/trajopt/hybrid_planner.h"
@@ -128,5 +133,85 @@ TEST(HybridPlanner, AgreesWithTheComPlannerOnTheLip) {
   // here, a fifth of the OSC's swing-foot tracking error (2 cm max in the closed-loop walks).
   EXPECT_LT((step_com - step_hyb).head<2>().norm(), 0.01);
   EXPECT_LT((zc.col(zc.cols() - 1) - zh.col(zh.cols() - 1)).norm(), 5e-3);
+}
+}  // namespace
+
+namespace {
+// Recorded states of a closed-loop walk replanned every 10 ms as rom_mpc replans them (the data
+// file's header says where they come from). On them the cost-only Hessian's iteration cycles at
+// the contact release (0.04 s into a stride) until the iteration limit; the options that stop it
+// are checked against that.
+struct ReplayOutcome {
+  int plans = 0, failures = 0, at_limit = 0;  ///< at_limit: plans that used every iteration
+  int most_iterations_after_first = 0;
+  double worst_accepted_violation = 0.0;
+};
+
+ReplayOutcome replay_recorded_walk(const nlohmann::json& options) {
+  auto robot = plugin::Registry::global().create<robot::Robot>("cassie");
+  const std::string rom_file = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
+  auto rom = std::make_shared<const rom::Rom>(rom::Rom::load(rom_file));
+  auto library = std::make_shared<const control::GaitLibrary>(control::GaitLibrary::load(rom_file));
+  HybridPlanner planner(robot, rom, library, HybridPlannerOptions::from_json(options));
+  std::ifstream in(std::string(ROMOPT_SOURCE_DIR) + "/tests/core/trajopt/data/walk_1_5_soft_start_states.csv");
+  EXPECT_TRUE(in.good());
+  std::string line;
+  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+  }  // the header's comment lines, then the column names
+  const control::WalkingFsm fsm(0.35, Side::kLeft, 0.4);
+  const int nq = robot->nq(), nv = robot->nv(), max_iter = planner.options().solver_options.value("max_iter", 100);
+  ReplayOutcome out;
+  while (std::getline(in, line)) {
+    std::vector<double> x;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) x.push_back(std::stod(c));
+    EXPECT_EQ(static_cast<int>(x.size()), 2 + nq + nv);
+    const control::WalkingFsmState st = fsm.state(x[0]);
+    HybridPlannerInput hi;
+    hi.q = Eigen::Map<const Eigen::VectorXd>(&x[2], nq);
+    hi.v = Eigen::Map<const Eigen::VectorXd>(&x[2 + nq], nv);
+    hi.stance = st.stance;
+    hi.time_in_stride = st.time_in_stride;
+    hi.forward_velocity = x[1];
+    hi.pelvis_height = 1.0;
+    hi.ground_offset = planner.problem().foot_centre(planner.problem().foot(st.stance), hi.q).z();
+    HybridPlan plan;
+    const optim::NlpResult r = planner.plan(hi, plan);
+    out.failures += !r.ok();
+    out.at_limit += r.iterations >= max_iter;
+    if (out.plans > 0) out.most_iterations_after_first = std::max(out.most_iterations_after_first, r.iterations);
+    if (r.ok()) out.worst_accepted_violation = std::max(out.worst_accepted_violation, planner.problem().worst_violation(r.x).size);
+    ++out.plans;
+  }
+  return out;
+}
+
+const nlohmann::json kTrackSettings = {{"first_velocity_weight", 10}};
+
+TEST(HybridPlanner, WithoutDampingTheRecordedWalkCyclesToTheIterationLimit) {
+  const ReplayOutcome o = replay_recorded_walk(kTrackSettings);
+  EXPECT_EQ(o.plans, 41);
+  EXPECT_GE(o.at_limit, 2);   // 2.54 s (its last iterate feasible, accepted) and 2.89 s (not)
+  EXPECT_GE(o.failures, 1);
+}
+
+TEST(HybridPlanner, ADampedCostHessianConvergesOnTheRecordedWalk) {
+  nlohmann::json o = kTrackSettings;
+  o["hessian_damping"] = 0.03;
+  const ReplayOutcome r = replay_recorded_walk(o);
+  EXPECT_EQ(r.plans, 41);
+  EXPECT_EQ(r.failures, 0);
+  EXPECT_EQ(r.at_limit, 0);
+  EXPECT_LE(r.most_iterations_after_first, 20);  // warm-started plans: a few iterations each
+  EXPECT_LE(r.worst_accepted_violation, 1e-3);
+}
+
+TEST(HybridPlanner, TheBestFeasiblePointStandsInForACyclingSolvesLastIterate) {
+  nlohmann::json o = kTrackSettings;
+  o["accept_point"] = "best";
+  const ReplayOutcome r = replay_recorded_walk(o);
+  EXPECT_EQ(r.failures, 0);
+  EXPECT_GE(r.at_limit, 2);  // still cycling: damping, not this, removes that
+  EXPECT_LE(r.worst_accepted_violation, 1e-3);  // every accepted plan within accept_violation
 }
 }  // namespace
