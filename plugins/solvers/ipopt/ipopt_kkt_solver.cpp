@@ -11,7 +11,7 @@ namespace {
 
 using SetLayout = void (*)(int, int);
 using Fallbacks = long (*)();
-Fallbacks g_fallbacks = nullptr;
+Fallbacks g_fallbacks = nullptr, g_reanalyses = nullptr;
 
 // The library in the folder ipopt/ beside this plugin's .so, loaded once (RTLD_GLOBAL: Ipopt's
 // dlopen("libhsl.so") then finds it by its SONAME).
@@ -34,9 +34,11 @@ SetLayout load(std::string& error) {
     }
     set_layout = reinterpret_cast<SetLayout>(dlsym(h, "romopt_kkt_set_layout"));
     g_fallbacks = reinterpret_cast<Fallbacks>(dlsym(h, "romopt_kkt_fallbacks"));
-    if (!set_layout || !g_fallbacks) {
+    g_reanalyses = reinterpret_cast<Fallbacks>(dlsym(h, "romopt_kkt_reanalyses"));
+    if (!set_layout || !g_fallbacks || !g_reanalyses) {
       set_layout = nullptr;
-      load_error = "kkt_solver \"block_ldl\": " + path + " lacks romopt_kkt_set_layout or romopt_kkt_fallbacks";
+      load_error = "kkt_solver \"block_ldl\": " + path +
+                   " lacks romopt_kkt_set_layout, romopt_kkt_fallbacks or romopt_kkt_reanalyses";
     }
   });
   error = load_error;
@@ -46,6 +48,8 @@ SetLayout load(std::string& error) {
 }  // namespace
 
 long block_ldl_fallbacks() { return g_fallbacks ? g_fallbacks() : 0; }
+
+long block_ldl_reanalyses() { return g_reanalyses ? g_reanalyses() : 0; }
 
 bool is_kkt_solver(const std::string& name) { return name == "mumps" || name == "block_ldl"; }
 

@@ -21,5 +21,8 @@ bool use_block_ldl(Ipopt::IpoptApplication& app, const optim::NlpProblem& proble
 
 /// How many factorizations of this process fell back from block_ldl to MUMPS (0 if not loaded).
 long block_ldl_fallbacks();
+/// How many analyses block_ldl made again, with the scaled pairing, after an inaccurate
+/// factorization (0 if not loaded).
+long block_ldl_reanalyses();
 
 }  // namespace romopt::plugins::ipopt

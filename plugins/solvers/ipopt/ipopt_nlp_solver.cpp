@@ -372,6 +372,7 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     return finish(r);
   }
   const long fallbacks_before = block_ldl ? block_ldl_fallbacks() : 0;
+  const long reanalyses_before = block_ldl ? block_ldl_reanalyses() : 0;
   const NlpBounds bounds(problem);  // one evaluation of the bounds for the whole solve
   std::optional<Shape> shape;
   if (options_.value("reuse_structure", false))
@@ -405,7 +406,10 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
   r.details["reused_structure"] = reuse;
   if (shape && leaves_objects_usable(st)) session_->shape = std::move(shape);
   r.details["native_status"] = status_name(st);
-  if (block_ldl) r.details["kkt_fallbacks"] = block_ldl_fallbacks() - fallbacks_before;
+  if (block_ldl) {
+    r.details["kkt_fallbacks"] = block_ldl_fallbacks() - fallbacks_before;
+    r.details["kkt_reanalyses"] = block_ldl_reanalyses() - reanalyses_before;
+  }
   r.status = map_status(st);
   if (r.message.empty()) r.message = status_name(st);
   if (st == Ipopt::User_Requested_Stop && tnlp->timed_out) {

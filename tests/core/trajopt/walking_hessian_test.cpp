@@ -238,6 +238,7 @@ TEST(WalkingHessianSolve, BlockLdlKktSolverReachesMumpssOptimum) {
     ASSERT_TRUE(sa.solved && sb.solved) << sa.result.message << " / " << sb.result.message;
     EXPECT_EQ(sb.result.details["kkt_solver"], "block_ldl");
     EXPECT_EQ(sb.result.details["kkt_fallbacks"], 0) << (with_rom ? "R2" : "R1");
+    EXPECT_EQ(sb.result.details["kkt_reanalyses"], 0) << (with_rom ? "R2" : "R1");
     EXPECT_NEAR(sb.cost, sa.cost, 1e-5 * sa.cost) << (with_rom ? "R2" : "R1");
     EXPECT_LT(sb.violation.max, 1e-6);
   }

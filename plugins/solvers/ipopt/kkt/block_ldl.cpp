@@ -85,14 +85,14 @@ struct Scratch {
 }  // namespace
 
 std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const double* a,
-                         const std::vector<char>& is_dual) {
+                         const std::vector<char>& is_dual, Pairing pairing) {
   std::vector<int> sym;
-  analyze(n, nz, irn, icn, a, is_dual, sym);
+  analyze(n, nz, irn, icn, a, is_dual, sym, pairing);
   return sym;
 }
 
 void analyze(int n, int nz, const int* irn, const int* icn, const double* a, const std::vector<char>& is_dual,
-             std::vector<int>& sym) {
+             std::vector<int>& sym, Pairing pairing) {
   thread_local Scratch w;
   if (static_cast<int>(is_dual.size()) != n) throw std::runtime_error("block LDL: is_dual has the wrong size");
   for (int k = 0; k < nz; ++k)
@@ -116,7 +116,8 @@ void analyze(int n, int nz, const int* irn, const int* icn, const double* a, con
       nbi[fill[r(k)]] = c(k), nbv[fill[r(k)]++] = v;
       nbi[fill[c(k)]] = r(k), nbv[fill[c(k)]++] = v;
     }
-  // Pairing: each dual with its largest unpaired primal neighbour, fewest primal neighbours first.
+  // Pairing: each dual with its best unpaired primal neighbour (block_ldl.h, Pairing), fewest
+  // primal neighbours first.
   std::vector<int> duals, primal_degree(n, 0), mate(n, -1);
   for (int i = 0; i < n; ++i) {
     if (!is_dual[i]) continue;
@@ -124,12 +125,26 @@ void analyze(int n, int nz, const int* irn, const int* icn, const double* a, con
     for (int q = nbp[i]; q < nbp[i + 1]; ++q) primal_degree[i] += !is_dual[nbi[q]];
   }
   std::stable_sort(duals.begin(), duals.end(), [&](int x, int y) { return primal_degree[x] < primal_degree[y]; });
+  std::vector<double> row_max;  // kScaled: each row's largest |entry|, its diagonal included
+  if (pairing == Pairing::kScaled) {
+    row_max.assign(n, 0.0);
+    std::vector<double> diagonal(n, 0.0);
+    if (a)
+      for (int k = 0; k < nz; ++k)
+        if (r(k) == c(k)) diagonal[r(k)] += a[k];
+    for (int i = 0; i < n; ++i) {
+      row_max[i] = std::abs(diagonal[i]);
+      for (int q = nbp[i]; q < nbp[i + 1]; ++q) row_max[i] = std::max(row_max[i], nbv[q]);
+    }
+  }
   for (int d : duals) {
     int best = -1;
     double best_value = 0;
     for (int q = nbp[d]; q < nbp[d + 1]; ++q) {
       const int p = nbi[q];
-      if (!is_dual[p] && mate[p] < 0 && nbv[q] > best_value) best_value = nbv[q], best = p;
+      if (is_dual[p] || mate[p] >= 0) continue;
+      const double v = pairing == Pairing::kScaled ? nbv[q] / row_max[d] * (nbv[q] / row_max[p]) : nbv[q];
+      if (v > best_value) best_value = v, best = p;
     }
     if (best >= 0) mate[best] = d, mate[d] = best;
   }
@@ -257,6 +272,7 @@ void analyze(int n, int nz, const int* irn, const int* icn, const double* a, con
   sym[layout::kRows] = sn.rp[ns], sym[layout::kLx] = static_cast<int>(nlx), sym[layout::kWx] = static_cast<int>(nwx);
   sym[layout::kChecksum] = checksum(nz, irn, icn), sym[layout::kSize] = static_cast<int>(L.size);
   sym[layout::kMaxRows] = max_rows, sym[layout::kMaxWidth] = max_width;
+  sym[layout::kPairing] = static_cast<int>(pairing);
   auto at = [&](std::size_t offset) { return sym.begin() + static_cast<std::ptrdiff_t>(offset); };
   std::copy(perm.begin(), perm.end(), at(L.perm));
   std::copy(pivot.begin(), pivot.end(), at(L.pivot));
@@ -297,6 +313,8 @@ bool matches(const int* sym, int n, int nz, const int* irn, const int* icn) {
   return sym[layout::kMagicAt] == layout::kMagic && sym[layout::kN] == n && sym[layout::kNz] == nz &&
          sym[layout::kChecksum] == checksum(nz, irn, icn);
 }
+
+Pairing pairing_of(const int* sym) { return static_cast<Pairing>(sym[layout::kPairing]); }
 
 std::size_t analysis_size(const int* sym) { return static_cast<std::size_t>(sym[layout::kSize]); }
 

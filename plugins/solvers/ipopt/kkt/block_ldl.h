@@ -27,15 +27,29 @@
 
 namespace romopt::plugins::ipopt::kkt {
 
+/// How each dual row chooses its primal partner (among the unpaired ones) from the values `a`.
+/// - kLargest: the largest |a_dp|. Right when the primal diagonal is of the order of J's entries
+///   (cold starts); the default, and what every factorization tries first.
+/// - kScaled: the largest |a_dp|² / (m_d m_p), with m_i the largest |entry| of row i, its diagonal
+///   included: the pairing of the symmetrically equilibrated matrix. At a warm start the primal
+///   diagonal W + Σ spans many orders (Σ of an active bound near 1e9, of an inactive one near 0,
+///   and zero Hessian rows), so the largest entry of a dual row often lies on a primal that a huge
+///   Σ pins, while a primal with a zero diagonal is left a 1 × 1 pivot: zero, regularized, and the
+///   factor useless. Scaled, the pinned primal loses and the weak one is paired.
+enum class Pairing { kLargest = 0, kScaled = 1 };
+
 /// The analysis of an n × n pattern: triplets (irn, icn), 1-based, from either triangle, with
-/// duplicates allowed (their values are summed). `a` holds the first matrix's values, which choose
+/// duplicates allowed (their values are summed). `a` holds a matrix's values, which choose
 /// the pairing (`a` null: the first neighbour); `is_dual[i]` marks the constraint rows. The array
-/// begins with a header (block_ldl_layout.h). Throws std::runtime_error on an index out of range or an AMD failure.
+/// begins with a header (block_ldl_layout.h), which records the pairing rule. Throws
+/// std::runtime_error on an index out of range or an AMD failure.
 std::vector<int> analyze(int n, int nz, const int* irn, const int* icn, const double* a,
-                         const std::vector<char>& is_dual);
+                         const std::vector<char>& is_dual, Pairing pairing = Pairing::kLargest);
 /// The same into `sym`, reusing its storage.
 void analyze(int n, int nz, const int* irn, const int* icn, const double* a, const std::vector<char>& is_dual,
-             std::vector<int>& sym);
+             std::vector<int>& sym, Pairing pairing = Pairing::kLargest);
+/// The pairing rule an analysis was made with.
+Pairing pairing_of(const int* sym);
 
 /// Whether `sym` is an analysis of this pattern: the same n, nz and a checksum of the indices.
 bool matches(const int* sym, int n, int nz, const int* irn, const int* icn);

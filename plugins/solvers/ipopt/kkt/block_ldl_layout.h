@@ -23,7 +23,7 @@ namespace romopt::plugins::ipopt::kkt::layout {
 constexpr int kMagic = 0x534C444C;  // "SLDL"
 // kNz and kChecksum stay at 2 and 6: ma27_abi.cpp reads them.
 enum Header {
-  kMagicAt, kN, kNz, kSupers, kRows, kLx, kChecksum, kSize, kWx, kMaxRows, kMaxWidth, kHeader
+  kMagicAt, kN, kNz, kSupers, kRows, kLx, kChecksum, kSize, kWx, kMaxRows, kMaxWidth, kPairing, kHeader
 };
 enum Pivot { kPrimalSingle = 0, kDualSingle = 1, kPairFirst = 2, kPairSecond = 3 };
 constexpr int kWidthLimit = 64;  // columns of a supernode, at most

@@ -20,8 +20,18 @@
 // right-hand side is solved, and either the solve or one refinement step after it must reach a
 // residual ratio of kAccuracy, or the step must cut it tenfold (then Ipopt's own
 // refinement finishes the job; a factorization whose refinement stalls cannot be refined).
-// Otherwise this matrix is factored by MUMPS (Ipopt's own solver, called as Ipopt calls it), and
-// its inertia and solves come from MUMPS until the next factorization. The fall-backs are counted (romopt_kkt_fallbacks()).
+// Otherwise:
+// 1. the analysis is made again from this matrix's values with the scaled pairing
+//    (block_ldl.h, Pairing::kScaled), and the matrix is factored and tested again. The new
+//    analysis stays in IW for the next factorizations of this analysis' life (IKEEP(2) records
+//    the rule, for an analysis that has to run again in a grown IW); when one of them fails, the
+//    analysis is made again from its values, once. Counted: romopt_kkt_reanalyses().
+// 2. If that fails too, this matrix is factored by MUMPS (Ipopt's own solver, called as Ipopt
+//    calls it), and its inertia and solves come from MUMPS until the next factorization. The
+//    fall-backs are counted (romopt_kkt_fallbacks()).
+// Each analysis from MA27AD (each Ipopt solve, unless the structure is reused) begins with the
+// largest-entry pairing, so a factorization that passes the test with it is computed exactly as
+// before the second rule existed, and so is every solve that never fails the test.
 //
 // Which rows are primal comes from romopt_kkt_set_layout(), called by the plugin before each solve.
 // Ipopt orders its augmented system as x, s, then the equality and inequality multipliers.
@@ -46,6 +56,7 @@ namespace kkt = romopt::plugins::ipopt::kkt;
 namespace {
 
 int g_dim = -1, g_primal = -1;
+long g_reanalyses = 0;
 // Pivots below this magnitude become ±kDelta (block_ldl.h); Ipopt's refinement absorbs the change.
 constexpr double kPivtol = 1e-12, kDelta = 1e-8;
 // Steps of refinement inside each solve, on top of Ipopt's own (at least one per solve, to a
@@ -157,6 +168,9 @@ ROMOPT_EXPORT void romopt_kkt_set_layout(int dim, int n_primal) { g_dim = dim, g
 /// How many factorizations fell back to MUMPS in this process.
 ROMOPT_EXPORT long romopt_kkt_fallbacks() { return mumps().fallbacks; }
 
+/// How many analyses were made again, with the scaled pairing, after an inaccurate factorization.
+ROMOPT_EXPORT long romopt_kkt_reanalyses() { return g_reanalyses; }
+
 ROMOPT_EXPORT void ma27id_(int* icntl, double* cntl) {
   std::memset(icntl, 0, 30 * sizeof(int));
   std::memset(cntl, 0, 5 * sizeof(double));
@@ -197,64 +211,89 @@ ROMOPT_EXPORT void ma27bd_(int* n, int* nz, const int* irn, const int* icn, doub
                            int* ikeep, int* /*nsteps*/, int* maxfrt, int* /*iw1*/, int* /*icntl*/,
                            double* /*cntl*/, int* info) {
   std::memset(info, 0, 20 * sizeof(int));
-  // IKEEP(1) = 1 once IW holds the analysis (MA27AD zeroes IKEEP; Ipopt keeps it for the solve).
+  // IKEEP(1) = 1 once IW holds the analysis (MA27AD zeroes IKEEP; Ipopt keeps it for the solve),
+  // and IKEEP(2) is the pairing rule the next analysis uses (see the top).
   // The header check also catches an IW that Ipopt has since reallocated.
   constexpr int kHeaderInts = 8;
-  bool fresh = false;
-  if (ikeep[0] != 1 || *liw < kHeaderInts || !kkt::matches(iw, *n, *nz, irn, icn)) {
+  std::vector<char> is_dual;
+  // The analysis into IW with ikeep[1]'s pairing, from these values; false (and INFO set) on failure.
+  const auto analyse_into_iw = [&]() {
     ikeep[0] = 0;
-    std::vector<char> is_dual;
-    if (!layout_for(*n, is_dual)) {
+    if (is_dual.empty() && !layout_for(*n, is_dual)) {
       info[0] = -1;
-      return;
+      return false;
     }
     try {
       thread_local std::vector<int> sym;  // kept: its pages are touched once per process
-      kkt::analyze(*n, *nz, irn, icn, a, is_dual, sym);
+      kkt::analyze(*n, *nz, irn, icn, a, is_dual, sym, static_cast<kkt::Pairing>(ikeep[1]));
       if (sym.size() + kSlots > static_cast<std::size_t>(*liw)) {
         info[0] = -3, info[1] = static_cast<int>(sym.size() + kSlots);
-        return;
+        return false;
       }
       std::memcpy(iw, sym.data(), sym.size() * sizeof(int));
-      ikeep[0] = 1, fresh = true;
+      ikeep[0] = 1;
+      return true;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "romopt block LDL (as MA27): %s\n", e.what());
       info[0] = -1;
-      return;
+      return false;
     }
+  };
+  bool fresh = false;
+  if (ikeep[0] != 1 || *liw < kHeaderInts || !kkt::matches(iw, *n, *nz, irn, icn)) {
+    if (!analyse_into_iw()) return;
+    fresh = true;
   }
-  const std::size_t analysis = kkt::analysis_size(iw), factor = kkt::factor_size(iw);
-  if (analysis + kSlots > static_cast<std::size_t>(*liw)) {
-    info[0] = -3, info[1] = static_cast<int>(analysis + kSlots);
-    return;
-  }
-  // A: the matrix (nz), the factor, and room for the accuracy test (the test right-hand side and
-  // its solution, and the solve's workspace).
-  const std::size_t after_values = factor + 2 * static_cast<std::size_t>(*n) + kkt::solve_workspace(iw);
-  if (*nz + after_values > static_cast<std::size_t>(*la)) {
-    info[0] = -4, info[1] = static_cast<int>(*nz + after_values);
-    return;
-  }
-  const std::size_t offset = factor_offset(a, *nz, *la, after_values);
-  iw[analysis + 1] = static_cast<int>(offset);
-  double* f = a + offset;
-  if (fresh) advise_huge_pages(f, after_values);
-  kkt::FactorInfo fi = kkt::factor(iw, a, f, kPivtol, kDelta);
-  double* b = f + factor;
-  double* x = b + *n;
-  double* work = x + *n;
-  for (int i = 0; i < *n; ++i) b[i] = 1.0 + 0.5 * std::sin(1.3 * i);  // a fixed, dense test vector
-  std::copy(b, b + *n, x);
-  kkt::solve(iw, f, x, work);
-  const double before = kkt::residual_ratio(iw, f, b, x, work);
-  double after = before;
-  if (before > kAccuracy) {
-    kkt::solve(iw, f, work, work + *n);  // work held b − K x: one refinement step
-    for (int i = 0; i < *n; ++i) x[i] += work[i];
-    after = kkt::residual_ratio(iw, f, b, x, work);
+  // Factors with the analysis in IW and runs the accuracy test; false (and INFO set) when A is too small.
+  kkt::FactorInfo fi;
+  std::size_t analysis = 0, factor = 0;
+  bool accurate = false;
+  const auto factor_and_test = [&]() {
+    analysis = kkt::analysis_size(iw), factor = kkt::factor_size(iw);
+    if (analysis + kSlots > static_cast<std::size_t>(*liw)) {
+      info[0] = -3, info[1] = static_cast<int>(analysis + kSlots);
+      return false;
+    }
+    // A: the matrix (nz), the factor, and room for the accuracy test (the test right-hand side and
+    // its solution, and the solve's workspace).
+    const std::size_t after_values = factor + 2 * static_cast<std::size_t>(*n) + kkt::solve_workspace(iw);
+    if (*nz + after_values > static_cast<std::size_t>(*la)) {
+      info[0] = -4, info[1] = static_cast<int>(*nz + after_values);
+      return false;
+    }
+    const std::size_t offset = factor_offset(a, *nz, *la, after_values);
+    iw[analysis + 1] = static_cast<int>(offset);
+    double* f = a + offset;
+    if (fresh) advise_huge_pages(f, after_values);
+    fi = kkt::factor(iw, a, f, kPivtol, kDelta);
+    double* b = f + factor;
+    double* x = b + *n;
+    double* work = x + *n;
+    for (int i = 0; i < *n; ++i) b[i] = 1.0 + 0.5 * std::sin(1.3 * i);  // a fixed, dense test vector
+    std::copy(b, b + *n, x);
+    kkt::solve(iw, f, x, work);
+    const double before = kkt::residual_ratio(iw, f, b, x, work);
+    double after = before;
+    if (before > kAccuracy) {
+      kkt::solve(iw, f, work, work + *n);  // work held b − K x: one refinement step
+      for (int i = 0; i < *n; ++i) x[i] += work[i];
+      after = kkt::residual_ratio(iw, f, b, x, work);
+    }
+    accurate = after <= kAccuracy || after <= kConvergence * before;
+    return true;
+  };
+  if (!factor_and_test()) return;
+  // Inaccurate: the analysis again, with the scaled pairing from these values (unless it was just
+  // made so), and the factorization again. The new analysis stays for the next factorizations.
+  if (!accurate && !(fresh && kkt::pairing_of(iw) == kkt::Pairing::kScaled)) {
+    ikeep[1] = static_cast<int>(kkt::Pairing::kScaled);
+    ++g_reanalyses;
+    if (!analyse_into_iw()) return;
+    fresh = true;
+    if (!factor_and_test()) return;
   }
   iw[analysis] = kUsesBlockLdl;
-  if (!(after <= kAccuracy || after <= kConvergence * before)) {
+  if (!accurate) {
     int negative = 0;
     if (!mumps().factor(*n, *nz, irn, icn, a, /*the analysis header's checksum*/ iw[6], negative)) {
       info[0] = -5;  // singular (MA27's IFLAG −5): Ipopt perturbs the system

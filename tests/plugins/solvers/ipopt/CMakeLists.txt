@@ -15,7 +15,10 @@ if(TARGET romopt_ipopt_block_ldl)
   endforeach()
 endif()
 if(TARGET romopt_ipopt_kkt)
-  romopt_add_test(NAME test_ipopt_ma27_abi SOURCES kkt/ma27_abi_test.cpp LIBS ${CMAKE_DL_LIBS} LABELS optim ipopt)
+  # (It links the block LDLT too, to compare the stand-in's factorizations with direct ones; the
+# library's copy is hidden inside it.)
+romopt_add_test(NAME test_ipopt_ma27_abi SOURCES kkt/ma27_abi_test.cpp LIBS ${CMAKE_DL_LIBS} romopt_ipopt_block_ldl
+  LABELS optim ipopt)
   target_compile_definitions(test_ipopt_ma27_abi PRIVATE ROMOPT_IPOPT_KKT_LIB="$<TARGET_FILE:romopt_ipopt_kkt>")
   add_dependencies(test_ipopt_ma27_abi romopt_ipopt_kkt)
 endif()

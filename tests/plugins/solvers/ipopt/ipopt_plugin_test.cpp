@@ -136,6 +136,7 @@ TEST(IpoptKktSolver, BlockLdlReachesMumpssOptimaOnTheConformanceProblems) {
     EXPECT_EQ(rb.details["kkt_solver"], "block_ldl") << p.name;
     ASSERT_TRUE(rb.details.contains("kkt_fallbacks")) << p.name;
     EXPECT_EQ(rb.details["kkt_fallbacks"], 0) << p.name;
+    EXPECT_EQ(rb.details["kkt_reanalyses"], 0) << p.name;  // the first analysis holds: today's factors
     EXPECT_LT((ra.x - rb.x).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + ra.x.lpNorm<Eigen::Infinity>())) << p.name;
     EXPECT_NEAR(ra.f, rb.f, 1e-7 * (1 + std::abs(ra.f))) << p.name;
     ++compared;
