@@ -45,8 +45,8 @@ void report(const char* label, const WalkingProblem& p, const WalkingSolution& s
               p.hessian_seconds(), s.cost, ref_cost > 0 ? s.cost / ref_cost : 1.0, s.violation.max,
               s.violation.where.c_str(), s.drift.q, s.drift.v);
   if (s.result.details.value("kkt_solver", "") == "block_ldl")
-    std::printf("%-34s kkt_solver block_ldl, %d factorizations fell back to MUMPS\n", "",
-                s.result.details.value("kkt_fallbacks", 0));
+    std::printf("%-34s kkt_solver block_ldl, %d factorizations fell back to MUMPS, %d analyses made again\n", "",
+                s.result.details.value("kkt_fallbacks", 0), s.result.details.value("kkt_reanalyses", 0));
   std::fflush(stdout);
 }
 

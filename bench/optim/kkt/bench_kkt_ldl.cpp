@@ -1,21 +1,29 @@
 // The KKT systems of one Ipopt solve (dumped by libromopt_kkt_dump.so), factored by MUMPS as
-// Ipopt 3.11 calls it and by the ipopt plugin's block LDLT (plugins/solvers/ipopt/kkt/block_ldl.h:
-// fixed 2 × 2 pivots from a dual–primal matching). Prints, per matrix: both factor and solve
-// times, both inertias, and block_ldl's residual on the dumped matrix after 0, 1 and 2 steps of
-// iterative refinement; then the totals.
-//   bench_kkt_ldl DIR PRIMAL [PIVTOL DELTA]
+// Ipopt 3.11 calls it, by the ipopt plugin's block LDLT with the first matrix's fixed pivots
+// (plugins/solvers/ipopt/kkt/block_ldl.h: 2 × 2 pivots from a dual–primal matching), and by the
+// block LDLT as Ipopt gets it (the MA27 stand-in, kkt/ma27_abi.cpp: the same factor, its accuracy
+// test, the re-analysis with the scaled pairing and the MUMPS fall-back), one column per
+// library given. Prints, per matrix: factor and solve times, inertias, residuals on the dumped
+// matrix after 0, 1 and 2 steps of iterative refinement, and which path the stand-in took; then
+// the totals.
+//   bench_kkt_ldl DIR PRIMAL [PIVTOL DELTA] [--abi LIB]...
 // PRIMAL: how many leading rows are primal (Ipopt's x and slacks: n + the number of inequality
-// constraints; 910 for the five-link of bench_trajopt). The pairing is chosen on the first matrix
-// and kept, as a solver would between factorizations.
+// constraints; 910 for the five-link of bench_trajopt, 2527 for Cassie's). The direct column's
+// pairing is chosen on the first matrix and kept, as a solver would between factorizations; the
+// stand-in is called as Ipopt calls it (MA27AD once, then MA27BD and MA27CD per matrix, the
+// workspaces grown on IFLAG −3/−4). LIB: a build of libromopt_ipopt_kkt.so (default: this
+// build's), e.g. an older one, to compare in one run.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <dlfcn.h>
 #include <dmumps_c.h>
 
 #include "block_ldl.h"
@@ -114,23 +122,115 @@ int mumps(const Matrix& m, double& factor_ms, double& solve_ms) {
   return negative;
 }
 
+
+// The MA27 stand-in, loaded by its path (RTLD_LOCAL: several builds can sit side by side), and
+// called on one solve's matrices as Ipopt 3.11 calls it.
+struct StandIn {
+  using Ma27ad = void (*)(int*, int*, const int*, const int*, int*, int*, int*, int*, int*, int*, int*, double*, int*,
+                          double*);
+  using Ma27bd = void (*)(int*, int*, const int*, const int*, double*, int*, int*, int*, int*, int*, int*, int*, int*,
+                          double*, int*);
+  using Ma27cd = void (*)(int*, double*, int*, int*, int*, double*, int*, double*, int*, int*, int*, double*);
+  using Counter = long (*)();
+  std::string path;
+  void* handle = nullptr;
+  Ma27ad ad = nullptr;
+  Ma27bd bd = nullptr;
+  Ma27cd cd = nullptr;
+  void (*set_layout)(int, int) = nullptr;
+  Counter fallbacks = nullptr, reanalyses = nullptr;  // reanalyses: absent before the scaled pairing
+  // Ipopt's state between calls.
+  int n = 0, nz = 0, la = 0, liw = 0, maxfrt = 0, nsteps = 0, icntl[30] = {};
+  double cntl[5] = {};
+  std::vector<int> ikeep, iw, iw1;
+  std::vector<double> a;
+  // Totals.
+  double factor_ms = 0, solve_ms = 0, worst1 = 0;
+  int agree = 0;
+  long fallbacks0 = 0, reanalyses0 = 0;
+
+  explicit StandIn(const std::string& p) : path(p) {
+    handle = dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) throw std::runtime_error("cannot load " + p + ": " + dlerror());
+    ad = reinterpret_cast<Ma27ad>(dlsym(handle, "ma27ad_"));
+    bd = reinterpret_cast<Ma27bd>(dlsym(handle, "ma27bd_"));
+    cd = reinterpret_cast<Ma27cd>(dlsym(handle, "ma27cd_"));
+    set_layout = reinterpret_cast<void (*)(int, int)>(dlsym(handle, "romopt_kkt_set_layout"));
+    fallbacks = reinterpret_cast<Counter>(dlsym(handle, "romopt_kkt_fallbacks"));
+    reanalyses = reinterpret_cast<Counter>(dlsym(handle, "romopt_kkt_reanalyses"));
+    if (!ad || !bd || !cd || !set_layout || !fallbacks) throw std::runtime_error(p + " is not the MA27 stand-in");
+    fallbacks0 = fallbacks(), reanalyses0 = reanalyses ? reanalyses() : 0;
+  }
+  long fell_back() const { return fallbacks() - fallbacks0; }
+  long reanalysed() const { return reanalyses ? reanalyses() - reanalyses0 : 0; }
+  // MA27AD on the first matrix (Ipopt's ma27_liw/la_init_factor 5).
+  void start(const std::vector<int>& irn, const std::vector<int>& icn, int n_, int primal) {
+    n = n_, nz = static_cast<int>(irn.size());
+    set_layout(n, primal);
+    ikeep.assign(3 * n, 0), iw1.assign(2 * n, 0);
+    int iflag = 0, info[20] = {}, liw0 = 0;
+    double ops = 0;
+    ad(&n, &nz, irn.data(), icn.data(), iw.data(), &liw0, ikeep.data(), iw1.data(), &nsteps, &iflag, icntl, cntl, info,
+       &ops);
+    if (iflag != 0) throw std::runtime_error(path + ": MA27AD failed");
+    la = 5 * info[4], liw = 5 * info[5];
+    a.assign(la, 0.0), iw.assign(liw, 0);
+  }
+  // MA27BD (grown as Ipopt grows it: ma27_meminc_factor 2, at least what it asks for); returns
+  // INFO(15), or −1 when it fails.
+  int factor(const Matrix& m, const std::vector<int>& irn, const std::vector<int>& icn) {
+    int info[20] = {};
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      std::copy(m.a.begin(), m.a.end(), a.begin());
+      bd(&n, &nz, irn.data(), icn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt, iw1.data(),
+         icntl, cntl, info);
+      if (info[0] == -3) liw = std::max(2 * liw, info[1]), iw.assign(liw, 0);
+      else if (info[0] == -4) la = std::max(2 * la, info[1]), a.assign(la, 0.0);
+      else break;
+    }
+    return info[0] < 0 ? -1 : info[14];
+  }
+  void solve(double* x) {
+    std::vector<double> w(std::max(maxfrt, 1));
+    cd(&n, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, x, iw1.data(), &nsteps, icntl, cntl);
+  }
+};
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_kkt_ldl DIR PRIMAL [PIVTOL DELTA]\n");
+  std::vector<std::string> positional, libs;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--abi") && i + 1 < argc) libs.push_back(argv[++i]);
+    else positional.push_back(argv[i]);
+  }
+  if (positional.size() < 2) {
+    std::fprintf(stderr, "usage: bench_kkt_ldl DIR PRIMAL [PIVTOL DELTA] [--abi LIB]...\n");
     return 2;
   }
-  const std::string dir = argv[1];
-  const int primal = std::atoi(argv[2]);
-  const double pivtol = argc > 3 ? std::atof(argv[3]) : 1e-12, delta = argc > 4 ? std::atof(argv[4]) : 1e-8;
+  if (libs.empty()) libs.push_back(ROMOPT_BUILD_PLUGIN_DIR "/ipopt/libromopt_ipopt_kkt.so");
+  const std::string dir = positional[0];
+  const int primal = std::atoi(positional[1].c_str());
+  const double pivtol = positional.size() > 2 ? std::atof(positional[2].c_str()) : 1e-12,
+               delta = positional.size() > 3 ? std::atof(positional[3].c_str()) : 1e-8;
   try {
     namespace kkt = romopt::plugins::ipopt::kkt;
+    std::vector<StandIn> stand_ins;
+    stand_ins.reserve(libs.size());
+    for (const std::string& lib : libs) stand_ins.emplace_back(lib);
     std::vector<int> sym;
     std::vector<double> fac, work;
     std::vector<int> irn, icn;
     int count = 0, agree = 0;
     double worst1 = 0, sum_f = 0, sum_s = 0, sum_mf = 0, sum_ms = 0;
+    // Residual ratios after 0, 1 and 2 refinement steps, each step's correction from `apply`.
+    const auto refine = [](const Matrix& m, std::vector<double>& x, auto apply, double* ratio) {
+      std::vector<double> resid;
+      for (int step = 0; step < 3; ++step) {
+        ratio[step] = residual_ratio(m, x, resid);
+        apply(resid.data());
+        for (int i = 0; i < m.n; ++i) x[i] += resid[i];
+      }
+    };
     for (int f = 0;; ++f) {
       Matrix m;
       if (!read_matrix(dir, f, m)) break;
@@ -145,36 +245,58 @@ int main(int argc, char** argv) {
         fac.resize(kkt::factor_size(sym.data())), work.resize(kkt::solve_workspace(sym.data()));
         std::printf("n %d, %d entries; factor %zu doubles, analysis %zu ints, %.1f ms\n", m.n, nz, fac.size(),
                     sym.size(), ms(t0, Clock::now()));
+        for (StandIn& s : stand_ins) s.start(irn, icn, m.n, primal);
       }
       const auto t0 = Clock::now();
       const kkt::FactorInfo info = kkt::factor(sym.data(), m.a.data(), fac.data(), pivtol, delta);
       const int negative = info.negative;
       const auto t1 = Clock::now();
-      std::vector<double> x = m.b, resid;
+      std::vector<double> x = m.b;
       kkt::solve(sym.data(), fac.data(), x.data(), work.data());
       const auto t2 = Clock::now();
       double ratio[3];
-      for (int step = 0; step < 3; ++step) {
-        ratio[step] = residual_ratio(m, x, resid);
-        kkt::solve(sym.data(), fac.data(), resid.data(), work.data());
-        for (int i = 0; i < m.n; ++i) x[i] += resid[i];
-      }
+      refine(m, x, [&](double* r) { kkt::solve(sym.data(), fac.data(), r, work.data()); }, ratio);
       double mf = 0, msol = 0;
       const int mumps_negative = mumps(m, mf, msol);
-      std::printf("K%03d  block LDL factor %.2f ms solve %.3f ms, negative %d, regularized %d, residual %.0e %.0e %.0e"
-                  "  |  MUMPS factor %.2f ms solve %.3f ms, negative %d\n",
+      std::printf("K%03d  fixed pivots: factor %.2f ms solve %.3f ms, negative %d, regularized %d, residual %.0e %.0e "
+                  "%.0e  |  MUMPS factor %.2f ms solve %.3f ms, negative %d\n",
                   f, ms(t0, t1), ms(t1, t2), negative, info.regularized, ratio[0], ratio[1], ratio[2], mf, msol,
                   mumps_negative);
       ++count, agree += negative == mumps_negative, worst1 = std::max(worst1, ratio[1]);
       sum_f += ms(t0, t1), sum_s += ms(t1, t2), sum_mf += mf, sum_ms += msol;
+      for (size_t l = 0; l < stand_ins.size(); ++l) {
+        StandIn& s = stand_ins[l];
+        const long fb = s.fell_back(), re = s.reanalysed();
+        const auto u0 = Clock::now();
+        const int neg = s.factor(m, irn, icn);
+        const auto u1 = Clock::now();
+        std::vector<double> y = m.b;
+        s.solve(y.data());
+        const auto u2 = Clock::now();
+        double r[3];
+        refine(m, y, [&](double* v) { s.solve(v); }, r);
+        const char* path = s.fell_back() > fb ? "MUMPS" : s.reanalysed() > re ? "re-analysed" : "as analysed";
+        std::printf("      stand-in %zu: factor %.2f ms solve %.3f ms, negative %d, residual %.0e %.0e %.0e, %s\n", l,
+                    ms(u0, u1), ms(u1, u2), neg, r[0], r[1], r[2], path);
+        s.factor_ms += ms(u0, u1), s.solve_ms += ms(u1, u2), s.agree += neg == mumps_negative;
+        s.worst1 = std::max(s.worst1, r[1]);
+      }
+      std::fflush(stdout);
     }
     if (!count) {
       std::fprintf(stderr, "bench_kkt_ldl: no %s/K000.txt (dump one with libromopt_kkt_dump.so)\n", dir.c_str());
       return 1;
     }
-    std::printf("%d matrices: inertia agrees with MUMPS on %d; worst residual after one refinement %.0e; mean factor "
-                "%.2f ms (MUMPS %.2f), mean solve %.3f ms (MUMPS %.3f)\n",
+    std::printf("%d matrices: fixed pivots: inertia agrees with MUMPS on %d; worst residual after one refinement %.0e; "
+                "mean factor %.2f ms (MUMPS %.2f), mean solve %.3f ms (MUMPS %.3f)\n",
                 count, agree, worst1, sum_f / count, sum_mf / count, sum_s / count, sum_ms / count);
+    for (size_t l = 0; l < stand_ins.size(); ++l) {
+      const StandIn& s = stand_ins[l];
+      std::printf("stand-in %zu (%s): inertia agrees with MUMPS on %d; worst residual after one refinement %.0e; "
+                  "%ld fell back to MUMPS, %ld re-analyses; mean factor %.2f ms, mean solve %.3f ms\n",
+                  l, s.path.c_str(), s.agree, s.worst1, s.fell_back(), s.reanalysed(), s.factor_ms / count,
+                  s.solve_ms / count);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_kkt_ldl: %s\n", e.what());
     return 1;
