@@ -70,7 +70,8 @@ void run(const std::string& robot_name, int print_level, const nlohmann::json& e
   // probing with an affine corrector), as in experiments/trajopt_five_link.json: 25/23 -> 17/12
   // iterations for R1/R2 cold, and a linear solve four times cheaper (docs/notes/2026-12-trajopt.md, "The
   // five-link's cold solve under 100 ms"). On Cassie the barrier options double the iterations,
-  // and block_ldl's fixed pivots fail on warm starts (MUMPS fall-backs).
+  // and Cassie keeps MUMPS (docs/trajopt.md, "The linear solver"; `--ipopt '{"kkt_solver":
+  // "block_ldl"}'` compares).
   if (!cassie) {
     so["kkt_solver"] = "block_ldl";
     so["mu_strategy"] = "adaptive";
