@@ -31,11 +31,11 @@ namespace romopt::plugins::ipopt::kkt {
 /// - kLargest: the largest |a_dp|. Right when the primal diagonal is of the order of J's entries
 ///   (cold starts); the default, and what every factorization tries first.
 /// - kScaled: the largest |a_dp|² / (m_d m_p), with m_i the largest |entry| of row i, its diagonal
-///   included: the pairing of the symmetrically equilibrated matrix. At a warm start the primal
-///   diagonal W + Σ spans many orders (Σ of an active bound near 1e9, of an inactive one near 0,
-///   and zero Hessian rows), so the largest entry of a dual row often lies on a primal that a huge
-///   Σ pins, while a primal with a zero diagonal is left a 1 × 1 pivot: zero, regularized, and the
-///   factor useless. Scaled, the pinned primal loses and the weak one is paired.
+///   included: the pairing of the symmetrically equilibrated matrix, which does not depend on the
+///   rows' scales. At a warm start the primal diagonal W + Σ spans many orders (zero Hessian rows,
+///   Σ from near 0 to 1e9), and the largest entry of a dual row may lie on a primal whose diagonal
+///   dwarfs it: the pair [h a; a 0] with h ≫ a then leaves the dual a pivot of −a²/h, tiny, and
+///   the factor grows. Scaled, such a primal is a poor partner.
 enum class Pairing { kLargest = 0, kScaled = 1 };
 
 /// The analysis of an n × n pattern: triplets (irn, icn), 1-based, from either triangle, with

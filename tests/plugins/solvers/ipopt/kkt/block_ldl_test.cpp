@@ -230,7 +230,7 @@ TEST(BlockLdl, TheLargestEntryPairingIsTheOneBeforeTheScaledPairingExisted) {
 
 // On a Cassie-like warm-start matrix (warm_start_kkt.h: Σ from 1e-11 to 2e9), the largest-entry
 // pairing leaves weak rows as 1 × 1 pivots: regularized, and the stand-in's accuracy test fails
-// (which sent Cassie's warm-start factorizations to MUMPS). The scaled pairing pairs them: no
+// (as Cassie's warm-start factorizations failed it, and went to MUMPS). The scaled pairing pairs them: no
 // pivot regularized, the inertia of the dense eigenvalues, and the solve (one refinement step, as
 // Ipopt takes at least one) within 1e3 · cond · ε of a dense solve, measured in the equilibrated
 // matrix's variables (cond: its condition number, about 1e5; the raw matrix's is 1e14 or more,
