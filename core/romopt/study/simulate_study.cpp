@@ -362,12 +362,15 @@ StudySpec simulate_study() {
         return true;
       }
       if (follower) {
+        // the end first: past the path's end the cross-track error is the distance to its end
+        // point, so a run that reaches the end would otherwise be stopped as off the track in the
+        // same step (a completed run without a completion time)
+        if (follower->finished() && finish_time < 0) finish_time = s.time;
+        if (stop_at_end && finish_time >= 0) return true;
         if (off_track > 0 && std::abs(follower->cross_track()) > off_track) {
           off_track_time = s.time;
           return true;
         }
-        if (follower->finished() && finish_time < 0) finish_time = s.time;
-        if (stop_at_end && finish_time >= 0) return true;
       }
       return false;
     };
