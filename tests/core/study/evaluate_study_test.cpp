@@ -262,3 +262,30 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
   EXPECT_EQ(ev["summary"][rom]["mean_speed_ratio"], p["speed_ratio"][rom]);
 }
 #endif
+
+namespace {
+// The shipped Example 5 ROM is cheaper than the LIP at its training box's centre in trajectory
+// optimization (C1), by what docs/results.md reports (R3/R2 0.872 at stride 0.21 m, no turning, the
+// "C1, stride × turning rate" table); the LIP against itself would give 1.
+TEST(EvaluateStudy, TheShippedExample5RomReproducesItsCentreTaskSaving) {
+  const std::string rom = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
+  json e = source("experiments/evaluate_cassie_turning.json");
+  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.21}}}},
+                           {"y", {{"parameter", "turning_rate"}, {"values", {0.0}}}}};
+  e["settings"]["rom"] = {"lip", rom};
+  e["settings"]["evaluations"] = {"trajopt"};
+  e["settings"]["plot"] = false;
+  const fs::path out = temp_dir() / "centre";
+  fs::remove_all(out);
+  const CliRun r = cli("run " + write(e, "centre.json") + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json a = read(out / "result.json");
+  ASSERT_TRUE(a["evaluations"].contains("trajopt")) << a["evaluations"].dump().substr(0, 400);
+  const json& p = a["evaluations"]["trajopt"]["points"][0];
+  ASSERT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
+  ASSERT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
+  // 3 % of the documented figure: the solves are deterministic for a build, but a new build's
+  // rounding may end Ipopt in a neighbouring point of the same optimum
+  EXPECT_NEAR(p["ratio"][rom].get<double>(), 0.872, 0.026);
+}
+}  // namespace
