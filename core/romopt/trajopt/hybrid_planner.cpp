@@ -132,31 +132,18 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
     if (!j["solver_options"].is_object()) throw InputError(where + "/solver_options", "must be an object");
     o.solver_options.update(j["solver_options"]);
   }
-  if (j.contains("goal")) {
-    if (!j["goal"].is_string() || (j["goal"] != "command" && j["goal"] != "gait"))
-      throw InputError(where + "/goal", "must be \"command\" or \"gait\"");
-    o.goal = j["goal"].get<std::string>();
-  }
-  if (j.contains("lateral_dynamics")) {
-    if (!j["lateral_dynamics"].is_string() || (j["lateral_dynamics"] != "rom" && j["lateral_dynamics"] != "lip"))
-      throw InputError(where + "/lateral_dynamics", "must be \"rom\" or \"lip\"");
-    o.lateral_dynamics = j["lateral_dynamics"].get<std::string>();
-  }
-  if (j.contains("footstep_ground")) {
-    if (!j["footstep_ground"].is_string() || (j["footstep_ground"] != "stance" && j["footstep_ground"] != "terrain"))
-      throw InputError(where + "/footstep_ground", "must be \"stance\" or \"terrain\"");
-    o.footstep_ground = j["footstep_ground"].get<std::string>();
-  }
-  if (j.contains("accept_point")) {
-    if (!j["accept_point"].is_string() || (j["accept_point"] != "last" && j["accept_point"] != "best"))
-      throw InputError(where + "/accept_point", "must be \"last\" or \"best\"");
-    o.accept_point = j["accept_point"].get<std::string>();
-  }
-  if (j.contains("hessian")) {
-    if (!j["hessian"].is_string() || (j["hessian"] != "quasi_newton" && j["hessian"] != "cost"))
-      throw InputError(where + "/hessian", "must be \"quasi_newton\" or \"cost\"");
-    o.hessian = j["hessian"].get<std::string>();
-  }
+  // a string option with two values
+  auto either = [&](const char* k, const char* a, const char* b, std::string& v) {
+    if (!j.contains(k)) return;
+    if (!j[k].is_string() || (j[k] != a && j[k] != b))
+      throw InputError(where + "/" + k, std::string("must be \"") + a + "\" or \"" + b + "\"");
+    v = j[k].get<std::string>();
+  };
+  either("goal", "command", "gait", o.goal);
+  either("lateral_dynamics", "rom", "lip", o.lateral_dynamics);
+  either("footstep_ground", "stance", "terrain", o.footstep_ground);
+  either("accept_point", "last", "best", o.accept_point);
+  either("hessian", "quasi_newton", "cost", o.hessian);
   if (j.contains("warm_start")) {
     if (!j["warm_start"].is_boolean()) throw InputError(where + "/warm_start", "must be true or false");
     o.warm_start = j["warm_start"].get<bool>();

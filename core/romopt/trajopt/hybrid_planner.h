@@ -148,13 +148,13 @@ class HybridPlanner {
   void reset() { last_ = HybridPlan{}; }
 
  private:
+  /// One solve from `start`, with the iteration limit's acceptance (accept_violation, accept_point).
+  optim::NlpResult solve_accepting(const optim::NlpStart& start, bool& converged) const;
+
   std::shared_ptr<const robot::Robot> robot_;
   std::shared_ptr<const rom::Rom> rom_;
   std::shared_ptr<const control::GaitLibrary> library_;
   HybridPlannerOptions opt_;
-  /// One solve from `start`, with the iteration limit's acceptance (accept_violation, accept_point).
-  optim::NlpResult solve_accepting(const optim::NlpStart& start, bool& converged) const;
-
   std::shared_ptr<optim::NlpSolver> solver_;
   std::unique_ptr<HybridPlannerProblem> problem_;
   HybridPlan last_;
