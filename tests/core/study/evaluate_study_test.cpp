@@ -181,6 +181,36 @@ TEST(EvaluateStudy, QuickGridIsConsistentAndResumesAfterAKill) {
   EXPECT_FALSE(fs::exists(fs::absolute(out).string() + ".checkpoint"));
 }
 
+// Model optimization lowers the cost: the shipped quick five-link experiment's 4 iterations from
+// the LIP (the same iterations as `romopt run` of it), then the LIP (R2) and the trained ROM (R3)
+// solved on the same 2 x 2 grid of tasks inside the training box. R3/R2 is the ratio of the two
+// normalized costs (J / J_R1) of each task, so the mean of the grid's ratios is the mean
+// normalized cost's change over these tasks. It fails if training does not move θ downhill (a
+// wrong sign or scale of the envelope gradient, a step rule that does not step, a rom.json that
+// is not the trained θ: the LIP against itself gives exactly 1), or if the reduction is less than
+// kMargin of the LIP's normalized cost.
+TEST(EvaluateStudy, AShortModelOptimizationLowersTheMeanNormalizedCost) {
+  constexpr double kMargin = 0.08;
+  const json quick = source("experiments/model_optimization_five_link_quick.json");
+  ASSERT_EQ(quick["settings"]["iterations"], 4);
+  const std::string rom = trained_rom("experiments/model_optimization_five_link_quick.json", 4, "rom_lowers");
+  json e = source("experiments/evaluate_five_link_quick.json");
+  // inside the training box (stride 0.2425-0.2575 m, incline ±0.025 rad, duration 0.4 s its centre)
+  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.245, 0.255}}}},
+                           {"y", {{"parameter", "ground_incline"}, {"values", {-0.02, 0.02}}}}};
+  e["settings"]["rom"] = {"lip", rom};
+  const fs::path out = temp_dir() / "lowers";
+  fs::remove_all(out);
+  const CliRun r = cli("run " + write(e, "lowers.json") + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json ev = read(out / "result.json")["evaluations"]["trajopt"];
+  check_consistent(ev, rom, 4);
+  const json& s = ev["summary"][rom];
+  ASSERT_EQ(s["both_succeed"], 4) << s.dump();
+  EXPECT_LT(s["mean_ratio"].get<double>(), 1.0 - kMargin) << s.dump();
+  for (const auto& p : ev["points"]) EXPECT_LT(p["ratio"][rom].get<double>(), 1.0) << p["task"].dump();
+}
+
 TEST(EvaluateStudy, BadSettingsAreNamed) {
   json e = source("experiments/evaluate_five_link_quick.json");
   e["settings"]["grid"]["x"]["parameter"] = "speed";
