@@ -9,8 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "../../../core/study/cli_runner.h"
+#include "romopt/plugin/registry.h"
+#include "romopt/rom/rom.h"
+#include "romopt/trajopt/lip_rom.h"
 
 namespace fs = std::filesystem;
 
@@ -162,3 +167,39 @@ TEST(RomMpcClaims, ASoftFirstVelocityRemovesThePlannerFailuresAtTheContactReleas
 }
 
 }  // namespace
+
+// The claims above with the Example 5 ROM are about a trained ROM, not the LIP in disguise: along
+// every gait of its own library (the ROM states the walking controller regularizes toward), its
+// dynamics ÿ = Θd φd(y, ẏ) differs from the LIP's at the same (y, ẏ) by more than kFar of the
+// LIP's ÿ on average, and its θ from the LIP's of the same bases (order 4, dynamics_only) by more
+// than kFar of the LIP's θ. It fails if models/cassie_example5.json is replaced by a ROM that
+// training barely moved from the LIP (a quick optimization's, or the LIP saved as a ROM file),
+// which these closed-loop claims would then not be testing. (The Example 1 ROM of
+// ATrainedEmbeddingWalksUnderTheGeneralPlanner is not held to this: its training, 10 knots and
+// few iterations, moved it little from the LIP; that test is about walking with a trained
+// embedding at all.)
+TEST(RomMpcClaims, TheExample5RomOfTheClaimsIsFarFromTheLip) {
+  constexpr double kFar = 0.05;
+  auto robot = romopt::plugin::Registry::global().create<romopt::robot::Robot>("cassie");
+  const std::string path = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
+  const romopt::rom::Rom rom = romopt::rom::Rom::load(path);
+  const romopt::rom::Rom lip = romopt::trajopt::lip_rom(*robot, {4, 4, romopt::rom::Trainable::kDynamicsOnly});
+  ASSERT_EQ(rom.trainable(), lip.trainable());
+  ASSERT_EQ(rom.n_theta(), lip.n_theta());
+  const double theta_distance = (rom.theta() - lip.theta()).norm() / lip.theta().norm();
+  EXPECT_GT(theta_distance, kFar);
+  const auto gaits = nlohmann::json::parse(std::ifstream(path))["metadata"]["gait_library"]["gaits"];
+  ASSERT_GE(gaits.size(), 1u);
+  double sum = 0;
+  int n = 0;
+  const Eigen::VectorXd no_tau(0);
+  for (const auto& g : gaits)
+    for (std::size_t k = 0; k < g["rom"]["y"].size(); ++k) {
+      const auto y = g["rom"]["y"][k].get<std::vector<double>>(), yd = g["rom"]["ydot"][k].get<std::vector<double>>();
+      const Eigen::Map<const Eigen::VectorXd> yv(y.data(), 3), ydv(yd.data(), 3);
+      const Eigen::VectorXd a = rom.ydd(yv, ydv, no_tau), b = lip.ydd(yv, ydv, no_tau);
+      sum += (a - b).norm() / b.norm();
+      ++n;
+    }
+  EXPECT_GT(sum / n, kFar) << "over " << n << " knots; theta " << theta_distance;
+}
