@@ -175,9 +175,9 @@ TEST(RomMpcClaims, ASoftFirstVelocityRemovesThePlannerFailuresAtTheContactReleas
 // than kFar of the LIP's θ. It fails if models/cassie_example5.json is replaced by a ROM that
 // training barely moved from the LIP (a quick optimization's, or the LIP saved as a ROM file),
 // which these closed-loop claims would then not be testing. (The Example 1 ROM of
-// ATrainedEmbeddingWalksUnderTheGeneralPlanner is not held to this: its training, 10 knots and
-// few iterations, moved it little from the LIP; that test is about walking with a trained
-// embedding at all.)
+// ATrainedEmbeddingWalksUnderTheGeneralPlanner is not held to this: by this measure it is close
+// to the LIP, its θ and its dynamics along its gaits within 1 % of the LIP's; that test is about
+// walking with a trained embedding at all.)
 TEST(RomMpcClaims, TheExample5RomOfTheClaimsIsFarFromTheLip) {
   constexpr double kFar = 0.05;
   auto robot = romopt::plugin::Registry::global().create<romopt::robot::Robot>("cassie");
