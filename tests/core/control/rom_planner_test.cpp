@@ -517,7 +517,10 @@ TEST(RomPlanner, ReturnedMultipliersSatisfyStationarity) {
   later.z0.tail<3>() = planner.plan().sample(later.time).ydot;
   const PlannerResult shifted = planner.plan(later);
   ASSERT_TRUE(shifted.ok());
-  EXPECT_LE(shifted.iterations, 2);  // measured: 1
+  // the converged plan, shifted 10 ms along itself, is a warm start next to the optimum: what this
+  // protects is that the warm start is used and kept (a bound, not a count, so that another
+  // BLAS's rounding may cost an iteration more)
+  EXPECT_LE(shifted.iterations, 2);
 }
 
 // The first stride's states follow from the measured state alone: a measured state whose motion

@@ -159,6 +159,9 @@ TEST(WalkingHessianSolve, ExactByDefaultLimitedMemoryStillSelectable) {
     const WalkingSolution s = solve_walking(p, *solver, romopt::optim::NlpStart(nominal_gait(p)));
     ASSERT_TRUE(s.solved) << s.result.message;
     EXPECT_LT(s.violation.max, 1e-6);
+    // what this protects: Ipopt used the exact Hessian (L-BFGS needs ~500 iterations here); a
+    // bound an order of magnitude below that, not a count, so that the BLAS's rounding cannot move
+    // the test across it
     EXPECT_LT(s.result.iterations, 60);
     EXPECT_GE(p.hessian_calls(), s.result.iterations);  // one per iteration
   }

@@ -181,16 +181,20 @@ void expect_reuse_reaches_a_fresh_build(const std::string& kkt_solver) {
     SCOPED_TRACE(p.name + " (solve " + std::to_string(k) + ")");
     EXPECT_EQ(rb.details["reused_structure"], false);
     const bool same_dims = k > 0 && p.n == sequence[k - 1].n && p.m == sequence[k - 1].m;
-    if (repeat) EXPECT_EQ(ra.details["reused_structure"], true);
-    else if (!same_dims || p.name == sequence[k - 1].name) EXPECT_EQ(ra.details["reused_structure"], false);
+    if (repeat) {
+      EXPECT_EQ(ra.details["reused_structure"], true);
+    } else if (!same_dims || p.name == sequence[k - 1].name) {
+      EXPECT_EQ(ra.details["reused_structure"], false);
+    }
     reused += ra.details["reused_structure"].get<bool>();
     EXPECT_EQ(ra.status, rb.status);
     EXPECT_EQ(ra.iterations, rb.iterations);
     EXPECT_TRUE(close(ra.x, rb.x)) << (ra.x - rb.x).transpose();
     EXPECT_TRUE(close(ra.lambda_g, rb.lambda_g)) << (ra.lambda_g - rb.lambda_g).transpose();
     EXPECT_TRUE(close(ra.lambda_x, rb.lambda_x)) << (ra.lambda_x - rb.lambda_x).transpose();
-    if (ra.ok() && p.x_lb == problem(p.name).x_lb && p.x_ub == problem(p.name).x_ub)
+    if (ra.ok() && p.x_lb == problem(p.name).x_lb && p.x_ub == problem(p.name).x_ub) {
       EXPECT_LT((ra.x - p.x_star).lpNorm<Eigen::Infinity>(), 1e-5 * (1 + p.x_star.lpNorm<Eigen::Infinity>()));
+    }
   }
   EXPECT_GE(reused, static_cast<int>(optimal_problems().size()) + 2);
   // a warm start with duals builds the warm-start initializer: another shape, then reused
