@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -317,5 +318,33 @@ TEST(EvaluateStudy, TheShippedExample5RomReproducesItsCentreTaskSaving) {
   // 3 % of the documented figure: the solves are deterministic for a build, but a new build's
   // rounding may end Ipopt in a neighbouring point of the same optimum
   EXPECT_NEAR(p["ratio"][rom].get<double>(), 0.872, 0.026);
+}
+
+// The same ROM on the slopes of its training box (incline ±0.35 rad at stride 0.21 m, the
+// "C1, stride × incline" table of docs/results.md: R3/R2 0.814 downhill, 0.906 uphill), within the
+// same 3 %. It fails if the ROM file, the ROM rows of the walking problem on an incline, or the
+// solver's path to these optima changes what the documented landscape says.
+TEST(EvaluateStudy, TheShippedExample5RomReproducesItsSlopeSavings) {
+  const std::string rom = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
+  json e = source("experiments/evaluate_cassie_incline.json");
+  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.21}}}},
+                           {"y", {{"parameter", "ground_incline"}, {"values", {-0.35, 0.35}}}}};
+  e["settings"]["rom"] = {"lip", rom};
+  e["settings"]["evaluations"] = {"trajopt"};
+  e["settings"]["plot"] = false;
+  const fs::path out = temp_dir() / "slopes";
+  fs::remove_all(out);
+  const CliRun r = cli("run " + write(e, "slopes.json") + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json points = read(out / "result.json")["evaluations"]["trajopt"]["points"];
+  ASSERT_EQ(points.size(), 2u);
+  const std::map<double, double> documented = {{-0.35, 0.814}, {0.35, 0.906}};
+  for (const auto& p : points) {
+    const double incline = p["task"]["ground_incline"].get<double>();
+    SCOPED_TRACE("incline " + std::to_string(incline));
+    ASSERT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
+    ASSERT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
+    EXPECT_NEAR(p["ratio"][rom].get<double>(), documented.at(incline), 0.03 * documented.at(incline));
+  }
 }
 }  // namespace
