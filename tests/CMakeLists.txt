@@ -76,6 +76,9 @@ set(ROMOPT_TEST_TIMES
   test_viewer_browser ViewerBrowser.TrackPageDrawsThePathAndViewOverlaysTwoResults 41
   test_viewer_browser ViewerBrowser.ModelOptimizationPageDrawsTheLipAndTheOptimizedRom 24
   test_viewer_browser ViewerBrowser.EvaluateGaitPageDrawsEachRomsStride 21
+  # four Cassie solves at 10 knots (the LIP and the Example 5 ROM on two slopes): 10 s alone, 18 s
+  # beside a build
+  test_evaluate_study EvaluateStudy.TheShippedExample5RomReproducesItsSlopeSavings 18
   # 300 mutations of the shipped experiments, each checked twice, and 16 CLI calls: 19 s at -j1,
   # 45 s at -j2 beside the rest of the suite
   test_cli_mutations ValidateMutations.ValidateAndRunAgreeOnOneValueMutationsOfTheShippedExperiments 45
