@@ -55,7 +55,9 @@ struct GoldfarbIdnaniQp::Impl {
     nc = m_eq + m_in + nb;
     H_cached.resize(n, n);
     have_factor = false;
-    llt = Eigen::LLT<Eigen::MatrixXd>(n);
+    // (not llt = LLT(n): Eigen leaves a fresh LLT's status unset, and the assignment reads it;
+    // factoring the identity sizes the storage and makes the status defined)
+    llt.compute(Eigen::MatrixXd::Identity(n, n));
     J0.resize(n, n);
     j0_valid = false;
     NW.resize(n, n);
