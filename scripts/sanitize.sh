@@ -4,7 +4,8 @@
 # ctest there without the slow cases, the headless-browser pages (Chromium under ASan), the
 # MPI runs (mpirun under ASan) and the DART contact-point cross-checks (CrossEngine.*ContactPoints:
 # the report is raised inside DART's own Jacobian code, in the uninstrumented system libdart, not
-# in romopt; the DART mass-matrix and bias cross-checks still run). Any sanitizer report fails its
+# in romopt; the DART mass-matrix and bias cross-checks still run); test_qp_alloc is not built
+# (it interposes malloc, which ASan's allocator does not allow). Any sanitizer report fails its
 # test (halt_on_error); leaks are reported too, and so is a test that leaves files in TMPDIR.
 # Exit status: ctest's, or 1 for such a test.
 #   scripts/sanitize.sh [TARGET...]: only these test executables (with the CLI and every plugin)
