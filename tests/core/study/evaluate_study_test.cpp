@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -181,6 +182,36 @@ TEST(EvaluateStudy, QuickGridIsConsistentAndResumesAfterAKill) {
   EXPECT_FALSE(fs::exists(fs::absolute(out).string() + ".checkpoint"));
 }
 
+// Model optimization lowers the cost: the shipped quick five-link experiment's 4 iterations from
+// the LIP (the same iterations as `romopt run` of it), then the LIP (R2) and the trained ROM (R3)
+// solved on the same 2 x 2 grid of tasks inside the training box. R3/R2 is the ratio of the two
+// normalized costs (J / J_R1) of each task, so the mean of the grid's ratios is the mean
+// normalized cost's change over these tasks. It fails if training does not move θ downhill (a
+// wrong sign or scale of the envelope gradient, a step rule that does not step, a rom.json that
+// is not the trained θ: the LIP against itself gives exactly 1), or if the reduction is less than
+// kMargin of the LIP's normalized cost.
+TEST(EvaluateStudy, AShortModelOptimizationLowersTheMeanNormalizedCost) {
+  constexpr double kMargin = 0.08;
+  const json quick = source("experiments/model_optimization_five_link_quick.json");
+  ASSERT_EQ(quick["settings"]["iterations"], 4);
+  const std::string rom = trained_rom("experiments/model_optimization_five_link_quick.json", 4, "rom_lowers");
+  json e = source("experiments/evaluate_five_link_quick.json");
+  // inside the training box (stride 0.2425-0.2575 m, incline ±0.025 rad, duration 0.4 s its centre)
+  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.245, 0.255}}}},
+                           {"y", {{"parameter", "ground_incline"}, {"values", {-0.02, 0.02}}}}};
+  e["settings"]["rom"] = {"lip", rom};
+  const fs::path out = temp_dir() / "lowers";
+  fs::remove_all(out);
+  const CliRun r = cli("run " + write(e, "lowers.json") + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json ev = read(out / "result.json")["evaluations"]["trajopt"];
+  check_consistent(ev, rom, 4);
+  const json& s = ev["summary"][rom];
+  ASSERT_EQ(s["both_succeed"], 4) << s.dump();
+  EXPECT_LT(s["mean_ratio"].get<double>(), 1.0 - kMargin) << s.dump();
+  for (const auto& p : ev["points"]) EXPECT_LT(p["ratio"][rom].get<double>(), 1.0) << p["task"].dump();
+}
+
 TEST(EvaluateStudy, BadSettingsAreNamed) {
   json e = source("experiments/evaluate_five_link_quick.json");
   e["settings"]["grid"]["x"]["parameter"] = "speed";
@@ -287,5 +318,33 @@ TEST(EvaluateStudy, TheShippedExample5RomReproducesItsCentreTaskSaving) {
   // 3 % of the documented figure: the solves are deterministic for a build, but a new build's
   // rounding may end Ipopt in a neighbouring point of the same optimum
   EXPECT_NEAR(p["ratio"][rom].get<double>(), 0.872, 0.026);
+}
+
+// The same ROM on the slopes of its training box (incline ±0.35 rad at stride 0.21 m, the
+// "C1, stride × incline" table of docs/results.md: R3/R2 0.814 downhill, 0.906 uphill), within the
+// same 3 %. It fails if the ROM file, the ROM rows of the walking problem on an incline, or the
+// solver's path to these optima changes what the documented landscape says.
+TEST(EvaluateStudy, TheShippedExample5RomReproducesItsSlopeSavings) {
+  const std::string rom = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
+  json e = source("experiments/evaluate_cassie_incline.json");
+  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.21}}}},
+                           {"y", {{"parameter", "ground_incline"}, {"values", {-0.35, 0.35}}}}};
+  e["settings"]["rom"] = {"lip", rom};
+  e["settings"]["evaluations"] = {"trajopt"};
+  e["settings"]["plot"] = false;
+  const fs::path out = temp_dir() / "slopes";
+  fs::remove_all(out);
+  const CliRun r = cli("run " + write(e, "slopes.json") + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json points = read(out / "result.json")["evaluations"]["trajopt"]["points"];
+  ASSERT_EQ(points.size(), 2u);
+  const std::map<double, double> documented = {{-0.35, 0.814}, {0.35, 0.906}};
+  for (const auto& p : points) {
+    const double incline = p["task"]["ground_incline"].get<double>();
+    SCOPED_TRACE("incline " + std::to_string(incline));
+    ASSERT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
+    ASSERT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
+    EXPECT_NEAR(p["ratio"][rom].get<double>(), documented.at(incline), 0.03 * documented.at(incline));
+  }
 }
 }  // namespace
