@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -295,29 +296,43 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
 #endif
 
 namespace {
+const std::string kShippedExample5 = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
+
+// C1 (trajectory optimization only) of the LIP against the shipped Example 5 ROM: `experiment`'s
+// settings with the grid stride 0.21 m × `y` at `values`; the points, each with both solves ok.
+json shipped_example5_points(const std::string& experiment, const std::string& y, const std::vector<double>& values,
+                             const std::string& name) {
+  json e = source(experiment);
+  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.21}}}},
+                           {"y", {{"parameter", y}, {"values", values}}}};
+  e["settings"]["rom"] = {"lip", kShippedExample5};
+  e["settings"]["evaluations"] = {"trajopt"};
+  e["settings"]["plot"] = false;
+  const fs::path out = temp_dir() / name;
+  fs::remove_all(out);
+  const CliRun r = cli("run " + write(e, name + ".json") + " --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  if (r.code != 0) return json::array();
+  const json a = read(out / "result.json");
+  EXPECT_TRUE(a["evaluations"].contains("trajopt")) << a["evaluations"].dump().substr(0, 400);
+  const json points = a["evaluations"]["trajopt"].value("points", json::array());
+  for (const auto& p : points) {
+    EXPECT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
+    EXPECT_EQ(p["results"][kShippedExample5]["status"], "ok") << p["results"][kShippedExample5].dump();
+  }
+  return points;
+}
+
 // The shipped Example 5 ROM is cheaper than the LIP at its training box's centre in trajectory
 // optimization (C1), by what docs/results.md reports (R3/R2 0.872 at stride 0.21 m, no turning, the
 // "C1, stride × turning rate" table); the LIP against itself would give 1.
 TEST(EvaluateStudy, TheShippedExample5RomReproducesItsCentreTaskSaving) {
-  const std::string rom = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
-  json e = source("experiments/evaluate_cassie_turning.json");
-  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.21}}}},
-                           {"y", {{"parameter", "turning_rate"}, {"values", {0.0}}}}};
-  e["settings"]["rom"] = {"lip", rom};
-  e["settings"]["evaluations"] = {"trajopt"};
-  e["settings"]["plot"] = false;
-  const fs::path out = temp_dir() / "centre";
-  fs::remove_all(out);
-  const CliRun r = cli("run " + write(e, "centre.json") + " --quiet --out " + out.string());
-  ASSERT_EQ(r.code, 0) << r.out;
-  const json a = read(out / "result.json");
-  ASSERT_TRUE(a["evaluations"].contains("trajopt")) << a["evaluations"].dump().substr(0, 400);
-  const json& p = a["evaluations"]["trajopt"]["points"][0];
-  ASSERT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
-  ASSERT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
+  const json points = shipped_example5_points("experiments/evaluate_cassie_turning.json", "turning_rate", {0.0}, "centre");
+  ASSERT_FALSE(HasFailure());
+  ASSERT_EQ(points.size(), 1u);
   // 3 % of the documented figure: the solves are deterministic for a build, but a new build's
   // rounding may end Ipopt in a neighbouring point of the same optimum
-  EXPECT_NEAR(p["ratio"][rom].get<double>(), 0.872, 0.026);
+  EXPECT_NEAR(points[0]["ratio"][kShippedExample5].get<double>(), 0.872, 0.026);
 }
 
 // The same ROM on the slopes of its training box (incline ±0.35 rad at stride 0.21 m, the
@@ -325,26 +340,15 @@ TEST(EvaluateStudy, TheShippedExample5RomReproducesItsCentreTaskSaving) {
 // same 3 %. It fails if the ROM file, the ROM rows of the walking problem on an incline, or the
 // solver's path to these optima changes what the documented landscape says.
 TEST(EvaluateStudy, TheShippedExample5RomReproducesItsSlopeSavings) {
-  const std::string rom = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
-  json e = source("experiments/evaluate_cassie_incline.json");
-  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.21}}}},
-                           {"y", {{"parameter", "ground_incline"}, {"values", {-0.35, 0.35}}}}};
-  e["settings"]["rom"] = {"lip", rom};
-  e["settings"]["evaluations"] = {"trajopt"};
-  e["settings"]["plot"] = false;
-  const fs::path out = temp_dir() / "slopes";
-  fs::remove_all(out);
-  const CliRun r = cli("run " + write(e, "slopes.json") + " --quiet --out " + out.string());
-  ASSERT_EQ(r.code, 0) << r.out;
-  const json points = read(out / "result.json")["evaluations"]["trajopt"]["points"];
+  const json points =
+      shipped_example5_points("experiments/evaluate_cassie_incline.json", "ground_incline", {-0.35, 0.35}, "slopes");
+  ASSERT_FALSE(HasFailure());
   ASSERT_EQ(points.size(), 2u);
   const std::map<double, double> documented = {{-0.35, 0.814}, {0.35, 0.906}};
   for (const auto& p : points) {
     const double incline = p["task"]["ground_incline"].get<double>();
     SCOPED_TRACE("incline " + std::to_string(incline));
-    ASSERT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
-    ASSERT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
-    EXPECT_NEAR(p["ratio"][rom].get<double>(), documented.at(incline), 0.03 * documented.at(incline));
+    EXPECT_NEAR(p["ratio"][kShippedExample5].get<double>(), documented.at(incline), 0.03 * documented.at(incline));
   }
 }
 }  // namespace
