@@ -56,6 +56,8 @@ set(ROMOPT_TEST_TIMES
   test_controller_rom_mpc_claims RomMpcClaims.TheOptimalRomClimbsAtTwoPointSixMetresPerSecondWhereTheLipFalls 60
   # 8 s at 1.0 m/s on flat ground, twice (without and with speed feedback): 14 CPU-s, 57 s wall at load 5
   test_controller_rom_mpc_claims RomMpcClaims.SpeedFeedbackMakesTheGeneralPlannerWalkTheCommandedSpeed 40
+  # 20.5 s of the MuJoCo track, twice (the retry off, then cold)
+  test_controller_rom_mpc_claims RomMpcClaims.AColdRetryPlansTheTracksWarmStartFailure 30
   # 6 s at 1.5 m/s on flat ground, twice (the first knot fixed, then soft): 12 s at -j1, quiet machine
   test_controller_rom_mpc_claims RomMpcClaims.ASoftFirstVelocityRemovesThePlannerFailuresAtTheContactRelease 40
   # a quick model optimization, then 10 s of walking: 11-13 s at -j1, 28-33 s at -j2

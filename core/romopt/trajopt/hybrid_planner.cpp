@@ -87,7 +87,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
       "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "w_y",           "w_ydot",
       "w_tau",     "w_base_xy",        "w_base",          "w_joints",         "w_velocity",    "w_impulse",
       "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start", "hessian", "lateral_dynamics", "goal", "accept_violation",
-      "first_velocity_weight", "hessian_damping", "accept_point", "footstep_ground"};
+      "first_velocity_weight", "hessian_damping", "accept_point", "footstep_ground", "retry"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       throw InputError(where + "/" + it.key(), "unknown key");
@@ -144,6 +144,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
   either("footstep_ground", "stance", "terrain", o.footstep_ground);
   either("accept_point", "last", "best", o.accept_point);
   either("hessian", "quasi_newton", "cost", o.hessian);
+  either("retry", "none", "cold", o.retry);
   if (j.contains("warm_start")) {
     if (!j["warm_start"].is_boolean()) throw InputError(where + "/warm_start", "must be true or false");
     o.warm_start = j["warm_start"].get<bool>();
@@ -318,7 +319,9 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
   problem_->set_parameters(p);
   optim::NlpStart start(cold_start(p));
   const int S = opt_.n_strides;
+  bool warm = false;  // from the previous plan
   if (opt_.warm_start && last_.valid) {
+    warm = last_.stance == in.stance || S > 1;
     if (last_.stance == in.stance) {
       start.x0 = last_.x;
       start.lambda_g = last_.lambda_g;
@@ -334,6 +337,17 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
   start.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = problem_->first_knot();  // the measurement
   bool converged = false;
   optim::NlpResult r = solve_accepting(start, converged);
+  bool retried = false;
+  if (!r.ok() && warm && opt_.retry == "cold") {
+    optim::NlpStart cold(cold_start(p));
+    cold.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = problem_->first_knot();
+    const std::string warm_status = optim::to_string(r.status);
+    const int warm_iterations = r.iterations;
+    r = solve_accepting(cold, converged);
+    r.iterations += warm_iterations;
+    retried = true;
+    if (!r.ok()) r.message += " (from the cold start, after the warm start's " + warm_status + ")";
+  }
   if (!r.ok()) {
     if (r.x.size() == problem_->num_variables()) {
       const auto v = problem_->worst_violation(r.x);
@@ -350,6 +364,7 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
   out.time = in.time_in_stride;
   out.gait = g;
   out.converged = converged;
+  out.retried = retried;
   out.x = r.x;
   out.lambda_g = r.lambda_g;
   out.lambda_x = r.lambda_x;

@@ -72,6 +72,12 @@ struct HybridPlannerOptions {
   /// tangent plane there is that touchdown's guard; the plane under the stance foot otherwise).
   std::string footstep_ground = "stance";
   bool warm_start = true;
+  /// What a warm-started solve that fails is followed by: "none" (the failure stands) or "cold"
+  /// (one more solve from the cold start, the gait's regularization targets with the measured
+  /// first knot; its result, success or failure, is the plan's). A warm start carries the last
+  /// plan's active set and duals across a jolt in the measured state, and the iterations from it
+  /// can cycle where the gait's own point is feasible.
+  std::string retry = "none";
   /// HybridPlannerParameters::first_velocity_weight (0: the measured ROM velocity fixed).
   double first_velocity_weight = 0.0;
   /// What predicts the ROM's lateral coordinate y₂: "rom" (its own row of g) or "lip" (g·y₂/y₃,
@@ -115,6 +121,7 @@ struct HybridPlan {
   double time = 0.0;                                ///< time_in_stride when planned
   control::Gait gait;                               ///< the library's gait at the commanded task
   bool converged = true;                            ///< false: accepted at the iteration limit (feasible)
+  bool retried = false;                             ///< true: the warm start failed, the cold start gave it
 };
 
 /// The plan as a control::RomPlan (the CoM planner's, which rom_mpc samples and steps by; a

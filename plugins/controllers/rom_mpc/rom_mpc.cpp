@@ -176,6 +176,7 @@ class RomMpc final : public control::Controller {
     hybrid_solves_ = 0;
     hybrid_iterations_.clear();
     hybrid_unconverged_ = 0;
+    hybrid_retried_ = 0;
     failure_kinds_ = nlohmann::json::object();
     failure_log_ = nlohmann::json::array();
     fsm_ = control::WalkingFsm(o_.stride_duration, control::Side::kLeft, s.t0 + o_.start_duration);
@@ -396,6 +397,7 @@ class RomMpc final : public control::Controller {
           hybrid_plan_ = trajopt::to_rom_plan(plan, hybrid_->problem(), t);
           hybrid_gait_ = plan.gait;
           hybrid_unconverged_ += !plan.converged;
+          hybrid_retried_ += plan.retried;
         } else {
           failure = "hybrid planner: " + std::string(optim::to_string(r.status)) + " " + r.message;
           const nlohmann::json worst = r.details.is_object() ? r.details.value("worst_violation", nlohmann::json()) : nullptr;
@@ -609,6 +611,7 @@ class RomMpc final : public control::Controller {
             {"planner_failure_kinds", failure_kinds_},
             {"planner_failure_log", failure_log_},
             {"planner_unconverged_accepted", hybrid_unconverged_},
+            {"planner_cold_retries_succeeded", hybrid_retried_},
             {"planner_iterations", iteration_summary()},
             {"rom_prediction_error", prediction_ ? prediction_->to_json() : nlohmann::json()}};
   }
@@ -701,6 +704,7 @@ class RomMpc final : public control::Controller {
   nlohmann::json failure_kinds_ = nlohmann::json::object();
   std::vector<int> hybrid_iterations_;
   long hybrid_unconverged_ = 0;
+  long hybrid_retried_ = 0;  ///< plans the cold retry gave after the warm start failed (hybrid_planner retry)
   nlohmann::json failure_log_ = nlohmann::json::array();  ///< the first kFailureLog failures: t, phase, kind
   static constexpr size_t kFailureLog = 200;
   /// `worst`: the planner's details["worst_violation"] (null when it gave none).

@@ -206,6 +206,26 @@ TEST(HybridPlanner, ADampedCostHessianConvergesOnTheRecordedWalk) {
   EXPECT_LE(r.worst_accepted_violation, 1e-3);
 }
 
+// The cold retry (options' retry "cold") re-solves only a failed warm-started plan: on the damped
+// walk, where no plan fails, it changes nothing. It is no stand-in for the damping: without it
+// the cost-only Hessian cycles to the limit from the gait's point too (the failure at 2.89 s
+// stays). Where it helps, on the track: RomMpcClaims.AColdRetryPlansTheTracksWarmStartFailure.
+TEST(HybridPlanner, AColdRetryChangesOnlyFailedPlans) {
+  nlohmann::json damped = kTrackSettings;
+  damped["hessian_damping"] = 0.03;
+  nlohmann::json retried = damped;
+  retried["retry"] = "cold";
+  const ReplayOutcome a = replay_recorded_walk(damped), b = replay_recorded_walk(retried);
+  EXPECT_EQ(b.failures, 0);
+  EXPECT_EQ(b.at_limit, a.at_limit);
+  EXPECT_EQ(b.most_iterations_after_first, a.most_iterations_after_first);
+  EXPECT_EQ(b.worst_accepted_violation, a.worst_accepted_violation);
+  nlohmann::json undamped = kTrackSettings;
+  undamped["retry"] = "cold";
+  EXPECT_GE(replay_recorded_walk(undamped).failures, 1);
+  EXPECT_THROW(HybridPlannerOptions::from_json({{"retry", "warm"}}), InputError);
+}
+
 TEST(HybridPlanner, TheBestFeasiblePointStandsInForACyclingSolvesLastIterate) {
   nlohmann::json o = kTrackSettings;
   o["accept_point"] = "best";

@@ -166,6 +166,45 @@ TEST(RomMpcClaims, ASoftFirstVelocityRemovesThePlannerFailuresAtTheContactReleas
   EXPECT_LE(soft["controller_statistics"]["planner_iterations"]["p99"].get<int>(), 60);
 }
 
+// Under the track's settings (experiments/track_cassie_hybrid_mujoco_soft_start.json) a plan
+// warm-started from the last one can end at the 300-iteration limit without a feasible point,
+// 0.04 s into a stride: on the MuJoCo track with the Example 5 ROM at speed scale 1.5 that happens
+// at 20.04 s with the retry off. With the experiment's retry "cold" the same solve is done once
+// more from the gait's own point, which plans it: no failure in those 20.5 s. The runs are equal
+// up to that solve, so the difference is the retry's.
+nlohmann::json run_track_to(double duration, const std::string& retry, const std::string& name) {
+  const fs::path dir = romopt::test::temp_dir("romopt_rom_mpc_claims_") / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto e = nlohmann::json::parse(
+      std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/track_cassie_hybrid_mujoco_soft_start.json"));
+  EXPECT_EQ(e["controller"]["options"]["hybrid_planner"]["retry"], "cold");  // the track's settings
+  e["controller"]["options"]["hybrid_planner"]["retry"] = retry;
+  e["settings"]["duration"] = duration;
+  e["settings"]["roms"] = {{{"name", "optimal"}, {"rom", "models/cassie_example5.json"}, {"speed_scale", 1.5}}};
+  const fs::path exp = dir / "experiment.json";
+  std::ofstream(exp) << e.dump(1);
+  const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " +
+                                     exp.string() + " --out " + (dir / "out").string() + " --quiet");
+  EXPECT_EQ(r.code, 1) << r.out;  // the course is not finished in 20.5 s: a run that stops short
+  return nlohmann::json::parse(std::ifstream(dir / "out" / "optimal" / "result.json"));
+}
+
+TEST(RomMpcClaims, AColdRetryPlansTheTracksWarmStartFailure) {
+  const auto off = run_track_to(20.5, "none", "track_retry_none");
+  const auto cold = run_track_to(20.5, "cold", "track_retry_cold");
+  for (const auto* r : {&off, &cold}) {
+    EXPECT_FALSE((*r)["fell"].get<bool>());
+    EXPECT_NEAR((*r)["duration_simulated"].get<double>(), 20.5, 1e-3);
+  }
+  const auto& log = off["controller_statistics"]["planner_failure_log"];
+  ASSERT_GE(off["planner_failures"].get<long>(), 1) << log.dump();
+  EXPECT_NEAR(log[0]["time_in_stride"].get<double>(), 0.04, 1e-6) << log.dump();
+  EXPECT_EQ(off["controller_statistics"]["planner_cold_retries_succeeded"].get<long>(), 0);
+  EXPECT_EQ(cold["planner_failures"].get<long>(), 0) << cold["controller_statistics"]["planner_failure_log"].dump();
+  EXPECT_GE(cold["controller_statistics"]["planner_cold_retries_succeeded"].get<long>(), 1);
+}
+
 }  // namespace
 
 // The claims above with the Example 5 ROM are about a trained ROM, not the LIP in disguise: along
