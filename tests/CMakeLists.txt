@@ -81,6 +81,8 @@ set(ROMOPT_TEST_TIMES
   # four Cassie solves at 10 knots (the LIP and the Example 5 ROM on two slopes): 10 s alone, 18 s
   # beside a build
   test_evaluate_study EvaluateStudy.TheShippedExample5RomReproducesItsSlopeSavings 18
+  # the same with the Example 1 ROM at two strides: 15 s beside two experiments
+  test_evaluate_study EvaluateStudy.TheShippedExample1RomReproducesItsSavingsAtItsBoxCentre 15
   # 300 mutations of the shipped experiments, each checked twice, and 16 CLI calls: 19 s at -j1,
   # 45 s at -j2 beside the rest of the suite
   test_cli_mutations ValidateMutations.ValidateAndRunAgreeOnOneValueMutationsOfTheShippedExperiments 45

@@ -297,15 +297,17 @@ TEST(EvaluateStudy, OneClosedLoopPoint) {
 
 namespace {
 const std::string kShippedExample5 = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json";
+const std::string kShippedExample1 = std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example1.json";
 
-// C1 (trajectory optimization only) of the LIP against the shipped Example 5 ROM: `experiment`'s
-// settings with the grid stride 0.21 m × `y` at `values`; the points, each with both solves ok.
-json shipped_example5_points(const std::string& experiment, const std::string& y, const std::vector<double>& values,
-                             const std::string& name) {
+// C1 (trajectory optimization only) of the LIP against a shipped ROM: `experiment`'s settings
+// (its LIP, knots, weights) with the grid `strides` × `y` at `values`; the points, each with both
+// solves ok.
+json shipped_rom_points(const std::string& experiment, const std::string& rom, const std::vector<double>& strides,
+                        const std::string& y, const std::vector<double>& values, const std::string& name) {
   json e = source(experiment);
-  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", {0.21}}}},
+  e["settings"]["grid"] = {{"x", {{"parameter", "stride_length"}, {"values", strides}}},
                            {"y", {{"parameter", y}, {"values", values}}}};
-  e["settings"]["rom"] = {"lip", kShippedExample5};
+  e["settings"]["rom"] = {"lip", rom};
   e["settings"]["evaluations"] = {"trajopt"};
   e["settings"]["plot"] = false;
   const fs::path out = temp_dir() / name;
@@ -318,9 +320,14 @@ json shipped_example5_points(const std::string& experiment, const std::string& y
   const json points = a["evaluations"]["trajopt"].value("points", json::array());
   for (const auto& p : points) {
     EXPECT_EQ(p["results"]["lip"]["status"], "ok") << p["results"]["lip"].dump();
-    EXPECT_EQ(p["results"][kShippedExample5]["status"], "ok") << p["results"][kShippedExample5].dump();
+    EXPECT_EQ(p["results"][rom]["status"], "ok") << p["results"][rom].dump();
   }
   return points;
+}
+
+json shipped_example5_points(const std::string& experiment, const std::string& y, const std::vector<double>& values,
+                             const std::string& name) {
+  return shipped_rom_points(experiment, kShippedExample5, {0.21}, y, values, name);
 }
 
 // The shipped Example 5 ROM is cheaper than the LIP at its training box's centre in trajectory
@@ -349,6 +356,23 @@ TEST(EvaluateStudy, TheShippedExample5RomReproducesItsSlopeSavings) {
     const double incline = p["task"]["ground_incline"].get<double>();
     SCOPED_TRACE("incline " + std::to_string(incline));
     EXPECT_NEAR(p["ratio"][kShippedExample5].get<double>(), documented.at(incline), 0.03 * documented.at(incline));
+  }
+}
+
+// The shipped Example 1 ROM (trained embedding and dynamics) against the LIP of its own bases
+// (order 2, both trained) at Table I Example 1's box centre and forward edge, pelvis 0.95 m
+// (experiments/evaluate_cassie_height.json's settings; docs/results.md, "C1, stride × pelvis
+// height": R3/R2 0.762 at stride 0, 0.647 at 0.4 m), within the same 3 %.
+TEST(EvaluateStudy, TheShippedExample1RomReproducesItsSavingsAtItsBoxCentre) {
+  const json points = shipped_rom_points("experiments/evaluate_cassie_height.json", kShippedExample1, {0.0, 0.4},
+                                         "pelvis_height", {0.95}, "example1");
+  ASSERT_FALSE(HasFailure());
+  ASSERT_EQ(points.size(), 2u);
+  const std::map<double, double> documented = {{0.0, 0.762}, {0.4, 0.647}};
+  for (const auto& p : points) {
+    const double stride = p["task"]["stride_length"].get<double>();
+    SCOPED_TRACE("stride " + std::to_string(stride));
+    EXPECT_NEAR(p["ratio"][kShippedExample1].get<double>(), documented.at(stride), 0.03 * documented.at(stride));
   }
 }
 }  // namespace
