@@ -1,5 +1,6 @@
 #include "romopt/modelopt/step_rule.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -11,7 +12,7 @@ StepRule StepRule::from_json(const nlohmann::json& j, const std::string& where) 
   StepRule r;
   if (j.is_null()) return r;
   if (!j.is_object())
-    throw InputError(where, "must be an object {\"h\", \"momentum\", \"normalize\", \"shrink\", \"on_rise\", \"max_backtracks\"}");
+    throw InputError(where, "must be an object {\"h\", \"momentum\", \"normalize\", \"shrink\", \"on_rise\", \"max_backtracks\", \"window\"}");
   std::vector<Issue> issues;
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string at = where + "/" + it.key();
@@ -28,13 +29,13 @@ StepRule StepRule::from_json(const nlohmann::json& j, const std::string& where) 
         r.on_rise = v.get<std::string>();
       continue;
     }
-    if (it.key() == "max_backtracks") {
+    if (it.key() == "max_backtracks" || it.key() == "window") {
       if (!v.is_number_integer() || v.get<int>() < 1) issues.push_back({at, "must be an integer >= 1"});
-      else r.max_backtracks = v.get<int>();
+      else (it.key() == "window" ? r.window : r.max_backtracks) = v.get<int>();
       continue;
     }
     if (it.key() != "h" && it.key() != "momentum" && it.key() != "shrink") {
-      issues.push_back({at, "unknown (known: h, momentum, normalize, shrink, on_rise, max_backtracks)"});
+      issues.push_back({at, "unknown (known: h, momentum, normalize, shrink, on_rise, max_backtracks, window)"});
       continue;
     }
     if (!v.is_number()) {
@@ -59,7 +60,7 @@ StepRule StepRule::from_json(const nlohmann::json& j, const std::string& where) 
 
 nlohmann::json StepRule::to_json() const {
   nlohmann::json j = {{"h", h}, {"momentum", momentum}, {"normalize", normalize}, {"shrink", shrink}, {"on_rise", on_rise}};
-  if (on_rise == "backtrack") j["max_backtracks"] = max_backtracks;
+  if (on_rise == "backtrack") j["max_backtracks"] = max_backtracks, j["window"] = window;
   return j;
 }
 
@@ -68,7 +69,8 @@ nlohmann::json StepState::to_json() const {
           {"h", h},
           {"last_cost", std::isnan(last_cost) ? nlohmann::json(nullptr) : nlohmann::json(last_cost)},
           {"last_delta", std::vector<double>(last_delta.data(), last_delta.data() + last_delta.size())},
-          {"rejections", rejections}};
+          {"rejections", rejections},
+          {"recent_costs", recent_costs}};
 }
 
 StepState StepState::from_json(const nlohmann::json& j) {
@@ -82,13 +84,20 @@ StepState StepState::from_json(const nlohmann::json& j) {
     s.last_delta = Eigen::Map<const Eigen::VectorXd>(l.data(), static_cast<Eigen::Index>(l.size()));
   }
   s.rejections = j.value("rejections", 0);
+  if (j.contains("recent_costs")) s.recent_costs = j.at("recent_costs").get<std::vector<double>>();
+  else if (!std::isnan(s.last_cost)) s.recent_costs = {s.last_cost};  // a checkpoint from before `window`
   return s;
 }
 
 Step take_step(const StepRule& rule, StepState& state, const Eigen::VectorXd& g, double cost) {
   Step s;
   if (state.h < 0) state.h = rule.h;
-  const bool rose = !std::isnan(state.last_cost) && cost > state.last_cost && rule.shrink < 1;
+  bool rose = !std::isnan(state.last_cost) && cost > state.last_cost && rule.shrink < 1;
+  if (rule.on_rise == "backtrack" && rule.window > 1 && !state.recent_costs.empty()) {
+    double mean = 0;
+    for (double c : state.recent_costs) mean += c;
+    rose = cost > mean / static_cast<double>(state.recent_costs.size()) && rule.shrink < 1;
+  }
   if (rule.on_rise == "backtrack") {
     if (rose && state.rejections < rule.max_backtracks && state.last_delta.size() == g.size()) {
       // reject: back from θ_prev + Δ to θ_prev + shrink·Δ; direction and last cost unchanged
@@ -106,6 +115,10 @@ Step take_step(const StepRule& rule, StepState& state, const Eigen::VectorXd& g,
     s.shrunk = true;
   }
   state.last_cost = cost;
+  state.recent_costs.push_back(cost);
+  const std::size_t keep = static_cast<std::size_t>(std::max(rule.window, 1));
+  if (state.recent_costs.size() > keep)
+    state.recent_costs.erase(state.recent_costs.begin(), state.recent_costs.end() - static_cast<std::ptrdiff_t>(keep));
   Eigen::VectorXd d = -g;
   if (rule.momentum > 0 && state.direction.size() == g.size()) d += rule.momentum * state.direction;
   state.direction = d;

@@ -19,7 +19,7 @@ TEST(StepRule, PlainIsGradientDescent) {
 }
 
 TEST(StepRule, MomentumNormalizationAndShrink) {
-  const StepRule rule{.h = 1e-3, .momentum = 0.8, .normalize = true, .shrink = 0.5};
+  const StepRule rule{.h = 1e-3, .momentum = 0.8, .normalize = true, .shrink = 0.5, .on_rise = "shrink"};
   StepState st;
   const Eigen::Vector2d g(3, 4);  // ‖d‖ = 5 > 1: α = h/5
   Step s = take_step(rule, st, g, 1.0);
@@ -54,6 +54,7 @@ TEST(StepRule, BacktrackRedoesTheIterationWithAShorterStep) {
   StepRule rule{.h = 1e-3, .momentum = 0.8, .normalize = true, .shrink = 0.5};
   rule.on_rise = "backtrack";
   rule.max_backtracks = 2;
+  rule.window = 1;  // against the last accepted cost
   StepState st;
   const Eigen::Vector2d g(3, 4);
   Eigen::Vector2d theta(0, 0);
@@ -93,6 +94,40 @@ TEST(StepRule, BacktrackRedoesTheIterationWithAShorterStep) {
   EXPECT_THROW(StepRule::from_json({{"on_rise", "retry"}}, "/settings/step"), romopt::InputError);
   EXPECT_THROW(StepRule::from_json({{"max_backtracks", 0}}, "/settings/step"), romopt::InputError);
   EXPECT_EQ(StepRule::from_json({{"on_rise", "backtrack"}}, "x").on_rise, "backtrack");
+}
+
+// With `window` 3 a rise is judged against the mean of the last three accepted costs: a cost
+// above the last one but below that mean is accepted (with window 1 it is rejected), one above
+// the mean is rejected; the costs kept round-trip through the state (exact resume), and an old
+// checkpoint without them starts from its last cost.
+TEST(StepRule, AWindowJudgesARiseAgainstTheMeanOfTheLastAcceptedCosts) {
+  StepRule rule{.h = 1e-3, .momentum = 0.8, .normalize = true, .shrink = 0.5};
+  rule.on_rise = "backtrack";
+  rule.window = 3;
+  StepRule last = rule;
+  last.window = 1;
+  StepState st, st1;
+  const Eigen::Vector2d g(3, 4);
+  for (double c : {3.0, 2.0, 1.0}) {  // accepted by both: the cost falls
+    EXPECT_FALSE(take_step(rule, st, g, c).rejected);
+    EXPECT_FALSE(take_step(last, st1, g, c).rejected);
+  }
+  EXPECT_EQ(st.recent_costs, (std::vector<double>{3.0, 2.0, 1.0}));
+  // 1.5: above the last cost (1), below the mean of 3, 2, 1 (2)
+  EXPECT_FALSE(take_step(rule, st, g, 1.5).rejected);
+  EXPECT_TRUE(take_step(last, st1, g, 1.5).rejected);
+  EXPECT_EQ(st.recent_costs, (std::vector<double>{2.0, 1.0, 1.5}));  // the oldest dropped
+  // 1.6: above the mean of 2, 1, 1.5 (1.5): rejected, the kept costs unchanged
+  EXPECT_TRUE(take_step(rule, st, g, 1.6).rejected);
+  EXPECT_EQ(st.recent_costs, (std::vector<double>{2.0, 1.0, 1.5}));
+  const StepState back = StepState::from_json(nlohmann::json::parse(st.to_json().dump()));
+  EXPECT_EQ(back.recent_costs, st.recent_costs);
+  nlohmann::json old = st.to_json();
+  old.erase("recent_costs");
+  EXPECT_EQ(StepState::from_json(old).recent_costs, (std::vector<double>{1.5}));
+  EXPECT_EQ(StepRule::from_json({{"on_rise", "backtrack"}, {"window", 5}}, "x").window, 5);
+  EXPECT_THROW(StepRule::from_json({{"window", 0}}, "/settings/step"), romopt::InputError);
+  EXPECT_EQ(rule.to_json().at("window"), 3);
 }
 
 }  // namespace
