@@ -714,6 +714,9 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       double cost_sum = 0;
       int ok = 0;
       double grad_seconds = 0, solve_seconds = 0;
+      // each job's solve time (R1 when solved in it, and the ROM's): the critical path of an
+      // iteration on many ranks is its slowest sample (scripts/scaling_estimate.py)
+      json sample_seconds = json(std::vector<std::nullptr_t>(static_cast<std::size_t>(samples), nullptr));
       json retried = json::array();  // samples whose warm-started ROM solve failed and were solved again
       json retried_first_order = json::array();  // samples with a solve that needed the first-order retry
       for (int i = 0; i < samples; ++i) {
@@ -726,6 +729,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
           continue;
         }
         const json& o = res.output;
+        sample_seconds[i] = o.at("solve_seconds");
         if (o.value("retried_from_nominal_gait", false)) retried.push_back(i);
         if (o.value("retried_without_hessian", false)) retried_first_order.push_back(i);
         solve_seconds += o.at("solve_seconds").get<double>();
@@ -780,6 +784,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
                             {"retried_from_nominal_gait", retried},
                             {"retried_without_hessian", retried_first_order},
                             {"solve_seconds", solve_seconds},
+                            {"sample_seconds", sample_seconds},
                             {"gradient_seconds", grad_seconds},
                             {"wall_seconds", map_seconds}});
       st.iteration = k + 1;
