@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   auto& reg = romopt::plugin::Registry::global();
   auto robot = reg.create<romopt::robot::Robot>("cassie", nlohmann::json::object());
   auto sim = reg.create<romopt::sim::Simulator>("bullet", nlohmann::json::object());
-  sim->load(*robot, romopt::sim::Terrain::flat());
+  sim->load(*robot, romopt::terrain::Terrain::flat());
   OperationalSpaceController osc(robot, OscOptions{}, std::make_unique<romopt::optim::GoldfarbIdnaniQp>());
   const auto& m = robot->model();
   const int com = osc.add_output(com_output(), OscGains::uniform(3, 10.0, 100.0, 20.0));

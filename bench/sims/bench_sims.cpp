@@ -25,7 +25,7 @@ double thread_cpu() {
 void run(const std::string& plugin, const nlohmann::json& options, const romopt::robot::Robot& robot,
          double seconds) {
   auto sim = romopt::plugin::Registry::global().create<romopt::sim::Simulator>(plugin, options);
-  sim->load(robot, romopt::sim::Terrain::flat());
+  sim->load(robot, romopt::terrain::Terrain::flat());
   const Eigen::VectorXd q0 = robot.standing_pose();
   sim->set_state(q0, Eigen::VectorXd::Zero(robot.nv()));
   const Eigen::VectorXd u0 = romopt::robot::static_torques(robot, q0, robot.spec().standing.stance_feet).u;

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "romopt/control/walking_command.h"
-#include "romopt/sim/terrain.h"
+#include "romopt/terrain/terrain.h"
 
 namespace romopt::robot {
 class Robot;
@@ -27,7 +27,7 @@ namespace romopt::control {
 /// What a controller is started with.
 struct ControllerSetup {
   std::shared_ptr<const robot::Robot> robot;
-  sim::Terrain terrain;
+  terrain::Terrain terrain;
   Eigen::VectorXd q0, v0;  ///< the initial state (the controller may plan from it)
   double t0 = 0.0;
 };

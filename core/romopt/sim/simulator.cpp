@@ -12,7 +12,7 @@ namespace romopt::sim {
 struct Simulator::Loaded {
   robot::RobotSpec spec;
   multibody::Model model;
-  Terrain terrain;
+  terrain::Terrain terrain;
   std::vector<std::string> actuator_names;
 };
 
@@ -41,7 +41,7 @@ void check_vector(const Eigen::VectorXd& x, int n, const std::string& where, con
 
 }  // namespace
 
-void Simulator::load(const robot::Robot& robot, const Terrain& terrain) {
+void Simulator::load(const robot::Robot& robot, const terrain::Terrain& terrain) {
   auto l = std::make_unique<Loaded>();
   l->spec = robot.spec();
   l->model = robot.model();
@@ -132,7 +132,7 @@ const multibody::Model& Simulator::model() const {
   require_loaded("model");
   return loaded_->model;
 }
-const Terrain& Simulator::terrain() const {
+const terrain::Terrain& Simulator::terrain() const {
   require_loaded("terrain");
   return loaded_->terrain;
 }

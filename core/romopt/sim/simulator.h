@@ -3,7 +3,7 @@
 //
 //   auto sim = romopt::plugin::Registry::global().create<romopt::sim::Simulator>("bullet",
 //                  {{"time_step", 5e-4}});
-//   sim->load(*robot, romopt::sim::Terrain::incline(0.1));
+//   sim->load(*robot, romopt::terrain::Terrain::incline(0.1));
 //   sim->set_state(q, v);                     // the project's conventions (robot_spec.h)
 //   for (...) sim->step(u);                   // u: nu actuator torques, held for one time step
 //   const auto& s = sim->state();             // s.q, s.v, s.time, s.contacts[i].force (world)
@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "romopt/sim/terrain.h"
+#include "romopt/terrain/terrain.h"
 
 namespace romopt::multibody {
 class Model;
@@ -73,7 +73,7 @@ class Simulator {
   /// Builds the robot (its spec and model are copied: `robot` need not outlive the simulator)
   /// on the terrain (validated). Replaces a robot loaded before. The state afterwards: the
   /// spec's neutral configuration, zero velocity, time 0.
-  void load(const robot::Robot& robot, const Terrain& terrain);
+  void load(const robot::Robot& robot, const terrain::Terrain& terrain);
   bool loaded() const { return loaded_ != nullptr; }
 
   /// Sets q (nq), v (nv) and the time. InputError on wrong sizes, non-finite entries or a
@@ -88,7 +88,7 @@ class Simulator {
   /// The loaded robot's spec and model, and the terrain (InputError when nothing is loaded).
   const robot::RobotSpec& spec() const;
   const multibody::Model& model() const;
-  const Terrain& terrain() const;
+  const terrain::Terrain& terrain() const;
   int nq() const;
   int nv() const;
   int nu() const;

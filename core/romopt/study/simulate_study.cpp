@@ -93,7 +93,7 @@ double yaw_of(const Eigen::VectorXd& q) {
 /// The standing pose at `height` on the ground under the origin: for a floating base on an
 /// incline, feet flat on it, pelvis upright and the CoM above the feet (robot::solve_standing_pose
 /// on the plane); otherwise the flat pose turned with the ground. Shifted to the ground's height.
-Eigen::VectorXd initial_pose(const robot::Robot& robot, double height, const sim::Terrain& terrain) {
+Eigen::VectorXd initial_pose(const robot::Robot& robot, double height, const terrain::Terrain& terrain) {
   const Eigen::Vector3d n = terrain.normal(0, 0);
   const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
   Eigen::VectorXd q;
@@ -128,7 +128,7 @@ SimulatePlugins create_plugins(const experiment::Experiment& exp) {
 /// The settings as the run uses them: read and checked before anything is simulated.
 struct SimulateInput {
   double duration = 0;
-  sim::Terrain terrain;
+  terrain::Terrain terrain;
   std::vector<TimedCommand> commands;
   std::unique_ptr<control::PathFollower> follower;  ///< the path source (empty: the timed commands)
   double off_track = 0, fall_height = 0, record_rate = 0, speed_window = 0;
@@ -148,7 +148,7 @@ SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins p
   SimulateInput in;
   in.duration = st["duration"].get<double>();
   if (!(in.duration > 0) || !std::isfinite(in.duration)) throw InputError(at + "/duration", "must be a positive time");
-  in.terrain = sim::Terrain::from_json(st["terrain"], at + "/terrain");
+  in.terrain = terrain::Terrain::from_json(st["terrain"], at + "/terrain");
   in.commands = parse_commands(st["commands"], at + "/commands");
   if (!st["path"].empty()) {
     if (!st["commands"].empty()) throw InputError(at + "/commands", "give either `commands` or `path`, not both");
@@ -267,7 +267,7 @@ StudySpec simulate_study() {
     const auto& st = exp.settings;
     SimulateInput in = read_simulate(exp, create_plugins(exp));
     const double duration = in.duration;
-    const sim::Terrain& terrain = in.terrain;
+    const terrain::Terrain& terrain = in.terrain;
     const auto& commands = in.commands;
     std::unique_ptr<control::PathFollower> follower = std::move(in.follower);
     const double off_track = in.off_track, fall_height = in.fall_height, record_rate = in.record_rate;

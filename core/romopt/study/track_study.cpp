@@ -77,7 +77,7 @@ Course build_course(const nlohmann::json& course, const std::string& where) {
     // a quad from the cross-section at a (heading ha) to the one at b (heading hb); the plane
     // rises by `grade` along the direction of the chord a→b, through (a, za)
     const Eigen::Vector2d na(-std::sin(ha), std::cos(ha)), nb(-std::sin(hb), std::cos(hb));
-    sim::TerrainPlane p;
+    terrain::TerrainPlane p;
     Eigen::Vector2d t = b - a;
     t.normalize();
     p.point = Eigen::Vector3d(a.x(), a.y(), za);

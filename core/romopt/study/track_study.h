@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "romopt/sim/terrain.h"
 #include "romopt/study/study.h"
+#include "romopt/terrain/terrain.h"
 
 namespace romopt::study {
 
@@ -18,7 +18,7 @@ StudySpec track_study();
 /// ended; a flat pad of `pad` m before the start and after the end. InputError naming `where`.
 struct Course {
   nlohmann::json path;       ///< Path::from_json form
-  sim::Terrain terrain;
+  terrain::Terrain terrain;
   nlohmann::json rows;       ///< [{"name": row, "segments": [indices]}], in course order
 };
 Course build_course(const nlohmann::json& course, const std::string& where);

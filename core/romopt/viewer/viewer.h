@@ -54,7 +54,7 @@ struct Motion {
 
 struct Scene {
   std::string title;
-  nlohmann::json terrain = {{"flat", 0.0}};  ///< sim::Terrain::to_json() form
+  nlohmann::json terrain = {{"flat", 0.0}};  ///< terrain::Terrain::to_json() form
   std::vector<Eigen::Vector2d> path;         ///< a path drawn on the ground (empty: none)
   std::vector<Motion> motions;
 };
@@ -99,7 +99,7 @@ nlohmann::json merge_pages(const std::vector<nlohmann::json>& pages, const std::
 /// the stance contact forces, the two footsteps and the swing foot's target (its landing point).
 Motion stride_motion(const trajopt::WalkingProblem& problem, const Eigen::VectorXd& x, const std::string& name);
 
-/// The ground a stride walks on (the plane through its stance foot), in sim::Terrain's JSON form.
+/// The ground a stride walks on (the plane through its stance foot), in terrain::Terrain's JSON form.
 nlohmann::json stride_terrain(const trajopt::WalkingProblem& problem);
 
 /// Points along a path every `ds` m (and its end).

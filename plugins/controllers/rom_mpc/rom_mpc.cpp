@@ -650,7 +650,7 @@ class RomMpc final : public control::Controller {
 
   MpcOptions o_;
   std::shared_ptr<const robot::Robot> robot_;
-  sim::Terrain terrain_;
+  terrain::Terrain terrain_;
   std::shared_ptr<rom::Rom> rom_;
   std::unique_ptr<control::RomPlanner> planner_;
   std::unique_ptr<trajopt::HybridPlanner> hybrid_;

@@ -113,7 +113,7 @@ void BulletSimulator::do_load() {
   };
   const auto& planes = terrain().planes;
   if (planes.size() == 1 && planes.front().region.empty()) {
-    const TerrainPlane& plane = planes.front();
+    const terrain::TerrainPlane& plane = planes.front();
     add_ground(std::make_unique<btStaticPlaneShape>(to_bt(plane.normal), plane.normal.dot(plane.point) - options_.contact_radius));
   } else {
     constexpr double kThickness = 1.0, kMargin = 1e-3;  // the hull's margin surrounds it: lowered by it too

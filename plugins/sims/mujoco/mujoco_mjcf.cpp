@@ -12,6 +12,8 @@ namespace romopt::sim::mujoco_internal {
 
 using multibody::BaseType;
 using multibody::JointType;
+using terrain::Terrain;
+using terrain::TerrainPlane;
 
 namespace {
 

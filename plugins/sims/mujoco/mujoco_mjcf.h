@@ -25,7 +25,7 @@
 
 #include "romopt/multibody/model.h"
 #include "romopt/robot/robot_spec.h"
-#include "romopt/sim/terrain.h"
+#include "romopt/terrain/terrain.h"
 
 namespace romopt::sim::mujoco_internal {
 
@@ -59,7 +59,7 @@ struct MjcfNames {
 
 /// The MJCF text. InputError for what MuJoCo cannot represent (a massless moving body, an
 /// actuator acting on more than one joint, more than one terrain plane).
-std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& model, const Terrain& terrain,
+std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& model, const terrain::Terrain& terrain,
                       const MujocoOptions& options, const std::string& where, MjcfNames& names);
 
 }  // namespace romopt::sim::mujoco_internal

@@ -52,7 +52,7 @@ Setup make_setup() {
 
 std::shared_ptr<romopt::sim::Simulator> bullet(const romopt::robot::Robot& robot) {
   auto sim = romopt::plugin::Registry::global().create<romopt::sim::Simulator>("bullet", nlohmann::json::object());
-  sim->load(robot, romopt::sim::Terrain::flat());
+  sim->load(robot, romopt::terrain::Terrain::flat());
   return sim;
 }
 

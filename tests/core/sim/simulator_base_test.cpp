@@ -14,7 +14,7 @@
 using romopt::InputError;
 using romopt::sim::SimState;
 using romopt::sim::Simulator;
-using romopt::sim::Terrain;
+using romopt::terrain::Terrain;
 
 namespace {
 

@@ -25,7 +25,7 @@ std::shared_ptr<control::Controller> mpc() {
 TEST(RomMpc, RefusesARobotWithoutAFloatingBase) {
   auto five = plugin::Registry::global().create<robot::Robot>("five_link", nlohmann::json::object());
   auto c = mpc();
-  EXPECT_THROW(c->start({five, sim::Terrain::flat(), five->standing_pose(), Eigen::VectorXd::Zero(five->nv()), 0.0}),
+  EXPECT_THROW(c->start({five, terrain::Terrain::flat(), five->standing_pose(), Eigen::VectorXd::Zero(five->nv()), 0.0}),
                InputError);
 }
 
@@ -35,7 +35,7 @@ TEST(RomMpc, PlansAndGivesFiniteLimitedTorquesOnCassie) {
   auto c = plugin::Registry::global().create<control::Controller>("rom_mpc", {{"start_duration", 0.0}});
   const Eigen::VectorXd q0 = cassie->standing_pose();
   const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(cassie->nv());
-  c->start({cassie, sim::Terrain::flat(), q0, v0, 0.0});
+  c->start({cassie, terrain::Terrain::flat(), q0, v0, 0.0});
   control::WalkingCommand bad;
   bad.forward_velocity = 5.0;
   bad.turning_rate = std::nan("");
@@ -92,7 +92,7 @@ TEST(RomMpc, TheTickReportsTheRomYAndTheSwingTargetOnceAPlanExists) {
                        {"lip_gait_library", src + "/models/gait_library_cassie_lip.json"}}}) {
     SCOPED_TRACE(options.dump());
     auto c = plugin::Registry::global().create<control::Controller>("rom_mpc", options);
-    c->start({cassie, sim::Terrain::flat(), q0, v0, 0.0});
+    c->start({cassie, terrain::Terrain::flat(), q0, v0, 0.0});
     Eigen::VectorXd u(cassie->nu());
     c->compute(0.0, q0, v0, u);  // the start phase: no plan
     EXPECT_TRUE(c->last_tick().rom_y_world.array().isNaN().all());
@@ -135,7 +135,7 @@ TEST(RomMpc, ALiftoffSwingStartsItsSplineFromTheFootAtTheBlendsEnd) {
   auto swing_error = [&](const std::string& swing_start, std::vector<double> after) {
     auto c = plugin::Registry::global().create<control::Controller>(
         "rom_mpc", {{"start_duration", start}, {"blend_time", blend}, {"swing_start", swing_start}});
-    c->start({cassie, sim::Terrain::flat(), q0, v0, 0.0});
+    c->start({cassie, terrain::Terrain::flat(), q0, v0, 0.0});
     Eigen::VectorXd u(cassie->nu());
     c->compute(0.0, q0, v0, u);
     c->compute(start, q0, v0, u);  // the first stride begins: plan, spline (for "stride")

@@ -15,7 +15,7 @@
 #include "romopt/multibody/multibody.h"
 #include "sim_test_util.h"
 
-using romopt::sim::Terrain;
+using romopt::terrain::Terrain;
 using namespace romopt::sim::testing;
 namespace mb = romopt::multibody;
 

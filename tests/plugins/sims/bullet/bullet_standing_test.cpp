@@ -20,7 +20,7 @@
 #include "sim_test_util.h"
 
 using romopt::sim::SimState;
-using romopt::sim::Terrain;
+using romopt::terrain::Terrain;
 using namespace romopt::sim::testing;
 namespace mb = romopt::multibody;
 

@@ -13,7 +13,7 @@
 using romopt::InputError;
 using romopt::sim::SimState;
 using romopt::sim::Simulator;
-using romopt::sim::Terrain;
+using romopt::terrain::Terrain;
 using namespace romopt::sim::testing;
 
 namespace {

@@ -13,7 +13,7 @@
 #include "romopt/robot/statics.h"
 #include "sim_test_util.h"
 
-using romopt::sim::Terrain;
+using romopt::terrain::Terrain;
 using namespace romopt::sim::testing;
 
 namespace {

@@ -17,7 +17,7 @@
 #include "sim_test_util.h"
 
 using romopt::sim::SimState;
-using romopt::sim::Terrain;
+using romopt::terrain::Terrain;
 using romopt::sim::mujoco_internal::MujocoOptions;
 using romopt::sim::mujoco_internal::MujocoSimulator;
 using namespace romopt::sim::testing;
@@ -205,7 +205,7 @@ TEST(MujocoErrors, BadOptionsAreInputErrorsAndTheModelIsGenerated) {
   EXPECT_EQ(sim.mj_model()->nu, robot->nu());
   EXPECT_EQ(sim.mj_model()->ngeom, 1 + static_cast<int>(robot->spec().contact_points().size()));
   EXPECT_EQ(sim.engine().rfind("mujoco 2.", 0), 0u) << sim.engine();
-  romopt::sim::Terrain two = Terrain::flat();
+  romopt::terrain::Terrain two = Terrain::flat();
   two.planes.push_back(two.planes.front());
   EXPECT_THROW(sim.load(*robot, two), romopt::InputError);  // two planes without regions
   // a course: one mesh (convex prism) per tile

@@ -1,4 +1,4 @@
-#include "romopt/sim/terrain.h"
+#include "romopt/terrain/terrain.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "romopt/common/error.h"
 
-namespace romopt::sim {
+namespace romopt::terrain {
 
 namespace {
 constexpr double kInside = 1e-9;  // m: a point this close to a region counts as in it
@@ -260,4 +260,4 @@ nlohmann::json Terrain::to_json() const {
   return out;
 }
 
-}  // namespace romopt::sim
+}  // namespace romopt::terrain

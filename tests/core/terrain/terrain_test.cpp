@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "romopt/common/error.h"
-#include "romopt/sim/terrain.h"
+#include "romopt/terrain/terrain.h"
 
 using romopt::InputError;
-using romopt::sim::Terrain;
+using romopt::terrain::Terrain;
 
 TEST(Terrain, FlatAndIncline) {
   const Terrain f = Terrain::flat(0.2);

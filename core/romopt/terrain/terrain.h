@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace romopt::sim {
+namespace romopt::terrain {
 
 struct TerrainPlane {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
@@ -69,4 +69,4 @@ struct Terrain {
 /// Distance from (x, y) to a convex polygon (0 inside).
 double polygon_distance(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p);
 
-}  // namespace romopt::sim
+}  // namespace romopt::terrain
