@@ -25,7 +25,7 @@ target_compile_definitions(romopt_core PRIVATE
   ROMOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Areas, in dependency order. An area's folder may be absent while it is being written.
-set(ROMOPT_CORE_AREAS common plugin experiment io multibody optim rom robot terrain sim control exec trajopt modelopt viewer study)
+set(ROMOPT_CORE_AREAS common plugin experiment io multibody optim rom robot terrain sim control closed_loop exec trajopt modelopt viewer study)
 foreach(area IN LISTS ROMOPT_CORE_AREAS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/romopt/${area}/CMakeLists.txt)
     add_subdirectory(romopt/${area})

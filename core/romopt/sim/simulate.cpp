@@ -4,7 +4,6 @@
 #include <string>
 
 #include "romopt/common/error.h"
-#include "romopt/control/controller.h"
 
 namespace romopt::sim {
 
@@ -67,19 +66,6 @@ SimulateResult simulate(Simulator& sim, const ControlFunction& controller, doubl
     }
   }
   return r;
-}
-
-SimulateResult simulate(Simulator& sim, control::Controller& controller, double duration, const SimulateOptions& options) {
-  const double period = controller.period();
-  if (!(period > 0.0) || !std::isfinite(period))
-    throw InputError("simulate", "the controller's period must be positive (got " + std::to_string(period) + ")");
-  Eigen::VectorXd u(sim.nu());
-  ControlFunction f = [&](const SimState& s) {
-    u.setZero();
-    controller.compute(s.time, s.q, s.v, u);
-    return u;
-  };
-  return simulate(sim, f, 1.0 / period, duration, options);
 }
 
 }  // namespace romopt::sim

@@ -1,6 +1,7 @@
 #pragma once
-// The closed-loop run helper: steps a simulator at its own time step and calls a controller at
-// the controller's rate, holding u between calls (zero-order hold).
+// The closed-loop run helper: steps a simulator at its own time step and calls a control function
+// at its own rate, holding u between calls (zero-order hold). A controller plugin runs through
+// romopt::closed_loop::simulate (romopt/closed_loop/simulate.h).
 //
 //   auto traj = romopt::sim::simulate(*sim, [&](const SimState& s) { return pd(s); },
 //                                     /*control_rate=*/1000.0, /*duration=*/10.0);
@@ -13,10 +14,6 @@
 #include <vector>
 
 #include "romopt/sim/simulator.h"
-
-namespace romopt::control {
-class Controller;
-}
 
 namespace romopt::sim {
 
@@ -45,10 +42,6 @@ struct SimulateResult {
 /// not positive or exceeds the simulator's rate, a negative or non-finite duration, or a
 /// controller that returns a vector of the wrong size or with non-finite entries.
 SimulateResult simulate(Simulator& sim, const ControlFunction& controller, double control_rate, double duration,
-                        const SimulateOptions& options = {});
-
-/// The same with a controller plugin (its period() sets the rate).
-SimulateResult simulate(Simulator& sim, control::Controller& controller, double duration,
                         const SimulateOptions& options = {});
 
 }  // namespace romopt::sim

@@ -1,11 +1,10 @@
 // The engine-independent part of romopt::sim::Simulator (input checks, clamping, time) and the
-// simulate() helper (controller rate, zero-order hold), with a toy simulator: q̈ = B u.
+// simulate() helper (control rate, zero-order hold), with a toy simulator: q̈ = B u.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "romopt/common/error.h"
-#include "romopt/control/controller.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
 #include "romopt/sim/simulate.h"
@@ -160,30 +159,4 @@ TEST(Simulate, StopsEarlyAndRejectsBadArguments) {
   EXPECT_THROW(romopt::sim::simulate(sim, zero, 100.0, -1.0), InputError);
   EXPECT_THROW(romopt::sim::simulate(sim, [](const SimState&) { return Eigen::VectorXd::Zero(3); }, 100.0, 0.1),
                InputError);
-}
-
-namespace {
-class CountingController : public romopt::control::Controller {
- public:
-  double period() const override { return 0.01; }
-  void start(const romopt::control::ControllerSetup&) override {}
-  romopt::control::CommandCheck set_command(const romopt::control::WalkingCommand& c) override { return {c, {}}; }
-  void compute(double, const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
-               Eigen::Ref<Eigen::VectorXd> u) override {
-    u.setConstant(1.0);
-    ++calls;
-  }
-  int calls = 0;
-};
-}  // namespace
-
-TEST(Simulate, WithAControllerPlugin) {
-  auto robot = five_link();
-  ToySimulator sim;
-  sim.load(*robot, Terrain::flat());
-  CountingController c;
-  const auto r = romopt::sim::simulate(sim, c, 0.1);
-  EXPECT_EQ(c.calls, 10);
-  EXPECT_EQ(r.controller_calls, 10);
-  EXPECT_DOUBLE_EQ(sim.state().u[0], 1.0);
 }

@@ -1,0 +1,21 @@
+#pragma once
+// A simulator run under a controller plugin: the closed loop of the two interfaces, above both
+// sim and control (neither knows the other).
+//
+//   auto c = Registry::global().create<control::Controller>("osc_balance", options);
+//   c->start({robot, terrain, q0, v0, 0.0});
+//   auto traj = romopt::closed_loop::simulate(*sim, *c, /*duration=*/10.0);
+//
+// The controller is called every period() with zero-order hold on u, as sim::simulate() calls
+// a control function (romopt/sim/simulate.h), whose options and result this takes and returns.
+#include "romopt/control/controller.h"
+#include "romopt/sim/simulate.h"
+
+namespace romopt::closed_loop {
+
+/// Runs `sim` for `duration` seconds with `controller` computing u at 1 / period() Hz. InputError
+/// for a period that is not positive and finite, and as sim::simulate().
+sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controller, double duration,
+                             const sim::SimulateOptions& options = {});
+
+}  // namespace romopt::closed_loop
