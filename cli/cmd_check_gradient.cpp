@@ -14,6 +14,7 @@
 #include "romopt/experiment/experiment.h"
 #include "romopt/io/atomic_file.h"
 #include "romopt/modelopt/gradient_check.h"
+#include "romopt/study/study.h"
 #include "romopt/trajopt/lip_rom.h"
 
 namespace {
@@ -66,7 +67,7 @@ int run_check_gradient(int argc, char** argv) {
                          {"no-ift", "no-fd"});
   const std::string& file = args.require(0, "EXP (a model_optimization experiment JSON file)");
   if (args.positional().size() > 1) throw InputError("check-gradient", "unexpected argument '" + args.positional()[1] + "'");
-  const romopt::experiment::Experiment exp = romopt::experiment::load_experiment(file);
+  const romopt::experiment::Experiment exp = romopt::study::load_experiment(file);
   if (exp.study != "model_optimization")
     throw InputError(file + ":/study", "check-gradient takes a model_optimization experiment, got study '" + exp.study + "'");
 

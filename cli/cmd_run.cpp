@@ -64,7 +64,7 @@ int run_run(int argc, char** argv) {
   romopt::cli::Args args(argc, argv, {"out", "resume"}, {"quiet"});
   const std::string& file = args.require(0, "FILE (an experiment JSON file)");
   const std::string text = romopt::io::read_text_file(file);
-  auto exp = romopt::experiment::parse_experiment(text, file);
+  auto exp = romopt::study::parse_experiment(text, file);
   // bad input is refused here, before the result folder or any work (the checks of `validate`)
   const romopt::study::RunStart run_start = romopt::study::start_run(exp);
   const auto* spec = run_start.spec;

@@ -9,7 +9,7 @@ namespace {
 int run_validate(int argc, char** argv) {
   romopt::cli::Args args(argc, argv, {}, {"quiet"});
   const std::string& file = args.require(0, "FILE (an experiment JSON file)");
-  auto exp = romopt::experiment::load_experiment(file);
+  auto exp = romopt::study::load_experiment(file);
   romopt::study::check_experiment(exp);  // what `romopt run` checks before it starts
   if (!args.flag("quiet")) {
     std::cout << file << ": valid (study " << exp.study;

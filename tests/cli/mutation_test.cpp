@@ -113,7 +113,7 @@ Answer answer(F f) {
 
 /// cmd_validate's path: the file parsed, then the study's check.
 Answer validate(const std::string& text, const std::string& file) {
-  return answer([&] { romopt::study::check_experiment(romopt::experiment::parse_experiment(text, file)); });
+  return answer([&] { romopt::study::check_experiment(romopt::study::parse_experiment(text, file)); });
 }
 
 std::vector<Base> shipped_experiments() {
@@ -162,7 +162,7 @@ TEST(ValidateMutations, ValidateAndRunAgreeOnOneValueMutationsOfTheShippedExperi
       // the file is named (and, in the message, the JSON pointer)
       EXPECT_NE(v.message.find(fs::path(m.base->file).filename().string()), std::string::npos) << what << ": " << v.message;
       // what validate accepted before the studies declared their checks: parse_experiment alone
-      if (answer([&] { romopt::experiment::parse_experiment(text, m.base->file); }).verdict == Verdict::kValid) {
+      if (answer([&] { romopt::study::parse_experiment(text, m.base->file); }).verdict == Verdict::kValid) {
         ++check_rejected;
         if (log) std::cout << "refused by a study's check: " << what << ": " << v.message << "\n";
       }
@@ -172,7 +172,7 @@ TEST(ValidateMutations, ValidateAndRunAgreeOnOneValueMutationsOfTheShippedExperi
     ++accepted;
     ++by_study[m.j.value("study", "?")];
     // run's front door, on a fresh parse as cmd_run makes it: the check, then the executor
-    const Answer r = answer([&] { romopt::study::start_run(romopt::experiment::parse_experiment(text, m.base->file)); });
+    const Answer r = answer([&] { romopt::study::start_run(romopt::study::parse_experiment(text, m.base->file)); });
     EXPECT_EQ(r.verdict, Verdict::kValid) << what << ": validate accepts it, run refuses it: " << r.message;
     if (sample_accepted.size() < 4 && k % 5 == 0) sample_accepted.push_back(m);
   }

@@ -1,1 +1,1 @@
-target_sources(romopt_core PRIVATE executor.cpp create_executor.cpp)
+target_sources(romopt_core PRIVATE executor.cpp)

@@ -2,7 +2,6 @@
 
 #include "romopt/common/error.h"
 #include "romopt/io/json_file.h"
-#include "romopt/study/study.h"
 
 namespace romopt::experiment {
 
@@ -17,7 +16,7 @@ namespace {
 std::string type_name(const nlohmann::json& j) { return j.type_name(); }
 }  // namespace
 
-Experiment parse_experiment(const std::string& text, const std::string& file,
+Experiment parse_experiment(const std::string& text, const std::string& file, const StudySchemas& studies,
                             plugin::Registry& registry) {
   Experiment exp;
   exp.file = file;
@@ -29,7 +28,7 @@ Experiment parse_experiment(const std::string& text, const std::string& file,
   if (!j.is_object()) throw InputError(at("/"), "expected a JSON object, got " + type_name(j));
 
   std::string study_names;
-  for (const auto& s : study::studies()) study_names += (study_names.empty() ? "" : ", ") + s.name;
+  for (const StudySchema* s : studies) study_names += (study_names.empty() ? "" : ", ") + s->name;
   if (!j.contains("study")) {
     throw InputError(at("/study"), "missing: every experiment names its study (one of: " +
                                        study_names + ")");
@@ -37,7 +36,9 @@ Experiment parse_experiment(const std::string& text, const std::string& file,
   if (!j["study"].is_string())
     throw InputError(at("/study"), "expected a string, got " + j["study"].dump());
   exp.study = j["study"].get<std::string>();
-  const study::StudySpec* spec = study::find_study(exp.study);
+  const StudySchema* spec = nullptr;
+  for (const StudySchema* s : studies)
+    if (!spec && s->name == exp.study) spec = s;
   if (!spec)
     throw InputError(at("/study"), "unknown study '" + exp.study + "' (one of: " + study_names + ")");
 
@@ -95,8 +96,8 @@ Experiment parse_experiment(const std::string& text, const std::string& file,
   return exp;
 }
 
-Experiment load_experiment(const std::string& path, plugin::Registry& registry) {
-  return parse_experiment(io::read_text_file(path), path, registry);
+Experiment load_experiment(const std::string& path, const StudySchemas& studies, plugin::Registry& registry) {
+  return parse_experiment(io::read_text_file(path), path, studies, registry);
 }
 
 }  // namespace romopt::experiment

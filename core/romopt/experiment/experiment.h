@@ -10,16 +10,38 @@
 //   }
 //
 // Which plugin sections a study takes (and of which kind) and which settings it accepts is
-// declared by the study (romopt/study/study.h). Validation reports every problem at once with
-// its JSON pointer, rejects unknown keys, fills defaults. See docs/experiment.md.
+// declared by the study as its StudySchema; the parser is given the schemas of the studies it may
+// meet and knows nothing else of them. Validation reports every problem at once with its JSON
+// pointer, rejects unknown keys, fills defaults. See docs/experiment.md.
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "romopt/plugin/options.h"
 #include "romopt/plugin/registry.h"
 
 namespace romopt::experiment {
+
+/// A plugin section a study takes.
+struct SectionSpec {
+  std::string key;    ///< the experiment's top-level key, e.g. "solver"
+  std::string kind;   ///< the plugin kind, e.g. "nlp_solver"
+  bool required = true;
+  std::string help;
+};
+
+/// What a study declares of its experiments: its name, the plugin sections it takes and its
+/// settings.
+struct StudySchema {
+  std::string name;
+  std::vector<SectionSpec> sections;
+  plugin::OptionSpecs settings;
+};
+
+/// The studies an experiment may name, in the order messages list them.
+using StudySchemas = std::vector<const StudySchema*>;
 
 /// A validated reference to a plugin: its name (or .so path), its options with defaults filled,
 /// and the JSON pointer of its section (for messages).
@@ -51,10 +73,11 @@ class Experiment {
   }
 };
 
-/// Parses and validates. Throws InputError listing every problem ("file:/pointer: message").
-Experiment parse_experiment(const std::string& text, const std::string& file,
+/// Parses and validates against the schema of the study it names, one of `studies`. Throws
+/// InputError listing every problem ("file:/pointer: message").
+Experiment parse_experiment(const std::string& text, const std::string& file, const StudySchemas& studies,
                             plugin::Registry& registry = plugin::Registry::global());
-Experiment load_experiment(const std::string& path,
+Experiment load_experiment(const std::string& path, const StudySchemas& studies,
                            plugin::Registry& registry = plugin::Registry::global());
 
 }  // namespace romopt::experiment

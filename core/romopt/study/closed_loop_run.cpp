@@ -79,7 +79,7 @@ json closed_loop_job(const json& in, bool keep) {
       experiment["controller"]["options"]["rom"] = rd.path("rom.json");
     }
     const std::string text = experiment.dump(2);
-    const auto sub = experiment::parse_experiment(text, in.at("name").get<std::string>());
+    const auto sub = study::parse_experiment(text, in.at("name").get<std::string>());
     rd.write_text("experiment.json", text);
     RunContext ctx;
     ctx.quiet = true;

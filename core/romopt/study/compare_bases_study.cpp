@@ -16,13 +16,13 @@
 #include "romopt/common/physical_range.h"
 #include "romopt/control/lip_walk.h"
 #include "romopt/control/rom_planner.h"
-#include "romopt/exec/create_executor.h"
 #include "romopt/exec/executor.h"
 #include "romopt/io/json_file.h"
 #include "romopt/io/json_values.h"
 #include "romopt/io/plot.h"
 #include "romopt/robot/robot.h"
 #include "romopt/rom/rom.h"
+#include "romopt/study/create_executor.h"
 #include "romopt/study/model_optimization_study.h"
 #include "romopt/trajopt/lip_rom.h"
 
@@ -292,7 +292,7 @@ StudySpec compare_bases_study() {
   };
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const std::string at = exp.file + ":/settings";
-    const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : exec::create_executor(exp);
+    const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : create_executor(exp);
     const bool root = executor->is_root();
     const bool quiet = ctx.quiet || !root;
 

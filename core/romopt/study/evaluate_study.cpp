@@ -13,7 +13,6 @@
 #include <sstream>
 
 #include "romopt/common/error.h"
-#include "romopt/exec/create_executor.h"
 #include "romopt/exec/executor.h"
 #include "romopt/io/atomic_file.h"
 #include "romopt/io/json_file.h"
@@ -24,6 +23,7 @@
 #include "romopt/robot/robot.h"
 #include "romopt/study/checkpoint_fingerprint.h"
 #include "romopt/study/closed_loop_run.h"
+#include "romopt/study/create_executor.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/trajopt/walking_solution.h"
@@ -365,7 +365,7 @@ StudySpec evaluate_study() {
       for (size_t j = 0; j < in.ay.values.size(); ++j)
         for (const RomEntry& r : in.roms)
           if (r.label != "R1")
-            runs.push_back(experiment::parse_experiment(
+            runs.push_back(study::parse_experiment(
                 c2_experiment(exp, in.cl, r, in.lip, in.task_at(static_cast<int>(i), static_cast<int>(j))).dump(),
                 exp.file + " (closed_loop " + std::to_string(i) + "_" + std::to_string(j) + ", " + r.label + ")"));
     check_simulate_runs(runs);
@@ -373,7 +373,7 @@ StudySpec evaluate_study() {
   s.run = [](const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx) -> int {
     const std::string at = exp.file + ":/settings";
     const auto& st = exp.settings;
-    const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : exec::create_executor(exp);
+    const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : create_executor(exp);
     const bool root = executor->is_root();
     const bool quiet = ctx.quiet || !root;
 
@@ -652,7 +652,7 @@ StudySpec evaluate_study() {
                    {"roms", rom_list},
                    {"reference", roms[r2].name},
                    {"evaluations", evaluations},
-                   {"executor", {{"plugin", exp.has("executor") ? exp.section("executor").plugin : exec::kDefaultExecutor},
+                   {"executor", {{"plugin", exp.has("executor") ? exp.section("executor").plugin : kDefaultExecutor},
                                  {"workers", executor->workers()}}},
                    {"warm_start", warm ? "C1: each (row, ROM) from the same ROM's latest solved column of its row; "
                                          "the first column, and a failed warm start, from the nominal gait"

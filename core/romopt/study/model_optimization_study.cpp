@@ -13,7 +13,6 @@
 #include <sstream>
 
 #include "romopt/common/error.h"
-#include "romopt/exec/create_executor.h"
 #include "romopt/exec/executor.h"
 #include "romopt/io/atomic_file.h"
 #include "romopt/io/json_file.h"
@@ -26,6 +25,7 @@
 #include "romopt/robot/robot.h"
 #include "romopt/study/checkpoint_fingerprint.h"
 #include "romopt/study/closed_loop_run.h"
+#include "romopt/study/create_executor.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/study/gait_library_study.h"
 #include "romopt/trajopt/lip_rom.h"
@@ -525,7 +525,7 @@ void check_model_optimization(const experiment::Experiment& exp, const rom::Rom*
   // "rom"; each validated ROM replaces it)
   std::vector<experiment::Experiment> runs;
   for (size_t i = 0; i < in.validation->tasks.size(); ++i)
-    runs.push_back(experiment::parse_experiment(
+    runs.push_back(study::parse_experiment(
         closed_loop_experiment(exp, in.validation->cl, json::object(), in.validation->tasks[i], "check").dump(),
         exp.file + " (closed_loop_validation task " + std::to_string(i) + ")"));
   check_simulate_runs(runs);
@@ -536,7 +536,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     const std::string at = exp.file + ":/settings";
     // The executor first: under mpirun it initializes MPI. Every rank runs this whole function
     // with the same state; only the root writes files and prints.
-    const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : exec::create_executor(exp);
+    const std::shared_ptr<exec::Executor> executor = ctx.executor ? ctx.executor : create_executor(exp);
     const bool root = executor->is_root();
     const bool quiet = ctx.quiet || !root;
     ModelOptimizationInput in = read_model_optimization(exp, initial_rom);
@@ -602,7 +602,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
           }
     }
 
-    const json executor_info = {{"plugin", exp.has("executor") ? exp.section("executor").plugin : exec::kDefaultExecutor},
+    const json executor_info = {{"plugin", exp.has("executor") ? exp.section("executor").plugin : kDefaultExecutor},
                                 {"workers", executor->workers()}};
     auto validation_json = [&]() -> json {
       if (!validation) return nullptr;

@@ -3,8 +3,8 @@
 #include <cassert>
 
 #include "romopt/common/error.h"
-#include "romopt/exec/create_executor.h"
 #include "romopt/exec/executor.h"
+#include "romopt/study/create_executor.h"
 
 #include "romopt/study/compare_bases_study.h"
 #include "romopt/study/describe_study.h"
@@ -41,6 +41,26 @@ const StudySpec* find_study(const std::string& name) {
   return nullptr;
 }
 
+namespace {
+const experiment::StudySchemas& schemas() {
+  static const experiment::StudySchemas all = [] {
+    experiment::StudySchemas s;
+    for (const StudySpec& spec : studies()) s.push_back(&spec);
+    return s;
+  }();
+  return all;
+}
+}  // namespace
+
+experiment::Experiment parse_experiment(const std::string& text, const std::string& file,
+                                        plugin::Registry& registry) {
+  return experiment::parse_experiment(text, file, schemas(), registry);
+}
+
+experiment::Experiment load_experiment(const std::string& path, plugin::Registry& registry) {
+  return experiment::load_experiment(path, schemas(), registry);
+}
+
 const StudySpec& check_experiment(const experiment::Experiment& exp) {
   const StudySpec* spec = find_study(exp.study);
   if (!spec) throw InputError(exp.file + ":/study", "unknown study '" + exp.study + "'");
@@ -53,7 +73,7 @@ RunStart start_run(const experiment::Experiment& exp) {
   RunStart r;
   r.spec = &check_experiment(exp);
   for (const auto& sec : r.spec->sections)
-    if (sec.kind == exec::Executor::kKind) r.executor = exec::create_executor(exp);
+    if (sec.kind == exec::Executor::kKind) r.executor = create_executor(exp);
   return r;
 }
 

@@ -18,13 +18,6 @@ class Executor;
 
 namespace romopt::study {
 
-struct SectionSpec {
-  std::string key;    ///< the experiment's top-level key, e.g. "solver"
-  std::string kind;   ///< the plugin kind, e.g. "nlp_solver"
-  bool required = true;
-  std::string help;
-};
-
 /// What a running study may use besides the experiment.
 struct RunContext {
   bool quiet = false;       ///< no progress output
@@ -34,11 +27,10 @@ struct RunContext {
   std::shared_ptr<exec::Executor> executor;
 };
 
-struct StudySpec {
-  std::string name;
+/// A study: its schema (name, plugin sections, settings: what parse_experiment checks), and what
+/// it does.
+struct StudySpec : experiment::StudySchema {
   std::string description;
-  std::vector<SectionSpec> sections;
-  plugin::OptionSpecs settings;
   /// Reads and checks every setting's value (and what they refer to: ROM files, the robot's
   /// parts) as `run` reads them, by the same code, without solving or simulating anything;
   /// throws InputError naming the file and JSON pointer. `run` may assume it passed.
@@ -54,6 +46,12 @@ struct StudySpec {
 const std::vector<StudySpec>& studies();
 /// nullptr if unknown.
 const StudySpec* find_study(const std::string& name);
+
+/// experiment::parse_experiment() and load_experiment() against the schemas of studies().
+experiment::Experiment parse_experiment(const std::string& text, const std::string& file,
+                                        plugin::Registry& registry = plugin::Registry::global());
+experiment::Experiment load_experiment(const std::string& path,
+                                       plugin::Registry& registry = plugin::Registry::global());
 
 /// The front door of `romopt validate` and `romopt run`: the study's check of an experiment that
 /// parse_experiment() accepted. Throws InputError; returns the study.

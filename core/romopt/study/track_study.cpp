@@ -183,7 +183,7 @@ std::vector<TrackRun> track_runs(const experiment::Experiment& exp, const Course
                           {"pelvis_height", height},
                           {"initial_perturbation", rj.value("initial_perturbation", nlohmann::json::object())},
                           {"plot", false}}}};
-    const auto sub_exp = experiment::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
+    const auto sub_exp = study::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
     out.push_back({rj, name, scale, sub_exp});
   }
   return out;

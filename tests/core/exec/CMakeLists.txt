@@ -1,6 +1,1 @@
 romopt_add_test(NAME test_exec SOURCES executor_test.cpp LABELS exec)
-foreach(p romopt_plugin_processes romopt_plugin_serial romopt_plugin_five_link romopt_plugin_ipopt)
-  if(TARGET ${p})
-    add_dependencies(test_exec ${p})
-  endif()
-endforeach()

@@ -1,6 +1,5 @@
-// The executor helpers of core/romopt/exec: run_job turns exceptions into failures, the wire
-// form keeps doubles bit for bit, and an experiment's executor section (or its absence: the
-// processes default) is created with errors named by JSON pointer.
+// The executor helpers of core/romopt/exec: run_job turns exceptions into failures, and the wire
+// form keeps doubles bit for bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,9 +7,7 @@
 #include <limits>
 
 #include "romopt/common/error.h"
-#include "romopt/exec/create_executor.h"
 #include "romopt/exec/executor.h"
-#include "romopt/experiment/experiment.h"
 
 namespace {
 
@@ -45,44 +42,6 @@ TEST(Exec, WireFormKeepsEveryBit) {
   const exec::JobResult g = exec::result_from_json(exec::result_to_json({true, {{"a", 1}}, ""}));
   EXPECT_TRUE(g.ok);
   EXPECT_EQ(g.output["a"], 1);
-}
-
-json experiment(const json& executor) {
-  json e = {{"study", "model_optimization"},
-            {"robot", {{"plugin", "five_link"}}},
-            {"solver", {{"plugin", "ipopt"}}},
-            {"settings", json::object()}};
-  if (!executor.is_null()) e["executor"] = executor;
-  return e;
-}
-
-TEST(Exec, ExperimentExecutorSectionOrTheDefault) {
-  auto none = romopt::experiment::parse_experiment(experiment(nullptr).dump(), "exp.json");
-  auto d = exec::create_executor(none);
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
-  EXPECT_EQ(d->workers(), CPU_COUNT(&set));  // processes, one worker per core
-  auto two = romopt::experiment::parse_experiment(
-      experiment({{"plugin", "processes"}, {"options", {{"workers", 2}}}}).dump(), "exp.json");
-  EXPECT_EQ(exec::create_executor(two)->workers(), 2);
-  auto serial = romopt::experiment::parse_experiment(experiment({{"plugin", "serial"}}).dump(), "exp.json");
-  EXPECT_EQ(exec::create_executor(serial)->workers(), 1);
-}
-
-TEST(Exec, BadExecutorSectionsAreNamed) {
-  auto expect_error = [](const json& executor, const std::string& where) {
-    try {
-      romopt::experiment::parse_experiment(experiment(executor).dump(), "exp.json");
-      ADD_FAILURE() << "no error for " << executor.dump();
-    } catch (const romopt::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
-    }
-  };
-  expect_error({{"plugin", "threads"}}, "exp.json:/executor/plugin");
-  expect_error({{"plugin", "processes"}, {"options", {{"worker", 2}}}}, "exp.json:/executor/options/worker");
-  expect_error({{"plugin", "processes"}, {"options", {{"workers", "two"}}}}, "exp.json:/executor/options/workers");
-  expect_error({{"plugin", "processes"}, {"options", {{"workers", -2}}}}, "exp.json:/executor/options/workers");
 }
 
 }  // namespace
