@@ -24,8 +24,10 @@ target_compile_definitions(romopt_core PRIVATE
   ROMOPT_VERSION="${PROJECT_VERSION}"
   ROMOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Areas, in dependency order. An area's folder may be absent while it is being written.
-set(ROMOPT_CORE_AREAS common plugin experiment io multibody optim rom robot terrain sim control closed_loop exec trajopt modelopt viewer study)
+# Areas, in dependency order: each after every area it uses. An area's folder may be absent while
+# it is being written.
+set(ROMOPT_CORE_AREAS common optim plugin io exec multibody terrain robot rom sim control closed_loop trajopt modelopt
+  viewer experiment study)
 foreach(area IN LISTS ROMOPT_CORE_AREAS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/romopt/${area}/CMakeLists.txt)
     add_subdirectory(romopt/${area})
