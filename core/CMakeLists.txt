@@ -24,8 +24,9 @@ target_compile_definitions(romopt_core PRIVATE
   ROMOPT_VERSION="${PROJECT_VERSION}"
   ROMOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Areas, in dependency order: each after every area it uses. An area's folder may be absent while
-# it is being written.
+# Areas, in dependency order: each after every area it may use. The graph is AREAS in
+# scripts/check_layers.py, drawn in docs/ARCHITECTURE.md; the check_layers test holds the includes
+# of core and this list to it. An area's folder may be absent while it is being written.
 set(ROMOPT_CORE_AREAS common optim plugin io exec multibody terrain robot rom sim control closed_loop trajopt modelopt
   viewer experiment study)
 foreach(area IN LISTS ROMOPT_CORE_AREAS)
