@@ -77,7 +77,7 @@ Course build_course(const nlohmann::json& course, const std::string& where) {
     // a quad from the cross-section at a (heading ha) to the one at b (heading hb); the plane
     // rises by `grade` along the direction of the chord a→b, through (a, za)
     const Eigen::Vector2d na(-std::sin(ha), std::cos(ha)), nb(-std::sin(hb), std::cos(hb));
-    sim::TerrainPlane p;
+    terrain::TerrainPlane p;
     Eigen::Vector2d t = b - a;
     t.normalize();
     p.point = Eigen::Vector3d(a.x(), a.y(), za);
@@ -183,7 +183,7 @@ std::vector<TrackRun> track_runs(const experiment::Experiment& exp, const Course
                           {"pelvis_height", height},
                           {"initial_perturbation", rj.value("initial_perturbation", nlohmann::json::object())},
                           {"plot", false}}}};
-    const auto sub_exp = experiment::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
+    const auto sub_exp = study::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
     out.push_back({rj, name, scale, sub_exp});
   }
   return out;
