@@ -7,3 +7,7 @@ add_test(NAME check_layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/script
 add_test(NAME check_layers_self_test COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
   --self-test)
 set_tests_properties(check_layers check_layers_self_test PROPERTIES LABELS "layers" TIMEOUT 60)
+
+# scripts/scaling_estimate.py on a result with known sample times (and one without them)
+add_test(NAME scaling_estimate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scaling_estimate_test.py)
+set_tests_properties(scaling_estimate PROPERTIES LABELS "scripts" TIMEOUT 60)
