@@ -8,6 +8,7 @@
 #include "romopt/common/error.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
+#include "toy_simulator.h"
 
 using romopt::InputError;
 using romopt::sim::SimState;
@@ -15,23 +16,7 @@ using romopt::terrain::Terrain;
 
 namespace {
 
-class ToySimulator : public romopt::sim::Simulator {
- public:
-  std::string engine() const override { return "toy"; }
-  double time_step() const override { return 1e-3; }
-
- protected:
-  void do_load() override {}
-  void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) override {
-    mutable_state().q = q;
-    mutable_state().v = v;
-  }
-  void do_step(const Eigen::VectorXd& u) override {
-    SimState& s = mutable_state();
-    s.v += time_step() * (spec().B * u);
-    s.q += time_step() * s.v;
-  }
-};
+using romopt::test::ToySimulator;  // q̈ = B u (tests/support/toy_simulator.h)
 
 class CountingController : public romopt::control::Controller {
  public:

@@ -7,6 +7,7 @@
 #include "romopt/common/error.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
+#include "toy_simulator.h"
 #include "romopt/sim/simulate.h"
 #include "romopt/sim/simulator.h"
 
@@ -17,24 +18,7 @@ using romopt::terrain::Terrain;
 
 namespace {
 
-class ToySimulator : public Simulator {
- public:
-  std::string engine() const override { return "toy"; }
-  double time_step() const override { return 1e-3; }
-  int loads = 0;
-
- protected:
-  void do_load() override { ++loads; }
-  void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) override {
-    mutable_state().q = q;
-    mutable_state().v = v;
-  }
-  void do_step(const Eigen::VectorXd& u) override {
-    SimState& s = mutable_state();
-    s.v += time_step() * (spec().B * u);
-    s.q += time_step() * s.v;
-  }
-};
+using romopt::test::ToySimulator;  // q̈ = B u (tests/support/toy_simulator.h)
 
 std::shared_ptr<romopt::robot::Robot> five_link() {
   return romopt::plugin::Registry::global().create<romopt::robot::Robot>("five_link");
