@@ -92,12 +92,15 @@ StepState StepState::from_json(const nlohmann::json& j) {
 Step take_step(const StepRule& rule, StepState& state, const Eigen::VectorXd& g, double cost) {
   Step s;
   if (state.h < 0) state.h = rule.h;
-  bool rose = !std::isnan(state.last_cost) && cost > state.last_cost && rule.shrink < 1;
+  // what a rise is judged against: the last accepted cost, or with a backtracking window the
+  // mean of the last `window` of them
+  double reference = state.last_cost;
   if (rule.on_rise == "backtrack" && rule.window > 1 && !state.recent_costs.empty()) {
-    double mean = 0;
-    for (double c : state.recent_costs) mean += c;
-    rose = cost > mean / static_cast<double>(state.recent_costs.size()) && rule.shrink < 1;
+    reference = 0;
+    for (double c : state.recent_costs) reference += c;
+    reference /= static_cast<double>(state.recent_costs.size());
   }
+  const bool rose = !std::isnan(reference) && cost > reference && rule.shrink < 1;
   if (rule.on_rise == "backtrack") {
     if (rose && state.rejections < rule.max_backtracks && state.last_delta.size() == g.size()) {
       // reject: back from θ_prev + Δ to θ_prev + shrink·Δ; direction and last cost unchanged
