@@ -152,6 +152,17 @@ std::vector<Task> GaitGrid::tasks() const {
   return out;
 }
 
+std::vector<size_t> grid_neighbours(const std::vector<size_t>& dims, size_t i) {
+  std::vector<size_t> stride(dims.size(), 1), out;
+  for (int a = static_cast<int>(dims.size()) - 2; a >= 0; --a) stride[a] = stride[a + 1] * dims[a + 1];
+  for (size_t a = 0; a < dims.size(); ++a) {
+    const size_t k = (i / stride[a]) % dims[a];
+    if (k > 0) out.push_back(i - stride[a]);
+    if (k + 1 < dims[a]) out.push_back(i + stride[a]);
+  }
+  return out;
+}
+
 std::optional<control::GaitLibrary> build_gait_library(std::shared_ptr<const robot::Robot> robot,
                                                        std::shared_ptr<const rom::Rom> rom,
                                                        const WalkingOptions& options, optim::NlpSolver& solver,
@@ -159,8 +170,32 @@ std::optional<control::GaitLibrary> build_gait_library(std::shared_ptr<const rob
   const std::vector<Task> tasks = grid.tasks();
   const size_t n = tasks.size();
   io::Progress progress("gait_library " + robot->spec().name, static_cast<long>(n), quiet);
-  std::vector<control::Gait> gaits;
+  std::vector<control::Gait> gaits(n);
+  std::vector<std::optional<WarmStart>> solved(n);  // each solved task's primal-dual solution
   std::optional<WarmStart> previous;
+  const size_t first_record = solves.size();
+  // The record of task i solved (or not) by `sol`; a solved task keeps its gait and solution.
+  auto record = [&](size_t i, const WalkingProblem& problem, const WalkingSolution& sol, const std::string& start_kind,
+                    int attempts) {
+    nlohmann::json rom_y = nullptr;  // the ROM's own output y along the gait, beside its CoM
+    if (sol.solved) {
+      const Eigen::VectorXd nominal_q = NominalGait(problem).configurations();
+      solved[i] = WarmStart::of(tasks[i], sol.result, nominal_q);
+      gaits[i] = walking_gait(problem, sol.result.x);
+      gaits[i].cost = sol.cost;
+      rom_y = sol.to_json(problem)["trajectory"]["y"];
+    }
+    return nlohmann::json{{"task", tasks[i].to_json()},
+                          {"rom_y", rom_y},
+                          {"solved", sol.solved},
+                          {"status", optim::to_string(sol.result.status)},
+                          {"cost", sol.cost},
+                          {"iterations", sol.result.iterations},
+                          {"seconds", sol.solve_seconds},
+                          {"start", start_kind},
+                          {"attempts", attempts},
+                          {"violation", sol.violation.max}};
+  };
   int failed = 0;
   for (size_t i = 0; i < n; ++i) {
     WalkingProblem problem(robot, tasks[i], options, rom);
@@ -169,36 +204,80 @@ std::optional<control::GaitLibrary> build_gait_library(std::shared_ptr<const rob
     optim::NlpStart start = previous ? previous->start_for(problem, nominal_q) : optim::NlpStart(nominal.x());
     std::string start_kind = previous ? "neighbour" : "nominal gait";
     WalkingSolution sol = solve_walking(problem, solver, start);
+    int attempts = 1;
     if (!sol.solved && previous) {  // a neighbour's start can lead astray: once more from the nominal gait
       sol = solve_walking(problem, solver, optim::NlpStart(nominal.x()));
       start_kind = "nominal gait (after the neighbour's start failed)";
+      ++attempts;
     }
-    control::Gait g;
-    nlohmann::json rom_y = nullptr;  // the ROM's own output y along the gait, beside its CoM
-    if (sol.solved) {
-      previous = WarmStart::of(tasks[i], sol.result, nominal_q);
-      g = walking_gait(problem, sol.result.x);
-      g.cost = sol.cost;
-      rom_y = sol.to_json(problem)["trajectory"]["y"];
-    } else {
-      ++failed;
-    }
-    gaits.push_back(g);
-    solves.push_back({{"task", tasks[i].to_json()},
-                      {"rom_y", rom_y},
-                      {"solved", sol.solved},
-                      {"status", optim::to_string(sol.result.status)},
-                      {"cost", sol.cost},
-                      {"iterations", sol.result.iterations},
-                      {"seconds", sol.solve_seconds},
-                      {"start", start_kind},
-                      {"violation", sol.violation.max}});
+    solves.push_back(record(i, problem, sol, start_kind, attempts));
+    if (sol.solved) previous = solved[i];
+    else ++failed;
     std::ostringstream msg;
     msg << "task " << i << ": " << (sol.solved ? "solved" : optim::to_string(sol.result.status)) << ", cost "
         << sol.cost << ", " << sol.solve_seconds << " s";
     progress.update(static_cast<long>(i + 1), msg.str());
   }
   progress.finish();
+  // Continuation over the grid: a failed task is solved again from each solved grid neighbour
+  // (the nearest along its axis first), then, where that fails, through the task halfway to that
+  // neighbour; rounds repeat while any task gets solved, so that solutions spread from the
+  // solved region into a corner the first pass's row-major chain reached from far away.
+  std::vector<size_t> dims;
+  for (const auto& a : grid.axes) dims.push_back(a.values.size());
+  auto parameter_index = [&](const std::string& name) {
+    const auto& names = Task::parameter_names();
+    return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  for (bool more = failed > 0; more;) {
+    more = false;
+    for (size_t i = 0; i < n; ++i) {
+      if (solved[i]) continue;
+      std::vector<std::pair<double, size_t>> near;  // (distance in units of the axis' span, neighbour)
+      for (size_t j : grid_neighbours(dims, i)) {
+        if (!solved[j]) continue;
+        double d = 0;
+        for (const auto& a : grid.axes) {
+          const int p = parameter_index(a.parameter);
+          const double span = a.values.back() - a.values.front();
+          d += std::abs(tasks[i].parameter(p) - tasks[j].parameter(p)) / (span > 0 ? span : 1.0);
+        }
+        near.push_back({d, j});
+      }
+      std::sort(near.begin(), near.end());
+      int attempts = solves[first_record + i]["attempts"].get<int>();
+      for (const auto& [d, j] : near) {
+        WalkingProblem problem(robot, tasks[i], options, rom);
+        const Eigen::VectorXd nominal_q = NominalGait(problem).configurations();
+        WalkingSolution sol = solve_walking(problem, solver, solved[j]->start_for(problem, nominal_q));
+        ++attempts;
+        std::string kind = "grid neighbour " + std::to_string(j) + " (retry)";
+        if (!sol.solved) {  // through the task halfway to the neighbour
+          Task mid = tasks[i];
+          for (const auto& a : grid.axes) {
+            const int p = parameter_index(a.parameter);
+            mid.set_parameter(p, 0.5 * (tasks[i].parameter(p) + tasks[j].parameter(p)));
+          }
+          WalkingProblem half(robot, mid, options, rom);
+          const WalkingSolution hs = solve_walking(half, solver, solved[j]->start_for(half, NominalGait(half).configurations()));
+          ++attempts;
+          if (hs.solved) {
+            const WarmStart via = WarmStart::of(mid, hs.result, NominalGait(half).configurations());
+            sol = solve_walking(problem, solver, via.start_for(problem, nominal_q));
+            ++attempts;
+            kind = "grid neighbour " + std::to_string(j) + " through the task halfway (retry)";
+          }
+        }
+        if (!sol.solved) continue;
+        solves[first_record + i] = record(i, problem, sol, kind, attempts);
+        --failed;
+        more = true;
+        if (!quiet) std::fprintf(stderr, "gait_library: task %zu solved from %s\n", i, kind.c_str());
+        break;
+      }
+      if (!solved[i]) solves[first_record + i]["attempts"] = attempts;
+    }
+  }
   if (failed > 0) return std::nullopt;
   control::GaitLibrary lib(grid.axes, std::move(gaits), "gait_library");
   lib.info = {{"robot", robot->spec().name},

@@ -15,7 +15,8 @@ namespace romopt::study {
 /// `gait_library`: a ROM's own optimal gaits, for the planner's regularization (docs/control.md,
 /// "Regularization"). One stride of trajectory optimization with the ROM embedded (R3; R2 for
 /// "lip") at every task of a tensor grid over stride length, turning rate, incline and pelvis
-/// height, each started from its grid neighbour's solution. Writes gait_library.json (schema
+/// height, each started from the previous task's solution, the failed ones then again from their
+/// solved grid neighbours (build_gait_library). Writes gait_library.json (schema
 /// romopt.gait_library/1), rom.json (the ROM carrying the library under metadata.gait_library:
 /// what rom_mpc picks up by itself), result.json (per task: solved, cost, iterations, time) and
 /// a plot of the gaits.
@@ -38,10 +39,16 @@ struct GaitGrid {
 /// InputError naming `where` + "/grid" or "/task".
 GaitGrid read_gait_grid(const nlohmann::json& grid, const nlohmann::json& task, const std::string& where);
 
+/// The grid neighbours of flat index i (row-major over axes of sizes `dims`, the last fastest):
+/// one step down then up along each axis in turn, where the axis has them.
+std::vector<size_t> grid_neighbours(const std::vector<size_t>& dims, size_t i);
+
 /// Solves one stride with `rom` embedded at every task of `grid`, each started from the previous
 /// task's solution (retried from the nominal gait when that fails), with progress unless quiet.
-/// `solves` gets one record per task (task, solved, status, cost, iterations, seconds, start,
-/// violation, the ROM's output rom_y). Returns the library, or nothing when a task failed.
+/// Then, while that solves any, every failed task again from each solved grid neighbour, nearest
+/// first, and where that fails through the task halfway to it. `solves` gets one record per task
+/// (task, solved, status, cost, iterations, seconds, start, attempts, violation, the ROM's output
+/// rom_y). Returns the library, or nothing when a task is still not solved.
 std::optional<control::GaitLibrary> build_gait_library(std::shared_ptr<const robot::Robot> robot,
                                                        std::shared_ptr<const rom::Rom> rom,
                                                        const trajopt::WalkingOptions& options,

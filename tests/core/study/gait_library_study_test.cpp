@@ -11,6 +11,7 @@
 #include "cli_runner.h"
 #include "romopt/control/gait_library.h"
 #include "romopt/rom/rom.h"
+#include "romopt/study/gait_library_study.h"
 
 namespace fs = std::filesystem;
 using romopt::test::CliRun;
@@ -96,4 +97,48 @@ TEST(GaitLibraryStudy, BadGridIsRefusedBeforeAnySolve) {
     EXPECT_NE(r.out.find(where), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("gait_library cassie"), std::string::npos) << r.out;  // no progress: nothing ran
   }
+}
+
+// The continuation's neighbours: one step down then up along each axis, where the axis has one;
+// flat indices row-major with the last axis fastest, as GaitGrid::tasks() orders them.
+TEST(GaitLibraryStudy, GridNeighboursAreOneStepAlongEachAxis) {
+  using romopt::study::grid_neighbours;
+  const std::vector<size_t> dims = {3, 2, 4};  // index = 8 a + 4 b + c
+  EXPECT_EQ(grid_neighbours(dims, 0), (std::vector<size_t>{8, 4, 1}));
+  EXPECT_EQ(grid_neighbours(dims, 8 + 4 + 2), (std::vector<size_t>{6, 22, 10, 13, 15}));
+  EXPECT_EQ(grid_neighbours(dims, 23), (std::vector<size_t>{15, 19, 22}));
+  EXPECT_EQ(grid_neighbours({5}, 4), (std::vector<size_t>{3}));
+  EXPECT_TRUE(grid_neighbours({1}, 0).empty());
+}
+
+// A grid the first pass does not solve: with Ipopt held to 40 iterations, the LIP's gait at
+// stride 0.3 m and pelvis 0.8 m fails from the row-major previous task (0 m, 1.0 m) and from the
+// nominal gait; the continuation solves it from its grid neighbour (0 m, 0.8 m) through the task
+// halfway, and the library is written.
+TEST(GaitLibraryStudy, AFailedTaskIsSolvedFromItsGridNeighbour) {
+  nlohmann::json e = {
+      {"study", "gait_library"},
+      {"robot", {{"plugin", "cassie"}}},
+      {"solver", {{"plugin", "ipopt"}, {"options", {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"max_iter", 40}}}}},
+      {"settings",
+       {{"rom", "lip"},
+        {"grid", {{"stride_length", {0.0, 0.3}}, {"pelvis_height", {0.8, 1.0}}}},
+        {"task", {{"duration", 0.35}}},
+        {"trajopt", {{"knots", 8}}},
+        {"plot", false}}}};
+  const fs::path file = temp_dir() / "continuation.json", out = temp_dir() / "continuation_out";
+  std::ofstream(file) << e.dump(2);
+  fs::remove_all(out);
+  const CliRun r = romopt::test::romopt("run " + file.string() + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto res = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  ASSERT_EQ(res["solves"].size(), 4u);
+  EXPECT_EQ(res["failed"].get<int>(), 0);
+  const auto& s = res["solves"][2];
+  EXPECT_NEAR(s["task"]["stride_length"].get<double>(), 0.3, 1e-12);
+  EXPECT_NEAR(s["task"]["pelvis_height"].get<double>(), 0.8, 1e-12);
+  EXPECT_TRUE(s["solved"].get<bool>());
+  EXPECT_EQ(s["start"].get<std::string>().rfind("grid neighbour 0", 0), 0u) << s["start"];
+  EXPECT_GE(s["attempts"].get<int>(), 3);  // the first pass's two starts failed
+  EXPECT_EQ(romopt::control::GaitLibrary::load((out / "gait_library.json").string()).gaits().size(), 4u);
 }
