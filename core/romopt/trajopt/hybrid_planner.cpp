@@ -87,7 +87,8 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
       "n_strides", "knots_per_stride", "stride_duration", "min_first_stride", "w_y",           "w_ydot",
       "w_tau",     "w_base_xy",        "w_base",          "w_joints",         "w_velocity",    "w_impulse",
       "min_step_width", "max_step_width", "solver",      "solver_options",   "warm_start", "hessian", "lateral_dynamics", "goal", "accept_violation",
-      "first_velocity_weight", "hessian_damping", "accept_point", "footstep_ground", "retry"};
+      "first_velocity_weight", "hessian_damping", "accept_point", "footstep_ground", "retry",
+      "guard_slack_weight"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find(known.begin(), known.end(), it.key()) == known.end())
       throw InputError(where + "/" + it.key(), "unknown key");
@@ -121,6 +122,7 @@ HybridPlannerOptions HybridPlannerOptions::from_json(const nlohmann::json& j, co
   num("accept_violation", o.accept_violation, 0.0);
   num("first_velocity_weight", o.first_velocity_weight, 0.0);
   num("hessian_damping", o.hessian_damping, 0.0);
+  num("guard_slack_weight", o.guard_slack_weight, 0.0);
   num("max_step_width", o.max_step_width, 0.0);
   if (o.max_step_width < o.min_step_width) throw InputError(where + "/max_step_width", "must be >= min_step_width");
   if (j.contains("solver")) {
@@ -185,7 +187,7 @@ HybridPlanner::HybridPlanner(std::shared_ptr<const robot::Robot> robot, std::sha
                                                                        std::to_string(ny) + ")");
   }
   problem_ = std::make_unique<HybridPlannerProblem>(robot_, rom_, rom_->embedding_signals, opt_.n_strides,
-                                                    opt_.knots_per_stride);
+                                                    opt_.knots_per_stride, opt_.guard_slack_weight > 0);
   problem_->set_cost_hessian(opt_.hessian == "cost", opt_.hessian_damping);
   if (!solver_) solver_ = plugin::Registry::global().create<optim::NlpSolver>(opt_.solver, opt_.solver_options, where + "/solver");
 }
@@ -265,6 +267,7 @@ HybridPlannerParameters HybridPlanner::parameters(const HybridPlannerInput& in, 
   p.w_impulse = opt_.w_impulse;
   p.min_step_width = opt_.min_step_width;
   p.max_step_width = opt_.max_step_width;
+  p.guard_slack_weight = opt_.guard_slack_weight;
   p.post_impact_velocity_change = in.post_impact_velocity_change;
   return p;
 }

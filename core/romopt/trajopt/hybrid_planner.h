@@ -51,6 +51,10 @@ struct HybridPlannerOptions {
   double w_velocity = 0.01;  ///< v⁻, v⁺
   double w_impulse = 1e-4;
   double min_step_width = 0.1, max_step_width = 0.6;
+  /// > 0: the guards of the touchdowns after the first elastic, each landing point's violation
+  /// costed this · |s| (HybridPlannerProblem's later_guard_slacks); 0: every guard hard. The
+  /// first touchdown, the footstep the robot takes, is always hard.
+  double guard_slack_weight = 0.0;
   std::string solver = "ipopt";
   /// default_solver_options(solver), with the JSON's `solver_options` keys over them.
   nlohmann::json solver_options = default_solver_options("ipopt");

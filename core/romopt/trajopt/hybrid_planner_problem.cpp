@@ -38,7 +38,7 @@ Vec configuration_in_frame(const Vec& qh, const Eigen::Vector3d& o, double psi) 
 HybridPlannerProblem::HybridPlannerProblem(std::shared_ptr<const robot::Robot> robot,
                                            std::shared_ptr<const rom::Rom> rom,
                                            const std::vector<std::string>& signals, int n_strides,
-                                           int knots_per_stride)
+                                           int knots_per_stride, bool later_guard_slacks)
     : robot_(std::move(robot)),
       rom_(std::move(rom)),
       cmap_(robot_->model()),
@@ -46,6 +46,7 @@ HybridPlannerProblem::HybridPlannerProblem(std::shared_ptr<const robot::Robot> r
       signals_right_(signals_left_.mirrored()),
       S_(n_strides),
       K_(knots_per_stride),
+      slacks_(later_guard_slacks),
       data_(robot_->model()),
       dws_(robot_->model()) {
   const auto& spec = robot_->spec();
@@ -72,10 +73,12 @@ HybridPlannerProblem::HybridPlannerProblem(std::shared_ptr<const robot::Robot> r
   m_stance_ = m_land_;
   rom_vars_ = nz_ * (2 * K_ - 1) + nt_ * (2 * K_ - 1);
   block_ = rom_vars_ + nq_ + 2 * nv_ + m_land_;
-  n_ = S_ * block_;
-
   const int n_pos = foot_set(left_foot_, 0.0, false).dim();
   const int n_pts = static_cast<int>(spec.feet[left_foot_].points.size());
+  if (static_cast<int>(spec.feet[right_foot_].points.size()) != n_pts)
+    throw InputError(where, "needs feet with the same number of contact points");
+  n_pts_ = n_pts;
+  n_ = S_ * block_ + (slacks_ ? 2 * (S_ - 1) * n_pts_ : 0);
   for (int j = 0; j < S_; ++j) {
     for (int i = 0; i < K_ - 1; ++i) {
       std::vector<std::pair<int, int>> in = {{knot(j, i), nz_}, {knot(j, i + 1), nz_}, {midpoint(j, i), nz_}};
@@ -92,7 +95,8 @@ HybridPlannerProblem::HybridPlannerProblem(std::shared_ptr<const robot::Robot> r
     add(Kind::kStanceVelocity, j, 0, m_stance_, {{td_q(j), nq_}, {td_vm(j), nv_}});
     if (j == 0) add(Kind::kStancePosition, j, 0, n_pos, {{td_q(j), nq_}});
     else add(Kind::kStancePosition, j, 0, n_pos, {{td_q(j), nq_}, {td_q(j - 1), nq_}});
-    add(Kind::kGuard, j, 0, n_pts, {{td_q(j), nq_}});
+    if (guard_slack(j) >= 0) add(Kind::kGuard, j, 0, n_pts, {{td_q(j), nq_}, {guard_slack(j), 2 * n_pts}});
+    else add(Kind::kGuard, j, 0, n_pts, {{td_q(j), nq_}});
     if (n_loops_ > 0) add(Kind::kLoops, j, 0, n_loops_, {{td_q(j), nq_}});
     add(Kind::kQuat, j, 0, 1, {{td_q(j), nq_}});
     add(Kind::kWidth, j, 0, 1, {{td_q(j), nq_}});
@@ -207,6 +211,8 @@ void HybridPlannerProblem::set_parameters(const HybridPlannerParameters& p) {
     need(p.landing_normal[j].allFinite() && p.landing_normal[j].norm() > 1e-9 && std::isfinite(p.landing_offset[j]),
          "bad landing plane");
   need(p.min_step_width <= p.max_step_width, "min_step_width > max_step_width");
+  need(!slacks_ || S_ == 1 || (std::isfinite(p.guard_slack_weight) && p.guard_slack_weight > 0),
+       "guard_slack_weight must be > 0 for a problem with later guard slacks");
   need(p.post_impact_velocity_change.size() == 0 ||
            (p.post_impact_velocity_change.size() == ny_ && p.post_impact_velocity_change.allFinite()),
        "post_impact_velocity_change must be empty or n_y finite numbers");
@@ -235,6 +241,7 @@ void HybridPlannerProblem::set_parameters(const HybridPlannerParameters& p) {
   // the diagonal cost
   w_.setZero(n_);
   xref_.setZero(n_);
+  lin_.setZero(n_);
   for (int j = 0; j < S_; ++j) {
     for (int k = 0; k < K_; ++k) {
       if (j == 0 && k == 0) {
@@ -255,6 +262,7 @@ void HybridPlannerProblem::set_parameters(const HybridPlannerParameters& p) {
     w_.segment(td_vp(j), nv_) = p_.w_v;
     xref_.segment(td_vp(j), nv_) = p_.vp_reg[j];
     w_.segment(td_impulse(j), m_land_).setConstant(p_.w_impulse);
+    if (guard_slack(j) >= 0) lin_.segment(guard_slack(j), 2 * n_pts_).setConstant(p_.guard_slack_weight);
   }
 }
 
@@ -269,6 +277,8 @@ void HybridPlannerProblem::bounds(optim::VectorRef x_lb, optim::VectorRef x_ub, 
       if (std::isfinite(qhi(i))) x_ub(td_q(j) + i) = qhi(i);
     }
   }
+  for (int j = 1; j < S_; ++j)
+    if (guard_slack(j) >= 0) x_lb.segment(guard_slack(j), 2 * n_pts_).setZero();
   const int fixed = p_.first_velocity_weight > 0 ? ny_ : nz_;
   x_lb.segment(knot(0, 0), fixed) = z00_.head(fixed);
   x_ub.segment(knot(0, 0), fixed) = z00_.head(fixed);
@@ -282,12 +292,12 @@ void HybridPlannerProblem::bounds(optim::VectorRef x_lb, optim::VectorRef x_ub, 
 }
 
 bool HybridPlannerProblem::objective(const optim::ConstVectorRef& x, double& f) const {
-  f = (w_.array() * (x - xref_).array().square()).sum();
+  f = (w_.array() * (x - xref_).array().square()).sum() + lin_.dot(x);
   return true;
 }
 
 bool HybridPlannerProblem::gradient(const optim::ConstVectorRef& x, optim::VectorRef grad) const {
-  grad = 2.0 * (w_.array() * (x - xref_).array()).matrix();
+  grad = 2.0 * (w_.array() * (x - xref_).array()).matrix() + lin_;
   return true;
 }
 
@@ -496,6 +506,14 @@ void HybridPlannerProblem::eval(const Block& b, const Vec& x, Vec& vals, Mat* J)
         const Eigen::Vector3d pt = mb::pointPosition<double>(model, data_, fid, f.points[k].point);
         const Eigen::Vector3d& n = p_.landing_normal[b.j];
         vals(k) = n.dot(pt) - p_.landing_offset[b.j];
+        if (b.inputs.size() > 1) {  // the elastic guard: s⁺ − s⁻
+          const int sp = b.inputs[1].first;
+          vals(k) -= x(sp + k) - x(sp + b.rows + k);
+          if (J) {
+            (*J)(k, nq + k) = -1.0;
+            (*J)(k, nq + b.rows + k) = 1.0;
+          }
+        }
         if (J) {
           mb::pointJacobian<double>(model, data_, fid, f.points[k].point, Jpt);
           const Mat row = n.transpose() * Jpt;
@@ -566,7 +584,7 @@ HybridPlannerProblem::Violation HybridPlannerProblem::worst_violation(const Vec&
     }
   for (int i = 0; i < n_; ++i) {
     const double v = std::max(b.x_lb[i] - x[i], x[i] - b.x_ub[i]);
-    if (v > worst.size) {
+    if (v > worst.size && i < S_ * block_) {  // a slack has no bounds
       const int j = std::min(i / block_, S_ - 1), o = i - td_q(j);  // o < 0: stride j's ROM variables
       const std::string what = o >= 0 && o < nq_                ? "q[" + std::to_string(o) + "]"
                                : o >= nq_ && o < nq_ + nv_       ? "v-[" + std::to_string(o - nq_) + "]"

@@ -17,7 +17,8 @@
 // Variables, per stride j = 0..n_s−1 (in this order): the knots z_{j,0..K−1} (2 n_y each), the
 // interval midpoints z_{j,c,0..K−2} (2 n_y), the ROM input τ at the knots then at the midpoints
 // (n_τ each, none for n_τ = 0); then its touchdown: q_j (n_q), v⁻_j, v⁺_j (n_v each) and the
-// impulse Λ_j (the landing foot's contact rows and the loop closures).
+// impulse Λ_j (the landing foot's contact rows and the loop closures). With later guard slacks,
+// after all strides, per touchdown j ≥ 1: s⁺ then s⁻, one of each per landing point.
 //
 // Constraints, per stride: Hermite–Simpson collocation of ÿ = Θd φd(y, ẏ) + B τ as in
 // rom_planner_problem.h (midpoint 2 n_y rows, Simpson 2 n_y rows per interval); per touchdown j:
@@ -27,7 +28,9 @@
 //   impact map    M(q_j)(v⁺ − v⁻) − J_Lᵀ Λ,  J_L v⁺                        n_v + m_L
 //   stance fixed  J_S(q_j) v⁻ (stance foot + loops), and the stance foot's points at q_j where
 //                 they were: the measured foot for j = 0, the landing at q_{j−1} after that
-//   guard         n · p − d for each landing point (the landing foot on the ground plane)
+//   guard         n · p − d for each landing point (the landing foot on the ground plane);
+//                 with later guard slacks, n · p − d − (s⁺ − s⁻) for touchdowns j ≥ 1, s± ≥ 0
+//                 costed w (s⁺ + s⁻): an exact (L1) penalty (see the constructor)
 //   kinematics    loop closures φ(q_j), ‖quat‖² − 1, the lateral foot distance in F_j
 //                 (ROM coordinates: the landing foot on the outside, within [min, max] width);
 //                 the joint limits are bounds
@@ -35,7 +38,8 @@
 // the world axis along the line, WalkingProblem's rule), J_S the stance foot's.
 // z_{0,0} is fixed to the embedding of the measured full state (x₀ of the paper, equal bounds).
 //
-// Cost: Σ_i w_i (x_i − x_ref,i)², diagonal over the whole decision vector: ‖Z − Z_reg‖² (knots),
+// Cost: Σ_i w_i (x_i − x_ref,i)² (+ the slacks' linear w (s⁺ + s⁻)), diagonal over the whole
+// decision vector: ‖Z − Z_reg‖² (knots),
 // ‖Τ‖², ‖X − X_reg‖² (q, v⁻, v⁺ of every touchdown) and a small ‖Λ‖²; X_reg carries the goal
 // (the base and feet where the commanded gait puts them).
 //
@@ -92,6 +96,8 @@ struct HybridPlannerParameters {
   Eigen::VectorXd w_q, w_v;             ///< n_q (raw coordinates), n_v
   double w_impulse = 1e-4;              ///< on Λ²
   double min_step_width = 0.1, max_step_width = 0.6;  ///< lateral distance of the feet [m]
+  /// On the later guard slacks, w (s⁺ + s⁻) (a problem built with them; > 0 there).
+  double guard_slack_weight = 0.0;
   /// n_y or empty (none): added to the post-impact ROM velocity ∂r/∂q·q̇⁺ of every touchdown, in
   /// ROM coordinates. A correction of the rigid impact map for what the real touchdown loses
   /// beyond it (a foot that lands early, the stance blend), learned in closed loop by rom_mpc's
@@ -104,8 +110,14 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   /// `signals`: the ROM's embedding signals (its file's embedding_signals). Throws InputError
   /// unless the robot has a floating base and two feet named "left"/"right", the ROM's embedding
   /// takes the signals' size, n_strides ≥ 1 and knots_per_stride ≥ 2.
+  /// `later_guard_slacks`: the guards of touchdowns j ≥ 1 elastic (per landing point a violation
+  /// s⁺ − s⁻, s± ≥ 0, costed guard_slack_weight · (s⁺ + s⁻): an exact penalty, so that the slacks
+  /// stay zero wherever the guard can be met with multipliers below the weight). Only the first
+  /// touchdown is the footstep the robot takes; a later one on a plane the horizon cannot reach
+  /// otherwise leaves the whole plan infeasible.
   HybridPlannerProblem(std::shared_ptr<const robot::Robot> robot, std::shared_ptr<const rom::Rom> rom,
-                       const std::vector<std::string>& signals, int n_strides, int knots_per_stride);
+                       const std::vector<std::string>& signals, int n_strides, int knots_per_stride,
+                       bool later_guard_slacks = false);
 
   /// Sets the per-solve data; throws InputError for wrong sizes or non-finite values.
   void set_parameters(const HybridPlannerParameters& p);
@@ -127,6 +139,8 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   int td_vp(int j) const { return td_vm(j) + nv_; }
   int td_impulse(int j) const { return td_vp(j) + nv_; }
   int foot(control::Side s) const { return s == control::Side::kLeft ? left_foot_ : right_foot_; }
+  /// The first of touchdown j's guard slacks, s⁺ (n_pts) then s⁻ (n_pts) (j ≥ 1; −1: hard).
+  int guard_slack(int j) const { return slacks_ && j >= 1 ? S_ * block_ + 2 * (j - 1) * n_pts_ : -1; }
 
   /// (r_j(q), ṙ_j(q, v)) of frame j on side `side`, with the Jacobians w.r.t. raw q (2 n_y × n_q)
   /// and v (2 n_y × n_v) when given.
@@ -199,7 +213,8 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   EmbeddingSignals signals_left_, signals_right_;
   int S_, K_, ny_, nz_, nt_, nq_, nv_;
   int left_foot_ = -1, right_foot_ = -1;
-  int m_land_ = 0, m_stance_ = 0, n_loops_ = 0;
+  int m_land_ = 0, m_stance_ = 0, n_loops_ = 0, n_pts_ = 0;
+  bool slacks_ = false;
   int rom_vars_ = 0, block_ = 0, n_ = 0, m_ = 0;
   bool cost_hessian_ = false;
   double hessian_damping_ = 0.0;
@@ -210,7 +225,7 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   std::vector<multibody::ConstraintSet> stance_sets_, land_sets_;  ///< per touchdown (with loops)
   std::vector<multibody::ConstraintSet> stance_pos_sets_;           ///< per touchdown, contacts only
   Eigen::VectorXd stance_anchor0_;                        ///< stride 0's stance rows at q0
-  Eigen::VectorXd w_, xref_;                              ///< the diagonal cost
+  Eigen::VectorXd w_, xref_, lin_;                        ///< the diagonal cost, its linear part
   multibody::ConstraintSet loops_;
   // Workspace.
   mutable multibody::Data<double> data_;

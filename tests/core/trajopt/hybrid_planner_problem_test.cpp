@@ -154,6 +154,59 @@ TEST(HybridPlannerProblem, EachTouchdownLandsOnItsOwnPlane) {
   EXPECT_THROW(p.set_parameters(h), romopt::InputError);
 }
 
+// Elastic later guards: a problem built with them has, per touchdown after the first, s⁺ then
+// s⁻ (one of each per landing point, bounded below by 0) at the end of the variables; at the same
+// point otherwise, exactly those guard rows move by −(s⁺ − s⁻), the cost by w·Σ(s⁺ + s⁻), the
+// Jacobian stays exact, the first touchdown's guard stays hard, and a zero weight is refused.
+TEST(HybridPlannerProblem, LaterGuardSlacksSoftenOnlyTheLaterTouchdowns) {
+  auto robot = cassie();
+  auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));
+  HybridPlannerProblem hard(robot, rom, rom->embedding_signals, 3, 3);
+  HybridPlannerProblem soft(robot, rom, rom->embedding_signals, 3, 3, true);
+  const int pts = static_cast<int>(robot->spec().feet[hard.foot(Side::kLeft)].points.size());
+  const int n = hard.num_variables();
+  ASSERT_EQ(soft.num_variables(), n + 4 * pts);
+  EXPECT_EQ(soft.num_constraints(), hard.num_constraints());
+  EXPECT_EQ(hard.guard_slack(1), -1);
+  EXPECT_EQ(soft.guard_slack(0), -1);
+  EXPECT_EQ(soft.guard_slack(1), n);
+  EXPECT_EQ(soft.guard_slack(2), n + 2 * pts);
+  HybridPlannerParameters h = parameters(hard, *robot, 21);
+  hard.set_parameters(h);
+  EXPECT_THROW(soft.set_parameters(h), romopt::InputError);  // no weight on the slacks
+  h.guard_slack_weight = 100;
+  soft.set_parameters(h);
+  const romopt::optim::NlpBounds bounds(soft);
+  for (int i = n; i < soft.num_variables(); ++i) {
+    EXPECT_EQ(bounds.x_lb[i], 0.0) << i;
+    EXPECT_GT(bounds.x_ub[i], 1e19) << i;
+  }
+  const Eigen::VectorXd xh = test_point(hard, *robot, 22);
+  const Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(4 * pts, 0.01, 0.09);
+  Eigen::VectorXd xs(soft.num_variables());
+  xs << xh, s;
+  Eigen::VectorXd gh(hard.num_constraints()), gs(soft.num_constraints());
+  ASSERT_TRUE(hard.constraints(xh, gh));
+  ASSERT_TRUE(soft.constraints(xs, gs));
+  const Eigen::VectorXd dg = gs - gh;
+  std::vector<double> moved;
+  for (int i = 0; i < dg.size(); ++i)
+    if (std::abs(dg(i)) > 1e-12) moved.push_back(-dg(i));
+  ASSERT_EQ(static_cast<int>(moved.size()), 2 * pts);
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < pts; ++k)
+      EXPECT_NEAR(moved[j * pts + k], s(2 * j * pts + k) - s(2 * j * pts + pts + k), 1e-12) << j << " " << k;
+  double fh = 0, fs = 0;
+  ASSERT_TRUE(hard.objective(xh, fh));
+  ASSERT_TRUE(soft.objective(xs, fs));
+  EXPECT_NEAR(fs - fh, 100 * s.sum(), 1e-9 * std::abs(fs));
+  Eigen::VectorXd grad(soft.num_variables());
+  ASSERT_TRUE(soft.gradient(xs, grad));
+  for (int i = n; i < soft.num_variables(); ++i) EXPECT_DOUBLE_EQ(grad(i), 100.0);
+  EXPECT_TRUE(romopt::optim::check_problem(soft).empty());
+  expect_jacobian_matches(soft, xs);
+}
+
 TEST(HybridPlannerProblem, RefusesWhatItCannotPlan) {
   auto robot = cassie();
   auto rom = std::make_shared<const romopt::rom::Rom>(lip_rom(*robot));
