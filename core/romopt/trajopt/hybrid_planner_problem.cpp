@@ -349,219 +349,255 @@ bool HybridPlannerProblem::jacobian(const optim::ConstVectorRef& x, optim::Vecto
 }
 
 void HybridPlannerProblem::eval(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
-  const auto& model = robot_->model();
   vals.setZero(b.rows);
   if (J) J->setZero(b.rows, b.cols);
-  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
-  const int ny = ny_, nz = nz_, nv = nv_, nq = nq_;
   switch (b.kind) {
-    case Kind::kCollocation: {
-      const double h = p_.durations[b.j] / (K_ - 1);
-      const Vec zi = in(0), zn = in(1), zc = in(2);
-      const Vec ti = nt_ > 0 ? in(3) : Vec(), tn = nt_ > 0 ? in(4) : Vec(), tc = nt_ > 0 ? in(5) : Vec();
-      auto y = [&](const Vec& z) { return z.head(ny); };
-      auto yd = [&](const Vec& z) { return z.tail(ny); };
-      if (!J) {  // values only: ÿ without its derivatives
-        const Vec ai = rom_->ydd(y(zi), yd(zi), ti), an = rom_->ydd(y(zn), yd(zn), tn), ac = rom_->ydd(y(zc), yd(zc), tc);
-        vals.segment(0, ny) = y(zc) - 0.5 * (y(zi) + y(zn)) - h / 8.0 * (yd(zi) - yd(zn));
-        vals.segment(ny, ny) = yd(zc) - 0.5 * (yd(zi) + yd(zn)) - h / 8.0 * (ai - an);
-        vals.segment(2 * ny, ny) = y(zn) - y(zi) - h / 6.0 * (yd(zi) + 4.0 * yd(zc) + yd(zn));
-        vals.segment(3 * ny, ny) = yd(zn) - yd(zi) - h / 6.0 * (ai + 4.0 * ac + an);
-        break;
-      }
-      const rom::RomDynamicsDerivatives gi = rom_->ydd_derivatives(zi.head(ny), zi.tail(ny), ti);
-      const rom::RomDynamicsDerivatives gn = rom_->ydd_derivatives(zn.head(ny), zn.tail(ny), tn);
-      const rom::RomDynamicsDerivatives gc = rom_->ydd_derivatives(zc.head(ny), zc.tail(ny), tc);
-      vals.segment(0, ny) = y(zc) - 0.5 * (y(zi) + y(zn)) - h / 8.0 * (yd(zi) - yd(zn));
-      vals.segment(ny, ny) = yd(zc) - 0.5 * (yd(zi) + yd(zn)) - h / 8.0 * (gi.ydd - gn.ydd);
-      vals.segment(2 * ny, ny) = y(zn) - y(zi) - h / 6.0 * (yd(zi) + 4.0 * yd(zc) + yd(zn));
-      vals.segment(3 * ny, ny) = yd(zn) - yd(zi) - h / 6.0 * (gi.ydd + 4.0 * gc.ydd + gn.ydd);
-      if (J) {
-        Mat& A = *J;
-        const Mat I = Mat::Identity(ny, ny);
-        auto G = [&](const rom::RomDynamicsDerivatives& d) {
-          Mat g(ny, nz);
-          g << d.d_y, d.d_ydot;
-          return g;
-        };
-        const int ci = 0, cn = nz, cc = 2 * nz;
-        // midpoint, positions
-        A.block(0, ci, ny, ny) = -0.5 * I;
-        A.block(0, ci + ny, ny, ny) = -h / 8.0 * I;
-        A.block(0, cn, ny, ny) = -0.5 * I;
-        A.block(0, cn + ny, ny, ny) = h / 8.0 * I;
-        A.block(0, cc, ny, ny) = I;
-        // midpoint, velocities
-        A.block(ny, ci, ny, nz) = -h / 8.0 * G(gi);
-        A.block(ny, ci + ny, ny, ny) -= 0.5 * I;
-        A.block(ny, cn, ny, nz) = h / 8.0 * G(gn);
-        A.block(ny, cn + ny, ny, ny) -= 0.5 * I;
-        A.block(ny, cc + ny, ny, ny) = I;
-        // Simpson, positions
-        A.block(2 * ny, ci, ny, ny) = -I;
-        A.block(2 * ny, ci + ny, ny, ny) = -h / 6.0 * I;
-        A.block(2 * ny, cn, ny, ny) = I;
-        A.block(2 * ny, cn + ny, ny, ny) = -h / 6.0 * I;
-        A.block(2 * ny, cc + ny, ny, ny) = -4.0 * h / 6.0 * I;
-        // Simpson, velocities
-        A.block(3 * ny, ci, ny, nz) = -h / 6.0 * G(gi);
-        A.block(3 * ny, ci + ny, ny, ny) -= I;
-        A.block(3 * ny, cn, ny, nz) = -h / 6.0 * G(gn);
-        A.block(3 * ny, cn + ny, ny, ny) += I;
-        A.block(3 * ny, cc, ny, nz) = -4.0 * h / 6.0 * G(gc);
-        if (nt_ > 0) {
-          const int c0 = 3 * nz;
-          A.block(ny, c0, ny, nt_) = -h / 8.0 * gi.d_tau;
-          A.block(ny, c0 + nt_, ny, nt_) = h / 8.0 * gn.d_tau;
-          A.block(3 * ny, c0, ny, nt_) = -h / 6.0 * gi.d_tau;
-          A.block(3 * ny, c0 + nt_, ny, nt_) = -h / 6.0 * gn.d_tau;
-          A.block(3 * ny, c0 + 2 * nt_, ny, nt_) = -4.0 * h / 6.0 * gc.d_tau;
-        }
-      }
-      break;
-    }
+    case Kind::kCollocation:
+      return eval_collocation(b, x, vals, J);
     case Kind::kPre:
-    case Kind::kPost: {
-      const bool pre = b.kind == Kind::kPre;
-      const int frame = pre ? b.j : b.j + 1;
-      const Vec z = in(0), q = in(1), v = in(2);
-      Vec e;
-      Mat dq, dv;
-      embed(frame, p_.stance[frame], q, v, e, J ? &dq : nullptr, J ? &dv : nullptr);
-      vals = z - e;
-      if (!pre && p_.post_impact_velocity_change.size() > 0) vals.tail(ny_) -= p_.post_impact_velocity_change;
-      if (J) {
-        J->block(0, 0, nz, nz).setIdentity();
-        J->block(0, nz, nz, nq) = -dq;
-        J->block(0, nz + nq, nz, nv) = -dv;
-      }
-      break;
-    }
-    case Kind::kImpact: {
-      const Vec q = in(0), vm = in(1), vp = in(2), Lam = in(3);
-      const Vec qh = cmap_.normalized(q);
-      const Vec dv = vp - vm;
-      const mb::ConstraintSet& set = land_sets_[b.j];
-      const int m = m_land_;
-      if (J) {
-        mb::rneaDerivatives<double>(model, data_, qh, Vec::Zero(nv), Vec::Zero(nv));
-        const Mat dg = data_.dtau_dq;
-        const Vec g0 = data_.tau;
-        mb::rneaDerivatives<double>(model, data_, qh, Vec::Zero(nv), dv);
-        mb::constraintDerivatives(model, dws_, set, qh, vp, Vec::Zero(nv), Lam, cd_);
-        vals.head(nv) = (data_.tau - g0) - cd_.J.transpose() * Lam;
-        vals.tail(m) = cd_.Jv;
-        cmap_.apply_tangent_map(q, data_.dtau_dq - dg - cd_.dJtlambda_dq, J->block(0, 0, nv, nq));
-        J->block(0, nq, nv, nv) = -data_.M;
-        J->block(0, nq + nv, nv, nv) = data_.M;
-        J->block(0, nq + 2 * nv, nv, m) = -cd_.J.transpose();
-        cmap_.apply_tangent_map(q, cd_.dJv_dq, J->block(nv, 0, m, nq));
-        J->block(nv, nq + nv, m, nv) = cd_.J;
-      } else {
-        mb::ConstraintData<double> cdata(model, set);
-        mb::crba<double>(model, data_, qh);
-        mb::computeConstraints<double>(model, data_, set, cdata, qh);
-        vals.head(nv) = data_.M * dv - cdata.J.transpose() * Lam;
-        vals.tail(m) = cdata.J * vp;
-      }
-      break;
-    }
-    case Kind::kStanceVelocity: {
-      const Vec q = in(0), vm = in(1);
-      const Vec qh = cmap_.normalized(q);
-      const mb::ConstraintSet& set = stance_sets_[b.j];
-      mb::constraintDerivatives(model, dws_, set, qh, vm, Vec::Zero(nv), Vec::Zero(set.dim()), cd_);
-      vals = cd_.Jv;
-      if (J) {
-        cmap_.apply_tangent_map(q, cd_.dJv_dq, J->block(0, 0, b.rows, nq));
-        J->block(0, nq, b.rows, nv) = cd_.J;
-      }
-      break;
-    }
-    case Kind::kStancePosition: {
-      const mb::ConstraintSet& set = stance_pos_sets_[b.j];
-      const Vec q = in(0);
-      Vec p, pa;
-      Mat Jp, Ja;
-      foot_rows(set, cmap_.normalized(q), p, J ? &Jp : nullptr);
-      if (b.j == 0) {
-        vals = p - stance_anchor0_;
-      } else {
-        const Vec qa = in(1);
-        foot_rows(set, cmap_.normalized(qa), pa, J ? &Ja : nullptr);
-        vals = p - pa;
-        if (J) cmap_.apply_tangent_map(qa, -Ja, J->block(0, nq, b.rows, nq));
-      }
-      if (J) cmap_.apply_tangent_map(q, Jp, J->block(0, 0, b.rows, nq));
-      break;
-    }
-    case Kind::kGuard: {
-      const Vec q = in(0);
-      const Vec qh = cmap_.normalized(q);
-      const auto& f = robot_->spec().feet[foot(p_.stance[b.j + 1])];
-      const int fid = model.frameId(f.frame);
-      mb::forwardKinematics<double>(model, data_, qh);
-      Eigen::Matrix3Xd Jpt(3, nv);
-      for (int k = 0; k < b.rows; ++k) {
-        const Eigen::Vector3d pt = mb::pointPosition<double>(model, data_, fid, f.points[k].point);
-        const Eigen::Vector3d& n = p_.landing_normal[b.j];
-        vals(k) = n.dot(pt) - p_.landing_offset[b.j];
-        if (b.inputs.size() > 1) {  // the elastic guard: s⁺ − s⁻
-          const int sp = b.inputs[1].first;
-          vals(k) -= x(sp + k) - x(sp + b.rows + k);
-          if (J) {
-            (*J)(k, nq + k) = -1.0;
-            (*J)(k, nq + b.rows + k) = 1.0;
-          }
-        }
-        if (J) {
-          mb::pointJacobian<double>(model, data_, fid, f.points[k].point, Jpt);
-          const Mat row = n.transpose() * Jpt;
-          cmap_.apply_tangent_map(q, row, J->block(k, 0, 1, nq));
-        }
-      }
-      break;
-    }
-    case Kind::kLoops: {
-      const Vec q = in(0);
-      Vec phi;
-      Mat Jl;
-      foot_rows(loops_, cmap_.normalized(q), phi, J ? &Jl : nullptr);
-      vals = phi;
-      if (J) cmap_.apply_tangent_map(q, Jl, J->block(0, 0, b.rows, nq));
-      break;
-    }
-    case Kind::kQuat: {
-      const Vec q = in(0);
-      vals(0) = q.segment<4>(3).squaredNorm() - 1.0;
-      if (J) J->block(0, 3, 1, 4) = 2.0 * q.segment<4>(3).transpose();
-      break;
-    }
-    case Kind::kWidth: {
-      const Vec q = in(0);
-      const Vec qh = cmap_.normalized(q);
-      mb::forwardKinematics<double>(model, data_, qh);
-      const Side st = p_.stance[b.j];
-      const double sgn = st == Side::kLeft ? 1.0 : -1.0;
-      const Eigen::Vector3d lateral(-std::sin(p_.heading[b.j]), std::cos(p_.heading[b.j]), 0.0);
-      Eigen::Matrix3Xd Jpt(3, nv);
-      Mat row = Mat::Zero(1, nv);
-      for (int which = 0; which < 2; ++which) {
-        const auto& f = robot_->spec().feet[which == 0 ? foot(p_.stance[b.j + 1]) : foot(st)];
-        const double s = (which == 0 ? 1.0 : -1.0) * sgn / static_cast<double>(f.points.size());
-        const int fid = model.frameId(f.frame);
-        for (const auto& pt : f.points) {
-          vals(0) += s * lateral.dot(mb::pointPosition<double>(model, data_, fid, pt.point));
-          if (J) {
-            mb::pointJacobian<double>(model, data_, fid, pt.point, Jpt);
-            row += s * lateral.transpose() * Jpt;
-          }
-        }
-      }
-      if (J) cmap_.apply_tangent_map(q, row, J->block(0, 0, 1, nq));
-      break;
+    case Kind::kPost:
+      return eval_embedding(b, x, vals, J);
+    case Kind::kImpact:
+      return eval_impact_map(b, x, vals, J);
+    case Kind::kStanceVelocity:
+      return eval_stance_velocity(b, x, vals, J);
+    case Kind::kStancePosition:
+      return eval_stance_position(b, x, vals, J);
+    case Kind::kGuard:
+      return eval_guard(b, x, vals, J);
+    case Kind::kLoops:
+      return eval_loops(b, x, vals, J);
+    case Kind::kQuat:
+      return eval_unit_quaternion(b, x, vals, J);
+    case Kind::kWidth:
+      return eval_legs_apart(b, x, vals, J);
+  }
+}
+
+void HybridPlannerProblem::eval_collocation(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const int ny = ny_, nz = nz_;
+  const double h = p_.durations[b.j] / (K_ - 1);
+  const Vec zi = in(0), zn = in(1), zc = in(2);
+  const Vec ti = nt_ > 0 ? in(3) : Vec(), tn = nt_ > 0 ? in(4) : Vec(), tc = nt_ > 0 ? in(5) : Vec();
+  auto y = [&](const Vec& z) { return z.head(ny); };
+  auto yd = [&](const Vec& z) { return z.tail(ny); };
+  if (!J) {  // values only: ÿ without its derivatives
+    const Vec ai = rom_->ydd(y(zi), yd(zi), ti), an = rom_->ydd(y(zn), yd(zn), tn), ac = rom_->ydd(y(zc), yd(zc), tc);
+    vals.segment(0, ny) = y(zc) - 0.5 * (y(zi) + y(zn)) - h / 8.0 * (yd(zi) - yd(zn));
+    vals.segment(ny, ny) = yd(zc) - 0.5 * (yd(zi) + yd(zn)) - h / 8.0 * (ai - an);
+    vals.segment(2 * ny, ny) = y(zn) - y(zi) - h / 6.0 * (yd(zi) + 4.0 * yd(zc) + yd(zn));
+    vals.segment(3 * ny, ny) = yd(zn) - yd(zi) - h / 6.0 * (ai + 4.0 * ac + an);
+    return;
+  }
+  const rom::RomDynamicsDerivatives gi = rom_->ydd_derivatives(zi.head(ny), zi.tail(ny), ti);
+  const rom::RomDynamicsDerivatives gn = rom_->ydd_derivatives(zn.head(ny), zn.tail(ny), tn);
+  const rom::RomDynamicsDerivatives gc = rom_->ydd_derivatives(zc.head(ny), zc.tail(ny), tc);
+  vals.segment(0, ny) = y(zc) - 0.5 * (y(zi) + y(zn)) - h / 8.0 * (yd(zi) - yd(zn));
+  vals.segment(ny, ny) = yd(zc) - 0.5 * (yd(zi) + yd(zn)) - h / 8.0 * (gi.ydd - gn.ydd);
+  vals.segment(2 * ny, ny) = y(zn) - y(zi) - h / 6.0 * (yd(zi) + 4.0 * yd(zc) + yd(zn));
+  vals.segment(3 * ny, ny) = yd(zn) - yd(zi) - h / 6.0 * (gi.ydd + 4.0 * gc.ydd + gn.ydd);
+  if (J) {
+    Mat& A = *J;
+    const Mat I = Mat::Identity(ny, ny);
+    auto G = [&](const rom::RomDynamicsDerivatives& d) {
+      Mat g(ny, nz);
+      g << d.d_y, d.d_ydot;
+      return g;
+    };
+    const int ci = 0, cn = nz, cc = 2 * nz;
+    // midpoint, positions
+    A.block(0, ci, ny, ny) = -0.5 * I;
+    A.block(0, ci + ny, ny, ny) = -h / 8.0 * I;
+    A.block(0, cn, ny, ny) = -0.5 * I;
+    A.block(0, cn + ny, ny, ny) = h / 8.0 * I;
+    A.block(0, cc, ny, ny) = I;
+    // midpoint, velocities
+    A.block(ny, ci, ny, nz) = -h / 8.0 * G(gi);
+    A.block(ny, ci + ny, ny, ny) -= 0.5 * I;
+    A.block(ny, cn, ny, nz) = h / 8.0 * G(gn);
+    A.block(ny, cn + ny, ny, ny) -= 0.5 * I;
+    A.block(ny, cc + ny, ny, ny) = I;
+    // Simpson, positions
+    A.block(2 * ny, ci, ny, ny) = -I;
+    A.block(2 * ny, ci + ny, ny, ny) = -h / 6.0 * I;
+    A.block(2 * ny, cn, ny, ny) = I;
+    A.block(2 * ny, cn + ny, ny, ny) = -h / 6.0 * I;
+    A.block(2 * ny, cc + ny, ny, ny) = -4.0 * h / 6.0 * I;
+    // Simpson, velocities
+    A.block(3 * ny, ci, ny, nz) = -h / 6.0 * G(gi);
+    A.block(3 * ny, ci + ny, ny, ny) -= I;
+    A.block(3 * ny, cn, ny, nz) = -h / 6.0 * G(gn);
+    A.block(3 * ny, cn + ny, ny, ny) += I;
+    A.block(3 * ny, cc, ny, nz) = -4.0 * h / 6.0 * G(gc);
+    if (nt_ > 0) {
+      const int c0 = 3 * nz;
+      A.block(ny, c0, ny, nt_) = -h / 8.0 * gi.d_tau;
+      A.block(ny, c0 + nt_, ny, nt_) = h / 8.0 * gn.d_tau;
+      A.block(3 * ny, c0, ny, nt_) = -h / 6.0 * gi.d_tau;
+      A.block(3 * ny, c0 + nt_, ny, nt_) = -h / 6.0 * gn.d_tau;
+      A.block(3 * ny, c0 + 2 * nt_, ny, nt_) = -4.0 * h / 6.0 * gc.d_tau;
     }
   }
+}
+
+void HybridPlannerProblem::eval_embedding(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const int nz = nz_, nv = nv_, nq = nq_;
+  const bool pre = b.kind == Kind::kPre;
+  const int frame = pre ? b.j : b.j + 1;
+  const Vec z = in(0), q = in(1), v = in(2);
+  Vec e;
+  Mat dq, dv;
+  embed(frame, p_.stance[frame], q, v, e, J ? &dq : nullptr, J ? &dv : nullptr);
+  vals = z - e;
+  if (!pre && p_.post_impact_velocity_change.size() > 0) vals.tail(ny_) -= p_.post_impact_velocity_change;
+  if (J) {
+    J->block(0, 0, nz, nz).setIdentity();
+    J->block(0, nz, nz, nq) = -dq;
+    J->block(0, nz + nq, nz, nv) = -dv;
+  }
+}
+
+void HybridPlannerProblem::eval_impact_map(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  const auto& model = robot_->model();
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const int nv = nv_, nq = nq_;
+  const Vec q = in(0), vm = in(1), vp = in(2), Lam = in(3);
+  const Vec qh = cmap_.normalized(q);
+  const Vec dv = vp - vm;
+  const mb::ConstraintSet& set = land_sets_[b.j];
+  const int m = m_land_;
+  if (J) {
+    mb::rneaDerivatives<double>(model, data_, qh, Vec::Zero(nv), Vec::Zero(nv));
+    const Mat dg = data_.dtau_dq;
+    const Vec g0 = data_.tau;
+    mb::rneaDerivatives<double>(model, data_, qh, Vec::Zero(nv), dv);
+    mb::constraintDerivatives(model, dws_, set, qh, vp, Vec::Zero(nv), Lam, cd_);
+    vals.head(nv) = (data_.tau - g0) - cd_.J.transpose() * Lam;
+    vals.tail(m) = cd_.Jv;
+    cmap_.apply_tangent_map(q, data_.dtau_dq - dg - cd_.dJtlambda_dq, J->block(0, 0, nv, nq));
+    J->block(0, nq, nv, nv) = -data_.M;
+    J->block(0, nq + nv, nv, nv) = data_.M;
+    J->block(0, nq + 2 * nv, nv, m) = -cd_.J.transpose();
+    cmap_.apply_tangent_map(q, cd_.dJv_dq, J->block(nv, 0, m, nq));
+    J->block(nv, nq + nv, m, nv) = cd_.J;
+  } else {
+    mb::ConstraintData<double> cdata(model, set);
+    mb::crba<double>(model, data_, qh);
+    mb::computeConstraints<double>(model, data_, set, cdata, qh);
+    vals.head(nv) = data_.M * dv - cdata.J.transpose() * Lam;
+    vals.tail(m) = cdata.J * vp;
+  }
+}
+
+void HybridPlannerProblem::eval_stance_velocity(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  const auto& model = robot_->model();
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const int nv = nv_, nq = nq_;
+  const Vec q = in(0), vm = in(1);
+  const Vec qh = cmap_.normalized(q);
+  const mb::ConstraintSet& set = stance_sets_[b.j];
+  mb::constraintDerivatives(model, dws_, set, qh, vm, Vec::Zero(nv), Vec::Zero(set.dim()), cd_);
+  vals = cd_.Jv;
+  if (J) {
+    cmap_.apply_tangent_map(q, cd_.dJv_dq, J->block(0, 0, b.rows, nq));
+    J->block(0, nq, b.rows, nv) = cd_.J;
+  }
+}
+
+void HybridPlannerProblem::eval_stance_position(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const int nq = nq_;
+  const mb::ConstraintSet& set = stance_pos_sets_[b.j];
+  const Vec q = in(0);
+  Vec p, pa;
+  Mat Jp, Ja;
+  foot_rows(set, cmap_.normalized(q), p, J ? &Jp : nullptr);
+  if (b.j == 0) {
+    vals = p - stance_anchor0_;
+  } else {
+    const Vec qa = in(1);
+    foot_rows(set, cmap_.normalized(qa), pa, J ? &Ja : nullptr);
+    vals = p - pa;
+    if (J) cmap_.apply_tangent_map(qa, -Ja, J->block(0, nq, b.rows, nq));
+  }
+  if (J) cmap_.apply_tangent_map(q, Jp, J->block(0, 0, b.rows, nq));
+}
+
+void HybridPlannerProblem::eval_guard(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  const auto& model = robot_->model();
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const int nv = nv_, nq = nq_;
+  const Vec q = in(0);
+  const Vec qh = cmap_.normalized(q);
+  const auto& f = robot_->spec().feet[foot(p_.stance[b.j + 1])];
+  const int fid = model.frameId(f.frame);
+  mb::forwardKinematics<double>(model, data_, qh);
+  Eigen::Matrix3Xd Jpt(3, nv);
+  for (int k = 0; k < b.rows; ++k) {
+    const Eigen::Vector3d pt = mb::pointPosition<double>(model, data_, fid, f.points[k].point);
+    const Eigen::Vector3d& n = p_.landing_normal[b.j];
+    vals(k) = n.dot(pt) - p_.landing_offset[b.j];
+    if (b.inputs.size() > 1) {  // the elastic guard: s⁺ − s⁻
+      const int sp = b.inputs[1].first;
+      vals(k) -= x(sp + k) - x(sp + b.rows + k);
+      if (J) {
+        (*J)(k, nq + k) = -1.0;
+        (*J)(k, nq + b.rows + k) = 1.0;
+      }
+    }
+    if (J) {
+      mb::pointJacobian<double>(model, data_, fid, f.points[k].point, Jpt);
+      const Mat row = n.transpose() * Jpt;
+      cmap_.apply_tangent_map(q, row, J->block(k, 0, 1, nq));
+    }
+  }
+}
+
+void HybridPlannerProblem::eval_loops(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const int nq = nq_;
+  const Vec q = in(0);
+  Vec phi;
+  Mat Jl;
+  foot_rows(loops_, cmap_.normalized(q), phi, J ? &Jl : nullptr);
+  vals = phi;
+  if (J) cmap_.apply_tangent_map(q, Jl, J->block(0, 0, b.rows, nq));
+}
+
+void HybridPlannerProblem::eval_unit_quaternion(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const Vec q = in(0);
+  vals(0) = q.segment<4>(3).squaredNorm() - 1.0;
+  if (J) J->block(0, 3, 1, 4) = 2.0 * q.segment<4>(3).transpose();
+}
+
+void HybridPlannerProblem::eval_legs_apart(const Block& b, const Vec& x, Vec& vals, Mat* J) const {
+  const auto& model = robot_->model();
+  auto in = [&](int i) -> Vec { return x.segment(b.inputs[i].first, b.inputs[i].second); };
+  const int nv = nv_, nq = nq_;
+  const Vec q = in(0);
+  const Vec qh = cmap_.normalized(q);
+  mb::forwardKinematics<double>(model, data_, qh);
+  const Side st = p_.stance[b.j];
+  const double sgn = st == Side::kLeft ? 1.0 : -1.0;
+  const Eigen::Vector3d lateral(-std::sin(p_.heading[b.j]), std::cos(p_.heading[b.j]), 0.0);
+  Eigen::Matrix3Xd Jpt(3, nv);
+  Mat row = Mat::Zero(1, nv);
+  for (int which = 0; which < 2; ++which) {
+    const auto& f = robot_->spec().feet[which == 0 ? foot(p_.stance[b.j + 1]) : foot(st)];
+    const double s = (which == 0 ? 1.0 : -1.0) * sgn / static_cast<double>(f.points.size());
+    const int fid = model.frameId(f.frame);
+    for (const auto& pt : f.points) {
+      vals(0) += s * lateral.dot(mb::pointPosition<double>(model, data_, fid, pt.point));
+      if (J) {
+        mb::pointJacobian<double>(model, data_, fid, pt.point, Jpt);
+        row += s * lateral.transpose() * Jpt;
+      }
+    }
+  }
+  if (J) cmap_.apply_tangent_map(q, row, J->block(0, 0, 1, nq));
 }
 
 HybridPlannerProblem::Violation HybridPlannerProblem::worst_violation(const Vec& x) const {

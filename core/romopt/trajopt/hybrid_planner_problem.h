@@ -201,6 +201,16 @@ class HybridPlannerProblem final : public optim::NlpProblem {
   void add(Kind kind, int j, int i, int rows, std::vector<std::pair<int, int>> inputs);
   /// vals (b.rows) and, with J, the dense Jacobian over the block's inputs (rows × cols).
   void eval(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  // eval per block kind: vals and J come zeroed and sized.
+  void eval_collocation(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_embedding(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_impact_map(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_stance_velocity(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_stance_position(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_guard(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_loops(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_unit_quaternion(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  void eval_legs_apart(const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
   multibody::ConstraintSet foot_set(int foot, double heading, bool loops) const;
   /// Contact-row positions of a foot's set at q (the rows of foot_set without loops) and their
   /// tangent Jacobian.
