@@ -318,6 +318,182 @@ EvaluateInput read_evaluate(const experiment::Experiment& exp) {
   return in;
 }
 
+/// One evaluation's table from its grid results (`done`, keyed by key()): per grid point the
+/// results, the ratios R3/R2, tasks gained and lost (C2 also per metre walked and the speed
+/// ratio); per R3 the counts, the largest reduction and the mean ratios; and the CSV.
+struct EvaluationTable {
+  json evaluation;  ///< {"points": [...], "summary": {...}}
+  std::string csv;
+};
+
+EvaluationTable tabulate(const std::string& eval, const json& done, const EvaluateInput& in) {
+  const Axis &ax = in.ax, &ay = in.ay;
+  const std::vector<RomEntry>& roms = in.roms;
+  const int r2 = in.r2;
+  const std::vector<size_t>& r3s = in.r3s;
+  const int nx = static_cast<int>(ax.values.size()), ny = static_cast<int>(ay.values.size());
+  auto task_at = [&in](int i, int j) { return in.task_at(i, j); };
+  json points = json::array();
+  json summary = json::object();
+  std::map<size_t, json> best;  // per R3: {ratio, i, j}
+  std::map<size_t, std::array<int, 4>> counts;  // both, gained, lost, neither
+  std::ostringstream csv;
+  csv << "i,j," << ax.name() << "," << ay.name() << ",rom,setting,status,cost,iterations,seconds,ratio_to_lip,gained,lost,reason\n";
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      json p = {{"i", i}, {"j", j}, {"task", task_at(i, j).to_json()}};
+      json res = json::object(), ratios = json::object(), gained = json::object(), lost = json::object();
+      json per_metre = json::object(), speed = json::object();  // C2: per metre walked, measured speeds
+      const json& e2 = done.at(key(eval, static_cast<size_t>(r2), i, j));
+      const bool ok2 = e2.value("status", "") == "ok";
+      for (size_t r = 0; r < roms.size(); ++r) {
+        if (eval == kClosedLoop && roms[r].label == "R1") continue;
+        const json& e = done.at(key(eval, r, i, j));
+        res[roms[r].name] = e;
+        const bool ok = e.value("status", "") == "ok";
+        json ratio = nullptr;
+        bool gain = false, loss = false;
+        if (roms[r].label == "R3") {
+          if (ok && ok2) ratio = e["cost"].get<double>() / e2["cost"].get<double>();
+          gain = ok && !ok2;
+          loss = !ok && ok2;
+          ratios[roms[r].name] = ratio;
+          if (eval == kClosedLoop) {
+            // where both walk forward (cost_per_metre: at least 5 % of a forward command)
+            const json m = e.value("cost_per_metre", json()), m2 = e2.value("cost_per_metre", json());
+            const bool forward = ok && ok2 && m.is_number() && m2.is_number();
+            per_metre[roms[r].name] = forward ? json(m.get<double>() / m2.get<double>()) : json();
+            speed[roms[r].name] = forward ? json(e["speed"]["forward_velocity"].get<double>() /
+                                                 e2["speed"]["forward_velocity"].get<double>())
+                                          : json();
+          }
+          gained[roms[r].name] = gain;
+          lost[roms[r].name] = loss;
+          auto& c = counts[r];
+          ++c[ok && ok2 ? 0 : gain ? 1 : loss ? 2 : 3];
+          if (ratio.is_number() && (best[r].is_null() || ratio.get<double>() < best[r]["ratio"].get<double>()))
+            best[r] = {{"ratio", ratio}, {"i", i}, {"j", j}, {"task", task_at(i, j).to_json()}};
+        }
+        csv << i << "," << j << "," << ax.values[i] << "," << ay.values[j] << "," << roms[r].name << "," << roms[r].label
+            << "," << e.value("status", "") << "," << csv_number(e.value("cost", json())) << ","
+            << (e.contains("iterations") ? e["iterations"].dump() : "") << ","
+            << csv_number(e.value("solve_seconds", e.value("wall_seconds", json()))) << ","
+            << csv_number(ratio) << "," << (roms[r].label == "R3" ? (gain ? "1" : "0") : "") << ","
+            << (roms[r].label == "R3" ? (loss ? "1" : "0") : "") << ",\"" << quoted(e.value("reason", "")) << "\"\n";
+      }
+      p["results"] = res;
+      p["ratio"] = ratios;
+      if (eval == kClosedLoop) {
+        p["ratio_per_metre"] = per_metre;
+        p["speed_ratio"] = speed;
+      }
+      p["gained"] = gained;
+      p["lost"] = lost;
+      points.push_back(std::move(p));
+    }
+  for (size_t r : r3s) {
+    const auto& c = counts[r];
+    json sm = {{"label", roms[r].label}, {"both_succeed", c[0]}, {"gained", c[1]}, {"lost", c[2]}, {"neither", c[3]}};
+    if (!best[r].is_null()) {
+      sm["min_ratio"] = best[r]["ratio"];
+      sm["max_reduction"] = 1.0 - best[r]["ratio"].get<double>();
+      sm["max_reduction_at"] = {{"i", best[r]["i"]}, {"j", best[r]["j"]}, {"task", best[r]["task"]}};
+      double sum = 0;
+      int n = 0;
+      for (const auto& p : points)
+        if (p["ratio"][roms[r].name].is_number()) {
+          sum += p["ratio"][roms[r].name].get<double>();
+          ++n;
+        }
+      sm["mean_ratio"] = sum / n;
+      // C2 also per metre walked and as measured speed R3/R2, over the tasks both walk: a ROM
+      // that falls short of the command is cheaper per second partly for walking slower
+      for (const char* k : {"ratio_per_metre", "speed_ratio"}) {
+        double m = 0;
+        int c = 0;
+        for (const auto& pt : points)
+          if (pt.contains(k) && pt[k].value(roms[r].name, json()).is_number()) {
+            m += pt[k][roms[r].name].get<double>();
+            ++c;
+          }
+        if (c > 0) sm[std::string("mean_") + k] = m / c;
+      }
+    } else {
+      sm["max_reduction"] = nullptr;
+    }
+    summary[roms[r].name] = sm;
+  }
+  return {{{"points", points}, {"summary", summary}}, csv.str()};
+}
+
+/// A resumed run's state: the checkpoint with the most results of the two places one can be
+/// (the finished result's checkpoint.json, or the live one beside a killed run's folder), refused
+/// unless made with the same settings, plugins and ROM files (`fp`); and its kept closed-loop
+/// runs copied into this run's live folder.
+void resume_from(const std::string& resume_dir, const json& fp, bool root, bool quiet, const std::string& live_dir,
+                 json& done, json& warm_pool) {
+  json best;
+  for (const std::string& c : {resume_dir + "/checkpoint.json", fs::absolute(resume_dir).string() + ".checkpoint/checkpoint.json"})
+    if (fs::exists(c)) {
+      json j = io::read_json_file(c);
+      if (j.value("schema", "") != kCheckpointSchema) throw InputError(c, "not an evaluate checkpoint");
+      if (best.is_null() || j["done"].size() > best["done"].size()) best = j;
+    }
+  if (best.is_null()) throw InputError("--resume " + resume_dir, "no checkpoint.json there (nor in " + resume_dir + ".checkpoint)");
+  if (!fingerprints_match(best["fingerprint"], fp, evaluate_study().settings))
+    throw InputError("--resume " + resume_dir,
+                     "the checkpoint was made with other settings, plugins or ROM files (only plot may change)");
+  done = best["done"];
+  warm_pool = best["warm"];
+  if (!quiet) std::cerr << "evaluate: resuming with " << done.size() << " grid results done\n";
+  // the kept closed-loop runs of the resumed run (a finished result, or another live checkpoint)
+  if (root)
+    for (const std::string& c : {resume_dir + "/closed_loop", fs::absolute(resume_dir).string() + ".checkpoint/closed_loop"})
+      if (fs::exists(c) && fs::weakly_canonical(c) != fs::weakly_canonical(live_dir + "/closed_loop")) {
+        fs::create_directories(live_dir + "/closed_loop");
+        fs::copy(c, live_dir + "/closed_loop", fs::copy_options::recursive | fs::copy_options::skip_existing);
+      }
+}
+
+/// result.json's content (without the viewer pages).
+json evaluate_result(const experiment::Experiment& exp, const EvaluateInput& in, json evaluations,
+                     const exec::Executor& executor, long job_errors) {
+  json rom_list = json::array();
+  for (const auto& r : in.roms)
+    rom_list.push_back({{"name", r.name}, {"label", r.label}, {"path", r.path.empty() ? json(nullptr) : json(r.path)}});
+  json result = {{"schema", "romopt.evaluate/1"},
+                 {"robot", in.robot->spec().name},
+                 {"grid", {{"x", in.ax.to_json()}, {"y", in.ay.to_json()}, {"fixed_task", in.fixed.to_json()}}},
+                 {"roms", rom_list},
+                 {"reference", in.roms[in.r2].name},
+                 {"evaluations", std::move(evaluations)},
+                 {"executor", {{"plugin", exp.has("executor") ? exp.section("executor").plugin : kDefaultExecutor},
+                               {"workers", executor.workers()}}},
+                 {"warm_start", in.warm ? "C1: each (row, ROM) from the same ROM's latest solved column of its row; "
+                                          "the first column, and a failed warm start, from the nominal gait"
+                                        : "none (nominal gait)"},
+                 {"job_errors", job_errors}};
+  if (in.do_c1) result["trajopt_options"] = in.options.to_json();
+  return result;
+}
+
+/// The viewer: per task of the grid, its C1 gaits (one per ROM) in gaits/<i>_<j>.html; the pages
+/// written, by task.
+json write_gait_pages(const robot::Robot& robot, const std::map<std::string, std::map<size_t, json>>& gaits,
+                      const json& terrain, io::ResultDir& out) {
+  json pages = json::object();
+  for (const auto& [g, by_rom] : gaits) {
+    viewer::Scene sc;
+    sc.title = "evaluate " + robot.spec().name + ": task " + g;
+    sc.terrain = terrain.value(g, json());
+    json motions = json::array();
+    for (const auto& [r, m] : by_rom) motions.push_back(m);
+    if (viewer::write_viewer_data(out.path("gaits/" + g + ".html"), viewer::scene_data(robot, sc, motions), {"three.min.js"}))
+      pages[g] = "gaits/" + g + ".html";
+  }
+  return pages;
+}
+
 }  // namespace
 
 StudySpec evaluate_study() {
@@ -380,15 +556,12 @@ StudySpec evaluate_study() {
     // --- settings
     const EvaluateInput in = read_evaluate(exp);
     const Axis &ax = in.ax, &ay = in.ay;
-    const Task& fixed = in.fixed;
     const bool do_c1 = in.do_c1, do_c2 = in.do_c2, warm = in.warm, shift = in.shift;
     const LipRomConfig& lip = in.lip;
     const ClosedLoopSettings& cl = in.cl;
     const std::shared_ptr<const robot::Robot> robot = in.robot;
     const std::vector<RomEntry>& roms = in.roms;
     const json& rom_hashes = in.rom_hashes;
-    const int r2 = in.r2;
-    const std::vector<size_t>& r3s = in.r3s;
     const std::shared_ptr<optim::NlpSolver> solver = in.solver;
     const WalkingOptions& options = in.options;
     const int nx = static_cast<int>(ax.values.size()), ny = static_cast<int>(ay.values.size());
@@ -404,29 +577,7 @@ StudySpec evaluate_study() {
     const std::string live = live_dir + "/checkpoint.json";
     json done = json::object();  // key(eval, rom, i, j) -> entry
     json warm_pool = json::object();  // "rom|j" -> Warm (the row's latest solution)
-    if (!ctx.resume_dir.empty()) {
-      json best;
-      for (const std::string& c : {ctx.resume_dir + "/checkpoint.json", fs::absolute(ctx.resume_dir).string() + ".checkpoint/checkpoint.json"})
-        if (fs::exists(c)) {
-          json j = io::read_json_file(c);
-          if (j.value("schema", "") != kCheckpointSchema) throw InputError(c, "not an evaluate checkpoint");
-          if (best.is_null() || j["done"].size() > best["done"].size()) best = j;
-        }
-      if (best.is_null()) throw InputError("--resume " + ctx.resume_dir, "no checkpoint.json there (nor in " + ctx.resume_dir + ".checkpoint)");
-      if (!fingerprints_match(best["fingerprint"], fp, evaluate_study().settings))
-        throw InputError("--resume " + ctx.resume_dir,
-                         "the checkpoint was made with other settings, plugins or ROM files (only plot may change)");
-      done = best["done"];
-      warm_pool = best["warm"];
-      if (!quiet) std::cerr << "evaluate: resuming with " << done.size() << " grid results done\n";
-    }
-    // the kept closed-loop runs of the resumed run (a finished result, or another live checkpoint)
-    if (root && !ctx.resume_dir.empty())
-      for (const std::string& c : {ctx.resume_dir + "/closed_loop", fs::absolute(ctx.resume_dir).string() + ".checkpoint/closed_loop"})
-        if (fs::exists(c) && fs::weakly_canonical(c) != fs::weakly_canonical(live_dir + "/closed_loop")) {
-          fs::create_directories(live_dir + "/closed_loop");
-          fs::copy(c, live_dir + "/closed_loop", fs::copy_options::recursive | fs::copy_options::skip_existing);
-        }
+    if (!ctx.resume_dir.empty()) resume_from(ctx.resume_dir, fp, root, quiet, live_dir, done, warm_pool);
     auto checkpoint = [&]() {
       if (!root) return;
       fs::create_directories(live_dir);
@@ -551,126 +702,12 @@ StudySpec evaluate_study() {
     json evaluations = json::object();
     for (const std::string eval : {kTrajopt, kClosedLoop}) {
       if (!(eval == kTrajopt ? do_c1 : do_c2)) continue;
-      json points = json::array();
-      json summary = json::object();
-      std::map<size_t, json> best;  // per R3: {ratio, i, j}
-      std::map<size_t, std::array<int, 4>> counts;  // both, gained, lost, neither
-      std::ostringstream csv;
-      csv << "i,j," << ax.name() << "," << ay.name() << ",rom,setting,status,cost,iterations,seconds,ratio_to_lip,gained,lost,reason\n";
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          json p = {{"i", i}, {"j", j}, {"task", task_at(i, j).to_json()}};
-          json res = json::object(), ratios = json::object(), gained = json::object(), lost = json::object();
-          json per_metre = json::object(), speed = json::object();  // C2: per metre walked, measured speeds
-          const json& e2 = done.at(key(eval, static_cast<size_t>(r2), i, j));
-          const bool ok2 = e2.value("status", "") == "ok";
-          for (size_t r = 0; r < roms.size(); ++r) {
-            if (eval == kClosedLoop && roms[r].label == "R1") continue;
-            const json& e = done.at(key(eval, r, i, j));
-            res[roms[r].name] = e;
-            const bool ok = e.value("status", "") == "ok";
-            json ratio = nullptr;
-            bool gain = false, loss = false;
-            if (roms[r].label == "R3") {
-              if (ok && ok2) ratio = e["cost"].get<double>() / e2["cost"].get<double>();
-              gain = ok && !ok2;
-              loss = !ok && ok2;
-              ratios[roms[r].name] = ratio;
-              if (eval == kClosedLoop) {
-                // where both walk forward (cost_per_metre: at least 5 % of a forward command)
-                const json m = e.value("cost_per_metre", json()), m2 = e2.value("cost_per_metre", json());
-                const bool forward = ok && ok2 && m.is_number() && m2.is_number();
-                per_metre[roms[r].name] = forward ? json(m.get<double>() / m2.get<double>()) : json();
-                speed[roms[r].name] = forward ? json(e["speed"]["forward_velocity"].get<double>() /
-                                                     e2["speed"]["forward_velocity"].get<double>())
-                                              : json();
-              }
-              gained[roms[r].name] = gain;
-              lost[roms[r].name] = loss;
-              auto& c = counts[r];
-              ++c[ok && ok2 ? 0 : gain ? 1 : loss ? 2 : 3];
-              if (ratio.is_number() && (best[r].is_null() || ratio.get<double>() < best[r]["ratio"].get<double>()))
-                best[r] = {{"ratio", ratio}, {"i", i}, {"j", j}, {"task", task_at(i, j).to_json()}};
-            }
-            csv << i << "," << j << "," << ax.values[i] << "," << ay.values[j] << "," << roms[r].name << "," << roms[r].label
-                << "," << e.value("status", "") << "," << csv_number(e.value("cost", json())) << ","
-                << (e.contains("iterations") ? e["iterations"].dump() : "") << ","
-                << csv_number(e.value("solve_seconds", e.value("wall_seconds", json()))) << ","
-                << csv_number(ratio) << "," << (roms[r].label == "R3" ? (gain ? "1" : "0") : "") << ","
-                << (roms[r].label == "R3" ? (loss ? "1" : "0") : "") << ",\"" << quoted(e.value("reason", "")) << "\"\n";
-          }
-          p["results"] = res;
-          p["ratio"] = ratios;
-          if (eval == kClosedLoop) {
-            p["ratio_per_metre"] = per_metre;
-            p["speed_ratio"] = speed;
-          }
-          p["gained"] = gained;
-          p["lost"] = lost;
-          points.push_back(std::move(p));
-        }
-      for (size_t r : r3s) {
-        const auto& c = counts[r];
-        json sm = {{"label", roms[r].label}, {"both_succeed", c[0]}, {"gained", c[1]}, {"lost", c[2]}, {"neither", c[3]}};
-        if (!best[r].is_null()) {
-          sm["min_ratio"] = best[r]["ratio"];
-          sm["max_reduction"] = 1.0 - best[r]["ratio"].get<double>();
-          sm["max_reduction_at"] = {{"i", best[r]["i"]}, {"j", best[r]["j"]}, {"task", best[r]["task"]}};
-          double sum = 0;
-          int n = 0;
-          for (const auto& p : points)
-            if (p["ratio"][roms[r].name].is_number()) {
-              sum += p["ratio"][roms[r].name].get<double>();
-              ++n;
-            }
-          sm["mean_ratio"] = sum / n;
-          // C2 also per metre walked and as measured speed R3/R2, over the tasks both walk: a ROM
-          // that falls short of the command is cheaper per second partly for walking slower
-          for (const char* k : {"ratio_per_metre", "speed_ratio"}) {
-            double m = 0;
-            int c = 0;
-            for (const auto& pt : points)
-              if (pt.contains(k) && pt[k].value(roms[r].name, json()).is_number()) {
-                m += pt[k][roms[r].name].get<double>();
-                ++c;
-              }
-            if (c > 0) sm[std::string("mean_") + k] = m / c;
-          }
-        } else {
-          sm["max_reduction"] = nullptr;
-        }
-        summary[roms[r].name] = sm;
-      }
-      evaluations[eval] = {{"points", points}, {"summary", summary}};
-      out.write_text(eval + ".csv", csv.str());
+      EvaluationTable t = tabulate(eval, done, in);
+      evaluations[eval] = std::move(t.evaluation);
+      out.write_text(eval + ".csv", t.csv);
     }
-    json rom_list = json::array();
-    for (const auto& r : roms) rom_list.push_back({{"name", r.name}, {"label", r.label}, {"path", r.path.empty() ? json(nullptr) : json(r.path)}});
-    json result = {{"schema", "romopt.evaluate/1"},
-                   {"robot", robot->spec().name},
-                   {"grid", {{"x", ax.to_json()}, {"y", ay.to_json()}, {"fixed_task", fixed.to_json()}}},
-                   {"roms", rom_list},
-                   {"reference", roms[r2].name},
-                   {"evaluations", evaluations},
-                   {"executor", {{"plugin", exp.has("executor") ? exp.section("executor").plugin : kDefaultExecutor},
-                                 {"workers", executor->workers()}}},
-                   {"warm_start", warm ? "C1: each (row, ROM) from the same ROM's latest solved column of its row; "
-                                         "the first column, and a failed warm start, from the nominal gait"
-                                       : "none (nominal gait)"},
-                   {"job_errors", job_errors}};
-    if (do_c1) result["trajopt_options"] = options.to_json();
-    // the viewer: per task of the grid, its gaits (one per ROM) in gaits/<i>_<j>.html
-    json gait_pages = json::object();
-    for (const auto& [g, by_rom] : gaits) {
-      viewer::Scene sc;
-      sc.title = "evaluate " + robot->spec().name + ": task " + g;
-      sc.terrain = gait_terrain[g];
-      json motions = json::array();
-      for (const auto& [r, m] : by_rom) motions.push_back(m);
-      if (viewer::write_viewer_data(out.path("gaits/" + g + ".html"), viewer::scene_data(*robot, sc, motions), {"three.min.js"}))
-        gait_pages[g] = "gaits/" + g + ".html";
-    }
-    if (!gait_pages.empty()) result["gait_pages"] = gait_pages;
+    json result = evaluate_result(exp, in, std::move(evaluations), *executor, job_errors);
+    if (const json pages = write_gait_pages(*robot, gaits, gait_terrain, out); !pages.empty()) result["gait_pages"] = pages;
     out.write_json("result.json", result);
     io::write_json_atomic(out.path("checkpoint.json"), {{"schema", kCheckpointSchema}, {"fingerprint", fp}, {"done", done}, {"warm", warm_pool}}, -1);
     if (do_c2 && cl.keep_runs && fs::exists(live_dir + "/closed_loop")) {
