@@ -389,6 +389,137 @@ struct GoldfarbIdnaniQp::Impl {
     return best;
   }
 
+  // ---- the phases of a solve (solve_into) ----
+
+  /// Zero rows are skipped, or the QP is infeasible when their bounds exclude 0 (the message);
+  /// every constraint's equality flag. "" when consistent.
+  std::string mark_rows() {
+    std::fill(sgn.begin(), sgn.end(), 0);
+    for (int c = 0; c < nc; ++c) {
+      skip[c] = 0;
+      eqlike[c] = lower(c) == upper(c);
+      if (row_norm(c) == 0.0) {
+        // 0 must lie in [lower, upper].
+        const double lo = lower(c), up = upper(c);
+        if (lo > opt.tolerance * (1.0 + std::abs(lo)) || up < -opt.tolerance * (1.0 + std::abs(up)))
+          return "infeasible: " + describe(c) + " is a zero row whose bounds exclude 0";
+        skip[c] = 1;
+      }
+    }
+    return "";
+  }
+
+  /// From a warm active set: the equalities factored (dependent ones skipped), then the warm
+  /// set's inequalities and bounds, then the most negative multiplier dropped until the set is
+  /// dual feasible; a skipped equality the result violates makes the QP infeasible.
+  QpStatus start_from_warm_set(const QpWarmStart& warm) {
+    for (int c = 0; c < nc; ++c) {
+      if (!eqlike[c] || skip[c]) continue;
+      compute_d(c, 1);
+      if (dependent())
+        skip[c] = 1;  // checked for consistency below
+      else
+        add_factor(c, 1);
+    }
+    auto try_warm = [&](int c, QpBound b) {
+      if (b != QpBound::kLower && b != QpBound::kUpper) return;
+      if (eqlike[c] || skip[c] || sgn[c] != 0) return;
+      const int sigma = b == QpBound::kLower ? 1 : -1;
+      if (!std::isfinite(sigma > 0 ? lower(c) : upper(c))) return;
+      compute_d(c, sigma);
+      if (dependent()) return;
+      add_factor(c, sigma);
+      ++stats->warm_factorized;
+    };
+    for (size_t i = 0; i < warm.active_set.in.size(); ++i) try_warm(m_eq + static_cast<int>(i), warm.active_set.in[i]);
+    for (size_t j = 0; j < warm.active_set.x.size(); ++j)
+      try_warm(m_eq + m_in + static_cast<int>(j), warm.active_set.x[j]);
+    for (;;) {
+      primal_dual_from_active_set();
+      int k = -1;
+      double umin = 0.0;
+      for (int j = 0; j < q; ++j)
+        if (!eqlike[act[j]] && u[j] < umin) {
+          umin = u[j];
+          k = j;
+        }
+      if (k < 0) break;
+      drop_factor(k);
+      ++iterations;
+      ++stats->drops;
+    }
+    for (int c = 0; c < nc; ++c) {
+      if (!eqlike[c] || !skip[c] || row_norm(c) == 0.0) continue;
+      if (std::abs(slack(c, 1, x)) > threshold(c, lower(c))) {
+        failed_constraint = c;
+        return QpStatus::kInfeasible;
+      }
+    }
+    return QpStatus::kSolved;
+  }
+
+  /// From the unconstrained minimum: the equalities added one by one with dual steps.
+  QpStatus start_cold() {
+    x = x0;
+    for (int c = 0; c < nc; ++c) {
+      if (!eqlike[c] || skip[c]) continue;
+      const int sigma = slack(c, 1, x) > 0.0 ? -1 : 1;
+      const Outcome o = add_with_steps(c, sigma);
+      if (o == Outcome::kInfeasible) return QpStatus::kInfeasible;
+      if (o == Outcome::kIterationLimit) return QpStatus::kIterationLimit;
+    }
+    return QpStatus::kSolved;
+  }
+
+  /// The dual iterations: the most violated constraint added until none is.
+  QpStatus dual_iterations() {
+    for (;;) {
+      int sigma = 0;
+      const int p = most_violated(&sigma);
+      if (p < 0) return QpStatus::kSolved;
+      if (iterations >= opt.max_iterations) return QpStatus::kIterationLimit;
+      const Outcome o = add_with_steps(p, sigma);
+      if (o == Outcome::kAdded) ++iterations;
+      if (o == Outcome::kInfeasible) return QpStatus::kInfeasible;
+      if (o == Outcome::kIterationLimit) return QpStatus::kIterationLimit;
+    }
+  }
+
+  /// x, the multipliers (the interface's signs) and the active set into res; its objective,
+  /// iterations and, unless solved, its message.
+  void write_result(QpStatus status, QpResult& res) {
+    res.x = x;
+    for (int j = 0; j < q; ++j) {
+      const int c = act[j];
+      const double lam = -sgn[c] * u[j];
+      if (c < m_eq) {
+        res.lambda_eq[c] = lam;
+      } else if (c < m_eq + m_in) {
+        res.lambda_in[c - m_eq] = lam;
+        res.active_set.in[c - m_eq] = eqlike[c] ? QpBound::kEquality : (sgn[c] > 0 ? QpBound::kLower : QpBound::kUpper);
+      } else {
+        res.lambda_x[c - m_eq - m_in] = lam;
+        res.active_set.x[c - m_eq - m_in] =
+            eqlike[c] ? QpBound::kEquality : (sgn[c] > 0 ? QpBound::kLower : QpBound::kUpper);
+      }
+    }
+    for (int i = 0; i < m_in; ++i)
+      if (eqlike[m_eq + i]) res.active_set.in[i] = QpBound::kEquality;
+    for (int j = 0; j < nb; ++j)
+      if (eqlike[m_eq + m_in + j]) res.active_set.x[j] = QpBound::kEquality;
+    tmp.noalias() = P->H * x;
+    res.objective = 0.5 * x.dot(tmp) + P->g.dot(x);
+    res.iterations = iterations;
+    if (status == QpStatus::kInfeasible) {
+      res.message = "infeasible: " + (failed_constraint >= 0 ? describe(failed_constraint) : std::string("?")) +
+                    " cannot be satisfied together with the active constraints";
+    } else if (status == QpStatus::kIterationLimit) {
+      std::ostringstream os;
+      os << "iteration limit: " << opt.max_iterations << " active-set changes";
+      res.message = os.str();
+    }
+  }
+
   std::string describe(int c) const {
     std::ostringstream os;
     if (c < m_eq)
@@ -520,21 +651,10 @@ void GoldfarbIdnaniQp::solve_into(const QpProblem& P, const QpWarmStart* warm, Q
   // ---- constraint bookkeeping ----
   for (int i = 0; i < m_eq; ++i) S.eq_norm[i] = P.A_eq.row(i).norm();
   for (int i = 0; i < m_in; ++i) S.in_norm[i] = P.C.row(i).norm();
-  std::fill(S.sgn.begin(), S.sgn.end(), 0);
-  for (int c = 0; c < S.nc; ++c) {
-    S.skip[c] = 0;
-    S.eqlike[c] = S.lower(c) == S.upper(c);
-    if (S.row_norm(c) == 0.0) {
-      // 0 must lie in [lower, upper].
-      const double lo = S.lower(c), up = S.upper(c);
-      if (lo > options_.tolerance * (1.0 + std::abs(lo)) ||
-          up < -options_.tolerance * (1.0 + std::abs(up))) {
-        res.message = "infeasible: " + S.describe(c) + " is a zero row whose bounds exclude 0";
-        finish(QpStatus::kInfeasible);
-        return;
-      }
-      S.skip[c] = 1;
-    }
+  if (std::string why = S.mark_rows(); !why.empty()) {
+    res.message = std::move(why);
+    finish(QpStatus::kInfeasible);
+    return;
   }
   if (n == 0) {
     res.objective = 0.0;
@@ -547,14 +667,10 @@ void GoldfarbIdnaniQp::solve_into(const QpProblem& P, const QpWarmStart* warm, Q
   S.llt.solveInPlace(S.x0);
   S.q = 0;
 
-  using Outcome = Impl::Outcome;
-  QpStatus status = QpStatus::kSolved;
-  bool use_warm = warm != nullptr &&
-                  (warm->active_set.in.size() == static_cast<size_t>(m_in) ||
-                   warm->active_set.in.empty()) &&
-                  (warm->active_set.x.size() == static_cast<size_t>(nb) ||
-                   warm->active_set.x.empty()) &&
-                  warm->active_set.size() > 0;
+  const bool use_warm = warm != nullptr &&
+                        (warm->active_set.in.size() == static_cast<size_t>(m_in) || warm->active_set.in.empty()) &&
+                        (warm->active_set.x.size() == static_cast<size_t>(nb) || warm->active_set.x.empty()) &&
+                        warm->active_set.size() > 0;
   stats_.warm_started = use_warm;
   bool fast_done = false;
   if (use_warm && options_.warm_fast_path) {
@@ -569,118 +685,13 @@ void GoldfarbIdnaniQp::solve_into(const QpProblem& P, const QpWarmStart* warm, Q
     S.ensure_J0();
     S.J = S.J0;
   }
-
-  if (fast_done) {
-    stats_.warm_factorized = S.q;
-  } else if (use_warm) {
-    // Factorize equalities, then the warm set, skipping dependent rows.
-    for (int c = 0; c < S.nc; ++c) {
-      if (!S.eqlike[c] || S.skip[c]) continue;
-      S.compute_d(c, 1);
-      if (S.dependent())
-        S.skip[c] = 1;  // checked for consistency below
-      else
-        S.add_factor(c, 1);
-    }
-    auto try_warm = [&](int c, QpBound b) {
-      if (b != QpBound::kLower && b != QpBound::kUpper) return;
-      if (S.eqlike[c] || S.skip[c] || S.sgn[c] != 0) return;
-      const int sigma = b == QpBound::kLower ? 1 : -1;
-      if (!std::isfinite(sigma > 0 ? S.lower(c) : S.upper(c))) return;
-      S.compute_d(c, sigma);
-      if (S.dependent()) return;
-      S.add_factor(c, sigma);
-      ++stats_.warm_factorized;
-    };
-    for (size_t i = 0; i < warm->active_set.in.size(); ++i)
-      try_warm(m_eq + static_cast<int>(i), warm->active_set.in[i]);
-    for (size_t j = 0; j < warm->active_set.x.size(); ++j)
-      try_warm(m_eq + m_in + static_cast<int>(j), warm->active_set.x[j]);
-    // Make the set dual feasible: drop the most negative inequality multiplier until none is.
-    for (;;) {
-      S.primal_dual_from_active_set();
-      int k = -1;
-      double umin = 0.0;
-      for (int j = 0; j < S.q; ++j)
-        if (!S.eqlike[S.act[j]] && S.u[j] < umin) {
-          umin = S.u[j];
-          k = j;
-        }
-      if (k < 0) break;
-      S.drop_factor(k);
-      ++S.iterations;
-      ++stats_.drops;
-    }
-    for (int c = 0; c < S.nc; ++c) {
-      if (!S.eqlike[c] || !S.skip[c] || S.row_norm(c) == 0.0) continue;
-      if (std::abs(S.slack(c, 1, S.x)) > S.threshold(c, S.lower(c))) {
-        S.failed_constraint = c;
-        status = QpStatus::kInfeasible;
-        break;
-      }
-    }
-  } else {
-    S.x = S.x0;
-    for (int c = 0; c < S.nc && status == QpStatus::kSolved; ++c) {
-      if (!S.eqlike[c] || S.skip[c]) continue;
-      const int sigma = S.slack(c, 1, S.x) > 0.0 ? -1 : 1;
-      const Outcome o = S.add_with_steps(c, sigma);
-      if (o == Outcome::kInfeasible) status = QpStatus::kInfeasible;
-      if (o == Outcome::kIterationLimit) status = QpStatus::kIterationLimit;
-    }
-  }
-
-  // ---- dual iterations ----
-  while (status == QpStatus::kSolved) {
-    int sigma = 0;
-    const int p = S.most_violated(&sigma);
-    if (p < 0) break;
-    if (S.iterations >= options_.max_iterations) {
-      status = QpStatus::kIterationLimit;
-      break;
-    }
-    const Outcome o = S.add_with_steps(p, sigma);
-    if (o == Outcome::kAdded) ++S.iterations;
-    if (o == Outcome::kInfeasible) status = QpStatus::kInfeasible;
-    if (o == Outcome::kIterationLimit) status = QpStatus::kIterationLimit;
-  }
-
+  QpStatus status = QpStatus::kSolved;
+  if (fast_done) stats_.warm_factorized = S.q;
+  else status = use_warm ? S.start_from_warm_set(*warm) : S.start_cold();
+  if (status == QpStatus::kSolved) status = S.dual_iterations();
   // Clean x and u from the final factorization (removes drift of the updates).
   if (status == QpStatus::kSolved && !fast_done) S.primal_dual_from_active_set();
-
-  // ---- results ----
-  res.x = S.x;
-  for (int j = 0; j < S.q; ++j) {
-    const int c = S.act[j];
-    const double lam = -S.sgn[c] * S.u[j];
-    if (c < m_eq) {
-      res.lambda_eq[c] = lam;
-    } else if (c < m_eq + m_in) {
-      res.lambda_in[c - m_eq] = lam;
-      res.active_set.in[c - m_eq] =
-          S.eqlike[c] ? QpBound::kEquality : (S.sgn[c] > 0 ? QpBound::kLower : QpBound::kUpper);
-    } else {
-      res.lambda_x[c - m_eq - m_in] = lam;
-      res.active_set.x[c - m_eq - m_in] =
-          S.eqlike[c] ? QpBound::kEquality : (S.sgn[c] > 0 ? QpBound::kLower : QpBound::kUpper);
-    }
-  }
-  for (int i = 0; i < m_in; ++i)
-    if (S.eqlike[m_eq + i]) res.active_set.in[i] = QpBound::kEquality;
-  for (int j = 0; j < nb; ++j)
-    if (S.eqlike[m_eq + m_in + j]) res.active_set.x[j] = QpBound::kEquality;
-  S.tmp.noalias() = P.H * S.x;
-  res.objective = 0.5 * S.x.dot(S.tmp) + P.g.dot(S.x);
-  res.iterations = S.iterations;
-  if (status == QpStatus::kInfeasible) {
-    res.message = "infeasible: " +
-                  (S.failed_constraint >= 0 ? S.describe(S.failed_constraint) : std::string("?")) +
-                  " cannot be satisfied together with the active constraints";
-  } else if (status == QpStatus::kIterationLimit) {
-    std::ostringstream os;
-    os << "iteration limit: " << options_.max_iterations << " active-set changes";
-    res.message = os.str();
-  }
+  S.write_result(status, res);
   finish(status);
 }
 
