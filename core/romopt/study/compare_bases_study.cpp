@@ -263,6 +263,91 @@ experiment::Experiment configuration_experiment(const experiment::Experiment& ex
   return sub;
 }
 
+/// The mean normalized cost of every iteration of a model optimization's history (NaN where none).
+std::vector<double> history_costs(const json& history) {
+  std::vector<double> costs;
+  for (const auto& r : history) costs.push_back(get(r["mean_normalized_cost"]));
+  return costs;
+}
+
+/// A configuration's row of the table from its model optimization's result: its bases and
+/// sizes, the costs (first, last, best, per iteration), the last (up to) 10 iterations' mean cost
+/// and their mean ratio to the first configuration's at the same iterations (the same tasks:
+/// every configuration draws the same samples, so the ratio cancels most of the sampling noise
+/// of small N), the time per iteration, the failures and the planner timing.
+json configuration_row(const Configuration& c, const json& sub_result, double wall, const std::vector<double>& costs,
+                       const std::vector<double>& first_costs, json planner) {
+  const json& h = sub_result["history"];
+  double best = kNaN, sec = 0;
+  int failures = 0;
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    if (std::isfinite(costs[k]) && !(best <= costs[k])) best = costs[k];
+    sec += get(h[k]["wall_seconds"]);
+    failures += static_cast<int>(h[k]["failures"].size());
+  }
+  const int tail = static_cast<int>(std::min<std::size_t>(10, costs.size()));
+  double tail_sum = 0, ratio_sum = 0;
+  int tail_n = 0, ratio_n = 0;
+  for (std::size_t k = costs.size() - tail; k < costs.size(); ++k) {
+    if (!std::isfinite(costs[k])) continue;
+    tail_sum += costs[k];
+    ++tail_n;
+    if (k < first_costs.size() && std::isfinite(first_costs[k]) && first_costs[k] > 0) {
+      ratio_sum += costs[k] / first_costs[k];
+      ++ratio_n;
+    }
+  }
+  const double tail_cost = tail_n > 0 ? tail_sum / tail_n : kNaN;
+  const double tail_ratio = ratio_n > 0 ? ratio_sum / ratio_n : kNaN;
+  const double first = get(sub_result["first_mean_normalized_cost"]), last = get(sub_result["last_mean_normalized_cost"]);
+  const double per_iter = h.empty() ? kNaN : sec / static_cast<double>(h.size());
+  const trajopt::LipRomConfig cfg = trajopt::LipRomConfig::from_json(c.lip, "");
+  return {{"name", c.name},
+          {"embedding_basis", c.embedding_basis},
+          {"dynamics_basis", c.dynamics_basis},
+          {"embedding_order", cfg.embedding_order},
+          {"dynamics_order", cfg.dynamics_order},
+          {"trainable", rom::to_string(cfg.trainable)},
+          {"n_theta", c.rom.n_theta()},
+          {"n_phi_e", c.rom.n_phi_e()},
+          {"n_phi_d", c.rom.n_phi_d()},
+          {"n_y", c.rom.n_y()},
+          {"iterations_done", sub_result["iterations_done"]},
+          {"first_cost", num(first)},
+          {"final_cost", num(last)},
+          {"best_cost", num(best)},
+          {"costs", costs_json(costs)},
+          {"tail_iterations", tail},
+          {"tail_cost", num(tail_cost)},
+          {"tail_ratio_to_first", num(tail_ratio)},
+          {"reduction_percent", num(100.0 * (1.0 - last / first))},
+          {"seconds_per_iteration", num(per_iter)},
+          {"wall_seconds", wall},
+          {"failures", failures},
+          {"planner", std::move(planner)},
+          {"result", c.name + "/result.json"}};
+}
+
+/// The row as a line of compare_bases.csv (the header in the study's run).
+std::string csv_row(const json& row) {
+  const json& planner = row["planner"];
+  const bool pa = planner["available"].get<bool>();
+  std::ostringstream csv;
+  csv << csv_text(row["name"].get<std::string>()) << "," << row["embedding_basis"].get<std::string>() << ","
+      << row["dynamics_basis"].get<std::string>() << "," << row["embedding_order"].get<int>() << ","
+      << row["dynamics_order"].get<int>() << "," << row["trainable"].get<std::string>() << "," << row["n_theta"].get<int>()
+      << "," << row["n_phi_e"].get<int>() << "," << row["n_phi_d"].get<int>() << "," << row["iterations_done"].get<int>()
+      << "," << csv_number(get(row["first_cost"])) << "," << csv_number(get(row["final_cost"])) << ","
+      << csv_number(get(row["best_cost"])) << "," << csv_number(get(row["reduction_percent"])) << ","
+      << csv_number(get(row["seconds_per_iteration"])) << "," << csv_number(get(row["wall_seconds"])) << ","
+      << row["failures"].get<int>() << "," << (pa ? csv_number(1e3 * get(planner["solve_median_s"])) : "") << ","
+      << (pa ? csv_number(1e3 * get(planner["solve_p99_s"])) : "") << ","
+      << (pa ? std::to_string(planner["failures"].get<int>()) : "") << ","
+      << csv_text(pa ? std::string("") : planner["reason"].get<std::string>()) << "," << row["tail_iterations"].get<int>()
+      << "," << csv_number(get(row["tail_cost"])) << "," << csv_number(get(row["tail_ratio_to_first"])) << "\n";
+  return csv.str();
+}
+
 }  // namespace
 
 StudySpec compare_bases_study() {
@@ -345,81 +430,17 @@ StudySpec compare_bases_study() {
       if (!root) continue;
       copy_dir(stable / c.name, fs::path(out.dir()) / c.name);
 
-      // the row
-      const json& h = sub_result["history"];
-      double best = kNaN, sec = 0;
-      int failures = 0;
-      std::vector<double> costs;
-      for (const auto& r : h) {
-        const double v = get(r["mean_normalized_cost"]);
-        if (std::isfinite(v) && !(best <= v)) best = v;
-        costs.push_back(v);
-        sec += get(r["wall_seconds"]);
-        failures += static_cast<int>(r["failures"].size());
-      }
+      const std::vector<double> costs = history_costs(sub_result["history"]);
       if (i == 0) first_costs = costs;
-      // The last (up to) 10 iterations: their mean cost, and their mean cost ratio to the first
-      // configuration's at the same iterations (the same tasks: every configuration draws the
-      // same samples), which cancels most of the sampling noise of small N.
-      const int tail = static_cast<int>(std::min<std::size_t>(10, costs.size()));
-      double tail_sum = 0, ratio_sum = 0;
-      int tail_n = 0, ratio_n = 0;
-      for (std::size_t k = costs.size() - tail; k < costs.size(); ++k) {
-        if (!std::isfinite(costs[k])) continue;
-        tail_sum += costs[k];
-        ++tail_n;
-        if (k < first_costs.size() && std::isfinite(first_costs[k]) && first_costs[k] > 0) {
-          ratio_sum += costs[k] / first_costs[k];
-          ++ratio_n;
-        }
-      }
-      const double tail_cost = tail_n > 0 ? tail_sum / tail_n : kNaN;
-      const double tail_ratio = ratio_n > 0 ? ratio_sum / ratio_n : kNaN;
-      const double first = get(sub_result["first_mean_normalized_cost"]), last = get(sub_result["last_mean_normalized_cost"]);
-      const double per_iter = h.empty() ? kNaN : sec / static_cast<double>(h.size());
       rom::Rom trained = rom::Rom::load((fs::path(out.dir()) / c.name / "rom.json").string());
       json planner = {{"available", false}, {"reason", "n/a: disabled (settings.planner.enabled)"}};
       if (ps["enabled"].get<bool>()) {
         if (!quiet) std::cerr << "compare_bases: planner timing with '" << c.name << "'\n";
         planner = planner_times(trained, ps, at + "/planner");
       }
-      const trajopt::LipRomConfig cfg = trajopt::LipRomConfig::from_json(c.lip, "");
-      json row = {{"name", c.name},
-                  {"embedding_basis", c.embedding_basis},
-                  {"dynamics_basis", c.dynamics_basis},
-                  {"embedding_order", cfg.embedding_order},
-                  {"dynamics_order", cfg.dynamics_order},
-                  {"trainable", rom::to_string(cfg.trainable)},
-                  {"n_theta", c.rom.n_theta()},
-                  {"n_phi_e", c.rom.n_phi_e()},
-                  {"n_phi_d", c.rom.n_phi_d()},
-                  {"n_y", c.rom.n_y()},
-                  {"iterations_done", sub_result["iterations_done"]},
-                  {"first_cost", num(first)},
-                  {"final_cost", num(last)},
-                  {"best_cost", num(best)},
-                  {"costs", costs_json(costs)},
-                  {"tail_iterations", tail},
-                  {"tail_cost", num(tail_cost)},
-                  {"tail_ratio_to_first", num(tail_ratio)},
-                  {"reduction_percent", num(100.0 * (1.0 - last / first))},
-                  {"seconds_per_iteration", num(per_iter)},
-                  {"wall_seconds", wall},
-                  {"failures", failures},
-                  {"planner", planner},
-                  {"result", c.name + "/result.json"}};
+      const json row = configuration_row(c, sub_result, wall, costs, first_costs, std::move(planner));
+      csv << csv_row(row);
       rows.push_back(row);
-      const bool pa = planner["available"].get<bool>();
-      csv << csv_text(c.name) << "," << c.embedding_basis << "," << c.dynamics_basis << "," << cfg.embedding_order << ","
-          << cfg.dynamics_order << "," << rom::to_string(cfg.trainable) << "," << c.rom.n_theta() << "," << c.rom.n_phi_e()
-          << "," << c.rom.n_phi_d() << "," << sub_result["iterations_done"].get<int>() << "," << csv_number(first) << ","
-          << csv_number(last) << "," << csv_number(best) << "," << csv_number(100.0 * (1.0 - last / first)) << ","
-          << csv_number(per_iter) << "," << csv_number(wall) << "," << failures << ","
-          << (pa ? csv_number(1e3 * get(planner["solve_median_s"])) : "") << ","
-          << (pa ? csv_number(1e3 * get(planner["solve_p99_s"])) : "") << ","
-          << (pa ? std::to_string(planner["failures"].get<int>()) : "") << ","
-          << csv_text(pa ? std::string("") : planner["reason"].get<std::string>()) << "," << tail << ","
-          << csv_number(tail_cost) << "," << csv_number(tail_ratio) << "\n";
     }
     if (!root) return 0;
     out.write_text("compare_bases.csv", csv.str());
