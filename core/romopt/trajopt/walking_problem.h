@@ -157,6 +157,32 @@ class WalkingProblem final : public optim::NlpProblem {
   void dynamics_residual(Workspace& w, const Eigen::VectorXd& qh, const Eigen::VectorXd& v, const Eigen::VectorXd& vd,
                          const Eigen::VectorXd& u, const Eigen::VectorXd& lam, bool jac, Eigen::VectorXd& vals) const;
   void eval_block(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd* J) const;
+  // eval_block per block kind: vals and (with jac) J come zeroed and sized; without jac, J is
+  // the workspace's scratch matrix.
+  void eval_linear(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+              bool jac) const;
+  void eval_dynamics(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+                bool jac) const;
+  void eval_kinematics(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+                  bool jac) const;
+  void eval_unit_quaternion(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+                       bool jac) const;
+  void eval_rom(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+           bool jac) const;
+  void eval_collocation(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+                   bool jac) const;
+  void eval_collocation_velocity(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+                            bool jac) const;
+  void eval_impact(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+              bool jac) const;
+  void eval_landing(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+               bool jac) const;
+  void eval_clearance(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+                 bool jac) const;
+  void eval_swing_spline(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+                    bool jac) const;
+  void eval_periodic(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& vals, Eigen::MatrixXd& J,
+                bool jac) const;
   /// A collocation block's collocation point z(x) (its inner block's inputs) and A = ∂z/∂x over
   /// the block's local columns.
   void collocation_point(Workspace& w, const Block& b, const Eigen::VectorXd& x, Eigen::VectorXd& z,
