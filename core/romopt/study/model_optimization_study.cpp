@@ -531,6 +531,197 @@ void check_model_optimization(const experiment::Experiment& exp, const rom::Rom*
   check_simulate_runs(runs);
 }
 
+namespace {
+
+/// The jobs' inputs of one iteration, one per sampled task: its R1 cost when cached, else the
+/// nearest kept R1 solution as its start (r1_warm_starts > 0); the nearest solution of the last
+/// iteration as the ROM solve's start.
+std::vector<json> sample_inputs(const std::vector<Task>& tasks, const State& st,
+                                const std::shared_ptr<const robot::Robot>& robot, const WalkingOptions& options,
+                                const std::shared_ptr<const rom::Rom>& current, int r1_warm_starts) {
+  std::vector<json> inputs;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const Task& t = tasks[i];
+    json r1 = {{"cached", false}};
+    if (auto c = st.r1_cost.find(t.to_json().dump()); c != st.r1_cost.end()) {
+      r1 = {{"cached", true}, {"cost", num(c->second)}};
+    } else {
+      const long n_full = WalkingProblem(robot, t, options).num_variables();
+      r1["start"] = start_json(r1_warm_starts > 0 ? nearest(st.r1_pool, t, n_full) : nullptr);
+    }
+    const long n_rom = WalkingProblem(robot, t, options, current).num_variables();
+    inputs.push_back({{"sample", static_cast<int>(i)}, {"task", t.to_json()}, {"r1", r1}, {"start", start_json(nearest(st.pool, t, n_rom))}});
+  }
+  return inputs;
+}
+
+/// One iteration's samples, read from its jobs' results.
+struct IterationSamples {
+  Eigen::VectorXd grad_sum;      ///< Σ ∇J_i / J_i(R1) over the successful samples
+  double cost_sum = 0;           ///< Σ J_i / J_i(R1) over them
+  int ok = 0;                    ///< how many
+  json costs = json::array(), raw = json::array(), failures = json::array();
+  json sample_seconds, retried = json::array(), retried_first_order = json::array();
+  double grad_seconds = 0, solve_seconds = 0;
+  std::vector<WarmStart> pool;   ///< the successful samples' solutions (the next iteration's starts)
+};
+
+/// Reads the results in sample order: a failed job, an unsolved R1 or ROM solve is a recorded
+/// failure (left out of the means, Algorithm 1); an R1 solved in a job goes into st's cache and
+/// (r1_warm_starts > 0) its pool of the last r1_warm_starts solutions.
+IterationSamples collect_samples(const std::vector<Task>& tasks, const std::vector<exec::JobResult>& results,
+                                 int n_theta, int r1_warm_starts, State& st) {
+  const int samples = static_cast<int>(tasks.size());
+  IterationSamples it;
+  it.grad_sum = Eigen::VectorXd::Zero(n_theta);
+  // each job's solve time (R1 when solved in it, and the ROM's): the critical path of an
+  // iteration on many ranks is its slowest sample (scripts/scaling_estimate.py)
+  it.sample_seconds = json(std::vector<std::nullptr_t>(static_cast<std::size_t>(samples), nullptr));
+  for (int i = 0; i < samples; ++i) {
+    const Task& t = tasks[i];
+    const exec::JobResult& res = results[i];
+    if (!res.ok) {
+      it.failures.push_back({{"sample", i}, {"task", t.to_json()}, {"reason", "the job failed: " + res.error}});
+      it.raw.push_back(nullptr);
+      it.costs.push_back(nullptr);
+      continue;
+    }
+    const json& o = res.output;
+    it.sample_seconds[i] = o.at("solve_seconds");
+    if (o.value("retried_from_nominal_gait", false)) it.retried.push_back(i);
+    if (o.value("retried_without_hessian", false)) it.retried_first_order.push_back(i);
+    it.solve_seconds += o.at("solve_seconds").get<double>();
+    it.grad_seconds += o.at("gradient_seconds").get<double>();
+    if (o.contains("r1")) {  // solved in this job: cache it (in sample order)
+      const json& r1 = o.at("r1");
+      st.r1_cost.emplace(t.to_json().dump(), r1.at("cost").is_null() ? kNaN : r1.at("cost").get<double>());
+      if (r1.contains("solution") && r1_warm_starts > 0) {
+        st.r1_pool.push_back(WarmStart::from_json(r1.at("solution"), "job/r1/solution"));
+        if (st.r1_pool.size() > static_cast<std::size_t>(r1_warm_starts)) st.r1_pool.erase(st.r1_pool.begin());
+      }
+    }
+    const double r1 = o.at("r1_cost").is_null() ? kNaN : o.at("r1_cost").get<double>();
+    it.raw.push_back(o.at("cost"));
+    if (!o.at("solved").get<bool>() || std::isnan(r1)) {
+      const std::string why =
+          std::isnan(r1) ? "the full model (R1) did not solve" : "ROM solve: " + o.at("status").get<std::string>();
+      it.failures.push_back({{"sample", i}, {"task", t.to_json()}, {"reason", why}});
+      it.costs.push_back(nullptr);
+      continue;
+    }
+    it.grad_sum += json_vec(o.at("gradient"));
+    const double c = o.at("cost").get<double>() / r1;
+    it.cost_sum += c;
+    it.costs.push_back(c);
+    it.pool.push_back(WarmStart::from_json(o.at("solution"), "job/solution"));
+    ++it.ok;
+  }
+  return it;
+}
+
+/// A resumed run's state: the checkpoint of the most iterations of the two places one can be (the
+/// finished result's, or the live one beside a killed run's folder), refused unless made with the
+/// same settings, robot and solver (`fp`); θ into `rom`; the earlier ROM snapshots and closed-loop
+/// validations copied into the result and beside the live checkpoint.
+void resume(const std::string& resume_dir, const json& fp, bool root, bool quiet, io::ResultDir& out,
+            const std::string& live_dir, rom::Rom& rom, State& st) {
+  std::vector<std::string> candidates = {resume_dir + "/checkpoint.json",
+                                         fs::absolute(resume_dir).string() + ".checkpoint/checkpoint.json"};
+  json best;
+  for (const auto& c : candidates)
+    if (fs::exists(c)) {
+      json j = io::read_json_file(c);
+      if (j.value("schema", "") != kCheckpointSchema) throw InputError(c, "not a model_optimization checkpoint");
+      if (best.is_null() || j["iteration"].get<int>() > best["iteration"].get<int>()) best = j;
+    }
+  if (best.is_null()) throw InputError("--resume " + resume_dir, "no checkpoint.json there (nor " + candidates[1] + ")");
+  if (!fingerprints_match(best["fingerprint"], fp, model_optimization_settings()))
+    throw InputError("--resume " + resume_dir,
+                     "the checkpoint was made with other settings, robot or solver (only iterations, "
+                     "gradient_tolerance, plot, rom_every and gait_library may change); was: " + best["fingerprint"].dump());
+  st = State::from_json(best);
+  if (st.theta.size() != rom.n_theta())
+    throw InputError("--resume " + resume_dir, "the checkpoint's θ has another size than the ROM's");
+  rom.set_theta(st.theta);
+  if (!quiet) std::cerr << "model_optimization: resuming at iteration " << st.iteration << "\n";
+  if (!root) return;
+  for (const char* sub : {"roms", kValidationDir})
+    for (const std::string& d : {resume_dir + "/" + sub, fs::absolute(resume_dir).string() + ".checkpoint/" + sub}) {
+      std::error_code ec;
+      if (!fs::is_directory(d, ec)) continue;
+      for (const auto& f : fs::directory_iterator(d)) {
+        const std::string name = f.path().filename().string();
+        for (const std::string& to : {out.path(sub), live_dir + "/" + sub}) {
+          fs::create_directories(to);
+          if (!fs::exists(to + "/" + name)) fs::copy(f.path(), to + "/" + name, fs::copy_options::recursive);
+        }
+      }
+    }
+}
+
+/// The trained ROM's own gaits (settings gait_library), carried by rom.json: false when a task
+/// was not solved (gait_library_run.json says which; rom.json then carries none).
+bool write_gait_library(const experiment::Experiment& exp, const ModelOptimizationInput& in, const rom::Rom& rom,
+                        int iterations_done, bool quiet, io::ResultDir& out) {
+  json solves = json::array();
+  auto lib = build_gait_library(in.robot, std::make_shared<const rom::Rom>(rom), in.options, *in.solver, *in.gait_grid,
+                                quiet, solves);
+  out.write_json("gait_library_run.json", {{"schema", "romopt.gait_library_run/1"}, {"solves", solves}});
+  if (!lib) {
+    std::cerr << "model_optimization: a gait-library task was not solved (gait_library_run.json); rom.json "
+                 "carries no library\n";
+    return false;
+  }
+  lib->info["experiment"] = exp.file;
+  lib->info["iterations"] = iterations_done;
+  rom::Rom carried = rom;
+  carried.metadata["gait_library"] = lib->to_json();
+  out.write_json("gait_library.json", carried.metadata["gait_library"]);
+  carried.save(out.path("rom.json"));
+  return true;
+}
+
+/// viewer.html: one stride of `task` with the initial ROM and with the optimized one.
+void write_viewer_strides(const ModelOptimizationInput& in, const Task& task, bool given_initial_rom,
+                          const std::shared_ptr<const rom::Rom>& start_rom, const rom::Rom& rom, int iterations_done,
+                          io::ResultDir& out) {
+  viewer::Scene scene;
+  scene.title = "model_optimization " + in.robot->spec().name + ": initial against optimized ROM, task " +
+                task.to_json().dump();
+  const std::string first = given_initial_rom ? "initial ROM" : "LIP (initial ROM)";
+  const std::vector<std::pair<std::string, std::shared_ptr<const rom::Rom>>> models = {
+      {first, start_rom},
+      {"optimized ROM (" + std::to_string(iterations_done) + " iterations)", std::make_shared<const rom::Rom>(rom)}};
+  for (const auto& [name, r] : models) {
+    WalkingProblem problem(in.robot, task, in.options, r);
+    NominalGait nominal(problem);
+    const WalkingSolution sol = solve_walking(problem, *in.solver, optim::NlpStart(nominal.x()));
+    if (!sol.solved) {
+      std::cerr << "model_optimization: the viewer's stride with the " << name << " did not solve ("
+                << optim::to_string(sol.result.status) << "); the page leaves it out\n";
+      continue;
+    }
+    viewer::Motion m = viewer::stride_motion(problem, sol.result.x, name);
+    m.info = {{"cost", sol.cost}};
+    scene.terrain = viewer::stride_terrain(problem);
+    scene.motions.push_back(std::move(m));
+  }
+  if (!scene.motions.empty()) viewer::write_viewer(out.path("viewer.html"), *in.robot, scene);
+}
+
+/// The validated ROMs (and kept runs) from beside the live checkpoint into the result, and the
+/// best of them as rom_closed_loop_best.json.
+void collect_validations(const std::string& live_dir, const json& history, io::ResultDir& out) {
+  fs::copy(live_dir + "/" + kValidationDir, out.path(kValidationDir),
+           fs::copy_options::recursive | fs::copy_options::update_existing);
+  if (const auto three = viewer::three_js()) io::write_file_atomic(out.path(std::string(kValidationDir) + "/three.min.js"), *three);
+  if (const json* best = best_validation(history))
+    fs::copy_file(out.path(std::string(kValidationDir) + "/" + (*best)["rom"].get<std::string>()),
+                  out.path("rom_closed_loop_best.json"), fs::copy_options::overwrite_existing);
+}
+
+}  // namespace
+
 int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out, const RunContext& ctx,
                            const rom::Rom* initial_rom) {
     const std::string at = exp.file + ":/settings";
@@ -563,44 +754,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     State st;
     st.rng.seed(static_cast<std::uint64_t>(exp.settings["seed"].get<long long>()));
     st.theta = rom.theta();
-    if (!ctx.resume_dir.empty()) {
-      std::vector<std::string> candidates = {ctx.resume_dir + "/checkpoint.json",
-                                             fs::absolute(ctx.resume_dir).string() + ".checkpoint/checkpoint.json"};
-      json best;
-      for (const auto& c : candidates)
-        if (fs::exists(c)) {
-          json j = io::read_json_file(c);
-          if (j.value("schema", "") != kCheckpointSchema) throw InputError(c, "not a model_optimization checkpoint");
-          if (best.is_null() || j["iteration"].get<int>() > best["iteration"].get<int>()) best = j;
-        }
-      if (best.is_null())
-        throw InputError("--resume " + ctx.resume_dir, "no checkpoint.json there (nor " + candidates[1] + ")");
-      if (!fingerprints_match(best["fingerprint"], fp, model_optimization_settings()))
-        throw InputError("--resume " + ctx.resume_dir,
-                         "the checkpoint was made with other settings, robot or solver (only iterations, "
-                         "gradient_tolerance, plot, rom_every and gait_library may change); was: " + best["fingerprint"].dump());
-      st = State::from_json(best);
-      if (st.theta.size() != rom.n_theta())
-        throw InputError("--resume " + ctx.resume_dir, "the checkpoint's θ has another size than the ROM's");
-      rom.set_theta(st.theta);
-      if (!quiet) std::cerr << "model_optimization: resuming at iteration " << st.iteration << "\n";
-      // the earlier snapshots (rom_every) and closed-loop validations, from the resumed result or
-      // its live checkpoint
-      if (root)
-        for (const char* sub : {"roms", kValidationDir})
-          for (const std::string& d : {ctx.resume_dir + "/" + sub, fs::absolute(ctx.resume_dir).string() + ".checkpoint/" + sub}) {
-            std::error_code ec;
-            if (!fs::is_directory(d, ec)) continue;
-            for (const auto& f : fs::directory_iterator(d)) {
-              const std::string name = f.path().filename().string();
-              for (const std::string& to : {out.path(sub), live_dir + "/" + sub}) {
-                fs::create_directories(to);
-                if (!fs::exists(to + "/" + name))
-                  fs::copy(f.path(), to + "/" + name, fs::copy_options::recursive);
-              }
-            }
-          }
-    }
+    if (!ctx.resume_dir.empty()) resume(ctx.resume_dir, fp, root, quiet, out, live_dir, rom, st);
 
     const json executor_info = {{"plugin", exp.has("executor") ? exp.section("executor").plugin : kDefaultExecutor},
                                 {"workers", executor->workers()}};
@@ -686,93 +840,35 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       auto current = std::make_shared<const rom::Rom>(rom);
       std::vector<Task> tasks;
       for (int i = 0; i < samples; ++i) tasks.push_back(dist.sample(st.rng, i % dist.strata()));
-      Eigen::VectorXd grad_sum = Eigen::VectorXd::Zero(rom.n_theta());
-      json costs = json::array(), raw = json::array(), failures = json::array(), task_json = json::array();
+      json task_json = json::array();
+      for (const Task& t : tasks) task_json.push_back(t.to_json());
       // One map() over the N samples: the jobs' inputs fix everything they depend on (the
       // warm starts, the cached R1 costs), so the result does not depend on the executor.
-      std::vector<json> inputs;
-      for (int i = 0; i < samples; ++i) {
-        const Task& t = tasks[i];
-        task_json.push_back(t.to_json());
-        json r1 = {{"cached", false}};
-        if (auto c = st.r1_cost.find(t.to_json().dump()); c != st.r1_cost.end()) {
-          r1 = {{"cached", true}, {"cost", num(c->second)}};
-        } else {
-          const long n_full = WalkingProblem(robot, t, options).num_variables();
-          r1["start"] = start_json(r1_warm_starts > 0 ? nearest(st.r1_pool, t, n_full) : nullptr);
-        }
-        const long n_rom = WalkingProblem(robot, t, options, current).num_variables();
-        inputs.push_back({{"sample", i}, {"task", t.to_json()}, {"r1", r1}, {"start", start_json(nearest(st.pool, t, n_rom))}});
-      }
+      const std::vector<json> inputs = sample_inputs(tasks, st, robot, options, current, r1_warm_starts);
       const auto m0 = std::chrono::steady_clock::now();
       const std::vector<exec::JobResult> results = executor->map(
           inputs, [&robot, &solver, &options, current, shift](const json& in) {
             return inner_job(in, robot, *solver, options, current, shift);
           });
       const double map_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
-      std::vector<WarmStart> pool;
-      double cost_sum = 0;
-      int ok = 0;
-      double grad_seconds = 0, solve_seconds = 0;
-      // each job's solve time (R1 when solved in it, and the ROM's): the critical path of an
-      // iteration on many ranks is its slowest sample (scripts/scaling_estimate.py)
-      json sample_seconds = json(std::vector<std::nullptr_t>(static_cast<std::size_t>(samples), nullptr));
-      json retried = json::array();  // samples whose warm-started ROM solve failed and were solved again
-      json retried_first_order = json::array();  // samples with a solve that needed the first-order retry
-      for (int i = 0; i < samples; ++i) {
-        const Task& t = tasks[i];
-        const exec::JobResult& res = results[i];
-        if (!res.ok) {
-          failures.push_back({{"sample", i}, {"task", t.to_json()}, {"reason", "the job failed: " + res.error}});
-          raw.push_back(nullptr);
-          costs.push_back(nullptr);
-          continue;
-        }
-        const json& o = res.output;
-        sample_seconds[i] = o.at("solve_seconds");
-        if (o.value("retried_from_nominal_gait", false)) retried.push_back(i);
-        if (o.value("retried_without_hessian", false)) retried_first_order.push_back(i);
-        solve_seconds += o.at("solve_seconds").get<double>();
-        grad_seconds += o.at("gradient_seconds").get<double>();
-        if (o.contains("r1")) {  // solved in this job: cache it (in sample order)
-          const json& r1 = o.at("r1");
-          st.r1_cost.emplace(t.to_json().dump(), r1.at("cost").is_null() ? kNaN : r1.at("cost").get<double>());
-          if (r1.contains("solution") && r1_warm_starts > 0) {
-            st.r1_pool.push_back(WarmStart::from_json(r1.at("solution"), "job/r1/solution"));
-            if (st.r1_pool.size() > static_cast<std::size_t>(r1_warm_starts)) st.r1_pool.erase(st.r1_pool.begin());
-          }
-        }
-        const double r1 = o.at("r1_cost").is_null() ? kNaN : o.at("r1_cost").get<double>();
-        raw.push_back(o.at("cost"));
-        if (!o.at("solved").get<bool>() || std::isnan(r1)) {
-          const std::string why = std::isnan(r1) ? "the full model (R1) did not solve"
-                                                 : "ROM solve: " + o.at("status").get<std::string>();
-          failures.push_back({{"sample", i}, {"task", t.to_json()}, {"reason", why}});
-          costs.push_back(nullptr);
-          continue;
-        }
-        grad_sum += json_vec(o.at("gradient"));
-        const double c = o.at("cost").get<double>() / r1;
-        cost_sum += c;
-        costs.push_back(c);
-        pool.push_back(WarmStart::from_json(o.at("solution"), "job/solution"));
-        ++ok;
-      }
+      IterationSamples got = collect_samples(tasks, results, rom.n_theta(), r1_warm_starts, st);
+      const json& failures = got.failures;
+      const int ok = got.ok;
       total_failures += static_cast<int>(failures.size());
       if (ok == 0) {
         write_outputs();
         throw StudyError("iteration " + std::to_string(k) + ": no sample solved (" + failures.dump() + ")");
       }
-      st.pool = std::move(pool);
-      const Eigen::VectorXd g = grad_sum / ok;
-      const double mean = cost_sum / ok;
+      st.pool = std::move(got.pool);
+      const Eigen::VectorXd g = got.grad_sum / ok;
+      const double mean = got.cost_sum / ok;
       const modelopt::Step step = modelopt::take_step(rule, st.step, g, mean);
       st.theta += step.delta;
       rom.set_theta(st.theta);
       st.history.push_back({{"iteration", k},
                             {"mean_normalized_cost", mean},
-                            {"normalized_costs", costs},
-                            {"costs", raw},
+                            {"normalized_costs", got.costs},
+                            {"costs", got.raw},
                             {"tasks", task_json},
                             {"gradient_norm", g.norm()},
                             {"step_norm", step.delta.norm()},
@@ -781,11 +877,11 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
                             {"shrunk", step.shrunk},
                             {"rejected", step.rejected},
                             {"failures", failures},
-                            {"retried_from_nominal_gait", retried},
-                            {"retried_without_hessian", retried_first_order},
-                            {"solve_seconds", solve_seconds},
-                            {"sample_seconds", sample_seconds},
-                            {"gradient_seconds", grad_seconds},
+                            {"retried_from_nominal_gait", got.retried},
+                            {"retried_without_hessian", got.retried_first_order},
+                            {"solve_seconds", got.solve_seconds},
+                            {"sample_seconds", got.sample_seconds},
+                            {"gradient_seconds", got.grad_seconds},
                             {"wall_seconds", map_seconds}});
       st.iteration = k + 1;
       if (gtol > 0 && g.norm() < gtol) st.converged = true;
@@ -802,57 +898,11 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
     if (st.iteration == first_iteration || validation) write_outputs();  // nothing ran (e.g. resumed at the budget)
     if (!root) return 0;
     int exit_code = 0;
-    if (gait_grid) {  // the trained ROM's own gaits, carried by rom.json
-      json solves = json::array();
-      auto lib = build_gait_library(robot, std::make_shared<const rom::Rom>(rom), options, *solver, *gait_grid, quiet,
-                                    solves);
-      out.write_json("gait_library_run.json", {{"schema", "romopt.gait_library_run/1"}, {"solves", solves}});
-      if (lib) {
-        lib->info["experiment"] = exp.file;
-        lib->info["iterations"] = st.iteration;
-        rom::Rom carried = rom;
-        carried.metadata["gait_library"] = lib->to_json();
-        out.write_json("gait_library.json", carried.metadata["gait_library"]);
-        carried.save(out.path("rom.json"));
-      } else {
-        std::cerr << "model_optimization: a gait-library task was not solved (gait_library_run.json); rom.json "
-                     "carries no library\n";
-        exit_code = kExitStudyFailed;
-      }
-    }
-    if (viewer_task) {  // one stride with the initial ROM and with the optimized one
-      viewer::Scene scene;
-      scene.title = "model_optimization " + robot->spec().name + ": initial against optimized ROM, task " +
-                    viewer_task->to_json().dump();
-      const std::string first = initial_rom ? "initial ROM" : "LIP (initial ROM)";
-      const std::vector<std::pair<std::string, std::shared_ptr<const rom::Rom>>> models = {
-          {first, start_rom}, {"optimized ROM (" + std::to_string(st.iteration) + " iterations)", std::make_shared<const rom::Rom>(rom)}};
-      for (const auto& [name, r] : models) {
-        WalkingProblem problem(robot, *viewer_task, options, r);
-        NominalGait nominal(problem);
-        const WalkingSolution sol = solve_walking(problem, *solver, optim::NlpStart(nominal.x()));
-        if (!sol.solved) {
-          std::cerr << "model_optimization: the viewer's stride with the " << name << " did not solve ("
-                    << optim::to_string(sol.result.status) << "); the page leaves it out\n";
-          continue;
-        }
-        viewer::Motion m = viewer::stride_motion(problem, sol.result.x, name);
-        m.info = {{"cost", sol.cost}};
-        scene.terrain = viewer::stride_terrain(problem);
-        scene.motions.push_back(std::move(m));
-      }
-      if (!scene.motions.empty()) viewer::write_viewer(out.path("viewer.html"), *robot, scene);
-    }
+    if (gait_grid && !write_gait_library(exp, in, rom, st.iteration, quiet, out)) exit_code = kExitStudyFailed;
+    if (viewer_task) write_viewer_strides(in, *viewer_task, initial_rom != nullptr, start_rom, rom, st.iteration, out);
     if (exp.settings["plot"].get<bool>() && !st.history.empty())
       io::run_plot("model_optimization.py", {out.path("iterations.csv"), out.path("model_optimization.png")});
-    if (validation) {  // the validated ROMs (and kept runs) and the best of them, into the result
-      fs::copy(live_dir + "/" + kValidationDir, out.path(kValidationDir),
-               fs::copy_options::recursive | fs::copy_options::update_existing);
-      if (const auto three = viewer::three_js()) io::write_file_atomic(out.path(std::string(kValidationDir) + "/three.min.js"), *three);
-      if (const json* best = best_validation(st.validation))
-        fs::copy_file(out.path(std::string(kValidationDir) + "/" + (*best)["rom"].get<std::string>()),
-                      out.path("rom_closed_loop_best.json"), fs::copy_options::overwrite_existing);
-    }
+    if (validation) collect_validations(live_dir, st.validation, out);
     std::error_code ec;
     fs::remove_all(live_dir, ec);  // the result folder (committed next) holds the checkpoint now
     (void)total_failures;  // failed samples are part of Algorithm 1 (left out, recorded): not an error
