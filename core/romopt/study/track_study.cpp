@@ -189,6 +189,87 @@ std::vector<TrackRun> track_runs(const experiment::Experiment& exp, const Course
   return out;
 }
 
+/// Per row of the course: the time from the previous row's end to this row's last segment's end
+/// (null from the first row not reached on), and that end time.
+nlohmann::json row_times(const Course& course, const nlohmann::json& path_result) {
+  nlohmann::json rows = nlohmann::json::array();
+  double prev = 0;
+  for (const auto& row : course.rows) {
+    const int last = row["segments"].back().get<int>();
+    const auto& te = path_result["segments"][last]["end_time"];
+    nlohmann::json o = {{"name", row["name"]}};
+    if (te.is_number() && std::isfinite(prev)) {
+      o["time"] = te.get<double>() - prev;
+      o["end_time"] = te;
+      prev = te.get<double>();
+    } else {
+      o["time"] = nullptr;
+      o["end_time"] = nullptr;
+      prev = std::numeric_limits<double>::quiet_NaN();
+    }
+    rows.push_back(std::move(o));
+  }
+  return rows;
+}
+
+/// The viewer: every run's walk (its own page, <dir>/viewer.html) in one page, the first solid.
+void merge_viewer_pages(const nlohmann::json& runs, io::ResultDir& out) {
+  std::vector<nlohmann::json> pages;
+  std::vector<std::string> labels;
+  for (const auto& r : runs) {
+    const std::string page = out.path(r["dir"].get<std::string>() + "/viewer.html");
+    if (!std::filesystem::exists(page)) continue;
+    std::ifstream in(page);
+    std::stringstream text;
+    text << in.rdbuf();
+    pages.push_back(viewer::read_page_data(text.str(), page));
+    labels.push_back(r["name"].get<std::string>());
+  }
+  if (pages.empty()) return;
+  nlohmann::json data = viewer::merge_pages(pages, labels);
+  data["title"] = "track: " + data["title"].get<std::string>();
+  viewer::write_viewer_data(out.path("viewer.html"), data);
+}
+
+/// The table: one line per row, one time per ROM, and the improvement of the last ROM over the
+/// first (first time / last time − 1, as the paper's "speed improvement"); written as track.csv.
+nlohmann::json write_table(const Course& course, const nlohmann::json& runs, io::ResultDir& out) {
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "segment";
+  for (const auto& r : runs) csv << "," << r["name"].get<std::string>() << "_s";
+  if (runs.size() >= 2) csv << ",speed_improvement";
+  csv << "\n";
+  nlohmann::json table = nlohmann::json::array();
+  for (size_t i = 0; i < course.rows.size(); ++i) {
+    csv << course.rows[i]["name"].get<std::string>();
+    nlohmann::json line = {{"segment", course.rows[i]["name"]}, {"times", nlohmann::json::object()}};
+    for (const auto& r : runs) {
+      const auto& t = r["rows"][i]["time"];
+      csv << ",";
+      if (t.is_number()) csv << t.get<double>();
+      else csv << "failed";
+      line["times"][r["name"].get<std::string>()] = t;
+    }
+    if (runs.size() >= 2) {
+      const auto& a = runs.front()["rows"][i]["time"];
+      const auto& b = runs.back()["rows"][i]["time"];
+      csv << ",";
+      if (a.is_number() && b.is_number() && b.get<double>() > 0) {
+        const double imp = a.get<double>() / b.get<double>() - 1.0;
+        csv << imp;
+        line["speed_improvement"] = imp;
+      } else {
+        line["speed_improvement"] = nullptr;
+      }
+    }
+    csv << "\n";
+    table.push_back(std::move(line));
+  }
+  out.write_text("track.csv", csv.str());
+  return table;
+}
+
 }  // namespace
 
 StudySpec track_study() {
@@ -246,24 +327,7 @@ StudySpec track_study() {
       sub.commit();
       nlohmann::json res = nlohmann::json::parse(std::ifstream(out.path(dir + "/result.json")));
       const auto& pr = res["path"];
-      // per row: the time from the previous row's end to this row's last segment's end
-      nlohmann::json rows = nlohmann::json::array();
-      double prev = 0;
-      for (const auto& row : course.rows) {
-        const int last = row["segments"].back().get<int>();
-        const auto& te = pr["segments"][last]["end_time"];
-        nlohmann::json o = {{"name", row["name"]}};
-        if (te.is_number() && std::isfinite(prev)) {
-          o["time"] = te.get<double>() - prev;
-          o["end_time"] = te;
-          prev = te.get<double>();
-        } else {
-          o["time"] = nullptr;
-          o["end_time"] = nullptr;
-          prev = std::numeric_limits<double>::quiet_NaN();
-        }
-        rows.push_back(std::move(o));
-      }
+      const nlohmann::json rows = row_times(course, pr);
       const bool fell = res["fell"].get<bool>(), off = pr["off_track"].get<bool>();
       const std::string status = pr["completed"].get<bool>() ? "completed" : fell ? "fell" : off ? "off track" : "timed out";
       if (status != "completed") code = kExitStudyFailed;
@@ -288,60 +352,8 @@ StudySpec track_study() {
                       {"speed_scale", scale},
                       {"rows", rows}});
     }
-    // the viewer: every run's walk (its own page, <dir>/viewer.html) in one page, the first solid
-    {
-      std::vector<nlohmann::json> pages;
-      std::vector<std::string> labels;
-      for (const auto& r : runs) {
-        const std::string page = out.path(r["dir"].get<std::string>() + "/viewer.html");
-        if (!std::filesystem::exists(page)) continue;
-        std::ifstream in(page);
-        std::stringstream text;
-        text << in.rdbuf();
-        pages.push_back(viewer::read_page_data(text.str(), page));
-        labels.push_back(r["name"].get<std::string>());
-      }
-      if (!pages.empty()) {
-        nlohmann::json data = viewer::merge_pages(pages, labels);
-        data["title"] = "track: " + data["title"].get<std::string>();
-        viewer::write_viewer_data(out.path("viewer.html"), data);
-      }
-    }
-    // the table (CSV): one line per row, one time column per ROM, and the improvement of the last ROM
-    // over the first (first time / last time − 1, as the paper's "speed improvement")
-    std::ostringstream csv;
-    csv.precision(6);
-    csv << "segment";
-    for (const auto& r : runs) csv << "," << r["name"].get<std::string>() << "_s";
-    if (runs.size() >= 2) csv << ",speed_improvement";
-    csv << "\n";
-    nlohmann::json table = nlohmann::json::array();
-    for (size_t i = 0; i < course.rows.size(); ++i) {
-      csv << course.rows[i]["name"].get<std::string>();
-      nlohmann::json line = {{"segment", course.rows[i]["name"]}, {"times", nlohmann::json::object()}};
-      for (const auto& r : runs) {
-        const auto& t = r["rows"][i]["time"];
-        csv << ",";
-        if (t.is_number()) csv << t.get<double>();
-        else csv << "failed";
-        line["times"][r["name"].get<std::string>()] = t;
-      }
-      if (runs.size() >= 2) {
-        const auto& a = runs.front()["rows"][i]["time"];
-        const auto& b = runs.back()["rows"][i]["time"];
-        csv << ",";
-        if (a.is_number() && b.is_number() && b.get<double>() > 0) {
-          const double imp = a.get<double>() / b.get<double>() - 1.0;
-          csv << imp;
-          line["speed_improvement"] = imp;
-        } else {
-          line["speed_improvement"] = nullptr;
-        }
-      }
-      csv << "\n";
-      table.push_back(std::move(line));
-    }
-    out.write_text("track.csv", csv.str());
+    merge_viewer_pages(runs, out);
+    nlohmann::json table = write_table(course, runs, out);
     out.write_json("result.json", {{"schema", "romopt.track/1"},
                                    {"course", {{"rows", course.rows}, {"length", control::Path::from_json(course.path, "").length()}}},
                                    {"runs", runs},
