@@ -248,6 +248,91 @@ std::unique_ptr<CostFn> make_cost(const InverseKinematics* ik, const Eigen::Vect
 
 }  // namespace
 
+/// A linearized step: min ½‖Js dx + rs‖² (when with_targets) or ½‖dx‖² subject to Jc dx = −c
+/// and, for the 1-dof coordinates `qv` (q index, v index) the step would push past a bound,
+/// dx_i = bound_i − q_i (the active set grown until the step is feasible).
+Eigen::VectorXd bounded_step(const Eigen::MatrixXd& Js, const Eigen::VectorXd& rs, const Eigen::MatrixXd& Jc,
+                             const Eigen::VectorXd& c, const Eigen::VectorXd& qq,
+                             const std::vector<std::pair<int, int>>& qv, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, bool with_targets) {
+  const int nv = static_cast<int>(Jc.cols()), mc = static_cast<int>(Jc.rows());
+  std::vector<std::pair<int, double>> active;  // (v index, required dx)
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(nv);
+  for (int pass = 0; pass <= static_cast<int>(qv.size()); ++pass) {
+    const int na = static_cast<int>(active.size());
+    const int mm = mc + na;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nv + mm, nv + mm);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nv + mm);
+    if (with_targets) {
+      K.topLeftCorner(nv, nv) = Js.transpose() * Js + 1e-12 * Eigen::MatrixXd::Identity(nv, nv);
+      rhs.head(nv) = -Js.transpose() * rs;
+    } else {
+      K.topLeftCorner(nv, nv).setIdentity();
+    }
+    Eigen::MatrixXd A(mm, nv);
+    Eigen::VectorXd b(mm);
+    A.topRows(mc) = Jc;
+    b.head(mc) = -c;
+    for (int k = 0; k < na; ++k) {
+      A.row(mc + k).setZero();
+      A(mc + k, active[k].first) = 1.0;
+      b[mc + k] = active[k].second;
+    }
+    K.topRightCorner(nv, mm) = A.transpose();
+    K.bottomLeftCorner(mm, nv) = A;
+    rhs.tail(mm) = b;
+    dx = K.completeOrthogonalDecomposition().solve(rhs).head(nv);
+    bool added = false;
+    for (auto [iq, iv] : qv) {
+      bool is_active = false;
+      for (const auto& a : active) is_active |= a.first == iv;
+      if (is_active) continue;
+      const double x = qq[iq] + dx[iv];
+      if (x < lower[iq] - 1e-13) active.emplace_back(iv, lower[iq] - qq[iq]), added = true;
+      else if (x > upper[iq] + 1e-13) active.emplace_back(iv, upper[iq] - qq[iq]), added = true;
+    }
+    if (!added) break;
+  }
+  return dx;
+}
+
+namespace {
+
+/// Phase 1 of a solve: the bounded least squares (Ceres) from q0 over δ, the hard rows as
+/// residuals of weight penalty_weight, the 1-dof coordinates `qv` within [lower, upper]; q0 ⊕ δ.
+Eigen::VectorXd least_squares(const InverseKinematics* ik, const Eigen::VectorXd& q0, int m,
+                              const std::vector<std::pair<int, int>>& qv, const Eigen::VectorXd& lower_,
+                              const Eigen::VectorXd& upper_, const IkOptions& options_, mb::Data<double>& work_d,
+                              mb::Data<Jet>& work_j, int& iterations) {
+  const mb::Model& model = ik->model();
+  Eigen::VectorXd delta = Eigen::VectorXd::Zero(model.nv);
+  ceres::Problem::Options popt;
+  popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(popt);
+  auto cost = make_cost(ik, q0, std::sqrt(options_.penalty_weight), m, &work_d, &work_j);
+  problem.AddResidualBlock(cost.release(), nullptr, delta.data());
+  for (auto [iq, iv] : qv) {
+    if (std::isfinite(lower_[iq])) problem.SetParameterLowerBound(delta.data(), iv, lower_[iq] - q0[iq]);
+    if (std::isfinite(upper_[iq])) problem.SetParameterUpperBound(delta.data(), iv, upper_[iq] - q0[iq]);
+  }
+  ceres::Solver::Options sopt;
+  sopt.linear_solver_type = ceres::DENSE_QR;
+  sopt.max_num_iterations = options_.max_iterations;
+  sopt.function_tolerance = 1e-16;
+  sopt.gradient_tolerance = 1e-16;
+  sopt.parameter_tolerance = 1e-14;
+  sopt.logging_type = ceres::SILENT;
+  sopt.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(sopt, &problem, &summary);
+  iterations = static_cast<int>(summary.iterations.size());
+  Eigen::VectorXd q = mb::integrate<double>(model, q0, delta, 1.0);
+  mb::normalize<double>(model, q);
+  return q;
+}
+
+}  // namespace
+
 IkResult InverseKinematics::solve(const Eigen::VectorXd& q_start) const {
   const mb::Model& model = model_;
   const int nv = model.nv;
@@ -283,31 +368,7 @@ IkResult InverseKinematics::solve(const Eigen::VectorXd& q_start) const {
   mb::Data<Jet> work_j(model);
 
   // ---- phase 1: bounded least squares (Ceres), constraints as heavy residuals
-  {
-    Eigen::VectorXd delta = Eigen::VectorXd::Zero(nv);
-    ceres::Problem::Options popt;
-    popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(popt);
-    auto cost = make_cost(this, q0, std::sqrt(options_.penalty_weight), m, &work_d, &work_j);
-    problem.AddResidualBlock(cost.release(), nullptr, delta.data());
-    for (auto [iq, iv] : qv) {
-      if (std::isfinite(lower_[iq])) problem.SetParameterLowerBound(delta.data(), iv, lower_[iq] - q0[iq]);
-      if (std::isfinite(upper_[iq])) problem.SetParameterUpperBound(delta.data(), iv, upper_[iq] - q0[iq]);
-    }
-    ceres::Solver::Options sopt;
-    sopt.linear_solver_type = ceres::DENSE_QR;
-    sopt.max_num_iterations = options_.max_iterations;
-    sopt.function_tolerance = 1e-16;
-    sopt.gradient_tolerance = 1e-16;
-    sopt.parameter_tolerance = 1e-14;
-    sopt.logging_type = ceres::SILENT;
-    sopt.num_threads = 1;
-    ceres::Solver::Summary summary;
-    ceres::Solve(sopt, &problem, &summary);
-    res.ceres_iterations = static_cast<int>(summary.iterations.size());
-    q0 = mb::integrate<double>(model, q0, delta, 1.0);
-    mb::normalize<double>(model, q0);
-  }
+  q0 = least_squares(this, q0, m, qv, lower_, upper_, options_, work_d, work_j, res.ceres_iterations);
 
   // ---- phase 2: Gauss–Newton on the equality-constrained problem
   Eigen::VectorXd q = q0;
@@ -345,48 +406,8 @@ IkResult InverseKinematics::solve(const Eigen::VectorXd& q_start) const {
   };
   Eigen::MatrixXd Js, Jc;
   Eigen::VectorXd rs, c;
-  // A linearized step: min ½‖Js dx + rs‖² (when with_targets) or ½‖dx‖² subject to
-  // Jc dx = −c and, for joints the step would push past a bound, dx_i = bound_i − q_i (active
-  // set grown until the step is feasible).
   auto step = [&](const Eigen::VectorXd& qq, bool with_targets) {
-    std::vector<std::pair<int, double>> active;  // (v index, required dx)
-    Eigen::VectorXd dx = Eigen::VectorXd::Zero(nv);
-    for (int pass = 0; pass <= static_cast<int>(qv.size()); ++pass) {
-      const int na = static_cast<int>(active.size());
-      const int mm = mc + na;
-      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nv + mm, nv + mm);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nv + mm);
-      if (with_targets) {
-        K.topLeftCorner(nv, nv) = Js.transpose() * Js + 1e-12 * Eigen::MatrixXd::Identity(nv, nv);
-        rhs.head(nv) = -Js.transpose() * rs;
-      } else {
-        K.topLeftCorner(nv, nv).setIdentity();
-      }
-      Eigen::MatrixXd A(mm, nv);
-      Eigen::VectorXd b(mm);
-      A.topRows(mc) = Jc;
-      b.head(mc) = -c;
-      for (int k = 0; k < na; ++k) {
-        A.row(mc + k).setZero();
-        A(mc + k, active[k].first) = 1.0;
-        b[mc + k] = active[k].second;
-      }
-      K.topRightCorner(nv, mm) = A.transpose();
-      K.bottomLeftCorner(mm, nv) = A;
-      rhs.tail(mm) = b;
-      dx = K.completeOrthogonalDecomposition().solve(rhs).head(nv);
-      bool added = false;
-      for (auto [iq, iv] : qv) {
-        bool is_active = false;
-        for (const auto& a : active) is_active |= a.first == iv;
-        if (is_active) continue;
-        const double x = qq[iq] + dx[iv];
-        if (x < lower_[iq] - 1e-13) active.emplace_back(iv, lower_[iq] - qq[iq]), added = true;
-        else if (x > upper_[iq] + 1e-13) active.emplace_back(iv, upper_[iq] - qq[iq]), added = true;
-      }
-      if (!added) break;
-    }
-    return dx;
+    return bounded_step(Js, rs, Jc, c, qq, qv, lower_, upper_, with_targets);
   };
   // (a) Gauss–Newton on min ½‖r_soft‖² s.t. c = 0 within the bounds
   for (int it = 0; it < options_.max_refine_iterations; ++it) {
