@@ -183,15 +183,13 @@ std::vector<MirrorMap> body_mirror_maps(const RobotSpec& spec, const mb::Model& 
   return C;
 }
 
-SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in, const SymmetrizeOptions& opt) {
-  SymmetrizedRobot out{spec_in, model_in, {}};
-  RobotSpec& spec = out.spec;
-  mb::Model& model = out.model;
-  SymmetrizeReport& rep = out.report;
-  const std::string where = spec.spec_file + ":/mirror";
-  const int nb = model.nbodies();
-  const std::vector<int> mir = mirror_bodies(spec, model);
+namespace {
 
+/// What symmetrization cannot fix: gravity off the x-z plane, or mirror-image joints whose
+/// armature or damping differ.
+void check_symmetrizable(const RobotSpec& spec, const mb::Model& model, const std::vector<int>& mir,
+                         const std::string& where) {
+  const int nb = model.nbodies();
   if (std::abs(model.gravity.y()) > 0)
     throw InputError(where, "gravity has a y component (" + num(model.gravity.y()) +
                                 "): the model cannot be symmetric under the x-z reflection");
@@ -207,8 +205,11 @@ SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in,
     }
   }
 
-  // 1. snap rotations
-  rep.bodies.resize(nb);
+}
+
+/// 1. Every body's placement rotation and every frame's rotation snapped (opt.snap_angle).
+void snap_rotations(mb::Model& model, const SymmetrizeOptions& opt, SymmetrizeReport& rep) {
+  const int nb = model.nbodies();
   for (int a = 0; a < nb; ++a) {
     mb::Body& A = model.bodies[a];
     rep.bodies[a].body = A.name;
@@ -221,7 +222,14 @@ SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in,
     f.R = R;
   }
 
-  // 2. placements and axes, 3. inertias: pairs in tree order (a parent pair comes first)
+}
+
+/// 2. placements and axes, 3. inertias of every mirror pair, in tree order (a parent pair comes
+/// first), each replaced by the mean of itself and its partner's reflection; returns per body
+/// the map from its coordinates into its mirror image's (C_A).
+std::vector<MirrorMap> symmetrize_pairs(const RobotSpec& spec, mb::Model& model, const std::vector<int>& mir,
+                                        const SymmetrizeOptions& opt, const std::string& where) {
+  const int nb = model.nbodies();
   const MirrorMap world{kS, Eigen::Vector3d::Zero()};
   std::vector<MirrorMap> C(nb);
   std::vector<bool> done(nb, false);
@@ -274,7 +282,12 @@ SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in,
     done[a] = done[b] = true;
   }
 
-  // report on the bodies
+  return C;
+}
+
+/// The report's per-body changes and their largest.
+void report_bodies(const mb::Model& model_in, const mb::Model& model, SymmetrizeReport& rep) {
+  const int nb = model.nbodies();
   for (int a = 0; a < nb; ++a) {
     const mb::Body& o = model_in.bodies[a];
     const mb::Body& n = model.bodies[a];
@@ -299,7 +312,13 @@ SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in,
     upd(c.axis, rep.max_axis, nullptr);
   }
 
-  // 4. points of the spec, averaged in body coordinates with their partners' reflections
+}
+
+/// 4. The spec's points (contact points, loop-closure anchors and distances), averaged in body
+/// coordinates with their partners' reflections.
+void symmetrize_points(RobotSpec& spec, const mb::Model& model, const std::vector<int>& mir,
+                       const std::vector<MirrorMap>& C, const SymmetrizeOptions& opt, SymmetrizeReport& rep,
+                       const std::string& where) {
   const auto frame_of = [&](const std::string& name) -> const mb::Frame& { return model.frames[model.frameId(name, spec.spec_file)]; };
   const auto to_body = [&](const mb::Frame& f, const Eigen::Vector3d& x) { return Eigen::Vector3d(f.R * x + f.p); };
   const auto from_body = [&](const mb::Frame& f, const Eigen::Vector3d& x) { return Eigen::Vector3d(f.R.transpose() * (x - f.p)); };
@@ -393,9 +412,12 @@ SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in,
     }
     ldone[i] = ldone[partner] = true;
   }
-  spec.symmetrized = true;
+}
 
-  // check: S T_A(q) = T_B(mirror q) C_A at random states
+/// The check: S T_A(q) = T_B(mirror q) C_A at random states.
+void check_reflection(const RobotSpec& spec, const mb::Model& model, const std::vector<int>& mir,
+                      const std::vector<MirrorMap>& C, const std::string& where) {
+  const int nb = model.nbodies();
   mb::Data<double> d(model), dm(model);
   for (unsigned seed = 1; seed <= 2; ++seed) {
     const Eigen::VectorXd q = mb::randomConfiguration(model, 7919u * seed);
@@ -411,6 +433,25 @@ SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in,
                                     "): the mirror map of the base or a joint's sign does not fit the model");
     }
   }
+}
+
+}  // namespace
+
+SymmetrizedRobot symmetrize(const RobotSpec& spec_in, const mb::Model& model_in, const SymmetrizeOptions& opt) {
+  SymmetrizedRobot out{spec_in, model_in, {}};
+  RobotSpec& spec = out.spec;
+  mb::Model& model = out.model;
+  SymmetrizeReport& rep = out.report;
+  const std::string where = spec.spec_file + ":/mirror";
+  const std::vector<int> mir = mirror_bodies(spec, model);
+  check_symmetrizable(spec, model, mir, where);
+  rep.bodies.resize(model.nbodies());
+  snap_rotations(model, opt, rep);
+  const std::vector<MirrorMap> C = symmetrize_pairs(spec, model, mir, opt, where);
+  report_bodies(model_in, model, rep);
+  symmetrize_points(spec, model, mir, C, opt, rep, where);
+  spec.symmetrized = true;
+  check_reflection(spec, model, mir, C, where);
   return out;
 }
 
