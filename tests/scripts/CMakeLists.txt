@@ -11,3 +11,12 @@ set_tests_properties(check_layers check_layers_self_test PROPERTIES LABELS "laye
 # scripts/scaling_estimate.py on a result with known sample times (and one without them)
 add_test(NAME scaling_estimate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scaling_estimate_test.py)
 set_tests_properties(scaling_estimate PROPERTIES LABELS "scripts" TIMEOUT 60)
+
+# scripts/check_function_length.py: no function in core, plugins or cli over 150 lines but the
+# listed ones, each within its ceiling; its self-test: made-up files with a long, a listed, a
+# grown, a shortened and a missing function must be reported as such.
+add_test(NAME check_function_length COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py
+  --root ${PROJECT_SOURCE_DIR})
+add_test(NAME check_function_length_self_test COMMAND /usr/bin/python3
+  ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py --self-test)
+set_tests_properties(check_function_length check_function_length_self_test PROPERTIES LABELS "layers" TIMEOUT 60)
