@@ -56,7 +56,7 @@ namespace romopt::plugin {
 /// it takes): plugins built against the old version are then refused at load. Not `inline`, so
 /// that every translation unit, and so every plugin, has its own copy of its build's values.
 constexpr romopt_plugin_interface kInterfaces[] = {
-    {"robot", 1},       // romopt::robot::Robot (romopt/robot/robot.h)
+    {"robot", 2},       // romopt::robot::Robot (romopt/robot/robot.h)
     {"basis", 1},       // romopt::rom::Basis (romopt/rom/basis.h)
     {"nlp_solver", 1},  // romopt::optim::NlpSolver (romopt/optim/nlp_solver.h)
     {"qp_solver", 1},   // romopt::optim::QpSolver (romopt/optim/qp_solver.h)

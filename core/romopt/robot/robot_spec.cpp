@@ -28,6 +28,12 @@ Eigen::VectorXd RobotSpec::neutral_q() const {
   return q;
 }
 
+bool RobotSpec::has_springs() const {
+  for (const auto& jt : joints)
+    if (jt.stiffness > 0) return true;
+  return false;
+}
+
 int RobotSpec::joint_index(const std::string& n) const {
   for (size_t i = 0; i < joints.size(); ++i)
     if (joints[i].name == n) return static_cast<int>(i);
@@ -106,7 +112,9 @@ json RobotSpec::summary() const {
                   {"upper", num_or_null(jt.upper)},
                   {"velocity_limit", num_or_null(jt.velocity_limit)},
                   {"damping", jt.damping},
-                  {"armature", jt.armature}});
+                  {"armature", jt.armature},
+                  {"stiffness", jt.stiffness},
+                  {"spring_reference", jt.spring_reference}});
   j["joints"] = js;
   json as = json::array();
   for (const auto& a : actuators) {
@@ -291,7 +299,8 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
   s.nq = s.base_nq + static_cast<int>(s.joints.size());
   s.nv = s.base_nv + static_cast<int>(s.joints.size());
 
-  // optional overrides: "joints": {"name": {"lower", "upper", "damping", "velocity_limit"}}
+  // optional overrides: "joints": {"name": {"lower", "upper", "damping", "velocity_limit", "stiffness",
+  // "spring_reference"}}
   if (const json* jo = r.member(j, "joints", "", false)) {
     if (!jo->is_object()) {
       r.error("/joints", "expected an object mapping joint names to overrides");
@@ -313,6 +322,14 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
           jt.damping = *v;
         }
         if (auto v = r.num(it.value(), "velocity_limit", ptr, false)) jt.velocity_limit = *v;
+        if (auto v = r.num(it.value(), "stiffness", ptr, false)) {
+          if (!(*v >= 0) || !std::isfinite(*v)) r.error(ptr + "/stiffness", "stiffness must be finite and >= 0 (N·m/rad)");
+          jt.stiffness = *v;
+        }
+        if (auto v = r.num(it.value(), "spring_reference", ptr, false)) {
+          if (!std::isfinite(*v)) r.error(ptr + "/spring_reference", "must be finite");
+          jt.spring_reference = *v;
+        }
         if (!(jt.lower <= jt.upper)) {
           std::ostringstream os;
           os << "joint limit lower (" << jt.lower << ") > upper (" << jt.upper << ")";
@@ -377,7 +394,9 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
   }
   s.damping = Eigen::VectorXd::Zero(s.nv);
   s.armature = Eigen::VectorXd::Zero(s.nv);
+  s.stiffness = Eigen::VectorXd::Zero(s.nv);
   for (const auto& jt : s.joints) {
+    s.stiffness[jt.v_index] = jt.stiffness;
     s.q_lower[jt.q_index] = jt.lower;
     s.q_upper[jt.q_index] = jt.upper;
     s.damping[jt.v_index] = jt.damping;

@@ -45,6 +45,11 @@ struct JointSpec {
   double effort_limit = std::numeric_limits<double>::infinity();  ///< the URDF's <limit effort>
   double damping = 0;   ///< viscous damping, N·m·s/rad (URDF <dynamics damping>, or the spec's)
   double armature = 0;  ///< reflected rotor inertia added to M(v_index, v_index), kg·m²
+  /// A torsional spring τ = −stiffness · (q − spring_reference), N·m/rad (the spec's; URDF has no
+  /// spring element). The simulators apply it; the multibody model's dynamics do not contain it
+  /// (a spring-loaded robot is a plant to simulate, not a model the optimizers plan on).
+  double stiffness = 0;
+  double spring_reference = 0;  ///< rad (or m)
 };
 
 struct ActuatorSpec {
@@ -115,6 +120,9 @@ struct RobotSpec {
   Eigen::VectorXd torque_limit;      ///< nu, in use
   Eigen::VectorXd damping;           ///< nv (zero on the base)
   Eigen::VectorXd armature;          ///< nv (zero on the base)
+  Eigen::VectorXd stiffness;         ///< nv: joint springs (JointSpec::stiffness; zero on the base)
+  /// True when some joint has a spring (stiffness > 0).
+  bool has_springs() const;
 
   std::vector<FootSpec> feet;
   std::vector<LoopClosureSpec> loop_closures;

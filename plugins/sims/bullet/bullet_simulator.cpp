@@ -291,12 +291,16 @@ void BulletSimulator::do_step(const Eigen::VectorXd& u) {
   const multibody::Model& model = this->model();
   const SimState& s = state();
   tau_.noalias() = spec().B * u;
+  spring_torque_.setZero(model.nv);
+  for (const auto& jt : spec().joints)
+    if (jt.stiffness > 0) spring_torque_[jt.v_index] = jt.stiffness * (s.q[jt.q_index] - jt.spring_reference);
   robot_->clearForcesAndTorques();
   for (int k = 0; k < model.nv; ++k) {
     const int link = map_.link_of_v[k];
     if (link < 0) continue;  // the base is not actuated
-    // joint damping, explicit (stable: dt · damping / inertia ≪ 1 for the robots here)
-    robot_->addJointTorque(link, tau_[k] - model.v_damping[k] * s.v[k]);
+    // joint damping and springs, explicit (stable: dt · damping / inertia ≪ 1 and dt · √(k / inertia)
+    // ≪ 2 for the robots here; the springs are the spec's, the multibody model has none)
+    robot_->addJointTorque(link, tau_[k] - model.v_damping[k] * s.v[k] - spring_torque_[k]);
   }
   world_->stepSimulation(options_.time_step, 0, options_.time_step);
   read_state();

@@ -87,6 +87,7 @@ class BulletSimulator : public Simulator {
   std::vector<int> flywheel_v_;             ///< velocity index of each flywheel link's joint
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
   Eigen::VectorXd tau_;
+  Eigen::VectorXd spring_torque_;  ///< the spec's joint springs at the state of the step
   Eigen::Vector4d last_quat_ = Eigen::Vector4d(0, 0, 0, 1);
   btAlignedObjectArray<btQuaternion> scratch_q_;
   btAlignedObjectArray<btVector3> scratch_v_;

@@ -160,6 +160,9 @@ std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& mode
     const int k = j.idx_v;
     if (o.damping && model.v_damping[k] > 0) out << " damping=\"" << model.v_damping[k] << "\"";
     if (o.armature && model.v_armature[k] > 0) out << " armature=\"" << model.v_armature[k] << "\"";
+    // joint springs are the spec's (the multibody model has none); MuJoCo applies them natively
+    if (const int js = spec.joint_index(j.name); js >= 0 && spec.joints[js].stiffness > 0)
+      out << " stiffness=\"" << spec.joints[js].stiffness << "\" springref=\"" << spec.joints[js].spring_reference << "\"";
     const bool base_joint = j.urdf_type.rfind("planar", 0) == 0;
     if (o.joint_limits && !base_joint && (std::isfinite(j.lower) || std::isfinite(j.upper)))
       out << " limited=\"true\" range=\"" << (std::isfinite(j.lower) ? j.lower : -1e10) << ' '
