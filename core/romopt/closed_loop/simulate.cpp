@@ -21,4 +21,24 @@ sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controlle
   return sim::simulate(sim, f, 1.0 / period, duration, options);
 }
 
+sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controller, double duration, Proxy& proxy,
+                             const sim::SimulateOptions& options) {
+  const double period = controller.period();
+  if (!(period > 0.0) || !std::isfinite(period))
+    throw InputError("simulate", "the controller's period must be positive (got " + std::to_string(period) + ")");
+  if (options.actuation) throw InputError("simulate", "a proxy run takes its actuation from the proxy: leave options.actuation empty");
+  if (sim.nq() != proxy.map.plant_q(Eigen::VectorXd::Zero(proxy.map.model_nq())).size())
+    throw InputError("simulate", "the simulator's robot is not the proxy's plant (" + std::to_string(sim.nq()) + " q entries)");
+  Eigen::VectorXd u(proxy.map.model_nu());
+  sim::ControlFunction f = [&](const sim::SimState& s) {
+    u.setZero();
+    controller.compute(s.time, proxy.map.model_q(s.q), proxy.map.model_v(s.v), u);
+    return u;
+  };
+  proxy.actuation.reset();
+  sim::SimulateOptions o = options;
+  o.actuation = [&](const Eigen::VectorXd& held) { return proxy.map.plant_u(proxy.actuation.step(held)); };
+  return sim::simulate(sim, f, 1.0 / period, duration, o);
+}
+
 }  // namespace romopt::closed_loop

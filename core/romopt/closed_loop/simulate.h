@@ -8,6 +8,7 @@
 //
 // The controller is called every period() with zero-order hold on u, as sim::simulate() calls
 // a control function (romopt/sim/simulate.h), whose options and result this takes and returns.
+#include "romopt/closed_loop/proxy.h"
 #include "romopt/control/controller.h"
 #include "romopt/sim/simulate.h"
 
@@ -16,6 +17,14 @@ namespace romopt::closed_loop {
 /// Runs `sim` for `duration` seconds with `controller` computing u at 1 / period() Hz. InputError
 /// for a period that is not positive and finite, and as sim::simulate().
 sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controller, double duration,
+                             const sim::SimulateOptions& options = {});
+
+/// The same with `sim` simulating a proxy plant (loaded with the plant robot of `proxy.map`):
+/// the controller gets the model's q, v of the plant's state (proxy.map), its output passes
+/// proxy.actuation (delay, lag; reset at the start) and is mapped to the plant's actuators every
+/// simulator step. The result's q, v are the plant's, its u the controller's. `options.actuation`
+/// must be empty (InputError).
+sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controller, double duration, Proxy& proxy,
                              const sim::SimulateOptions& options = {});
 
 }  // namespace romopt::closed_loop

@@ -37,14 +37,14 @@ SimulateResult simulate(Simulator& sim, const ControlFunction& controller, doubl
   const int nu = sim.nu();
 
   SimulateResult r;
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);  // the controller's (its size once it has answered)
   long calls = 0;  // next call k at t0 + k·period
   for (long n = 0; n <= n_steps; ++n) {
     const SimState& s = sim.state();
     const double t_rel = static_cast<double>(n) * dt;  // time since t0, without summation drift
     if (n < n_steps && t_rel >= static_cast<double>(calls) * period - 1e-9 * dt) {
       u = controller(s);
-      if (u.size() != nu || !u.allFinite())
+      if ((!options.actuation && u.size() != nu) || !u.allFinite())
         throw InputError(w, "the controller returned " + std::to_string(u.size()) + " inputs" +
                                 (u.size() == nu ? " with a non-finite entry" : std::string()) + " at t = " +
                                 std::to_string(s.time) + " (the robot needs " + std::to_string(nu) + " finite inputs)");
@@ -56,7 +56,16 @@ SimulateResult simulate(Simulator& sim, const ControlFunction& controller, doubl
       record(r, s, u);
     }
     if (n == n_steps) break;
-    sim.step(u);
+    if (options.actuation) {
+      const Eigen::VectorXd input = options.actuation(u);
+      if (input.size() != nu || !input.allFinite())
+        throw InputError(w, "the actuation returned " + std::to_string(input.size()) + " inputs" +
+                                (input.size() == nu ? " with a non-finite entry" : std::string()) + " at t = " +
+                                std::to_string(s.time) + " (the robot needs " + std::to_string(nu) + " finite inputs)");
+      sim.step(input);
+    } else {
+      sim.step(u);
+    }
     ++r.steps;
     if (sim.state().clamped > 0) ++r.clamped_steps;
     if (options.stop && options.stop(sim.state())) {

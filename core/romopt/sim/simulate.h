@@ -26,12 +26,16 @@ struct SimulateOptions {
   int record_every = 1;
   /// Stop early when this returns true for the state after a step (e.g. a fall). Optional.
   std::function<bool(const SimState&)> stop;
+  /// The plant's input for each simulator step, given the controller's output held in it (a
+  /// plant's delays and actuator dynamics, a map to its actuators: closed_loop::Actuation).
+  /// Optional; without it the held output is the input. Called once per step, in order.
+  std::function<Eigen::VectorXd(const Eigen::VectorXd& held)> actuation;
 };
 
 struct SimulateResult {
   std::vector<double> t;            ///< recorded times
   std::vector<Eigen::VectorXd> q, v;
-  std::vector<Eigen::VectorXd> u;   ///< input applied from that sample on (clamped)
+  std::vector<Eigen::VectorXd> u;   ///< the controller's output held from that sample on
   long steps = 0;                   ///< simulator steps taken
   long controller_calls = 0;
   long clamped_steps = 0;           ///< steps in which some input was clamped
@@ -40,7 +44,8 @@ struct SimulateResult {
 
 /// Runs for `duration` seconds (rounded to whole steps). InputError for a control rate that is
 /// not positive or exceeds the simulator's rate, a negative or non-finite duration, or a
-/// controller that returns a vector of the wrong size or with non-finite entries.
+/// controller that returns a vector of the wrong size (without `actuation`; with it, an
+/// actuation output of the wrong size) or with non-finite entries.
 SimulateResult simulate(Simulator& sim, const ControlFunction& controller, double control_rate, double duration,
                         const SimulateOptions& options = {});
 

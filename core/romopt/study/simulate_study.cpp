@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "romopt/closed_loop/proxy.h"
 #include "romopt/common/error.h"
 #include "romopt/common/physical_range.h"
 #include "romopt/control/controller.h"
@@ -17,6 +18,7 @@
 #include "romopt/io/plot.h"
 #include "romopt/io/progress.h"
 #include "romopt/multibody/multibody.h"
+#include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
 #include "romopt/sim/gait_analysis.h"
 #include "romopt/sim/simulate.h"
@@ -140,6 +142,10 @@ struct SimulateInput {
   /// drawn from a generator seeded with `perturb_seed` (σ = 0: none)
   double perturb_base_velocity = 0;
   unsigned long perturb_seed = 0;
+  /// the proxy plant: what the simulator runs (the controller's robot when the proxy changes
+  /// nothing about the robot)
+  closed_loop::ProxyOptions proxy;
+  std::shared_ptr<const robot::Robot> plant;
 };
 
 SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins plugins) {
@@ -200,6 +206,15 @@ SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins p
   const auto& spec = in.plugins.robot->spec();
   if (spec.base_type != multibody::BaseType::kFloating)
     throw InputError(exp.file + ":/robot", "the simulate study runs floating-base robots");
+  in.proxy = closed_loop::ProxyOptions::from_json(st["proxy"], at + "/proxy");
+  in.plant = in.plugins.robot;
+  if (in.proxy.springs || in.proxy.motor_limits) {
+    const auto& r = exp.section("robot");
+    in.plant = plugin::Registry::global().create<robot::Robot>(
+        r.plugin, closed_loop::plant_robot_options(r.options, in.proxy, r.plugin, at + "/proxy"), at + "/proxy");
+  }
+  // the map between plant and model, and the delay against the simulator's step: checked now
+  (void)closed_loop::Proxy(spec, in.plant->spec(), in.proxy, in.plugins.simulator->time_step(), at + "/proxy");
   in.height = spec.standing.pelvis_height;
   if (st["pelvis_height"].get<double>() != 0.0) {
     in.height = st["pelvis_height"].get<double>();
@@ -255,6 +270,11 @@ StudySpec simulate_study() {
        "\"segments\": [{\"straight\": m | \"turn\": rad, \"radius\": m, \"speed\": m/s}, ...]} followed by the "
        "path follower (docs/control.md)"},
       {"path_follower", OptionType::kObject, nlohmann::json::object(), "PathFollowerOptions (docs/control.md)"},
+      {"proxy", OptionType::kObject, nlohmann::json::object(),
+       "a plant less kind than the controller's model (docs/sims.md, \"The proxy plant\"): {\"springs\": bool (the "
+       "robot's leaf springs free; the controller gets its model's q, v), \"motor_limits\": bool (the plant clamps at "
+       "motor limit × gear), \"motor_lag\": s (first-order lag of each actuator; 0: none), \"actuation_delay\": s "
+       "(controller → plant, whole simulator steps)} (empty: the plant is the model)"},
       {"off_track", OptionType::kNumber, 0.0,
        "with a path: the run stops as off-track when the pelvis is farther from the path, m (0: never)"},
       {"stop_at_end", OptionType::kBool, true, "with a path: the run stops when the pelvis passes the path's end"},
@@ -288,8 +308,14 @@ StudySpec simulate_study() {
       perturbation = {{"base_velocity", in.perturb_base_velocity}, {"seed", in.perturb_seed},
                       {"applied", {v0[0], v0[1], v0[2]}}};
     }
-    simulator->load(*robot, terrain);
-    simulator->set_state(q0, v0);
+    // the plant: the controller's robot, or the proxy's (docs/sims.md, "The proxy plant")
+    const std::shared_ptr<const robot::Robot> plant = in.plant;
+    closed_loop::Proxy proxy(spec, plant->spec(), in.proxy, simulator->time_step(), exp.file + ":/settings/proxy");
+    simulator->load(*plant, terrain);
+    simulator->set_state(proxy.map.plant_q(q0), proxy.map.plant_v(v0));
+    // the plant's own joints (the springs): their range over the run
+    const auto& plant_spec = plant->spec();
+    std::vector<double> extra_min(proxy.map.plant_only_joints().size(), 1e300), extra_max(extra_min.size(), -1e300);
     controller->start({robot, terrain, q0, v0, 0.0});
 
     // the command profile, with what each command became
@@ -338,7 +364,14 @@ StudySpec simulate_study() {
     const double cpu0 = cpu_seconds();
     sim::SimulateOptions so;
     so.record_every = 0;
+    if (in.proxy.enabled())
+      so.actuation = [&](const Eigen::VectorXd& held) { return proxy.map.plant_u(proxy.actuation.step(held)); };
     so.stop = [&](const sim::SimState& s) {
+      for (size_t i = 0; i < extra_min.size(); ++i) {
+        const double x = s.q[plant_spec.joints[proxy.map.plant_only_joints()[i]].q_index];
+        extra_min[i] = std::min(extra_min[i], x);
+        extra_max[i] = std::max(extra_max[i], x);
+      }
       const double hgt = s.q[2] - terrain.height(s.q[0], s.q[1]);
       min_height = std::min(min_height, hgt);
       // gait sample every simulator step (contacts are per step)
@@ -374,7 +407,13 @@ StudySpec simulate_study() {
       }
       return false;
     };
-    auto control_fn = [&](const sim::SimState& s) -> Eigen::VectorXd {
+    auto control_fn = [&](const sim::SimState& plant_state) -> Eigen::VectorXd {
+      // the controller sees its model's coordinates of the plant's state (the springs dropped)
+      struct {
+        double time;
+        Eigen::VectorXd q, v;
+        const std::vector<sim::ContactPointState>& contacts;
+      } s{plant_state.time, proxy.map.model_q(plant_state.q), proxy.map.model_v(plant_state.v), plant_state.contacts};
       apply_due(s.time);
       if (follower && s.time >= next_follow - 1e-9) {
         next_follow = s.time + follower->options().period;
@@ -539,6 +578,20 @@ StudySpec simulate_study() {
                     {"footsteps", footsteps},
                     {"periodic_gait", periodic},
                     {"initial_perturbation", perturbation},
+                    {"proxy", [&]() -> nlohmann::json {
+                       if (!in.proxy.enabled()) return nullptr;
+                       nlohmann::json p = in.proxy.to_json();
+                       p["plant"] = plant_spec.name;
+                       p["plant_torque_limit"] = std::vector<double>(plant_spec.torque_limit.data(),
+                                                                     plant_spec.torque_limit.data() + plant_spec.nu);
+                       p["delay_steps"] = proxy.actuation.delay_steps();
+                       nlohmann::json d = nlohmann::json::object();
+                       for (size_t i = 0; i < extra_min.size(); ++i)
+                         d[plant_spec.joints[proxy.map.plant_only_joints()[i]].name] = {{"min", extra_min[i]},
+                                                                                       {"max", extra_max[i]}};
+                       p["plant_joint_range"] = d;
+                       return p;
+                     }()},
                     {"q_names", spec.q_names},
                     {"actuators", [&] {
                        nlohmann::json a = nlohmann::json::array();
