@@ -40,7 +40,7 @@ void run(const std::string& plugin, const nlohmann::json& options, const romopt:
   };
   const auto w0 = std::chrono::steady_clock::now();
   const double c0 = thread_cpu();
-  const auto r = romopt::sim::simulate(*sim, pd, 1000.0, seconds, {.record_every = 0, .stop = {}});
+  const auto r = romopt::sim::simulate(*sim, pd, 1000.0, seconds, {.record_every = 0, .stop = {}, .actuation = {}});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   const double cpu = thread_cpu() - c0;
   std::printf("%-8s %-44s dt %.0e  %8.0f steps/s wall  %8.0f steps/s cpu  %6.1f us/step  real-time x%.2f\n",

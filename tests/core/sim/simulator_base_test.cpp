@@ -118,7 +118,7 @@ TEST(Simulate, CallsTheControllerAtItsRateAndHoldsU) {
   // a rate that does not divide the simulator's: each call at the first step at or after k/rate
   call_times.clear();
   sim.set_state(robot->spec().neutral_q(), Eigen::VectorXd::Zero(7));
-  const auto r2 = romopt::sim::simulate(sim, controller, 300.0, 0.03, {.record_every = 0, .stop = {}});
+  const auto r2 = romopt::sim::simulate(sim, controller, 300.0, 0.03, {.record_every = 0, .stop = {}, .actuation = {}});
   EXPECT_EQ(r2.controller_calls, 9);
   EXPECT_EQ(r2.t.size(), 2u);
   for (size_t k = 0; k < call_times.size(); ++k) {

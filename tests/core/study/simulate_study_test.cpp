@@ -159,6 +159,56 @@ TEST(SimulateStudy, BadInputNamesTheJsonPointer) {
   }
 }
 
+// proxy: the plant with its springs free, the motor limits and a 2 ms delay under osc_balance,
+// which keeps the fixed-spring model (0.3 s: osc_balance does not keep the springy plant standing
+// for long, docs/notes/2026-12-25-proxy.md); the result says what the plant was and how far its
+// springs moved. Bad proxy settings are refused by validate and run alike, at their pointer,
+// before anything is simulated.
+TEST(SimulateStudy, AProxyRunReportsItsPlantAndBadProxySettingsAreRefused) {
+  const nlohmann::json proxy = {{"springs", true}, {"motor_limits", true}, {"actuation_delay", 0.002}};
+  const auto exp = write_experiment("proxy", {{"duration", 0.3}, {"plot", false}, {"proxy", proxy}});
+  const fs::path out = exp.parent_path() / "proxy_out";
+  fs::remove_all(out);
+  const auto r = run_cli("run " + exp.string() + " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto res = read(out / "result.json");
+  EXPECT_FALSE(res["fell"].get<bool>());
+  const auto& p = res["proxy"];
+  ASSERT_TRUE(p.is_object()) << res.dump();
+  EXPECT_EQ(p["plant"], "cassie_springs");
+  EXPECT_EQ(p["delay_steps"], 4);  // 2 ms at Bullet's 0.5 ms
+  EXPECT_NEAR(p["plant_torque_limit"][0].get<double>(), 112.5, 1e-12);
+  ASSERT_EQ(p["plant_joint_range"].size(), 4u) << p.dump();
+  for (const auto& [name, range] : p["plant_joint_range"].items()) {
+    // loaded by the robot's weight: each spring deflects
+    EXPECT_GT(range["max"].get<double>() - range["min"].get<double>(), 1e-3) << name;
+  }
+  // the recorded motion is the controller's model's coordinates (19 q)
+  EXPECT_EQ(res["q_names"].size(), 19u);
+  EXPECT_EQ(res["robot"], "cassie");
+  // without a proxy, no section
+  const auto plain = write_experiment("plain", {{"duration", 0.01}, {"plot", false}});
+  ASSERT_EQ(run_cli("run " + plain.string() + " --out " + (plain.parent_path() / "plain_out").string() + " --quiet").code, 0);
+  EXPECT_TRUE(read(plain.parent_path() / "plain_out" / "result.json")["proxy"].is_null());
+
+  for (const auto& [bad, pointer] :
+       {std::pair{nlohmann::json{{"actuation_delay", 0.0012}}, "/settings/proxy/actuation_delay"},  // 2.4 steps
+        std::pair{nlohmann::json{{"actuation_delay", -0.002}}, "/settings/proxy/actuation_delay"},
+        std::pair{nlohmann::json{{"motor_lag", 0.5}}, "/settings/proxy/motor_lag"},
+        std::pair{nlohmann::json{{"springs", "free"}}, "/settings/proxy/springs"},
+        std::pair{nlohmann::json{{"delay", 0.002}}, "/settings/proxy/delay"}}) {
+    const auto e = write_experiment("bad_proxy", {{"duration", 0.5}, {"proxy", bad}});
+    for (const std::string& verb : {std::string("validate "), std::string("run ")}) {
+      const fs::path o = e.parent_path() / "bad_proxy_out";
+      fs::remove_all(o);
+      const auto rr = run_cli(verb + e.string() + (verb == "run " ? " --out " + o.string() + " --quiet" : ""));
+      EXPECT_EQ(rr.code, 2) << verb << bad.dump() << ": " << rr.out;
+      EXPECT_NE(rr.out.find(pointer), std::string::npos) << rr.out;
+      EXPECT_FALSE(fs::exists(o / "result.json")) << verb << bad.dump();
+    }
+  }
+}
+
 #else
 TEST(SimulateStudy, NeedsBullet) { GTEST_SKIP() << "the bullet simulator plugin is not built"; }
 #endif

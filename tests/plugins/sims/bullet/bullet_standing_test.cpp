@@ -159,7 +159,7 @@ TEST(BulletStanding, FeetStickBelowTheFrictionLimitAndSlideAbove) {
     sim->set_state(q, Eigen::VectorXd::Zero(robot->nv()));
     const Eigen::Vector3d c0 = sim->state().contacts[0].position;
     romopt::sim::simulate(*sim, [&](const SimState& s) { return pd(s); }, 1.0 / sim->time_step(), 2.0,
-                          {.record_every = 0, .stop = {}});
+                          {.record_every = 0, .stop = {}, .actuation = {}});
     const double slide = (sim->state().contacts[0].position - c0).norm();
     std::printf("[ slope %.2f rad, mu %.2f ] toe point moved %.2e m in 2 s\n", a, mu, slide);
     if (mu > std::tan(a))

@@ -154,7 +154,7 @@ TEST_P(SimConformance, StandingRobotsWeightIsCarriedByTheContacts) {
   sim->set_state(stand, Eigen::VectorXd::Zero(robot->nv()));
   StandingController pd(*robot, stand, 1000.0, 20.0);  // stiff enough to be stable (docs/sims.md)
   const auto r = romopt::sim::simulate(*sim, [&](const SimState& s) { return pd(s); }, 1.0 / sim->time_step(), 1.0,
-                                       {.record_every = 0, .stop = {}});
+                                       {.record_every = 0, .stop = {}, .actuation = {}});
   EXPECT_EQ(r.steps, static_cast<long>(std::lround(1.0 / sim->time_step())));
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (const auto& c : sim->state().contacts) {

@@ -122,6 +122,42 @@ TEST_P(MujocoModel, RodsHaveTheirLengthAtTheStandingPose) {
 
 INSTANTIATE_TEST_SUITE_P(Mujoco, MujocoModel, ::testing::Values("cassie", "five_link"));
 
+// The springy Cassie's MJCF: every spec spring is a MuJoCo joint spring with the spec's stiffness
+// and rest angle, and MuJoCo's passive force on it is −k (q − q_ref) − d q̇ at random states (the
+// fixed model has none of it).
+TEST(MujocoSprings, TheSpringyCassiesSpringsAreMujocosJointSprings) {
+  auto robot = make_robot("cassie", {{"springs", "free"}});
+  const auto& spec = robot->spec();
+  MujocoSimulator sim(MujocoOptions{});
+  sim.load(*robot, Terrain::flat());
+  const mjModel* m = sim.mj_model();
+  mjData* d = sim.mj_data();
+  EXPECT_NEAR(mj_getTotalmass(m), robot->model().totalMass(), 1e-9);
+  int springs = 0;
+  for (unsigned seed = 0; seed < 4; ++seed) {
+    Eigen::VectorXd q, v;
+    random_state(*robot, seed, q, v);
+    mj_resetData(m, d);
+    sim.to_mujoco(q, v, d->qpos, d->qvel);
+    mj_forward(m, d);
+    for (const auto& jt : spec.joints) {
+      const int id = mj_name2id(m, mjOBJ_JOINT, jt.name.c_str());
+      ASSERT_GE(id, 0) << jt.name;
+      const int dof = m->jnt_dofadr[id];
+      EXPECT_EQ(m->jnt_stiffness[id], jt.stiffness) << jt.name;
+      if (jt.stiffness == 0) continue;
+      if (seed == 0) ++springs;
+      EXPECT_EQ(m->qpos_spring[m->jnt_qposadr[id]], jt.spring_reference) << jt.name;
+      const double expected = -jt.stiffness * (q[jt.q_index] - jt.spring_reference) - jt.damping * v[jt.v_index];
+      EXPECT_NEAR(d->qfrc_passive[dof], expected, 1e-9 * (1 + std::abs(expected))) << jt.name << " seed " << seed;
+    }
+  }
+  EXPECT_EQ(springs, 4);
+  EXPECT_EQ(spec.stiffness.size(), spec.nv);
+  auto fixed = make_robot("cassie");
+  EXPECT_FALSE(fixed->spec().has_springs());
+}
+
 TEST(MujocoStanding, CassieStandsTenSecondsAndTheRodsHold) {
   // static torques + joint PD (Kp 1000, Kd 40: stable on line feet, docs/sims.md), knocked by a
   // small base velocity; 10 s
@@ -147,7 +183,8 @@ TEST(MujocoStanding, CassieStandsTenSecondsAndTheRodsHold) {
          if (toe0.empty() && s.time >= 1.0)
            for (const auto& c : s.contacts) toe0.push_back(c.position);
          return false;
-       }});
+       },
+       .actuation = {}});
   EXPECT_EQ(r.steps, 20000);
   const SimState& s = sim.state();
   double slide = 0.0;
