@@ -101,6 +101,36 @@ TEST(RobotSpecErrors, JointLimitLowerAboveUpper) {
   expect_error(g, {"cassie.spec.json:/joints/knee_left", "lower"});
 }
 
+// Joint springs: the springy Cassie's spec file gives its four springs; stiffness and rest angle
+// are checked at their pointers.
+TEST(RobotSpec, JointSprings) {
+  const RobotSpec s =
+      romopt::robot::load_robot_spec(std::string(ROMOPT_SOURCE_DIR) + "/plugins/robots/cassie/cassie_springs.spec.json");
+  EXPECT_EQ(s.name, "cassie_springs");
+  EXPECT_EQ(s.nq, 23);
+  EXPECT_TRUE(s.has_springs());
+  int springs = 0;
+  for (const auto& jt : s.joints)
+    if (jt.stiffness > 0) {
+      ++springs;
+      EXPECT_EQ(s.stiffness[jt.v_index], jt.stiffness);
+      EXPECT_EQ(jt.stiffness, jt.name.rfind("knee_joint", 0) == 0 ? 1500.0 : 1250.0) << jt.name;
+    }
+  EXPECT_EQ(springs, 4);
+  // the mirror swaps the springs too
+  const int l = s.joints[s.joint_index("knee_joint_left")].q_index, r = s.joints[s.joint_index("knee_joint_right")].q_index;
+  Eigen::VectorXd q = s.neutral_q();
+  q[l] = 0.01;
+  EXPECT_EQ(s.mirror_q.apply(q)[r], 0.01);
+  Files f;
+  f.spec["joints"] = {{"knee_left", {{"stiffness", -1.0}}}};
+  expect_error(f, {"cassie.spec.json:/joints/knee_left/stiffness", ">= 0"});
+  Files g;
+  g.spec["joints"] = {{"knee_left", {{"spring_reference", "zero"}}}};
+  expect_error(g, {"cassie.spec.json:/joints/knee_left/spring_reference"});
+  EXPECT_FALSE(parse(Files{}).has_springs());
+}
+
 TEST(RobotSpecErrors, UrdfThatDoesNotParse) {
   Files f;
   f.urdf = "<robot name=\"x\"><link name=\"a\"></robot";
