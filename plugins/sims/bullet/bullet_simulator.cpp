@@ -298,8 +298,9 @@ void BulletSimulator::do_step(const Eigen::VectorXd& u) {
   for (int k = 0; k < model.nv; ++k) {
     const int link = map_.link_of_v[k];
     if (link < 0) continue;  // the base is not actuated
-    // joint damping and springs, explicit (stable: dt · damping / inertia ≪ 1 and dt · √(k / inertia)
-    // ≪ 2 for the robots here; the springs are the spec's, the multibody model has none)
+    // joint damping and springs, explicit (stable: dt · damping / inertia ≪ 1, and dt · √(k / inertia)
+    // < 2 with margin: 0.41 at 0.5 ms for the springy Cassie's heel spring, its lightest sprung body
+    // alone; the springs are the spec's, the multibody model has none)
     robot_->addJointTorque(link, tau_[k] - model.v_damping[k] * s.v[k] - spring_torque_[k]);
   }
   world_->stepSimulation(options_.time_step, 0, options_.time_step);
