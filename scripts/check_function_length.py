@@ -21,20 +21,20 @@ LIMIT = 150
 # (file, function name) -> (ceiling in lines, why it stays long)
 LONG = {
     ("core/romopt/robot/robot_spec.cpp", "parse_robot_spec"):
-        (430, "one section of the spec after another; to be split by section"),
+        (422, "one section of the spec after another; to be split by section"),
     ("core/romopt/study/simulate_study.cpp", "simulate_study"):
         (400, "the simulate study's run; to be split as the evaluate and track studies were"),
     ("core/romopt/study/model_optimization_study.cpp", "run_model_optimization"):
-        (190, "Algorithm 1's loop with its checkpoint and output closures over one run's state"),
+        (186, "Algorithm 1's loop with its checkpoint and output closures over one run's state"),
     ("core/romopt/study/evaluate_study.cpp", "evaluate_study"):
-        (230, "the C1 waves and C2 runs with their checkpoint closures over one run's state"),
+        (225, "the C1 waves and C2 runs with their checkpoint closures over one run's state"),
     ("plugins/solvers/ipopt/kkt/block_ldl.cpp", "analyze"):
-        (220, "one symbolic analysis (pairing, ordering, elimination tree, supernodes, slots) "
+        (217, "one symbolic analysis (pairing, ordering, elimination tree, supernodes, slots) "
               "whose phases share their arrays"),
     ("plugins/sims/bullet/bullet_simulator.cpp", "BulletSimulator::do_load"):
-        (230, "builds the multibody link by link; to be split into links, contacts and terrain"),
+        (210, "builds the multibody link by link; to be split into links, contacts and terrain"),
     ("plugins/sims/mujoco/mujoco_mjcf.cpp", "make_mjcf"):
-        (170, "writes the MJCF document element by element; to be split with the Bullet loader"),
+        (158, "writes the MJCF document element by element; to be split with the Bullet loader"),
 }
 
 SIGNATURE = re.compile(r"^[A-Za-z_][\w:<>,\s\*&]*[\s\*&]([~\w:]+)\s*\(")
