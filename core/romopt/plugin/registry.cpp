@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "romopt/common/error.h"
@@ -84,9 +85,11 @@ std::vector<std::string> Registry::default_search_path() {
 
 Registry& Registry::global() {
   static Registry* registry = [] {
-    auto* r = new Registry();
+    // owned until the search path is loaded: a plugin refused there (an InputError) leaves
+    // nothing behind, and the next call tries again
+    std::unique_ptr<Registry> r(new Registry());
     r->load_search_path(default_search_path());
-    return r;
+    return r.release();
   }();
   return *registry;
 }
