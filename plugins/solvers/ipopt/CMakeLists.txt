@@ -1,6 +1,6 @@
 # Ipopt 3.11 (Debian coinor-libipopt-dev, MUMPS): nlp_solver "ipopt" and qp_solver "ipopt".
 romopt_add_plugin(NAME ipopt KIND nlp_solver
-  SOURCES ipopt_plugin.cpp ipopt_options.cpp ipopt_nlp_solver.cpp ipopt_qp_solver.cpp ipopt_kkt_solver.cpp
+  SOURCES ipopt_plugin.cpp ipopt_options.cpp ipopt_nlp_solver.cpp ipopt_qp_solver.cpp ipopt_kkt_solver.cpp ipopt_timing.cpp
   LIBS PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 
 # The block LDLT KKT solver (kkt/block_ldl.h), and the library that offers it to Ipopt under

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "ipopt_options.h"
+#include "ipopt_timing.h"
 #include "romopt/common/error.h"
 #include "romopt/optim/nlp_evaluator.h"
 
@@ -334,6 +335,7 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
   }
 
   std::lock_guard<std::mutex> lock(solve_mutex());
+  const IpoptTimesScope times(needs_ipopt_times(options_));
   if (!session_) {
     session_ = std::make_shared<Session>();
     session_->app = IpoptApplicationFactory();

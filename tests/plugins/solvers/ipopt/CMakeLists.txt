@@ -1,5 +1,7 @@
 romopt_add_test(NAME test_ipopt_plugin SOURCES ipopt_plugin_test.cpp
   LIBS romopt_nlp_test_problems LABELS optim nlp ipopt)
+# the test's getrusage, which counts Ipopt's timing calls, must be the one the plugin's libipopt binds
+target_link_options(test_ipopt_plugin PRIVATE -Wl,--export-dynamic-symbol=getrusage)
 if(TARGET romopt_plugin_ipopt)
   add_dependencies(test_ipopt_plugin romopt_plugin_ipopt)
 endif()

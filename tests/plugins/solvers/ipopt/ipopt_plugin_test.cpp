@@ -1,8 +1,12 @@
 // ipopt plugin specifics: option pass-through and validation against Ipopt's registered options,
-// time limit, fixed-variable multipliers, reuse of Ipopt's objects between solves of one shape, and
+// time limit, Ipopt's timing system calls only where its times are read, fixed-variable multipliers, reuse of Ipopt's objects between solves of one shape, and
 // the qp_solver factory.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <iomanip>
 #include <vector>
@@ -11,6 +15,14 @@
 #include "romopt/optim/nlp_solver.h"
 #include "romopt/optim/qp_solver.h"
 #include "romopt/plugin/registry.h"
+
+// getrusage for the whole test process (exported: CMakeLists.txt), counting its calls: Ipopt's
+// own CpuTime and SysTime make one each.
+std::atomic<long> g_getrusage_calls{0};
+extern "C" __attribute__((visibility("default"))) int getrusage(int who, rusage* usage) noexcept {
+  g_getrusage_calls.fetch_add(1);
+  return static_cast<int>(syscall(SYS_getrusage, who, usage));
+}
 
 namespace romopt::optim::testing {
 namespace {
@@ -90,6 +102,32 @@ TEST(IpoptSolver, WallClockTimeLimit) {
   const NlpResult r = s->solve(nlp, NlpStart(problem("hs071").x0));
   EXPECT_EQ(r.status, NlpStatus::kTimeLimit) << r.message;
   EXPECT_LT(r.wall_time, 1.0);
+}
+
+// Ipopt times each step of a solve with getrusage calls; the plugin's CpuTime and SysTime
+// (ipopt_timing.h) make none unless a solve's options read Ipopt's times, and the solves agree to
+// the last digit either way.
+TEST(IpoptSolver, ItsTimingMakesNoSystemCallUnlessItsTimesAreRead) {
+  TestNlp nlp(problem("hs071"));
+  auto solve = [&](const nlohmann::json& options, long& calls) {
+    auto s = reg().create<NlpSolver>("ipopt", options);
+    const long before = g_getrusage_calls.load();
+    NlpResult r = s->solve(nlp, NlpStart(problem("hs071").x0));
+    calls = g_getrusage_calls.load() - before;
+    return r;
+  };
+  long quiet = -1, timed = -1, limited = -1;
+  const NlpResult a = solve(nlohmann::json::object(), quiet);
+  const NlpResult b = solve({{"print_timing_statistics", "yes"}, {"print_level", 0}}, timed);
+  const NlpResult c = solve({{"max_cpu_time", 100.0}}, limited);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << a.message << b.message << c.message;
+  EXPECT_EQ(quiet, 0);
+  // two per timed task's start and end, dozens of tasks per iteration
+  EXPECT_GT(timed, 20 * a.iterations);
+  EXPECT_GT(limited, 20 * a.iterations);
+  EXPECT_EQ(a.iterations, c.iterations);
+  EXPECT_EQ(a.x, c.x);
+  EXPECT_EQ(a.lambda_g, c.lambda_g);
 }
 
 TEST(IpoptSolver, FixedVariableMultiplierIsRecovered) {
