@@ -295,7 +295,10 @@ optim::NlpResult HybridPlanner::solve_accepting(const optim::NlpStart& start, bo
   if (best) view.emplace(*problem_, opt_.accept_violation);
   optim::NlpResult r = best ? solver_->solve(*view, start) : solver_->solve(*problem_, start);
   converged = r.ok();
-  if (!r.ok() && r.status == optim::NlpStatus::kIterationLimit && opt_.accept_violation > 0 && r.x.size() == problem_->num_variables()) {
+  // a solve stopped by its iteration limit or by the solver's time limit (a real-time budget:
+  // solver_options time_limit) yields a feasible plan as well
+  const bool stopped = r.status == optim::NlpStatus::kIterationLimit || r.status == optim::NlpStatus::kTimeLimit;
+  if (!r.ok() && stopped && opt_.accept_violation > 0 && r.x.size() == problem_->num_variables()) {
     const optim::NlpBounds b(*problem_);
     Vec g(problem_->num_constraints());
     if (problem_->constraints(r.x, g)) {

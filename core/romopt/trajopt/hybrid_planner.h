@@ -63,7 +63,8 @@ struct HybridPlannerOptions {
   /// scaling (mumps_permuting_scaling 0, mumps_scaling 0): Ipopt redoes MUMPS's analysis at
   /// every solve, and MC64 was the largest part of it on these small, well-scaled systems.
   static nlohmann::json default_solver_options(const std::string& solver);
-  /// A solve stopped by its iteration limit whose last iterate satisfies every constraint and
+  /// A solve stopped by its iteration limit (or by the solver's time limit, e.g. Ipopt's
+  /// `time_limit` in solver_options: a real-time budget) whose last iterate satisfies every constraint and
   /// bound to this (the dynamics, the hybrid constraints, the kinematics) is used as the plan: a
   /// feasible, not yet optimal plan, as a real-time iteration scheme would use it (0: never).
   double accept_violation = 1e-3;

@@ -7,13 +7,16 @@
 // orientation (level, the commanded heading: `heading_reference`), the swing foot along the
 // clamped cubic spline from its lift-off point to the planned footstep (swing_foot_spline.h), the
 // swing hip yaw and the swing toe (foot level). At a stance change the old stance foot's forces
-// are blended out over `blend_time`. A planner failure keeps the previous plan (counted).
+// are blended out over `blend_time`. A planner failure keeps the previous plan (counted). With
+// `plan_delay` / `plan_delay_measured` a plan is tracked only from a later tick, as a plan made
+// off-board arrives (docs/control.md, "Planner latency").
 #include <malloc.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -95,6 +98,13 @@ struct MpcOptions {
   /// compared in closed loop walk the commanded speed. A scale, not an offset: the error grows
   /// with the speed, and what was learned at one segment's speed carries over to the next one's.
   double speed_feedback = 0.0;
+  /// Planner latency: a plan made from the state at t is tracked from the first control tick at or
+  /// after t + plan_delay (a transport delay, s), plus its own measured solve time (wall clock)
+  /// when plan_delay_measured; until then the plan before it is tracked. With the measured time
+  /// the planner is also busy until its plan is ready (one planner: the next plan starts at the
+  /// first re-plan tick after it), and the runs depend on the machine's speed and load.
+  double plan_delay = 0.0;
+  bool plan_delay_measured = false;
   /// Keep freed heap memory in the process (mallopt) so the planner's solver does not page its
   /// work arrays in and out on every solve. Process-wide.
   bool keep_heap = true;
@@ -173,6 +183,10 @@ class RomMpc final : public control::Controller {
           o_.blend_time);
     }
     hybrid_plan_ = control::RomPlan{};
+    pending_.clear();
+    delayed_plan_ = control::RomPlan{};
+    planner_busy_until_ = -1e300;
+    tracked_made_t_ = 0.0, age_min_ = 1e300, age_max_ = 0.0, age_sum_ = 0.0, age_count_ = 0;
     hybrid_solves_ = 0;
     hybrid_iterations_.clear();
     hybrid_unconverged_ = 0;
@@ -366,7 +380,7 @@ class RomMpc final : public control::Controller {
       stride_start_ = st.stride_start;
     }
     // re-plan
-    if (hybrid_ && t - last_plan_t_ >= o_.replan_period - 1e-9) {
+    if (hybrid_ && t - last_plan_t_ >= o_.replan_period - 1e-9 && t >= planner_busy_until_ - 1e-9) {
       last_plan_t_ = t;
       trajopt::HybridPlannerInput in;
       in.q = q;
@@ -396,6 +410,7 @@ class RomMpc final : public control::Controller {
         if (ok) {
           hybrid_plan_ = trajopt::to_rom_plan(plan, hybrid_->problem(), t);
           hybrid_gait_ = plan.gait;
+          if (!delaying()) tracked_made_t_ = t;
           hybrid_unconverged_ += !plan.converged;
           hybrid_retried_ += plan.retried;
         } else {
@@ -417,6 +432,7 @@ class RomMpc final : public control::Controller {
       }
       ++hybrid_solves_;
       tick_.planner_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      if (delaying()) send(ok ? &hybrid_plan_ : nullptr, t, tick_.planner_seconds);
       tick_.planner_failed = !ok;
       planner_failures_ += !ok;
       if (!ok) {
@@ -427,7 +443,7 @@ class RomMpc final : public control::Controller {
         }
       }
     }
-    if (planner_ && t - last_plan_t_ >= o_.replan_period - 1e-9) {
+    if (planner_ && t - last_plan_t_ >= o_.replan_period - 1e-9 && t >= planner_busy_until_ - 1e-9) {
       last_plan_t_ = t;
       control::PlannerInput in;
       in.time = t;
@@ -460,6 +476,8 @@ class RomMpc final : public control::Controller {
       }
       const auto r = planner_->plan(in);
       tick_.planner_seconds = r.total_seconds;
+      if (delaying()) send(r.ok() ? &planner_->plan() : nullptr, t, r.total_seconds);
+      else if (r.ok()) tracked_made_t_ = t;
       tick_.planner_failed = !r.ok();
       planner_failures_ += !r.ok();
       if (!r.ok()) {
@@ -472,6 +490,7 @@ class RomMpc final : public control::Controller {
         }
       }
     }
+    if (delaying()) receive(t);
     if (!have_plan()) {  // nothing to track yet: hold with the OSC on both feet
       osc_->set_contacts({0, 1}, {}, normals({0, 1}));
       for (int i = 0; i < osc_->num_outputs(); ++i) osc_->set_active(i, false);
@@ -480,6 +499,10 @@ class RomMpc final : public control::Controller {
       return;
     }
     const auto& plan = current_plan();
+    {
+      const double age = t - tracked_made_t_;
+      age_min_ = std::min(age_min_, age), age_max_ = std::max(age_max_, age), age_sum_ += age, ++age_count_;
+    }
     // the hybrid planner's y is the ROM's own, tracked in ROM coordinates (its output mirrors the
     // right side's signals); the CoM planner's is the CoM, tracked in physical coordinates
     auto sample = hybrid_ ? plan.sample_rom(t) : plan.sample(t);
@@ -487,7 +510,7 @@ class RomMpc final : public control::Controller {
       // a ROM without an input cannot climb back within a stride that starts from a sunk
       // measured state, and its plan follows the measurement down: hold the gait's height
       Eigen::VectorXd gy, gyd;
-      hybrid_gait_.sample_rom(std::clamp(st.time_in_stride / o_.stride_duration, 0.0, 1.0), gy, gyd);
+      (delaying() ? delayed_gait_ : hybrid_gait_).sample_rom(std::clamp(st.time_in_stride / o_.stride_duration, 0.0, 1.0), gy, gyd);
       sample.y.z() = gy(2);
       sample.ydot.z() = gyd(2);
       sample.yddot.z() = 0.0;
@@ -613,13 +636,38 @@ class RomMpc final : public control::Controller {
             {"planner_unconverged_accepted", hybrid_unconverged_},
             {"planner_cold_retries_succeeded", hybrid_retried_},
             {"planner_iterations", iteration_summary()},
+            {"plan_age", age_count_ == 0 ? nlohmann::json() : nlohmann::json{{"min", age_min_}, {"max", age_max_},
+                                                                               {"mean", age_sum_ / age_count_}}},
             {"rom_prediction_error", prediction_ ? prediction_->to_json() : nlohmann::json()}};
   }
 
  private:
   bool adapting() const { return o_.impact_adaptation.maxCoeff() > 0; }
-  bool have_plan() const { return hybrid_ ? hybrid_plan_.valid : planner_->has_plan(); }
-  const control::RomPlan& current_plan() const { return hybrid_ ? hybrid_plan_ : planner_->plan(); }
+  /// The plan tracked now: the newest one, or with a planner latency the newest one arrived.
+  bool have_plan() const {
+    if (delaying()) return delayed_plan_.valid;
+    return hybrid_ ? hybrid_plan_.valid : planner_->has_plan();
+  }
+  const control::RomPlan& current_plan() const {
+    if (delaying()) return delayed_plan_;
+    return hybrid_ ? hybrid_plan_ : planner_->plan();
+  }
+  bool delaying() const { return o_.plan_delay > 0 || o_.plan_delay_measured; }
+  /// A plan made from the state at t in `seconds` (null: the planner failed, nothing is sent).
+  void send(const control::RomPlan* plan, double t, double seconds) {
+    const double solve = o_.plan_delay_measured ? seconds : 0.0;
+    if (o_.plan_delay_measured) planner_busy_until_ = t + solve;
+    if (plan) pending_.push_back({t, t + o_.plan_delay + solve, *plan, hybrid_gait_});
+  }
+  /// The plans that have arrived by t: the newest of them is tracked from now on.
+  void receive(double t) {
+    while (!pending_.empty() && pending_.front().ready <= t + 1e-9) {
+      delayed_plan_ = std::move(pending_.front().plan);
+      tracked_made_t_ = pending_.front().made;
+      delayed_gait_ = std::move(pending_.front().gait);
+      pending_.pop_front();
+    }
+  }
   void finish(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
     const auto& k = osc_->compute(q, v, u_);
     u = u_;
@@ -667,6 +715,21 @@ class RomMpc final : public control::Controller {
   }();
   control::RomPlan hybrid_plan_;
   control::Gait hybrid_gait_;
+  /// Planner latency (plan_delay): the plans on their way, in the order made, and the one tracked.
+  struct PendingPlan {
+    double made = 0.0;   ///< the time of the state it was planned from
+    double ready = 0.0;  ///< when it arrives
+    control::RomPlan plan;
+    control::Gait gait;
+  };
+  std::deque<PendingPlan> pending_;
+  control::RomPlan delayed_plan_;
+  control::Gait delayed_gait_;
+  double planner_busy_until_ = -1e300;
+  /// The tracked plan's age (now minus the time of the state it was planned from) over the ticks
+  /// that tracked one: min, max, sum, count.
+  double tracked_made_t_ = 0.0, age_min_ = 1e300, age_max_ = 0.0, age_sum_ = 0.0;
+  long age_count_ = 0;
   long hybrid_solves_ = 0;
   trajopt::RomEmbeddingOutput* emb_out_[2] = {nullptr, nullptr};
   std::unique_ptr<control::RomPredictionError> prediction_;
@@ -834,6 +897,12 @@ void register_rom_mpc(plugin::Registrar& r) {
                    {"speed_feedback", OptionType::kNumber, d.speed_feedback,
                     "gain per stride of the scale on the planners' forward velocity that makes the walked speed the "
                     "commanded one, in [0, 1] (0: off; docs/control.md)"},
+                   {"plan_delay", OptionType::kNumber, d.plan_delay,
+                    "planner latency: a plan is tracked from this long after the state it was planned from, s "
+                    "(a transport delay; 0: at once; docs/control.md)"},
+                   {"plan_delay_measured", OptionType::kBool, d.plan_delay_measured,
+                    "add each plan's own measured solve time (wall clock) to plan_delay and keep the planner busy "
+                    "until then (runs then depend on the machine's speed)"},
                    {"impact_window", OptionType::kNumber, d.impact_window,
                     "how far into a stride the impact's velocity change is measured, s"},
                    {"keep_heap", OptionType::kBool, d.keep_heap,
@@ -888,6 +957,8 @@ void register_rom_mpc(plugin::Registrar& r) {
                issues.push_back({"/impact_adaptation", "must be a number or an array of 3 numbers, each within [0, 1]"});
              const double sf = o.at("speed_feedback").get<double>();
              if (!(sf >= 0 && sf <= 1)) issues.push_back({"/speed_feedback", "must be within [0, 1]"});
+             const double pd = o.at("plan_delay").get<double>();
+             if (!(pd >= 0 && pd <= 1)) issues.push_back({"/plan_delay", "must be within [0, 1] s"});
              if (!(iw > 0 && iw < o.at("stride_duration").get<double>()))
                issues.push_back({"/impact_window", "must be within (0, stride_duration) s"});
            },
@@ -916,6 +987,8 @@ void register_rom_mpc(plugin::Registrar& r) {
              m.heading_reference = o.get<std::string>("heading_reference");
              m.impact_window = o.get<double>("impact_window");
              m.speed_feedback = o.get<double>("speed_feedback");
+             m.plan_delay = o.get<double>("plan_delay");
+             m.plan_delay_measured = o.get<bool>("plan_delay_measured");
              m.start_shift = o.get<double>("start_shift");
              m.start_velocity = o.get<double>("start_velocity");
              m.gains = o.json().at("gains");

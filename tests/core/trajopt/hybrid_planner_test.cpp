@@ -143,6 +143,7 @@ namespace {
 // are checked against that.
 struct ReplayOutcome {
   int plans = 0, failures = 0, at_limit = 0;  ///< at_limit: plans that used every iteration
+  double longest = 0.0;                          ///< the longest plan's wall time, s
   int most_iterations_after_first = 0;
   double worst_accepted_violation = 0.0;
 };
@@ -179,6 +180,7 @@ ReplayOutcome replay_recorded_walk(const nlohmann::json& options) {
     const optim::NlpResult r = planner.plan(hi, plan);
     out.failures += !r.ok();
     out.at_limit += r.iterations >= max_iter;
+    out.longest = std::max(out.longest, r.wall_time);
     if (out.plans > 0) out.most_iterations_after_first = std::max(out.most_iterations_after_first, r.iterations);
     if (r.ok()) out.worst_accepted_violation = std::max(out.worst_accepted_violation, planner.problem().worst_violation(r.x).size);
     ++out.plans;
@@ -233,5 +235,26 @@ TEST(HybridPlanner, TheBestFeasiblePointStandsInForACyclingSolvesLastIterate) {
   EXPECT_EQ(r.failures, 0);
   EXPECT_GE(r.at_limit, 2);  // still cycling: damping, not this, removes that
   EXPECT_LE(r.worst_accepted_violation, 1e-3);  // every accepted plan within accept_violation
+}
+// A real-time budget: the solver's time limit (Ipopt's time_limit) stops the cycling solves
+// instead of the iteration limit, and such a solve yields a plan as the iteration limit's do (its
+// feasible last iterate or, with accept_point "best", the cheapest feasible point evaluated).
+// The budget, 0.2 s, is far above a converging plan's few milliseconds and far below the cycling
+// solves' 20 000 iterations, so which solves it stops does not depend on the machine's speed.
+TEST(HybridPlanner, ASolveStoppedByItsTimeLimitYieldsAFeasiblePlan) {
+  nlohmann::json o = kTrackSettings;
+  o["accept_point"] = "best";
+  o["solver_options"] = HybridPlannerOptions::default_solver_options("ipopt");
+  o["solver_options"]["max_iter"] = 20000;
+  o["solver_options"]["time_limit"] = 0.2;
+  const ReplayOutcome r = replay_recorded_walk(o);
+  EXPECT_EQ(r.plans, 41);
+  EXPECT_EQ(r.at_limit, 0);
+  EXPECT_GE(r.longest, 0.2);  // at least one solve ran into the budget
+  EXPECT_LT(r.longest, 1.0);
+  EXPECT_EQ(r.failures, 0);
+  EXPECT_LE(r.worst_accepted_violation, 1e-3);
+  o["accept_violation"] = 0.0;  // nothing accepted short of convergence
+  EXPECT_GE(replay_recorded_walk(o).failures, 1);
 }
 }  // namespace

@@ -199,3 +199,47 @@ TEST(RomMpc, WhatTheGeneralPlannerNeedsIsCheckedWithTheOptions) {
   for (const nlohmann::json& gains : {nlohmann::json(0.5), nlohmann::json{0.5, 0.0, 0.0}})
     EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>("rom_mpc", {{"impact_adaptation", gains}}));
 }
+
+// plan_delay: a plan is tracked only from plan_delay after the state it was planned from, the one
+// before it until then, so the tracked plan's age stays within [delay, delay + replan_period];
+// without a delay each plan is tracked in the tick that made it. Under both planners, standing at
+// q0 and re-planning every 10 ms at 1 kHz for 0.1 s.
+TEST(RomMpc, APlanDelayTracksEachPlanFromItsArrival) {
+  const std::string src = ROMOPT_SOURCE_DIR;
+  auto cassie = plugin::Registry::global().create<robot::Robot>("cassie", nlohmann::json::object());
+  const Eigen::VectorXd q0 = cassie->standing_pose();
+  const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(cassie->nv());
+  for (const nlohmann::json& base :
+       {nlohmann::json{{"start_duration", 0.0}},
+        nlohmann::json{{"start_duration", 0.0}, {"planner_type", "hybrid"},
+                       {"lip_gait_library", src + "/models/gait_library_cassie_lip.json"}}}) {
+    for (const double delay : {0.0, 0.025}) {
+      nlohmann::json options = base;
+      options["plan_delay"] = delay;
+      SCOPED_TRACE(options.dump());
+      auto c = plugin::Registry::global().create<control::Controller>("rom_mpc", options);
+      c->start({cassie, terrain::Terrain::flat(), q0, v0, 0.0});
+      Eigen::VectorXd u(cassie->nu());
+      int first_tracked = -1;
+      for (int k = 0; k <= 100; ++k) {
+        c->compute(k * 1e-3, q0, v0, u);
+        ASSERT_FALSE(c->last_tick().planner_failed);
+        if (first_tracked < 0 && c->last_tick().swing_target.allFinite()) first_tracked = k;
+      }
+      EXPECT_EQ(first_tracked, static_cast<int>(std::lround(delay * 1e3)));
+      const auto age = c->statistics()["plan_age"];
+      ASSERT_TRUE(age.is_object()) << c->statistics().dump();
+      EXPECT_NEAR(age["min"].get<double>(), delay, 1e-9);
+      EXPECT_NEAR(age["max"].get<double>(), delay + 0.009, 1e-9);
+    }
+  }
+  auto refuse = [&](const nlohmann::json& o) {
+    try {
+      plugin::Registry::global().create<control::Controller>("rom_mpc", o, "e.json:/controller");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refuse({{"plan_delay", -0.01}}).find("/controller/options/plan_delay"), std::string::npos);
+}
