@@ -83,9 +83,6 @@ set(ROMOPT_TEST_TIMES
   test_evaluate_study EvaluateStudy.TheShippedExample5RomReproducesItsSlopeSavings 18
   # the same with the Example 1 ROM at two strides: 15 s beside two experiments
   test_evaluate_study EvaluateStudy.TheShippedExample1RomReproducesItsSavingsAtItsBoxCentre 15
-  # every shipped experiment through `romopt validate` (95 files, their ROMs and gait libraries
-  # read): 23 s at -j1 with nothing else running, over 60 s at -j2 beside a build
-  test_cli Cli.EveryShippedExperimentValidates 30
   # 300 mutations of the shipped experiments, each checked twice, and 16 CLI calls: 19 s at -j1,
   # 45 s at -j2 beside the rest of the suite
   test_cli_mutations ValidateMutations.ValidateAndRunAgreeOnOneValueMutationsOfTheShippedExperiments 45

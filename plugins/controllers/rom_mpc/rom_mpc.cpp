@@ -17,7 +17,10 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <filesystem>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -807,19 +810,64 @@ std::optional<Eigen::Vector3d> impact_gains(const nlohmann::json& j) {
   return g;
 }
 
+/// What check_hybrid_library reads of one JSON file: its n_y (a ROM file's; 3 if none), whether it
+/// is a ROM file, whether it carries a gait library in its metadata, and whether the library it
+/// stands for (a ROM file's metadata's, else the file itself) has the ROM output and touchdown
+/// states the general planner needs.
+struct LibraryFileFacts {
+  bool is_rom = false, has_library = false, library_ok = false;
+  int ny = 3;
+};
+
+/// The facts of `path`, parsed once per process and file version (size and modification time):
+/// an evaluate study checks the same controller options for every task, and the ROM files and
+/// gait libraries are megabytes of JSON. Throws (with the file's name) where the file cannot be
+/// read or its library has no gaits.
+LibraryFileFacts library_file_facts(const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<std::string, LibraryFileFacts>> cache;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  const auto mtime = ec ? std::filesystem::file_time_type{} : std::filesystem::last_write_time(path, ec);
+  const std::string version = ec ? std::string() : std::to_string(size) + "/" + std::to_string(mtime.time_since_epoch().count());
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(path);
+    if (!version.empty() && it != cache.end() && it->second.first == version) return it->second.second;
+  }
+  const nlohmann::json j = io::read_json_file(path);
+  LibraryFileFacts f;
+  f.is_rom = j.value("schema", "") == "romopt.rom/1";
+  f.ny = j.value("n_y", 3);
+  f.has_library = j.contains("metadata") && j["metadata"].contains("gait_library");
+  if (f.has_library || !f.is_rom) {
+    const auto& g0 = (f.has_library ? j["metadata"]["gait_library"] : j).at("gaits").at(0);
+    f.library_ok = g0.contains("rom") && g0.contains("touchdown");
+  }
+  if (!version.empty()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    cache[path] = {version, f};
+  }
+  return f;
+}
+
 /// What the general planner needs before any work starts: a gait library with the ROM's output
 /// and touchdown states (from gait_library, the LIP's lip_gait_library, or the ROM file's own)
 /// and per-coordinate weights of the ROM's dimension.
 void check_hybrid_library(const nlohmann::json& o, const trajopt::HybridPlannerOptions& ho, std::vector<Issue>& issues) {
   const std::string rom = o.at("rom").get<std::string>();
   int ny = 3;
-  nlohmann::json lib;
+  std::optional<LibraryFileFacts> lib;
   std::string where;
   try {
     if (!o.at("gait_library").get<std::string>().empty()) {
       where = "/gait_library";
-      lib = io::read_json_file(o.at("gait_library").get<std::string>());
-      if (lib.value("schema", "") == "romopt.rom/1") lib = lib.at("metadata").at("gait_library");
+      lib = library_file_facts(o.at("gait_library").get<std::string>());
+      if (lib->is_rom && !lib->has_library) {
+        issues.push_back({where, "cannot read the gait library: " + o.at("gait_library").get<std::string>() +
+                                     " is a ROM file that carries none (make one with the gait_library study)"});
+        return;
+      }
     } else if (rom == "lip") {
       where = "/lip_gait_library";
       if (o.at("lip_gait_library").get<std::string>().empty()) {
@@ -827,23 +875,22 @@ void check_hybrid_library(const nlohmann::json& o, const trajopt::HybridPlannerO
                                            "models/gait_library_cassie_lip.json) or gait_library"});
         return;
       }
-      lib = io::read_json_file(o.at("lip_gait_library").get<std::string>());
+      lib = library_file_facts(o.at("lip_gait_library").get<std::string>());
     }
     if (rom != "lip") {
-      const nlohmann::json r = io::read_json_file(rom);
-      ny = r.value("n_y", 3);
-      if (lib.is_null()) {
+      const LibraryFileFacts r = library_file_facts(rom);
+      ny = r.ny;
+      if (!lib) {
         where = "/rom";
-        if (!r.contains("metadata") || !r["metadata"].contains("gait_library")) {
+        if (!r.has_library) {
           issues.push_back({"/planner_type", "\"hybrid\" needs the ROM's gait library: " + rom +
                                                  " carries none and gait_library is empty (make one with the gait_library study)"});
           return;
         }
-        lib = r["metadata"]["gait_library"];
+        lib = r;
       }
     }
-    const auto& g0 = lib.at("gaits").at(0);
-    if (!g0.contains("rom") || !g0.contains("touchdown"))
+    if (lib && !lib->library_ok)
       issues.push_back({where, "the gait library has no ROM output or touchdown states (rebuild it with the gait_library study)"});
   } catch (const std::exception& e) {
     issues.push_back({where.empty() ? "/rom" : where, std::string("cannot read the gait library: ") + e.what()});

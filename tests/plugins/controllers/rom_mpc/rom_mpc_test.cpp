@@ -5,14 +5,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <vector>
 
 #include "romopt/common/error.h"
+#include "romopt/io/json_file.h"
 #include "romopt/control/controller.h"
 #include "romopt/multibody/multibody.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
+#include "temp_dir.h"
 
 using namespace romopt;
 
@@ -198,6 +202,45 @@ TEST(RomMpc, WhatTheGeneralPlannerNeedsIsCheckedWithTheOptions) {
   EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>("rom_mpc", {{"swing_start", "liftoff"}}));
   for (const nlohmann::json& gains : {nlohmann::json(0.5), nlohmann::json{0.5, 0.0, 0.0}})
     EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>("rom_mpc", {{"impact_adaptation", gains}}));
+}
+
+// The general planner's library check reads each file once per version: the same options checked
+// again see a file changed since (an evaluate study checks them for every task, the files are
+// megabytes). A ROM file given as gait_library without a library of its own is refused by name.
+TEST(RomMpc, TheLibraryCheckSeesAFileChangedBetweenChecks) {
+  const std::string src = ROMOPT_SOURCE_DIR;
+  const std::filesystem::path lib = romopt::test::temp_dir("rom_mpc_library_") / "lib.json";
+  const nlohmann::json good = io::read_json_file(src + "/models/gait_library_cassie_lip.json");
+  nlohmann::json stripped = good;
+  for (auto& g : stripped["gaits"]) g.erase("touchdown");
+  const nlohmann::json options = {{"planner_type", "hybrid"}, {"lip_gait_library", lib.string()}};
+  auto error = [&] {
+    try {
+      plugin::Registry::global().create<control::Controller>("rom_mpc", options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::ofstream(lib) << stripped.dump();
+  EXPECT_NE(error().find("touchdown"), std::string::npos);
+  std::ofstream(lib) << good.dump();  // another size: another version of the file
+  EXPECT_EQ(error(), "");
+  std::ofstream(lib) << stripped.dump();
+  EXPECT_NE(error().find("touchdown"), std::string::npos);
+  const nlohmann::json rom_as_library = {{"planner_type", "hybrid"}, {"gait_library", src + "/models/cassie_example5_cl_0.json"}};
+  nlohmann::json bare = io::read_json_file(src + "/models/cassie_example5_cl_0.json");
+  bare["metadata"].erase("gait_library");
+  const std::filesystem::path rom = romopt::test::temp_dir("rom_mpc_library_") / "rom.json";
+  std::ofstream(rom) << bare.dump();
+  try {
+    plugin::Registry::global().create<control::Controller>("rom_mpc", {{"planner_type", "hybrid"}, {"gait_library", rom.string()}});
+    ADD_FAILURE() << "a ROM file without a library accepted as gait_library";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/gait_library"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("carries none"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(plugin::Registry::global().create<control::Controller>("rom_mpc", rom_as_library));
 }
 
 // plan_delay: a plan is tracked only from plan_delay after the state it was planned from, the one
