@@ -3,7 +3,8 @@ project(romopt VERSION 0.1.0 LANGUAGES C CXX)
 
 # Task-optimal reduced-order models of legged robots.
 # Layout: core/ (romopt_core, the interfaces and algorithms), plugins/<kind>/ (one MODULE
-# library per plugin, loaded at run time), cli/ (the `romopt` program), tests/, bench/.
+# library per plugin, loaded at run time), app/ (romopt_app: experiments, studies, the run
+# protocol), cli/ (the `romopt` program), tests/, bench/.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -40,6 +41,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 add_subdirectory(core)
 add_subdirectory(plugins)
+add_subdirectory(app)
 add_subdirectory(cli)
 
 if(ROMOPT_BUILD_TESTS)

@@ -3,6 +3,10 @@ include(CMakePackageConfigHelpers)
 install(TARGETS romopt_core EXPORT romoptTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# romopt_app (app/) beside romopt_core, where the CLI's RPATH finds it. It is neither exported nor
+# are its headers installed: find_package(romopt) gives romopt::core only, so an out-of-tree plugin,
+# like an in-tree one, sees core and never the application layer.
+install(TARGETS romopt_app LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/romopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
 install(EXPORT romoptTargets NAMESPACE romopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/romopt)

@@ -1,4 +1,4 @@
-# romopt_core: the shared library every plugin and the CLI link against.
+# romopt_core: the shared library every plugin, the application layer (app/) and the CLI link against.
 # Each area of core lives in core/romopt/<area>/ with its headers and sources side by side and a
 # CMakeLists.txt that adds its files with target_sources(romopt_core ...).
 add_library(romopt_core SHARED)
@@ -28,7 +28,7 @@ target_compile_definitions(romopt_core PRIVATE
 # scripts/check_layers.py, drawn in docs/ARCHITECTURE.md; the check_layers test holds the includes
 # of core and this list to it. An area's folder may be absent while it is being written.
 set(ROMOPT_CORE_AREAS common optim plugin io exec multibody terrain robot rom sim control closed_loop trajopt modelopt
-  viewer experiment study)
+  viewer)
 foreach(area IN LISTS ROMOPT_CORE_AREAS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/romopt/${area}/CMakeLists.txt)
     add_subdirectory(romopt/${area})

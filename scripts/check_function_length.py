@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Check that no function in core/, plugins/ or cli/ is longer than 150 lines, except those listed.
+"""Check that no function in core/, app/, plugins/ or cli/ is longer than 150 lines, except those listed.
 
   /usr/bin/python3 scripts/check_function_length.py [--root REPO]   check the tree (default: this one)
   /usr/bin/python3 scripts/check_function_length.py --self-test     check the checker on made-up files
@@ -22,11 +22,11 @@ LIMIT = 150
 LONG = {
     ("core/romopt/robot/robot_spec.cpp", "parse_robot_spec"):
         (422, "one section of the spec after another; to be split by section"),
-    ("core/romopt/study/simulate_study.cpp", "simulate_study"):
+    ("app/romopt/study/simulate_study.cpp", "simulate_study"):
         (400, "the simulate study's run; to be split as the evaluate and track studies were"),
-    ("core/romopt/study/model_optimization_study.cpp", "run_model_optimization"):
+    ("app/romopt/study/model_optimization_study.cpp", "run_model_optimization"):
         (186, "Algorithm 1's loop with its checkpoint and output closures over one run's state"),
-    ("core/romopt/study/evaluate_study.cpp", "evaluate_study"):
+    ("app/romopt/study/evaluate_study.cpp", "evaluate_study"):
         (225, "the C1 waves and C2 runs with their checkpoint closures over one run's state"),
     ("plugins/solvers/ipopt/kkt/block_ldl.cpp", "analyze"):
         (217, "one symbolic analysis (pairing, ordering, elimination tree, supernodes, slots) "
@@ -72,7 +72,7 @@ def functions(path, text):
 def check(root):
     problems = []
     seen = {}
-    for top in ("core", "plugins", "cli"):
+    for top in ("core", "app", "plugins", "cli"):
         for d, _, files in os.walk(os.path.join(root, top)):
             for f in sorted(files):
                 if not f.endswith(".cpp"):
@@ -157,7 +157,7 @@ def main(argv):
     for p in problems:
         print(p)
     if not problems:
-        print(f"check_function_length: every function in core, plugins and cli is within {LIMIT} lines "
+        print(f"check_function_length: every function in core, app, plugins and cli is within {LIMIT} lines "
               f"but the {len(LONG)} listed")
     return 1 if problems else 0
 

@@ -48,6 +48,7 @@ SOURCE_SUFFIXES = (".h", ".hpp", ".cpp", ".cc", ".inc")
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]romopt/([A-Za-z0-9_]+)/([^">]*)[">]')
 NAMESPACE = re.compile(r"^\s*namespace\s+romopt\s*::\s*([A-Za-z0-9_]+)")
 AREA_LIST = re.compile(r"set\(\s*ROMOPT_CORE_AREAS\s+([^)]*)\)")
+APP_AREA_LIST = re.compile(r"set\(\s*ROMOPT_APP_AREAS\s+([^)]*)\)")
 
 
 def closure(areas):
@@ -100,13 +101,15 @@ def check(root, areas=AREAS):
     if not os.path.isdir(core):
         raise OSError(f"{core}: no such folder (is --root the repository?)")
     problems = []
-    folders = sorted(d for d in os.listdir(core) if os.path.isdir(os.path.join(core, d)))
-    for area in folders:
+    app = os.path.join(root, "app", "romopt")
+    folders = sorted((top, d) for top in (core, app) if os.path.isdir(top)
+                     for d in os.listdir(top) if os.path.isdir(os.path.join(top, d)))
+    for top, area in folders:
         if area not in areas:
-            problems.append(f"core/romopt/{area}/: an area that scripts/check_layers.py's AREAS does not list "
-                            "(add it there, with the areas it may use, and to docs/ARCHITECTURE.md)")
+            problems.append(f"{os.path.relpath(top, root)}/{area}/: an area that scripts/check_layers.py's AREAS "
+                            "does not list (add it there, with the areas it may use, and to docs/ARCHITECTURE.md)")
             continue
-        for dirpath, dirnames, filenames in os.walk(os.path.join(core, area)):
+        for dirpath, dirnames, filenames in os.walk(os.path.join(top, area)):
             dirnames.sort()
             for name in sorted(filenames):
                 if not name.endswith(SOURCE_SUFFIXES):
@@ -145,6 +148,13 @@ def check_area_list(root, areas, allowed):
         return [f"{rel}: no set(ROMOPT_CORE_AREAS ...) found"]
     line = text.count("\n", 0, m.start()) + 1
     listed = m.group(1).split()
+    # app/'s areas (ROMOPT_APP_AREAS) come after core's
+    try:
+        with open(os.path.join(root, "app", "CMakeLists.txt"), encoding="utf-8") as f:
+            m = APP_AREA_LIST.search(f.read())
+            listed += m.group(1).split() if m else []
+    except OSError:
+        pass
     problems = []
     for a in sorted(set(areas) - set(listed)):
         problems.append(f"{rel}:{line}: ROMOPT_CORE_AREAS does not list the area {a}")
@@ -284,6 +294,7 @@ def self_test():
         #    ROMOPT_CORE_AREAS. The copy passes before the injection and fails after it.
         real = os.path.join(tmp, "real")
         shutil.copytree(os.path.join(here, "core"), os.path.join(real, "core"))
+        shutil.copytree(os.path.join(here, "app"), os.path.join(real, "app"))
         os.makedirs(os.path.join(real, "docs"))
         shutil.copy(os.path.join(here, "docs", "ARCHITECTURE.md"), os.path.join(real, "docs"))
         rc, out = run_checker(real)

@@ -1,4 +1,5 @@
-# Tests mirror the source tree: tests/core/<area>/, tests/plugins/<kind>/, tests/cli/.
+# Tests mirror the source tree: tests/core/<area>/, tests/app/<area>/, tests/plugins/<kind>/, tests/cli/.
+# A test of app/ (or one that calls it) links it with LIBS romopt::app.
 # romopt_add_test(NAME <name> SOURCES <files...> [LIBS <targets...>] [LABELS <labels...>]
 #                 [TIMEOUT <seconds>])
 # Each gtest case becomes a ctest test with the LABELS and a TIMEOUT of <seconds> (default
@@ -6,7 +7,7 @@
 # fails instead of blocking CI; the cases measured slower get theirs, and the label "slow", from
 # ROMOPT_TEST_TIMES below. The tests are compiled with ROMOPT_REQUIRE_ALL=0/1 (the CMake option)
 # and see tests/support/ (romopt_require.h: ROMOPT_SKIP_MISSING; temp_dir.h: the per-process temp
-# folders, removed when every test of the process passed).
+# folders, removed when every test of the process passed; cli_runner.h: running the CLI).
 # (A cache variable, so that a slower build, e.g. scripts/sanitize.sh's, can raise it.)
 set(ROMOPT_TEST_TIMEOUT 60 CACHE STRING "default per-test timeout (s)")
 

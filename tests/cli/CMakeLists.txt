@@ -6,6 +6,6 @@ add_dependencies(test_cli romopt romopt_fixture_good romopt_fixture_wrong_abi ro
   romopt_plugin_five_link romopt_plugin_ipopt romopt_plugin_serial
   romopt_plugin_composite romopt_plugin_monomial romopt_plugin_lip_dynamics)
 # every shipped experiment, mutated: every plugin they name
-romopt_add_test(NAME test_cli_mutations SOURCES mutation_test.cpp LABELS cli)
+romopt_add_test(NAME test_cli_mutations SOURCES mutation_test.cpp LIBS romopt::app LABELS cli)
 get_property(romopt_plugin_targets GLOBAL PROPERTY ROMOPT_PLUGIN_TARGETS)
 add_dependencies(test_cli_mutations romopt ${romopt_plugin_targets})

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../core/study/cli_runner.h"
+#include "cli_runner.h"
 #include "romopt/plugin/library.h"
 
 namespace fs = std::filesystem;

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "../core/study/cli_runner.h"
+#include "cli_runner.h"
 #include "romopt/common/error.h"
 #include "romopt/experiment/experiment.h"
 #include "romopt/io/json_file.h"

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "../core/study/cli_runner.h"
+#include "cli_runner.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

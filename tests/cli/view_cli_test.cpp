@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "../core/study/cli_runner.h"
+#include "cli_runner.h"
 #include "romopt/multibody/model.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"

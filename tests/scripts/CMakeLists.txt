@@ -12,7 +12,7 @@ set_tests_properties(check_layers check_layers_self_test PROPERTIES LABELS "laye
 add_test(NAME scaling_estimate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scaling_estimate_test.py)
 set_tests_properties(scaling_estimate PROPERTIES LABELS "scripts" TIMEOUT 60)
 
-# scripts/check_function_length.py: no function in core, plugins or cli over 150 lines but the
+# scripts/check_function_length.py: no function in core, app, plugins or cli over 150 lines but the
 # listed ones, each within its ceiling; its self-test: made-up files with a long, a listed, a
 # grown, a shortened and a missing function must be reported as such.
 add_test(NAME check_function_length COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py

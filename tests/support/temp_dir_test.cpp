@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "../core/study/cli_runner.h"
+#include "cli_runner.h"
 
 namespace fs = std::filesystem;
 

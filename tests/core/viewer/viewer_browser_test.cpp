@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "../study/cli_runner.h"
+#include "cli_runner.h"
 #include "romopt/viewer/viewer.h"
 #include "romopt_require.h"
 

@@ -9,7 +9,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "../study/cli_runner.h"  // temp_dir
+#include "cli_runner.h"  // temp_dir
 #include "romopt/common/error.h"
 #include "romopt/multibody/multibody.h"
 #include "romopt/plugin/registry.h"

@@ -12,6 +12,13 @@ for f in bin/romopt include/romopt/plugin/abi.h include/romopt/plugin/registrar.
   [ -e "$work/prefix/$f" ] || fail "installed tree lacks $f"
 done
 ls "$work/prefix/lib"/libromopt_core.so* > /dev/null || fail "installed tree lacks libromopt_core"
+# the application layer's library is installed for the CLI, but neither its headers nor a target:
+# an out-of-tree plugin sees core only
+ls "$work/prefix/lib"/libromopt_app.so* > /dev/null || fail "installed tree lacks libromopt_app"
+for d in experiment study; do
+  [ ! -e "$work/prefix/include/romopt/$d" ] || fail "installed tree has the application layer's headers ($d)"
+done
+! grep -q "romopt::app" "$work/prefix/lib/cmake/romopt"/romoptTargets*.cmake || fail "romopt::app is exported"
 
 cmake -S "$src/examples/plugins/projected_gradient" -B "$work/ex" -DCMAKE_PREFIX_PATH="$work/prefix" \
   -DCMAKE_BUILD_TYPE=Release > "$work/cfg.log" 2>&1 || { cat "$work/cfg.log"; fail "configure example"; }

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "../../core/study/cli_runner.h"
+#include "cli_runner.h"
 
 namespace romopt::test {
 

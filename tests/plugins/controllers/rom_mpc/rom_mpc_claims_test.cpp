@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../../../core/study/cli_runner.h"
+#include "cli_runner.h"
 #include "romopt/plugin/registry.h"
 #include "romopt/rom/rom.h"
 #include "romopt/trajopt/lip_rom.h"

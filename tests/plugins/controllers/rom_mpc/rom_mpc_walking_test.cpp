@@ -14,7 +14,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../../../core/study/cli_runner.h"
+#include "cli_runner.h"
 
 namespace fs = std::filesystem;
 

@@ -1,1 +1,0 @@
-target_sources(romopt_core PRIVATE experiment.cpp)
