@@ -26,7 +26,7 @@ target_compile_definitions(romopt_core PRIVATE
 
 # Areas, in dependency order: each after every area it may use. The graph is AREAS in
 # scripts/check_layers.py, drawn in docs/ARCHITECTURE.md; the check_layers test holds the includes
-# of core and this list to it. An area's folder may be absent while it is being written.
+# of core and this list to it. No area of core uses the application layer (app/). An area's folder may be absent while it is being written.
 set(ROMOPT_CORE_AREAS common optim plugin io exec multibody terrain robot rom sim control closed_loop trajopt modelopt
   viewer)
 foreach(area IN LISTS ROMOPT_CORE_AREAS)

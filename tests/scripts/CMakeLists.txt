@@ -1,7 +1,8 @@
-# scripts/check_layers.py: core's areas include one another only along the allowed graph
-# (docs/ARCHITECTURE.md); and, so that the check cannot pass by checking nothing, its self-test:
-# an upward include injected into a copy of core, and a small tree with one of each violation,
-# must fail with the file, line and edge named.
+# scripts/check_layers.py: the layers (cli -> app -> core <- plugins) and the areas of core and
+# app include one another only along the allowed graph (docs/ARCHITECTURE.md); and, so that the
+# check cannot pass by checking nothing, its self-test: an upward include and includes against the
+# layers injected into a copy of the tree, and a small tree with one of each violation, must fail
+# with the file, line and edge named.
 add_test(NAME check_layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
   --root ${PROJECT_SOURCE_DIR})
 add_test(NAME check_layers_self_test COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
