@@ -14,10 +14,11 @@ set_target_properties(romopt_app PROPERTIES
   INSTALL_RPATH "$ORIGIN")
 target_include_directories(romopt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(romopt_app PUBLIC romopt::core PRIVATE romopt_warnings)
+target_compile_definitions(romopt_app PRIVATE ROMOPT_VERSION="${PROJECT_VERSION}")  # run.json's
 
 # Areas, in dependency order, as ROMOPT_CORE_AREAS (core/CMakeLists.txt): the graph is AREAS in
 # scripts/check_layers.py, drawn in docs/ARCHITECTURE.md.
-set(ROMOPT_APP_AREAS experiment study)
+set(ROMOPT_APP_AREAS experiment study run)
 foreach(area IN LISTS ROMOPT_APP_AREAS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/romopt/${area}/CMakeLists.txt)
     add_subdirectory(romopt/${area})

@@ -63,6 +63,7 @@ CORE_AREAS = {
 APP_AREAS = {
     "experiment": ["io", "plugin"],
     "study": ["experiment", "exec", "closed_loop", "modelopt", "viewer"],
+    "run": ["study"],
 }
 AREAS = {**CORE_AREAS, **APP_AREAS}
 LAYER_OF = {**{a: "core" for a in CORE_AREAS}, **{a: "app" for a in APP_AREAS}}

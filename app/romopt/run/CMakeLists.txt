@@ -1,0 +1,1 @@
+target_sources(romopt_app PRIVATE run.cpp)
