@@ -9,7 +9,7 @@ The layers are folders: core/ (romopt_core), app/ (romopt_app: the application o
 plugins/ and cli/. LAYERS below says which layer may use which: cli -> app -> core <- plugins.
 core/ and app/ are split into areas, the folders of core/romopt/ and app/romopt/; AREAS says which
 area may use which: an area may use the areas it lists and, through them, everything they may use.
-Every source file of the four layers is scanned for
+Every source file of the four layers and of their tests (tests/<layer>/) is scanned for
   #include "romopt/<area>/..."      (or <romopt/<area>/...>), and
   namespace romopt::<area> {        (a forward declaration, a dependency all the same);
 an <area> of a layer that the file's layer may not use, or in core/ and app/ an area that the
@@ -171,12 +171,16 @@ def check(root, areas=AREAS, layer_of=LAYER_OF, layers=LAYERS):
         raise OSError(f"{os.path.join(root, 'core', 'romopt')}: no such folder (is --root the repository?)")
     problems = []
     for layer in layers:
+        # the tests mirror the layers (tests/<layer>/) and keep to their rules
+        for path, rel in source_files(root, os.path.join("tests", layer)):
+            problems += check_file(path, rel, layer, None, areas, layer_of, allowed, layers)
         if layer not in AREA_LAYERS:
             for path, rel in source_files(root, layer):
                 problems += check_file(path, rel, layer, None, areas, layer_of, allowed, layers)
             continue
         top = os.path.join(root, layer, "romopt")
-        folders = sorted(d for d in os.listdir(top) if os.path.isdir(os.path.join(top, d))) if os.path.isdir(top) else []
+        folders = sorted(d for d in os.listdir(top) if os.path.isdir(os.path.join(top, d))) \
+            if os.path.isdir(top) else []
         for area in folders:
             if area not in areas:
                 problems.append(f"{layer}/romopt/{area}/: an area that scripts/check_layers.py's AREAS does not list "
@@ -403,10 +407,13 @@ def inject(root, rel, include):
 
 
 def copy_of_tree(here, real):
-    """The four layers' source files, their CMakeLists.txt and docs/ARCHITECTURE.md, copied to `real`."""
+    """The four layers and their tests, with their CMakeLists.txt, and docs/ARCHITECTURE.md, copied to
+    `real`."""
     keep = shutil.ignore_patterns("*.json", "*.xml", "*.urdf", "*.stl", "*.obj", "*.csv", "*.png")
     for layer in LAYERS:
         shutil.copytree(os.path.join(here, layer), os.path.join(real, layer), ignore=keep)
+        if os.path.isdir(os.path.join(here, "tests", layer)):
+            shutil.copytree(os.path.join(here, "tests", layer), os.path.join(real, "tests", layer), ignore=keep)
     os.makedirs(os.path.join(real, "docs"))
     shutil.copy(os.path.join(here, "docs", "ARCHITECTURE.md"), os.path.join(real, "docs"))
 
@@ -419,8 +426,8 @@ def self_test_real(here, tmp, expect):
     rc, out = run_checker(real)
     expect(rc == 0, f"the copy of the tree should pass before the injection (exit {rc}):\n{out}")
     at = inject(real, "core/romopt/common/error.h", '#include "romopt/sim/simulator.h"')
-    plugin = next(rel for _, rel in source_files(real, "plugins")
-                  if rel.endswith(".cpp") and any(l.startswith("#include") for l in read_lines(os.path.join(real, rel))))
+    plugin = next(rel for path, rel in source_files(real, "plugins")
+                  if rel.endswith(".cpp") and any(l.startswith("#include") for l in read_lines(path)))
     at_plugin = inject(real, plugin, '#include "romopt/study/study.h"')
     at_core = inject(real, "core/romopt/viewer/viewer.h", '#include "romopt/experiment/experiment.h"')
     rc, out = run_checker(real)
@@ -468,6 +475,10 @@ def small_tree(here, small):
           "namespace romopt::study {\n"                   # line 3: a forward declaration into app
           "namespace romopt::plugins {\n"                 # not an area: no edge
           '#include "romopt/nosuch/y.h"\n')               # line 5
+    write(small, "tests/core/sim/sim_test.cpp",
+          '#include "romopt/control/controller.h"\n'     # allowed: a test of core may use all of core
+          '#include "romopt/study/study.h"\n')           # line 2: core -> app
+    write(small, "tests/cli/cli_test.cpp", '#include "romopt/run/run.h"\n')  # allowed: cli -> app
     write(small, "cli/cmd_x.cpp",
           '#include "romopt/study/study.h"\n'             # allowed: cli -> app
           '#include "romopt/io/json_file.h"\n'            # allowed: cli -> core
@@ -503,6 +514,8 @@ SMALL_TREE_REPORT = [
     "plugins/solvers/x/x.cpp:3: plugins -> app is against the layers: it declares into namespace romopt::study "
     "(study is in app); plugins may use core only",
     "plugins/solvers/x/x.cpp:5: it includes \"romopt/nosuch/y.h\": 'nosuch' is not an area of core or app",
+    'tests/core/sim/sim_test.cpp:2: core -> app is against the layers: it includes "romopt/study/study.h" '
+    "(study is in app); core may use no other layer",
     "cli/cmd_x.cpp:3: it includes \"romopt/nosuch/z.h\": 'nosuch' is not an area of core or app",
     "core/CMakeLists.txt:1: ROMOPT_CORE_AREAS is not in dependency order: viewer comes before trajopt, "
     "which it may use",
@@ -541,10 +554,11 @@ def self_test():
         expect(rc == 1, f"the small tree should exit 1 (exit {rc})")
         for w in SMALL_TREE_REPORT:
             expect(w in out, f"missing from the small tree's report: {w}\n--- the report:\n{out}")
-        reported = [l for l in out.splitlines() if l.split("/")[0] in LAYERS]
+        reported = [l for l in out.splitlines() if l.split("/")[0] in LAYERS or l.startswith("tests/")]
         expect(not any("experiment.cpp:1:" in l or "notes.txt" in l or "simulate.cpp:1:" in l
                        or "simulate.cpp:2:" in l or "simulate.cpp:3:" in l or "study.cpp" in l
                        or "x.cpp:1:" in l or "x.cpp:4:" in l or "cmd_x.cpp:1:" in l or "cmd_x.cpp:2:" in l
+                       or "sim_test.cpp:1:" in l or "cli_test.cpp" in l
                        for l in reported),
                f"a comment, a non-source file or an allowed include was reported:\n{out}")
 
@@ -564,9 +578,10 @@ def self_test():
         print("check_layers self-test: FAILED: " + f, file=sys.stderr)
     if failures:
         return 1
-    print("check_layers self-test: an upward include, an include against the layers (core or a plugin into app), "
-          "a forward declaration, an unknown area, an unlisted or misplaced folder, a misordered area list, a "
-          "page that draws other layers or another graph and a cyclic or layer-crossing graph are all caught")
+    print("check_layers self-test: an upward include, an include against the layers (core, a plugin or a test "
+          "of core into app), a forward declaration, an unknown area, an unlisted or misplaced folder, a "
+          "misordered area list, a page that draws other layers or another graph and a cyclic or "
+          "layer-crossing graph are all caught")
     return 0
 
 

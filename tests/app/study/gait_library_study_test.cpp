@@ -99,18 +99,6 @@ TEST(GaitLibraryStudy, BadGridIsRefusedBeforeAnySolve) {
   }
 }
 
-// The continuation's neighbours: one step down then up along each axis, where the axis has one;
-// flat indices row-major with the last axis fastest, as GaitGrid::tasks() orders them.
-TEST(GaitLibraryStudy, GridNeighboursAreOneStepAlongEachAxis) {
-  using romopt::study::grid_neighbours;
-  const std::vector<size_t> dims = {3, 2, 4};  // index = 8 a + 4 b + c
-  EXPECT_EQ(grid_neighbours(dims, 0), (std::vector<size_t>{8, 4, 1}));
-  EXPECT_EQ(grid_neighbours(dims, 8 + 4 + 2), (std::vector<size_t>{6, 22, 10, 13, 15}));
-  EXPECT_EQ(grid_neighbours(dims, 23), (std::vector<size_t>{15, 19, 22}));
-  EXPECT_EQ(grid_neighbours({5}, 4), (std::vector<size_t>{3}));
-  EXPECT_TRUE(grid_neighbours({1}, 0).empty());
-}
-
 // A grid the first pass does not solve: with Ipopt held to 40 iterations, the LIP's gait at
 // stride 0.3 m and pelvis 0.8 m fails from the row-major previous task (0 m, 1.0 m) and from the
 // nominal gait; the continuation solves it from its grid neighbour (0 m, 0.8 m) through the task

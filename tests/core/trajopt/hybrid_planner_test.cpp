@@ -13,7 +13,7 @@
 #include "romopt/control/rom_planner.h"
 #include "romopt/control/walking_fsm.h"
 #include "romopt/plugin/registry.h"
-#include "romopt/study/gait_library_study.h"
+#include "romopt/trajopt/gait_library.h"
 #include "romopt/trajopt/hybrid_planner.h"
 #include "romopt/trajopt/lip_rom.h"
 #include "romopt/multibody/multibody.h"
@@ -33,10 +33,10 @@ struct Fixture {
     opt.knots = 8;
     auto solver = plugin::Registry::global().create<optim::NlpSolver>(
         "ipopt", {{"tol", 1e-6}, {"constr_viol_tol", 1e-8}, {"max_iter", 500}, {"print_level", 0}});
-    const study::GaitGrid grid = study::read_gait_grid({{"stride_length", {0.1, 0.2}}},
-                                                       {{"pelvis_height", 0.9}, {"duration", 0.35}}, "test");
+    const GaitGrid grid =
+        read_gait_grid({{"stride_length", {0.1, 0.2}}}, {{"pelvis_height", 0.9}, {"duration", 0.35}}, "test");
     nlohmann::json solves;
-    auto lib = study::build_gait_library(robot, rom, opt, *solver, grid, true, solves);
+    auto lib = build_gait_library(robot, rom, opt, *solver, grid, true, solves);
     if (lib) library = std::make_shared<const control::GaitLibrary>(*lib);
   }
 };
