@@ -1,10 +1,10 @@
 // `romopt validate` and `romopt run` agree on bad input: the shipped experiments, each mutated at
 // one value (a wrong type, an out-of-range number, a removed key, null), seeded. Validate must
 // answer every mutation with "valid" or an InputError (exit 2), never another failure; what it
-// accepts, run's front door (study::check_experiment, which cmd_run calls before it creates the
-// executor, the result folder or anything else) must accept too; and the real binaries, on a
-// sample, give the verdict found in-process: validate exits 0 or 2, run exits 2 on a rejected one
-// before writing anything.
+// accepts, run's front door (study::check_experiment, which run::run_experiment calls before it
+// creates the executor, the result folder or anything else) must accept too; and the real
+// binaries, on a sample, give the verdict found in-process: validate exits 0 or 2, run exits 2 on
+// a rejected one before writing anything.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -171,7 +171,7 @@ TEST(ValidateMutations, ValidateAndRunAgreeOnOneValueMutationsOfTheShippedExperi
     }
     ++accepted;
     ++by_study[m.j.value("study", "?")];
-    // run's front door, on a fresh parse as cmd_run makes it: the check, then the executor
+    // run's front door, on a fresh parse as run::run_experiment makes it: the check, then the executor
     const Answer r = answer([&] { romopt::study::start_run(romopt::study::parse_experiment(text, m.base->file)); });
     EXPECT_EQ(r.verdict, Verdict::kValid) << what << ": validate accepts it, run refuses it: " << r.message;
     if (sample_accepted.size() < 4 && k % 5 == 0) sample_accepted.push_back(m);
