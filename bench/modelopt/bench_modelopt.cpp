@@ -10,6 +10,13 @@
 //
 //   bench_modelopt [--experiment FILE] [--iterations K] [--samples 2,4] [--knots N] [--quick]
 //                  [--overhead-only]
+//   bench_modelopt --split [--experiment FILE] [--iterations K] [--workers W]
+//       each iteration's wall time and its split, the experiment run as it is (its samples,
+//       knots, executor `processes` with W workers, 2 by default) once with Ipopt's MUMPS and
+//       once with block_ldl as the KKT solver, side by side: the median and the largest over the
+//       iterations after iteration 0 of the wall time, the R1 and the ROM solves' seconds and the
+//       gradients' (each summed over the samples), and the wall time the work does not explain
+//       (wall − work / min(W, N): the executor, the step, the outputs and the imbalance).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -87,13 +94,91 @@ void overhead(const std::vector<int>& samples) {
   std::cout << "\n";
 }
 
+/// The median and the largest of v (0, 0 when empty).
+std::pair<double, double> median_max(std::vector<double> v) {
+  if (v.empty()) return {0.0, 0.0};
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.back()};
+}
+
+int split(const std::string& experiment, int iterations, int workers) {
+  const fs::path tmp = fs::temp_directory_path() / ("romopt_bench_modelopt_split_" + std::to_string(getpid()));
+  fs::create_directories(tmp);
+  json base = json::parse(std::ifstream(experiment));
+  base["settings"]["iterations"] = iterations;
+  base["settings"]["plot"] = false;
+  base["executor"] = {{"plugin", "processes"}, {"options", {{"workers", workers}}}};
+  const int samples = base["settings"].value("samples", 1);
+  std::cout << "model_optimization per iteration: " << experiment << ", " << iterations << " iterations, "
+            << samples << " samples, processes with " << workers << " workers\n"
+            << "(after iteration 0: median / max over the iterations; R1, ROM and gradient seconds summed over "
+               "the samples; other = wall - work / min(workers, samples))\n\n";
+  std::cout << std::left << std::setw(11) << "kkt" << std::right << std::setw(20) << "wall [s]" << std::setw(20)
+            << "R1 [s]" << std::setw(20) << "ROM [s]" << std::setw(20) << "gradient [ms]" << std::setw(20)
+            << "other [s]" << std::setw(12) << "first [s]" << std::setw(9) << "failed" << "\n";
+  int status = 0;
+  json ref;
+  for (const std::string kkt : {"mumps", "block_ldl"}) {
+    json e = base;
+    e["solver"]["options"]["kkt_solver"] = kkt;
+    const fs::path file = tmp / (kkt + ".json"), out = tmp / kkt;
+    std::ofstream(file) << e.dump(2);
+    const int code = shell(std::string(ROMOPT_CLI) + " run " + file.string() + " --quiet --out " + out.string());
+    if (code != 0 || !fs::exists(out / "result.json")) {
+      std::cout << std::left << std::setw(11) << kkt << " run failed (exit " << code << ")\n";
+      status = 1;
+      continue;
+    }
+    const json r = json::parse(std::ifstream(out / "result.json"));
+    std::vector<double> wall, r1, rom, grad, other;
+    double first = 0;
+    int failed = 0;
+    for (const auto& h : r["history"]) {
+      failed += static_cast<int>(h["failures"].size());
+      const double w = h["wall_seconds"].get<double>();
+      if (h["iteration"].get<int>() == 0) {
+        first = w;
+        continue;
+      }
+      const double a = h.value("r1_seconds", 0.0), b = h.value("rom_seconds", 0.0), g = h["gradient_seconds"].get<double>();
+      wall.push_back(w), r1.push_back(a), rom.push_back(b), grad.push_back(1e3 * g);
+      other.push_back(w - (a + b + g) / std::max(1, std::min(workers, samples)));
+    }
+    std::cout << std::left << std::setw(11) << kkt << std::right << std::fixed << std::setprecision(2);
+    for (const auto& v : {wall, r1, rom, grad, other}) {
+      const auto [med, mx] = median_max(v);
+      std::ostringstream cell;
+      cell << std::fixed << std::setprecision(2) << med << " / " << mx;
+      std::cout << std::setw(20) << cell.str();
+    }
+    std::cout << std::setw(12) << first << std::setw(9) << failed;
+    if (ref.is_null()) ref = r["history"];
+    else {
+      // the cost curve beside MUMPS's: the largest difference of the mean normalized cost
+      double d = 0;
+      for (std::size_t i = 0; i < std::min(ref.size(), r["history"].size()); ++i)
+        if (!ref[i]["mean_normalized_cost"].is_null() && !r["history"][i]["mean_normalized_cost"].is_null())
+          d = std::max(d, std::abs(ref[i]["mean_normalized_cost"].get<double>() -
+                                   r["history"][i]["mean_normalized_cost"].get<double>()));
+      std::cout << std::setprecision(2) << std::scientific << "   cost curve vs mumps: max |diff| " << d;
+    }
+    std::cout << std::endl;
+    std::cout.unsetf(std::ios::fixed | std::ios::scientific);
+  }
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string experiment = std::string(ROMOPT_SOURCE_DIR) + "/experiments/model_optimization_five_link.json";
   int iterations = 3, knots = 0;
   std::vector<int> samples = {2, 4};
-  bool overhead_only = false;
+  bool overhead_only = false, split_mode = false;
+  int workers = 2;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -107,6 +192,8 @@ int main(int argc, char** argv) {
     else if (a == "--iterations") iterations = std::stoi(next());
     else if (a == "--knots") knots = std::stoi(next());
     else if (a == "--overhead-only") overhead_only = true;
+    else if (a == "--split") split_mode = true;
+    else if (a == "--workers") workers = std::stoi(next());
     else if (a == "--quick") experiment = std::string(ROMOPT_SOURCE_DIR) + "/experiments/model_optimization_five_link_quick.json";
     else if (a == "--samples") {
       samples.clear();
@@ -114,10 +201,12 @@ int main(int argc, char** argv) {
       std::string item;
       while (std::getline(ss, item, ',')) samples.push_back(std::stoi(item));
     } else {
-      std::cerr << "usage: bench_modelopt [--experiment FILE] [--quick] [--iterations K] [--samples 2,4] [--knots N]\n";
+      std::cerr << "usage: bench_modelopt [--experiment FILE] [--quick] [--iterations K] [--samples 2,4] [--knots N]\n"
+                   "       bench_modelopt --split [--experiment FILE] [--iterations K] [--workers W]\n";
       return 2;
     }
   }
+  if (split_mode) return split(experiment, iterations, workers);
   overhead(samples);
   if (overhead_only) return 0;
   std::vector<Config> configs = {

@@ -149,14 +149,14 @@ json start_json(const WarmStart* w) { return w ? w->to_json() : json(nullptr); }
 /// of `in` and of what the study fixed for the iteration (robot, solver, options, the ROM).
 ///   in:  {sample, task, r1: {cached: true, cost} | {cached: false, start: WarmStart | null},
 ///         start: WarmStart | null}
-///   out: {r1: {solved, cost, solution?, seconds}?, r1_cost, solved, status, cost, gradient,
-///         solution, solve_seconds, gradient_seconds, retried_from_nominal_gait?,
+///   out: {r1: {solved, cost, solution?}?, r1_cost, solved, status, cost, gradient,
+///         solution, solve_seconds (= r1_seconds + rom_seconds), gradient_seconds, retried_from_nominal_gait?,
 ///         retried_without_hessian? (a solve of the job needed solve_walking's first-order retry)}
 json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot, optim::NlpSolver& solver,
                const WalkingOptions& options, const std::shared_ptr<const rom::Rom>& rom, bool shift) {
   const Task t = Task::from_json(in.at("task"), "job");
   json out = json::object();
-  double solve_seconds = 0;
+  double solve_seconds = 0, r1_seconds = 0;
   bool without_hessian = false;  // a solve needed the first-order retry
   double r1 = kNaN;
   WalkingProblem problem(robot, t, options, rom);
@@ -184,6 +184,7 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
     }
     const bool ok = s1.solved && s1.cost > 0;
     r1 = ok ? s1.cost : kNaN;
+    r1_seconds = solve_seconds;
     json r = {{"solved", ok}, {"cost", num(r1)}};
     if (ok) r["solution"] = WarmStart::of(t, s1.result, nominal_q).to_json();
     out["r1"] = r;
@@ -214,6 +215,8 @@ json inner_job(const json& in, const std::shared_ptr<const robot::Robot>& robot,
     out["solution"] = WarmStart::of(t, sol.result, nominal_q).to_json();
   }
   out["solve_seconds"] = solve_seconds;
+  out["r1_seconds"] = r1_seconds;
+  out["rom_seconds"] = solve_seconds - r1_seconds;
   out["gradient_seconds"] = grad_seconds;
   return out;
 }
@@ -562,7 +565,7 @@ struct IterationSamples {
   int ok = 0;                    ///< how many
   json costs = json::array(), raw = json::array(), failures = json::array();
   json sample_seconds, retried = json::array(), retried_first_order = json::array();
-  double grad_seconds = 0, solve_seconds = 0;
+  double grad_seconds = 0, solve_seconds = 0, r1_seconds = 0, rom_seconds = 0;
   std::vector<WarmStart> pool;   ///< the successful samples' solutions (the next iteration's starts)
 };
 
@@ -592,6 +595,8 @@ IterationSamples collect_samples(const std::vector<Task>& tasks, const std::vect
     if (o.value("retried_without_hessian", false)) it.retried_first_order.push_back(i);
     it.solve_seconds += o.at("solve_seconds").get<double>();
     it.grad_seconds += o.at("gradient_seconds").get<double>();
+    it.r1_seconds += o.value("r1_seconds", 0.0);
+    it.rom_seconds += o.value("rom_seconds", 0.0);
     if (o.contains("r1")) {  // solved in this job: cache it (in sample order)
       const json& r1 = o.at("r1");
       st.r1_cost.emplace(t.to_json().dump(), r1.at("cost").is_null() ? kNaN : r1.at("cost").get<double>());
@@ -880,6 +885,8 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
                             {"retried_from_nominal_gait", got.retried},
                             {"retried_without_hessian", got.retried_first_order},
                             {"solve_seconds", got.solve_seconds},
+                            {"r1_seconds", got.r1_seconds},
+                            {"rom_seconds", got.rom_seconds},
                             {"sample_seconds", got.sample_seconds},
                             {"gradient_seconds", got.grad_seconds},
                             {"wall_seconds", map_seconds}});

@@ -64,6 +64,12 @@ TEST(ModelOptimizationStudy, ResumedRunEndsWithTheSameTheta) {
   // the LIP is iteration 0; a normalized cost is a ratio to the full model: ≥ 1 up to tolerance
   for (const auto& h : a["history"]) {
     EXPECT_GT(h["gradient_norm"].get<double>(), 0.0);
+    // the solve time split into the full-model (R1) and the ROM solves (bench_modelopt --split)
+    EXPECT_NEAR(h["r1_seconds"].get<double>() + h["rom_seconds"].get<double>(), h["solve_seconds"].get<double>(), 1e-9);
+    EXPECT_GT(h["rom_seconds"].get<double>(), 0.0);
+    if (h["iteration"] == 0) {
+      EXPECT_GT(h["r1_seconds"].get<double>(), 0.0);  // every R1 solved there
+    }
     // the samples retried from the nominal gait: sample indices (none at iteration 0: all cold)
     ASSERT_TRUE(h["retried_from_nominal_gait"].is_array());
     if (h["iteration"] == 0) {
