@@ -624,6 +624,32 @@ IterationSamples collect_samples(const std::vector<Task>& tasks, const std::vect
   return it;
 }
 
+/// Iteration k's entry of the history (result.json, checkpoint.json, iterations.csv).
+json iteration_record(int k, double mean, const IterationSamples& got, const json& tasks, const Eigen::VectorXd& g,
+                      const modelopt::Step& step, double wall_seconds) {
+  return {{"iteration", k},
+          {"mean_normalized_cost", mean},
+          {"normalized_costs", got.costs},
+          {"costs", got.raw},
+          {"tasks", tasks},
+          {"gradient_norm", g.norm()},
+          {"step_norm", step.delta.norm()},
+          {"step_length", step.alpha},
+          {"h", step.h},
+          {"shrunk", step.shrunk},
+          {"rejected", step.rejected},
+          {"failures", got.failures},
+          {"retried_from_nominal_gait", got.retried},
+          {"retried_without_hessian", got.retried_first_order},
+          {"solve_seconds", got.solve_seconds},
+          {"r1_seconds", got.r1_seconds},
+          {"rom_seconds", got.rom_seconds},
+          {"sample_seconds", got.sample_seconds},
+          {"gradient_seconds", got.grad_seconds},
+          {"wall_seconds", wall_seconds}};
+}
+
+
 /// A resumed run's state: the checkpoint of the most iterations of the two places one can be (the
 /// finished result's, or the live one beside a killed run's folder), refused unless made with the
 /// same settings, robot and solver (`fp`); θ into `rom`; the earlier ROM snapshots and closed-loop
@@ -870,26 +896,7 @@ int run_model_optimization(const experiment::Experiment& exp, io::ResultDir& out
       const modelopt::Step step = modelopt::take_step(rule, st.step, g, mean);
       st.theta += step.delta;
       rom.set_theta(st.theta);
-      st.history.push_back({{"iteration", k},
-                            {"mean_normalized_cost", mean},
-                            {"normalized_costs", got.costs},
-                            {"costs", got.raw},
-                            {"tasks", task_json},
-                            {"gradient_norm", g.norm()},
-                            {"step_norm", step.delta.norm()},
-                            {"step_length", step.alpha},
-                            {"h", step.h},
-                            {"shrunk", step.shrunk},
-                            {"rejected", step.rejected},
-                            {"failures", failures},
-                            {"retried_from_nominal_gait", got.retried},
-                            {"retried_without_hessian", got.retried_first_order},
-                            {"solve_seconds", got.solve_seconds},
-                            {"r1_seconds", got.r1_seconds},
-                            {"rom_seconds", got.rom_seconds},
-                            {"sample_seconds", got.sample_seconds},
-                            {"gradient_seconds", got.grad_seconds},
-                            {"wall_seconds", map_seconds}});
+      st.history.push_back(iteration_record(k, mean, got, task_json, g, step, map_seconds));
       st.iteration = k + 1;
       if (gtol > 0 && g.norm() < gtol) st.converged = true;
       write_outputs();
