@@ -25,7 +25,7 @@ LONG = {
     ("app/romopt/study/simulate_study.cpp", "simulate_study"):
         (400, "the simulate study's run; to be split as the evaluate and track studies were"),
     ("app/romopt/study/model_optimization_study.cpp", "run_model_optimization"):
-        (186, "Algorithm 1's loop with its checkpoint and output closures over one run's state"),
+        (169, "Algorithm 1's loop with its checkpoint and output closures over one run's state"),
     ("app/romopt/study/evaluate_study.cpp", "evaluate_study"):
         (225, "the C1 waves and C2 runs with their checkpoint closures over one run's state"),
     ("plugins/solvers/ipopt/kkt/block_ldl.cpp", "analyze"):
