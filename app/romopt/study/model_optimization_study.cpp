@@ -649,7 +649,6 @@ json iteration_record(int k, double mean, const IterationSamples& got, const jso
           {"wall_seconds", wall_seconds}};
 }
 
-
 /// A resumed run's state: the checkpoint of the most iterations of the two places one can be (the
 /// finished result's, or the live one beside a killed run's folder), refused unless made with the
 /// same settings, robot and solver (`fp`); θ into `rom`; the earlier ROM snapshots and closed-loop

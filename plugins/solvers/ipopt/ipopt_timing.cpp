@@ -2,7 +2,6 @@
 
 #include <sys/resource.h>
 
-#include <atomic>
 #include <coin/IpUtils.hpp>
 #include <ctime>
 
@@ -10,8 +9,6 @@ namespace romopt::plugins::ipopt {
 namespace {
 // Measuring is the default, so a solve that never opened a scope gets Ipopt's own behaviour.
 thread_local bool t_measure = true;
-std::atomic<long> g_calls{0};
-std::atomic<long> g_measurements{0};
 
 double seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); }
 
@@ -23,7 +20,6 @@ double monotonic_seconds() {
 
 // Ipopt's own definitions (IpUtils.cpp, 3.11): user and system time of the process.
 double usage_seconds(bool user) {
-  g_measurements.fetch_add(1, std::memory_order_relaxed);
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return seconds(user ? u.ru_utime : u.ru_stime);
@@ -41,9 +37,6 @@ bool needs_ipopt_times(const nlohmann::json& options) {
 IpoptTimesScope::IpoptTimesScope(bool measure) : previous_(t_measure) { t_measure = measure; }
 IpoptTimesScope::~IpoptTimesScope() { t_measure = previous_; }
 
-long ipopt_time_calls() { return g_calls.load(); }
-long ipopt_time_measurements() { return g_measurements.load(); }
-
 }  // namespace romopt::plugins::ipopt
 
 // Exported although the plugin hides its symbols: libipopt must bind to these.
@@ -51,12 +44,10 @@ long ipopt_time_measurements() { return g_measurements.load(); }
 namespace Ipopt {
 Number CpuTime() {
   using namespace romopt::plugins::ipopt;
-  g_calls.fetch_add(1, std::memory_order_relaxed);
   return t_measure ? usage_seconds(true) : monotonic_seconds();
 }
 Number SysTime() {
   using namespace romopt::plugins::ipopt;
-  g_calls.fetch_add(1, std::memory_order_relaxed);
   return t_measure ? usage_seconds(false) : 0.0;
 }
 }  // namespace Ipopt

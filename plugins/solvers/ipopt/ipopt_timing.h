@@ -28,9 +28,4 @@ class IpoptTimesScope {
   bool previous_;
 };
 
-/// How many times Ipopt::CpuTime or Ipopt::SysTime were called in this process, and how many of
-/// those measured (a getrusage each): for tests that the definitions are the ones Ipopt calls.
-long ipopt_time_calls();
-long ipopt_time_measurements();
-
 }  // namespace romopt::plugins::ipopt
