@@ -60,7 +60,7 @@ constexpr romopt_plugin_interface kInterfaces[] = {
     {"basis", 1},       // romopt::rom::Basis (romopt/rom/basis.h)
     {"nlp_solver", 1},  // romopt::optim::NlpSolver (romopt/optim/nlp_solver.h)
     {"qp_solver", 1},   // romopt::optim::QpSolver (romopt/optim/qp_solver.h)
-    {"simulator", 1},   // romopt::sim::Simulator (romopt/sim/simulator.h)
+    {"simulator", 2},   // romopt::sim::Simulator (romopt/sim/simulator.h)
     {"controller", 2},  // romopt::control::Controller (romopt/control/controller.h)
     {"executor", 1},    // romopt::exec::Executor (romopt/exec/executor.h)
 };

@@ -1,1 +1,1 @@
-target_sources(romopt_core PRIVATE simulator.cpp simulate.cpp gait_analysis.cpp)
+target_sources(romopt_core PRIVATE simulator.cpp simulate.cpp gait_analysis.cpp pushes.cpp)

@@ -5,24 +5,32 @@
 
 namespace romopt::sim {
 
-std::vector<Footstep> detect_footsteps(const std::vector<GaitSample>& samples, double min_flight) {
+std::vector<Footstep> FootstepDetector::add(const GaitSample& s) {
+  const size_t nf = s.foot_contact.size();
+  if (!started_) {
+    started_ = true;
+    lift_.assign(nf, -1.0);
+    for (size_t f = 0; f < nf; ++f)
+      if (!s.foot_contact[f]) lift_[f] = s.t;
+  }
   std::vector<Footstep> steps;
-  if (samples.empty()) return steps;
-  const size_t nf = samples.front().foot_contact.size();
-  std::vector<double> lift(nf, -1.0);  // time the foot left the ground; < 0: on the ground
-  for (size_t f = 0; f < nf; ++f)
-    if (!samples.front().foot_contact[f]) lift[f] = samples.front().t;
-  for (const auto& s : samples) {
-    for (size_t f = 0; f < nf; ++f) {
-      if (!s.foot_contact[f]) {
-        if (lift[f] < 0) lift[f] = s.t;
-      } else if (lift[f] >= 0) {
-        if (s.t - lift[f] >= min_flight)
-          steps.push_back({s.t, static_cast<int>(f), s.foot_position[f], s.pelvis_height, s.pelvis_yaw});
-        lift[f] = -1.0;
-      }
+  for (size_t f = 0; f < nf; ++f) {
+    if (!s.foot_contact[f]) {
+      if (lift_[f] < 0) lift_[f] = s.t;
+    } else if (lift_[f] >= 0) {
+      if (s.t - lift_[f] >= min_flight_)
+        steps.push_back({s.t, static_cast<int>(f), s.foot_position[f], s.pelvis_height, s.pelvis_yaw});
+      lift_[f] = -1.0;
     }
   }
+  return steps;
+}
+
+std::vector<Footstep> detect_footsteps(const std::vector<GaitSample>& samples, double min_flight) {
+  FootstepDetector d(min_flight);
+  std::vector<Footstep> steps;
+  for (const auto& s : samples)
+    for (auto& f : d.add(s)) steps.push_back(std::move(f));
   return steps;
 }
 

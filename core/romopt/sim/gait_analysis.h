@@ -28,6 +28,20 @@ struct Footstep {
 /// A foot touches down when it is in contact after at least `min_flight` seconds without.
 std::vector<Footstep> detect_footsteps(const std::vector<GaitSample>& samples, double min_flight = 0.05);
 
+/// detect_footsteps one sample at a time, as a run goes (a push timed from a touchdown): the
+/// footsteps it returns over a run are those detect_footsteps finds in the run's samples.
+class FootstepDetector {
+ public:
+  explicit FootstepDetector(double min_flight = 0.05) : min_flight_(min_flight) {}
+  /// The footsteps that `s` completes (at most one per foot), in foot order.
+  std::vector<Footstep> add(const GaitSample& s);
+
+ private:
+  double min_flight_;
+  bool started_ = false;
+  std::vector<double> lift_;  ///< per foot: the time it left the ground; < 0: on the ground
+};
+
 struct GaitCriteria {
   int window = 4;               ///< consecutive footsteps
   double stride_length = 0.02;  ///< m, max − min of the step's forward component

@@ -1,5 +1,6 @@
 #include "romopt/sim/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "romopt/common/error.h"
@@ -52,6 +53,7 @@ void Simulator::load(const robot::Robot& robot, const terrain::Terrain& terrain)
     throw InputError(where() + ": load", "robot '" + l->spec.name + "' has a spec inconsistent with its model");
   loaded_ = std::move(l);
   state_ = SimState{};
+  external_.clear();
   try {
     do_load();
   } catch (...) {
@@ -117,6 +119,30 @@ void Simulator::step(const Eigen::VectorXd& u) {
   state_.clamped = clamped;
   ++state_.steps;
   state_.time = t0_ + static_cast<double>(state_.steps) * time_step();
+}
+
+void Simulator::set_external_force(int body, const Eigen::Vector3d& force) {
+  require_loaded("set_external_force");
+  const auto& bodies = loaded_->model.bodies;
+  const std::string w = where() + ": set_external_force";
+  if (body < 0 || body >= static_cast<int>(bodies.size())) {
+    std::string names;
+    for (size_t i = 0; i < bodies.size(); ++i) names += (i ? ", " : "") + std::to_string(i) + " " + bodies[i].name;
+    throw InputError(w, "body " + std::to_string(body) + " is not a body of robot '" + loaded_->spec.name +
+                            "' (its bodies: " + names + ")");
+  }
+  if (!force.allFinite()) throw InputError(w, "the force on body '" + bodies[body].name + "' is not finite");
+  if (!(bodies[body].mass > 0))
+    throw InputError(w, "body '" + bodies[body].name + "' has no mass, so no centre of mass to push at (a planar base's "
+                            "virtual body?)");
+  auto it = std::find_if(external_.begin(), external_.end(), [&](const ExternalForce& f) { return f.body == body; });
+  if (force.isZero(0.0)) {
+    if (it != external_.end()) external_.erase(it);
+  } else if (it != external_.end()) {
+    it->force = force;
+  } else {
+    external_.push_back({body, force});
+  }
 }
 
 const SimState& Simulator::state() const {

@@ -7,6 +7,7 @@
 //   sim->set_state(q, v);                     // the project's conventions (robot_spec.h)
 //   for (...) sim->step(u);                   // u: nu actuator torques, held for one time step
 //   const auto& s = sim->state();             // s.q, s.v, s.time, s.contacts[i].force (world)
+//   sim->set_external_force(0, {0, 150, 0});  // a push on body 0 (the pelvis) from the next step on
 //
 // The base class owns everything engine-independent, so every plugin behaves the same:
 //  * input checks — wrong sizes, NaN/inf, no robot loaded, a zero quaternion — throw
@@ -15,7 +16,9 @@
 //    applied, state().clamped how many entries were cut);
 //  * the floating-base quaternion is normalized on set_state;
 //  * time = time of the last set_state + steps · time_step() (no drift from summing);
-//  * contacts are reported per contact point of the spec (RobotSpec::contact_points() order).
+//  * contacts are reported per contact point of the spec (RobotSpec::contact_points() order);
+//  * external forces (pushes) are checked and kept here; the plugin applies external_forces() in
+//    each do_step.
 // A plugin implements do_load / do_set_state / do_step and fills the state through
 // mutable_state(). It must be deterministic: the same load, set_state and step calls give
 // bit-identical states.
@@ -55,6 +58,13 @@ struct SimState {
   long steps = 0;        ///< steps since the last set_state
 };
 
+/// A force from outside the robot (a push, a tether) on one body of the model: world frame, N,
+/// acting at the body's centre of mass (so it adds no torque about it).
+struct ExternalForce {
+  int body = -1;  ///< index into multibody::Model::bodies
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+};
+
 class Simulator {
  public:
   /// Plugins built against another version of this class are refused: bump "simulator"'s version in
@@ -85,6 +95,15 @@ class Simulator {
   /// The state after the last step (or set_state / load).
   const SimState& state() const;
 
+  /// Applies `force` (world frame, N) at the centre of mass of model body `body` in every step
+  /// from the next one on, replacing the force set on that body before; a zero force removes it.
+  /// Kept across set_state, cleared by load. InputError on a body index out of range (the
+  /// message names the model's bodies), a body without mass or a non-finite entry.
+  void set_external_force(int body, const Eigen::Vector3d& force);
+  void clear_external_forces() { external_.clear(); }
+  /// The forces in effect, one entry per body that has one (nonzero), in the order first set.
+  const std::vector<ExternalForce>& external_forces() const { return external_; }
+
   /// The loaded robot's spec and model, and the terrain (InputError when nothing is loaded).
   const robot::RobotSpec& spec() const;
   const multibody::Model& model() const;
@@ -99,8 +118,8 @@ class Simulator {
   /// Put the engine in state (q, v) (checked; quaternion unit) and fill mutable_state()'s q, v
   /// and contacts (positions; forces zero, nobody in contact).
   virtual void do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) = 0;
-  /// One step with the clamped u; fill mutable_state()'s q, v and contacts. The base sets
-  /// time, u, clamped and steps.
+  /// One step with the clamped u and external_forces() applied; fill mutable_state()'s q, v and
+  /// contacts. The base sets time, u, clamped and steps.
   virtual void do_step(const Eigen::VectorXd& u) = 0;
   SimState& mutable_state() { return state_; }
   /// The message prefix for errors: "simulator '<engine>'".
@@ -113,6 +132,7 @@ class Simulator {
   SimState state_;
   double t0_ = 0.0;
   Eigen::VectorXd u_clamped_;
+  std::vector<ExternalForce> external_;
 };
 
 }  // namespace romopt::sim

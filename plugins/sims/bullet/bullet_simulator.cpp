@@ -303,6 +303,14 @@ void BulletSimulator::do_step(const Eigen::VectorXd& u) {
     // alone; the springs are the spec's, the multibody model has none)
     robot_->addJointTorque(link, tau_[k] - model.v_damping[k] * s.v[k] - spring_torque_[k]);
   }
+  // a btMultiBody link's frame is at its centre of mass, and applied forces are in the world frame
+  for (const auto& f : external_forces()) {
+    const int link = map_.link_of_body[f.body];
+    if (link < 0)
+      robot_->addBaseForce(to_bt(f.force));
+    else
+      robot_->addLinkForce(link, to_bt(f.force));
+  }
   world_->stepSimulation(options_.time_step, 0, options_.time_step);
   read_state();
   read_contacts();

@@ -108,6 +108,12 @@ void MujocoSimulator::do_load() {
   for (int i = 0; i < spec.nu; ++i)
     if (mj_name2id(m_, mjOBJ_ACTUATOR, names_.actuators[i].c_str()) != i)
       throw StudyError(where() + ": load: actuator order differs from the spec's");
+  body_of_model_.clear();
+  for (const auto& b : model.bodies) {  // a planar base's massless virtual bodies are joints of the next body
+    const int id = mj_name2id(m_, mjOBJ_BODY, b.name.c_str());
+    if (id < 0 && b.mass > 0) throw StudyError(where() + ": load: body '" + b.name + "' missing from the generated model");
+    body_of_model_.push_back(id);
+  }
   contact_geom_.clear();
   geom_contact_.assign(m_->ngeom, -1);
   for (size_t i = 0; i < names_.contact_geoms.size(); ++i) {
@@ -205,6 +211,10 @@ void MujocoSimulator::do_step(const Eigen::VectorXd& u) {
   if (failed_)
     throw InputError(where() + ": step", "an earlier step failed (MuJoCo reset its state): call set_state first");
   for (int i = 0; i < m_->nu; ++i) d_->ctrl[i] = u[i];
+  // xfrc_applied: world frame, at the body's centre of mass (xipos), as external_forces() are
+  mju_zero(d_->xfrc_applied, 6 * m_->nbody);
+  for (const auto& f : external_forces())
+    for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * body_of_model_[f.body] + k] = f.force[k];
   try {
     mj_step(m_, d_);
   } catch (const StudyError& e) {

@@ -53,6 +53,7 @@ class MujocoSimulator : public Simulator {
   int base_qpos_ = 0, base_dof_ = 0;
   std::vector<int> qpos_of_q_, dof_of_v_;  ///< per romopt joint coordinate (after the base)
   std::vector<int> contact_geom_;          ///< per contact point: geom id
+  std::vector<int> body_of_model_;         ///< per model body: MuJoCo body id
   std::vector<int> geom_contact_;          ///< per geom: contact point index or -1
   std::vector<int> warnings_;              ///< counts seen so far, per mjtWarning
   bool failed_ = false;                    ///< the engine reset itself after a bad step

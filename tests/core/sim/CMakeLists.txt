@@ -1,2 +1,2 @@
-romopt_add_test(NAME test_sim SOURCES simulator_base_test.cpp gait_analysis_test.cpp LABELS sim)
-add_dependencies(test_sim romopt_plugin_five_link)
+romopt_add_test(NAME test_sim SOURCES simulator_base_test.cpp gait_analysis_test.cpp pushes_test.cpp LABELS sim)
+add_dependencies(test_sim romopt_plugin_five_link romopt_plugin_cassie)

@@ -52,6 +52,21 @@ TEST(GaitAnalysis, DetectsAlternatingTouchdowns) {
   }
 }
 
+TEST(GaitAnalysis, TheFootstepDetectorReportsEachTouchdownInItsOwnSample) {
+  auto samples = walk(0.5, 0.0, 4, 0.35);
+  // a 10 ms lift of the stance foot mid-step is a flicker, not a flight
+  for (size_t i = 100; i < 110; ++i) samples[i].foot_contact[1] = false;
+  FootstepDetector d;
+  std::vector<double> at;
+  for (const auto& g : samples)
+    for (const auto& f : d.add(g)) {
+      EXPECT_EQ(f.t, g.t);
+      at.push_back(f.t);
+    }
+  ASSERT_EQ(at.size(), 4u);
+  for (size_t i = 0; i < at.size(); ++i) EXPECT_NEAR(at[i], (i + 1) * 0.35 - 1e-3, 2e-3);
+}
+
 TEST(GaitAnalysis, StraightAndTurningWalksArePeriodic) {
   for (double w : {0.0, 0.3}) {
     const auto steps = detect_footsteps(walk(0.5, w, 10, 0.35));

@@ -1,6 +1,6 @@
 // Conformance suite over every simulator plugin × robot plugin: input checks, state round trip,
-// time, clamping, determinism, free fall (no contact forces, the centre of mass falls at g) and a
-// standing robot whose weight the contacts carry.
+// time, clamping, determinism, free fall (no contact forces, the centre of mass falls at g), an
+// external force's impulse and a standing robot whose weight the contacts carry.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -147,6 +147,56 @@ TEST_P(SimConformance, FreeFallHasNoContactForcesAndTheCentreOfMassFallsAtG) {
     EXPECT_FALSE(c.in_contact) << c.name;
     EXPECT_EQ(c.force.norm(), 0.0) << c.name;
   }
+}
+
+TEST_P(SimConformance, AnExternalForceChangesTheMomentumByItsImpulseUntilCleared) {
+  sim->load(*robot, Terrain::flat());
+  Eigen::VectorXd q = stand;
+  q[robot->spec().base_type == romopt::robot::BaseType::kFloating ? 2 : 1] += 2.0;  // in the air
+  sim->set_state(q, Eigen::VectorXd::Zero(robot->nv()));
+  const auto& bodies = robot->model().bodies;
+  int body = 0;  // the heaviest: the pelvis or the torso, away from the system's centre of mass
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b)
+    if (bodies[b].mass > bodies[body].mass) body = b;
+  const double m = robot->model().totalMass(), g = robot->model().gravity.norm();
+  const Eigen::Vector3d force(0.5 * m * g, 0.0, 0.0);  // along x: in the plane of a planar robot too
+
+  EXPECT_THROW(sim->set_external_force(static_cast<int>(bodies.size()), force), InputError);
+  EXPECT_THROW(sim->set_external_force(-1, force), InputError);
+  EXPECT_THROW(sim->set_external_force(body, Eigen::Vector3d(NAN, 0, 0)), InputError);
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b)  // a planar base's virtual bodies
+    if (!(bodies[b].mass > 0)) {
+      EXPECT_THROW(sim->set_external_force(b, force), InputError) << bodies[b].name;
+    }
+  EXPECT_TRUE(sim->external_forces().empty());
+  sim->set_external_force(body, 2.0 * force);
+  sim->set_external_force(body, force);  // replaces
+  ASSERT_EQ(sim->external_forces().size(), 1u);
+  EXPECT_EQ(sim->external_forces()[0].force, force);
+
+  const int n = static_cast<int>(0.1 / sim->time_step());
+  for (int i = 0; i < n; ++i) sim->step(Eigen::VectorXd::Zero(robot->nu()));
+  const double t = sim->state().time;
+  Eigen::Vector3d vc = com_velocity(*robot, sim->state().q, sim->state().v);
+  // the horizontal momentum gains the impulse; gravity alone acts vertically
+  EXPECT_NEAR(m * vc.x(), force.x() * t, 1e-3 * force.x() * t);
+  EXPECT_NEAR(vc.z(), -g * t, 1e-3 * g * t);
+  EXPECT_NEAR(vc.y(), 0.0, 1e-3 * g * t);
+
+  sim->set_external_force(body, Eigen::Vector3d::Zero());  // removes it
+  EXPECT_TRUE(sim->external_forces().empty());
+  for (int i = 0; i < n; ++i) sim->step(Eigen::VectorXd::Zero(robot->nu()));
+  vc = com_velocity(*robot, sim->state().q, sim->state().v);
+  EXPECT_NEAR(m * vc.x(), force.x() * t, 1e-3 * force.x() * t);
+
+  sim->set_external_force(body, force);
+  sim->set_state(q, Eigen::VectorXd::Zero(robot->nv()));
+  EXPECT_EQ(sim->external_forces().size(), 1u);  // kept across set_state
+  sim->clear_external_forces();
+  EXPECT_TRUE(sim->external_forces().empty());
+  sim->set_external_force(body, force);
+  sim->load(*robot, Terrain::flat());
+  EXPECT_TRUE(sim->external_forces().empty());  // cleared by load
 }
 
 TEST_P(SimConformance, StandingRobotsWeightIsCarriedByTheContacts) {
