@@ -21,6 +21,7 @@
 #include "romopt/plugin/registry.h"
 #include "romopt/robot/robot.h"
 #include "romopt/sim/gait_analysis.h"
+#include "romopt/sim/pushes.h"
 #include "romopt/sim/simulate.h"
 #include "romopt/sim/simulator.h"
 #include "romopt/viewer/viewer.h"
@@ -146,6 +147,7 @@ struct SimulateInput {
   /// nothing about the robot)
   closed_loop::ProxyOptions proxy;
   std::shared_ptr<const robot::Robot> plant;
+  std::vector<sim::Push> pushes;  ///< on the plant's bodies
 };
 
 SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins plugins) {
@@ -213,6 +215,7 @@ SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins p
     in.plant = plugin::Registry::global().create<robot::Robot>(
         r.plugin, closed_loop::plant_robot_options(r.options, in.proxy, r.plugin, at + "/proxy"), at + "/proxy");
   }
+  in.pushes = sim::parse_pushes(st["pushes"], in.plant->spec(), in.plant->model(), at + "/pushes");
   // the map between plant and model, and the delay against the simulator's step: checked now
   (void)closed_loop::Proxy(spec, in.plant->spec(), in.proxy, in.plugins.simulator->time_step(), at + "/proxy");
   in.height = spec.standing.pelvis_height;
@@ -275,6 +278,11 @@ StudySpec simulate_study() {
        "robot's leaf springs free; the controller gets its model's q, v), \"motor_limits\": bool (the plant clamps at "
        "motor limit × gear), \"motor_lag\": s (first-order lag of each actuator; 0: none), \"actuation_delay\": s "
        "(controller → plant, whole simulator steps)} (empty: the plant is the model)"},
+      {"pushes", OptionType::kArray, nlohmann::json::array(),
+       "external forces during the run (docs/sims.md, \"Pushes\"): [{\"t\": s, \"duration\": s, \"force\": [N, N, N] | "
+       "\"impulse\": [N·s, N·s, N·s], \"frame\": \"world\" | \"heading\", \"body\": name (the pelvis), "
+       "\"after_touchdown\": s (start this long after the first touchdown at or after t), \"foot\": name (whose "
+       "touchdown)}, ...]"},
       {"off_track", OptionType::kNumber, 0.0,
        "with a path: the run stops as off-track when the pelvis is farther from the path, m (0: never)"},
       {"stop_at_end", OptionType::kBool, true, "with a path: the run stops when the pelvis passes the path's end"},
@@ -317,6 +325,9 @@ StudySpec simulate_study() {
     const auto& plant_spec = plant->spec();
     std::vector<double> extra_min(proxy.map.plant_only_joints().size(), 1e300), extra_max(extra_min.size(), -1e300);
     controller->start({robot, terrain, q0, v0, 0.0});
+    sim::PushSchedule pushes(in.pushes, plant->spec(), simulator->time_step());
+    sim::FootstepDetector touchdowns;
+    pushes.update(*simulator, simulator->state(), {});
 
     // the command profile, with what each command became
     nlohmann::json applied = nlohmann::json::array();
@@ -389,6 +400,7 @@ StudySpec simulate_study() {
       for (int f = 0; f < nfeet; ++f) g.foot_position[f] /= std::max(count[f], 1);
       g.pelvis_height = hgt;
       g.pelvis_yaw = yaw_of(s.q);
+      pushes.update(*simulator, s, touchdowns.add(g));  // the forces of the next step
       gait.push_back(std::move(g));
       if (hgt < fall_height) {
         fall_time = s.time;
@@ -578,6 +590,7 @@ StudySpec simulate_study() {
                     {"footsteps", footsteps},
                     {"periodic_gait", periodic},
                     {"initial_perturbation", perturbation},
+                    {"pushes", pushes.report()},
                     {"proxy", [&]() -> nlohmann::json {
                        if (!in.proxy.enabled()) return nullptr;
                        nlohmann::json p = in.proxy.to_json();

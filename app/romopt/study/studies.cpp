@@ -1,6 +1,7 @@
 #include "romopt/study/study.h"
 
 #include <cassert>
+#include <cctype>
 
 #include "romopt/common/error.h"
 #include "romopt/exec/executor.h"
@@ -11,6 +12,7 @@
 #include "romopt/study/evaluate_study.h"
 #include "romopt/study/gait_library_study.h"
 #include "romopt/study/model_optimization_study.h"
+#include "romopt/study/push_recovery_study.h"
 #include "romopt/study/simulate_study.h"
 #include "romopt/study/standing_study.h"
 #include "romopt/study/track_study.h"
@@ -18,6 +20,12 @@
 #include "romopt/study/vector_field_study.h"
 
 namespace romopt::study {
+
+std::string folder_name(const std::string& label) {
+  std::string s;
+  for (char c : label) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return s.empty() ? "run" : s;
+}
 
 const std::vector<StudySpec>& studies() {
   static const std::vector<StudySpec> all = {
@@ -31,6 +39,7 @@ const std::vector<StudySpec>& studies() {
       compare_bases_study(),
       evaluate_study(),
       gait_library_study(),
+      push_recovery_study(),
   };
   return all;
 }

@@ -42,6 +42,9 @@ struct StudySpec : experiment::StudySchema {
   std::function<int(const experiment::Experiment&, io::ResultDir& out, const RunContext&)> run;
 };
 
+/// A run's label as a result sub-folder name: letters, digits, '-' and '_' kept, others '_'.
+std::string folder_name(const std::string& label);
+
 /// Every study the toolkit has, in a fixed order.
 const std::vector<StudySpec>& studies();
 /// nullptr if unknown.

@@ -1,6 +1,5 @@
 #include "romopt/study/track_study.h"
 
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -23,12 +22,6 @@ double num(const nlohmann::json& j, const char* key, double def, const std::stri
   if (!j.contains(key)) return def;
   if (!j[key].is_number()) throw InputError(where + "/" + key, "expected a number");
   return j[key].get<double>();
-}
-
-std::string slug(const std::string& name) {
-  std::string s;
-  for (char c : name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-  return s.empty() ? "rom" : s;
 }
 
 }  // namespace
@@ -318,7 +311,7 @@ StudySpec track_study() {
       const std::string& name = tr.name;
       const double scale = tr.speed_scale;
       const auto& sub_exp = tr.sub;
-      const std::string dir = slug(name);
+      const std::string dir = folder_name(name);
       io::ResultDir sub(out.path(dir));
       if (!ctx.quiet) std::fprintf(stderr, "track: %s (%s)\n", name.c_str(), rj["rom"].get<std::string>().c_str());
       const auto w0 = std::chrono::steady_clock::now();

@@ -50,3 +50,10 @@ foreach(p romopt_plugin_processes romopt_plugin_serial romopt_plugin_five_link r
     add_dependencies(test_create_executor ${p})
   endif()
 endforeach()
+# The push_recovery study (Cassie standing under osc_balance in Bullet, three pushes).
+romopt_add_test(NAME test_push_recovery_study SOURCES push_recovery_study_test.cpp LIBS romopt::app LABELS control)
+add_dependencies(test_push_recovery_study romopt romopt_plugin_cassie romopt_plugin_osc_balance romopt_plugin_active_set_qp)
+if(TARGET romopt_plugin_bullet)
+  add_dependencies(test_push_recovery_study romopt_plugin_bullet)
+  target_compile_definitions(test_push_recovery_study PRIVATE ROMOPT_HAVE_BULLET=1)
+endif()
