@@ -26,11 +26,11 @@ ClosedLoopSettings parse_closed_loop(const json& j, const std::string& at) {
       if (!it.value().is_boolean()) throw InputError(where, "must be true or false");
       c.keep_runs = it.value().get<bool>();
     } else if (k == "fall_height" || k == "speed_window" || k == "pelvis_height" || k == "gait_criteria" ||
-               k == "initial_perturbation") {
+               k == "initial_perturbation" || k == "proxy" || k == "pushes") {
       c.pass[k] = it.value();  // simulate checks these (its messages name the sub-run)
     } else {
       throw InputError(where, "unknown (known: duration, command_start, record_rate, keep_runs, fall_height, "
-                              "speed_window, pelvis_height, gait_criteria, initial_perturbation)");
+                              "speed_window, pelvis_height, gait_criteria, initial_perturbation, proxy, pushes)");
     }
   }
   if (!(c.duration > 2 * c.command_start)) throw InputError(at + "/duration", "must be longer than 2 × command_start");

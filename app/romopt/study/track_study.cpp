@@ -175,6 +175,7 @@ std::vector<TrackRun> track_runs(const experiment::Experiment& exp, const Course
                           {"speed_window", 2.0},
                           {"pelvis_height", height},
                           {"initial_perturbation", rj.value("initial_perturbation", nlohmann::json::object())},
+                          {"proxy", st["proxy"]},
                           {"plot", false}}}};
     const auto sub_exp = study::parse_experiment(e.dump(), exp.file + " (roms/" + std::to_string(r) + ")");
     out.push_back({rj, name, scale, sub_exp});
@@ -290,6 +291,8 @@ StudySpec track_study() {
       {"pelvis_height", OptionType::kNumber, 0.0,
        "m: stand at it and ask for it in every command (0: the robot's standing height and the controller's default); "
        "use the height the optimized ROM was trained at"},
+      {"proxy", OptionType::kObject, nlohmann::json::object(),
+       "the plant of every run, as simulate's proxy (docs/sims.md, \"The proxy plant\"; empty: the controller's model)"},
       {"plot", OptionType::kBool, true, "draw track.png"},
   };
   s.check = [](const experiment::Experiment& exp) {

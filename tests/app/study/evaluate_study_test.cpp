@@ -240,6 +240,27 @@ TEST(EvaluateStudy, BadSettingsAreNamed) {
 }
 
 #ifdef ROMOPT_HAVE_BULLET
+TEST(EvaluateStudy, TheClosedLoopProxyAndPushesReachEachRunAndAreCheckedThere) {
+  json e = source("experiments/evaluate_cassie_turning.json");
+  e["settings"]["rom"] = {"lip", std::string(ROMOPT_SOURCE_DIR) + "/models/cassie_example5.json"};
+  e["settings"]["evaluations"] = {"closed_loop"};
+  e["settings"]["closed_loop"] = {{"proxy", {{"motor_limits", true}, {"actuation_delay", 0.002}}},
+                                  {"pushes", {{{"t", 5.0}, {"duration", 0.1}, {"impulse", {0, 5, 0}}}}}};
+  CliRun r = cli("validate " + write(e, "proxy_ok.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  e["settings"]["closed_loop"]["proxy"]["actuation_delay"] = 0.0012;  // not a whole number of steps
+  for (const std::string verb : {"validate ", "run "}) {
+    r = cli(verb + write(e, "proxy_bad.json") + (verb == "run " ? " --quiet --out " + (temp_dir() / "proxy_bad").string() : ""));
+    EXPECT_EQ(r.code, 2) << verb << r.out;
+    EXPECT_NE(r.out.find("/settings/proxy/actuation_delay"), std::string::npos) << r.out;
+  }
+  e["settings"]["closed_loop"]["proxy"]["actuation_delay"] = 0.002;
+  e["settings"]["closed_loop"]["pushes"][0]["body"] = "head";
+  r = cli("validate " + write(e, "push_bad.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/settings/pushes/0/body"), std::string::npos) << r.out;
+}
+
 TEST(EvaluateStudy, OneClosedLoopPoint) {
   // R3 = the Example 5 LIP (order-4 bases) saved as a ROM file (0 iterations): the same model
   // as R2, so the ratio is 1

@@ -130,6 +130,20 @@ TEST(TrackStudy, BadInputNamesTheJsonPointer) {
     EXPECT_EQ(p.code, 2) << cmd << ": " << p.out;
     EXPECT_NE(p.out.find("(roms/0):/settings/initial_perturbation/base_velocity"), std::string::npos) << p.out;
   }
+
+  // the proxy goes to every run's simulate, and is checked there
+  e = nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/track_cassie_quick.json"));
+  e["settings"]["proxy"] = {{"motor_limits", true}, {"actuation_delay", 0.002}};
+  std::ofstream(exp) << e.dump(2);
+  const auto proxy_ok = romopt::test::romopt("validate " + exp.string());
+  EXPECT_EQ(proxy_ok.code, 0) << proxy_ok.out;
+  e["settings"]["proxy"]["actuation_delay"] = 0.0012;  // not a whole number of steps
+  std::ofstream(exp) << e.dump(2);
+  for (const std::string& cmd : {"validate " + exp.string(), "run " + exp.string() + " --out " + (d / "bad_out").string() + " --quiet"}) {
+    const auto p = romopt::test::romopt(cmd);
+    EXPECT_EQ(p.code, 2) << cmd << ": " << p.out;
+    EXPECT_NE(p.out.find("(roms/0):/settings/proxy/actuation_delay"), std::string::npos) << p.out;
+  }
 }
 
 #endif
