@@ -277,7 +277,9 @@ StudySpec simulate_study() {
        "a plant less kind than the controller's model (docs/sims.md, \"The proxy plant\"): {\"springs\": bool (the "
        "robot's leaf springs free; the controller gets its model's q, v), \"motor_limits\": bool (the plant clamps at "
        "motor limit × gear), \"motor_lag\": s (first-order lag of each actuator; 0: none), \"actuation_delay\": s "
-       "(controller → plant, whole simulator steps)} (empty: the plant is the model)"},
+       "(controller → plant, whole simulator steps), \"sensors\": {encoder_resolution, encoder_noise, joint_velocity_noise, "
+       "attitude_noise, gyro_noise, gyro_bias, base_velocity_noise, seed} (what the controller reads)} (empty: the plant is "
+       "the model)"},
       {"pushes", OptionType::kArray, nlohmann::json::array(),
        "external forces during the run (docs/sims.md, \"Pushes\"): [{\"t\": s, \"duration\": s, \"force\": [N, N, N] | "
        "\"impulse\": [N·s, N·s, N·s], \"frame\": \"world\" | \"heading\", \"body\": name (the pelvis), "
@@ -369,7 +371,7 @@ StudySpec simulate_study() {
     double last_record = -1e300;
     long last_progress = 0;
     io::Progress progress("simulate " + spec.name, static_cast<long>(std::ceil(duration * 10)), ctx.quiet);
-    Eigen::VectorXd u(robot->nu());
+    Eigen::VectorXd u(robot->nu()), q_read, v_read;
     const double rate = 1.0 / controller->period();
     const auto wall0 = std::chrono::steady_clock::now();
     const double cpu0 = cpu_seconds();
@@ -426,14 +428,16 @@ StudySpec simulate_study() {
         Eigen::VectorXd q, v;
         const std::vector<sim::ContactPointState>& contacts;
       } s{plant_state.time, proxy.map.model_q(plant_state.q), proxy.map.model_v(plant_state.v), plant_state.contacts};
+      // what the controller and the path follower read (the proxy's sensors); the records keep the truth
+      proxy.sensors.measure(s.q, s.v, q_read, v_read);
       apply_due(s.time);
       if (follower && s.time >= next_follow - 1e-9) {
         next_follow = s.time + follower->options().period;
-        const auto check = controller->set_command(follower->update(s.time, s.q[0], s.q[1], yaw_of(s.q)));
+        const auto check = controller->set_command(follower->update(s.time, q_read[0], q_read[1], yaw_of(q_read)));
         current = check.applied;
         max_cross = std::max(max_cross, std::abs(follower->cross_track()));
       }
-      controller->compute(s.time, s.q, s.v, u);
+      controller->compute(s.time, q_read, v_read, u);
       const auto tick = controller->last_tick();
       planner_s.push_back(tick.planner_seconds);
       qp_s.push_back(tick.qp_seconds);
@@ -598,6 +602,10 @@ StudySpec simulate_study() {
                        p["plant_torque_limit"] = std::vector<double>(plant_spec.torque_limit.data(),
                                                                      plant_spec.torque_limit.data() + plant_spec.nu);
                        p["delay_steps"] = proxy.actuation.delay_steps();
+                       if (in.proxy.sensors.enabled()) {
+                         const Eigen::Vector3d& b = proxy.sensors.gyro_bias();
+                         p["gyro_bias_drawn"] = {b.x(), b.y(), b.z()};
+                       }
                        nlohmann::json d = nlohmann::json::object();
                        for (size_t i = 0; i < extra_min.size(); ++i)
                          d[plant_spec.joints[proxy.map.plant_only_joints()[i]].name] = {{"min", extra_min[i]},

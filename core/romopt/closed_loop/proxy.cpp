@@ -26,7 +26,7 @@ std::string num(double x) {
 ProxyOptions ProxyOptions::from_json(const json& j, const std::string& at) {
   ProxyOptions p;
   if (j.is_null()) return p;
-  if (!j.is_object()) throw InputError(at, "must be an object {springs, motor_limits, motor_lag, actuation_delay}");
+  if (!j.is_object()) throw InputError(at, "must be an object {springs, motor_limits, motor_lag, actuation_delay, sensors}");
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string k = it.key(), where = at + "/" + k;
     if (k == "springs" || k == "motor_limits") {
@@ -37,15 +37,21 @@ ProxyOptions ProxyOptions::from_json(const json& j, const std::string& at) {
       if (!(x >= 0.0 && x <= kMaxTime))
         throw InputError(where, "must be a time in [0, " + num(kMaxTime) + "] s (0: none), got " + it.value().dump());
       (k == "motor_lag" ? p.motor_lag : p.actuation_delay) = x;
+    } else if (k == "sensors") {
+      p.sensors = SensorOptions::from_json(it.value(), where);
     } else {
-      throw InputError(where, "unknown key (known: springs, motor_limits, motor_lag, actuation_delay)");
+      throw InputError(where, "unknown key (known: springs, motor_limits, motor_lag, actuation_delay, sensors)");
     }
   }
   return p;
 }
 
 json ProxyOptions::to_json() const {
-  return {{"springs", springs}, {"motor_limits", motor_limits}, {"motor_lag", motor_lag}, {"actuation_delay", actuation_delay}};
+  return {{"springs", springs},
+          {"motor_limits", motor_limits},
+          {"motor_lag", motor_lag},
+          {"actuation_delay", actuation_delay},
+          {"sensors", sensors.enabled() ? sensors.to_json() : nullptr}};
 }
 
 json plant_robot_options(const json& robot_options, const ProxyOptions& proxy, const std::string& robot_plugin,

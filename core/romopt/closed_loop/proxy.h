@@ -4,7 +4,9 @@
 //   - its leaf springs free (more joints than the model: PlantMap maps the states and inputs),
 //   - the motors' torque limits × gear (the plant robot's torque_limits "motor"),
 //   - a first-order lag of each actuator and a transport delay from controller to plant
-//     (Actuation, one simulator step at a time).
+//     (Actuation, one simulator step at a time),
+//   - sensors: the controller reads the state through encoders, an IMU and a base velocity
+//     estimate, each with its noise (Sensors, romopt/closed_loop/sensors.h).
 //
 //   auto p = ProxyOptions::from_json(settings["proxy"], "exp.json:/settings/proxy");
 //   auto plant = registry.create<robot::Robot>("cassie", plant_robot_options(options, p));
@@ -17,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "romopt/closed_loop/sensors.h"
 #include "romopt/robot/robot_spec.h"
 
 namespace romopt::closed_loop {
@@ -27,11 +30,15 @@ struct ProxyOptions {
   bool motor_limits = false;    ///< the plant clamps at motor limit × gear (robot option torque_limits "motor")
   double motor_lag = 0.0;       ///< time constant of each actuator's first-order lag, s (0: none)
   double actuation_delay = 0.0; ///< controller → plant transport delay, s (whole simulator steps)
+  SensorOptions sensors;        ///< what the controller reads of the state (empty: the truth)
 
   /// True when anything differs from the controller's model.
-  bool enabled() const { return springs || motor_limits || motor_lag > 0.0 || actuation_delay > 0.0; }
-  /// Reads {"springs", "motor_limits", "motor_lag", "actuation_delay"} (each optional). InputError
-  /// naming `at` + "/key": an unknown key, a wrong type, a lag or delay not in [0, 0.1] s.
+  bool enabled() const {
+    return springs || motor_limits || motor_lag > 0.0 || actuation_delay > 0.0 || sensors.enabled();
+  }
+  /// Reads {"springs", "motor_limits", "motor_lag", "actuation_delay", "sensors"} (each optional).
+  /// InputError naming `at` + "/key": an unknown key, a wrong type, a lag or delay not in [0, 0.1] s,
+  /// a sensor setting out of its range (SensorOptions::from_json).
   static ProxyOptions from_json(const nlohmann::json& j, const std::string& at);
   nlohmann::json to_json() const;
 };
@@ -106,10 +113,12 @@ struct Proxy {
         const std::string& at = "proxy")
       : options(options),
         map(model, plant),
-        actuation(map.model_nu(), time_step, options.actuation_delay, options.motor_lag, at) {}
+        actuation(map.model_nu(), time_step, options.actuation_delay, options.motor_lag, at),
+        sensors(model, options.sensors) {}
   ProxyOptions options;
   PlantMap map;
   Actuation actuation;  ///< on the model's inputs (mapped to the plant's after it)
+  Sensors sensors;      ///< on the model's q, v (mapped from the plant's before it)
 };
 
 }  // namespace romopt::closed_loop

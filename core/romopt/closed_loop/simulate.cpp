@@ -29,13 +29,15 @@ sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controlle
   if (options.actuation) throw InputError("simulate", "a proxy run takes its actuation from the proxy: leave options.actuation empty");
   if (sim.nq() != proxy.map.plant_q(Eigen::VectorXd::Zero(proxy.map.model_nq())).size())
     throw InputError("simulate", "the simulator's robot is not the proxy's plant (" + std::to_string(sim.nq()) + " q entries)");
-  Eigen::VectorXd u(proxy.map.model_nu());
+  Eigen::VectorXd u(proxy.map.model_nu()), q_read, v_read;
   sim::ControlFunction f = [&](const sim::SimState& s) {
     u.setZero();
-    controller.compute(s.time, proxy.map.model_q(s.q), proxy.map.model_v(s.v), u);
+    proxy.sensors.measure(proxy.map.model_q(s.q), proxy.map.model_v(s.v), q_read, v_read);
+    controller.compute(s.time, q_read, v_read, u);
     return u;
   };
   proxy.actuation.reset();
+  proxy.sensors.reset();
   sim::SimulateOptions o = options;
   o.actuation = [&](const Eigen::VectorXd& held) { return proxy.map.plant_u(proxy.actuation.step(held)); };
   return sim::simulate(sim, f, 1.0 / period, duration, o);

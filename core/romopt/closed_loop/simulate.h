@@ -20,7 +20,8 @@ sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controlle
                              const sim::SimulateOptions& options = {});
 
 /// The same with `sim` simulating a proxy plant (loaded with the plant robot of `proxy.map`):
-/// the controller gets the model's q, v of the plant's state (proxy.map), its output passes
+/// the controller gets its sensors' reading (proxy.sensors; reset at the start) of the model's q, v
+/// of the plant's state (proxy.map), its output passes
 /// proxy.actuation (delay, lag; reset at the start) and is mapped to the plant's actuators every
 /// simulator step. The result's q, v are the plant's, its u the controller's. `options.actuation`
 /// must be empty (InputError).

@@ -1,0 +1,58 @@
+#pragma once
+// The proxy plant's sensing: what the controller reads of the true state, as a robot's sensors
+// give it. Joint encoders quantize and add noise; the IMU's attitude and gyro add noise, the gyro
+// a bias drawn once per run; the base's linear velocity, which hardware gets from a state
+// estimator, gets the noise of such an estimate. The base position is passed exact (the
+// controllers plan relative to it, and the estimator that would drift it is not built).
+//
+//   SensorOptions o = SensorOptions::from_json(proxy["sensors"], "exp.json:/settings/proxy/sensors");
+//   Sensors sensors(model_spec, o);
+//   sensors.measure(q_true, v_true, q_read, v_read);   // every controller call; seeded, reproducible
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+
+#include "romopt/robot/robot_spec.h"
+
+namespace romopt::closed_loop {
+
+struct SensorOptions {
+  double encoder_resolution = 0.0;   ///< a joint encoder's count, rad (0: exact)
+  double encoder_noise = 0.0;        ///< σ of each joint angle read, rad
+  double joint_velocity_noise = 0.0; ///< σ of each joint rate read, rad/s
+  double attitude_noise = 0.0;       ///< σ of the IMU's attitude error about each base axis, rad
+  double gyro_noise = 0.0;           ///< σ of each base angular rate read, rad/s
+  double gyro_bias = 0.0;            ///< σ of each gyro axis's bias, drawn once per run, rad/s
+  double base_velocity_noise = 0.0;  ///< σ of each base linear velocity component read (base frame), m/s
+  unsigned long seed = 0;
+
+  bool enabled() const;
+  /// Reads {"encoder_resolution", ..., "seed"} (each optional). InputError naming `at` + "/key": an
+  /// unknown key, a wrong type, a value outside its range (the message gives it).
+  static SensorOptions from_json(const nlohmann::json& j, const std::string& at);
+  nlohmann::json to_json() const;
+};
+
+class Sensors {
+ public:
+  /// `model`: the controller's robot, whose q, v are read.
+  Sensors(const robot::RobotSpec& model, const SensorOptions& options);
+  /// The controller's reading of the true (q, v): `q_read`, `v_read` (resized).
+  void measure(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& q_read, Eigen::VectorXd& v_read);
+  /// Back to the run's start: the generator reseeded, the gyro bias drawn again (the same).
+  void reset();
+  const SensorOptions& options() const { return o_; }
+  /// The gyro bias of this run (base frame, rad/s).
+  const Eigen::Vector3d& gyro_bias() const { return bias_; }
+
+ private:
+  SensorOptions o_;
+  bool floating_ = false;
+  int base_nq_ = 0, base_nv_ = 0;
+  std::mt19937_64 rng_;
+  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+  double gauss(double sigma);
+};
+
+}  // namespace romopt::closed_loop
