@@ -164,6 +164,52 @@ TEST(SimulateStudy, BadInputNamesTheJsonPointer) {
 // for long, docs/notes/2026-12-25-proxy.md); the result says what the plant was and how far its
 // springs moved. Bad proxy settings are refused by validate and run alike, at their pointer,
 // before anything is simulated.
+// sensors: the controller reads coarse encoders (0.05 rad counts) and a biased gyro; the records
+// are the plant's truth, not the reads, and the result gives the sensors and the bias drawn.
+TEST(SimulateStudy, WithSensorsTheControllerReadsThemAndTheRecordsKeepTheTruth) {
+  const nlohmann::json proxy = {{"sensors", {{"encoder_resolution", 0.05}, {"gyro_bias", 0.01}, {"seed", 4}}}};
+  const auto exp = write_experiment("sensors", {{"duration", 0.3}, {"plot", false}, {"proxy", proxy}});
+  const fs::path out = exp.parent_path() / "sensors_out";
+  fs::remove_all(out);
+  const auto r = run_cli("run " + exp.string() + " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto res = read(out / "result.json");
+  EXPECT_FALSE(res["fell"].get<bool>());
+  const auto& p = res["proxy"];
+  ASSERT_TRUE(p.is_object()) << res.dump();
+  EXPECT_DOUBLE_EQ(p["sensors"]["encoder_resolution"].get<double>(), 0.05);
+  EXPECT_EQ(p["sensors"]["seed"], 4);
+  ASSERT_EQ(p["gyro_bias_drawn"].size(), 3u);
+  EXPECT_GT(std::abs(p["gyro_bias_drawn"][0].get<double>()) + std::abs(p["gyro_bias_drawn"][1].get<double>()), 0.0);
+  // the recorded joint angles are the plant's, not multiples of the encoder's count
+  std::ifstream in(out / "trajectory.csv");
+  std::string header, line;
+  std::getline(in, header);
+  int off_count = 0, n = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (int c = 0; std::getline(ss, cell, ','); ++c)
+      if (c >= 2 + 7 && c < 2 + 19) {  // t, command, 7 base q, the 12 joints
+        const double x = std::stod(cell);
+        ++n;
+        if (std::abs(x - 0.05 * std::round(x / 0.05)) > 1e-6) ++off_count;
+      }
+  }
+  EXPECT_GT(n, 100);
+  EXPECT_GT(off_count, n / 2);
+  // and the controller acted on the reads: the same run without the sensors applies other torques
+  const auto exact = write_experiment("sensors_off", {{"duration", 0.3}, {"plot", false}});
+  ASSERT_EQ(run_cli("run " + exact.string() + " --out " + (exact.parent_path() / "sensors_off_out").string() + " --quiet").code, 0);
+  auto last_line = [](const fs::path& csv) {
+    std::ifstream f(csv);
+    std::string l, last;
+    while (std::getline(f, l)) last = l;
+    return last;
+  };
+  EXPECT_NE(last_line(out / "trajectory.csv"), last_line(exact.parent_path() / "sensors_off_out" / "trajectory.csv"));
+}
+
 TEST(SimulateStudy, AProxyRunReportsItsPlantAndBadProxySettingsAreRefused) {
   const nlohmann::json proxy = {{"springs", true}, {"motor_limits", true}, {"actuation_delay", 0.002}};
   const auto exp = write_experiment("proxy", {{"duration", 0.3}, {"plot", false}, {"proxy", proxy}});
@@ -196,7 +242,9 @@ TEST(SimulateStudy, AProxyRunReportsItsPlantAndBadProxySettingsAreRefused) {
         std::pair{nlohmann::json{{"actuation_delay", -0.002}}, "/settings/proxy/actuation_delay"},
         std::pair{nlohmann::json{{"motor_lag", 0.5}}, "/settings/proxy/motor_lag"},
         std::pair{nlohmann::json{{"springs", "free"}}, "/settings/proxy/springs"},
-        std::pair{nlohmann::json{{"delay", 0.002}}, "/settings/proxy/delay"}}) {
+        std::pair{nlohmann::json{{"delay", 0.002}}, "/settings/proxy/delay"},
+        std::pair{nlohmann::json{{"sensors", {{"gyro_noise", -1}}}}, "/settings/proxy/sensors/gyro_noise"},
+        std::pair{nlohmann::json{{"sensors", {{"lidar", 1}}}}, "/settings/proxy/sensors/lidar"}}) {
     const auto e = write_experiment("bad_proxy", {{"duration", 0.5}, {"proxy", bad}});
     for (const std::string& verb : {std::string("validate "), std::string("run ")}) {
       const fs::path o = e.parent_path() / "bad_proxy_out";
