@@ -2,7 +2,8 @@
 // Example 5 ROM (models/cassie_example5.json, regularized toward its own gait library) Cassie
 // climbs a 0.2 rad slope in MuJoCo faster and with less torque than with the LIP
 // (experiments/evaluate_cassie_uphill_speed.json, docs/results.md "Closed loop with the ROM's own
-// gaits"). Deterministic: the same build gives the same runs.
+// gaits"). Deterministic: the same build gives the same runs. Also: it walks through a push the LIP
+// falls under (experiments/push_recovery_cassie_mujoco.json).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -241,4 +242,31 @@ TEST(RomMpcClaims, TheExample5RomOfTheClaimsIsFarFromTheLip) {
       ++n;
     }
   EXPECT_GT(sum / n, kFar) << "over " << n << " knots; theta " << theta_distance;
+}
+
+// The optimal ROM walks through a harder push: in experiments/push_recovery_cassie_mujoco.json
+// (0.5 m/s, the track's settings, MuJoCo) an 11 N·s push on the pelvis toward the swing leg at
+// mid-stance, which the LIP falls under (it survives 10), and the Example 5 ROM walks on (it
+// survives 12; docs/results.md, "Push recovery").
+TEST(RomMpcClaims, TheOptimalRomWalksThroughAPushTheLipFallsUnder) {
+  nlohmann::json e =
+      nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/push_recovery_cassie_mujoco.json"));
+  e["settings"]["impulses"] = {11};
+  e["settings"]["plot"] = false;
+  const fs::path d = romopt::test::temp_dir("romopt_rom_mpc_claims_push_");
+  const fs::path exp = d / "push.json", out = d / "push_out";
+  std::ofstream(exp) << e.dump(1);
+  const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " + exp.string() +
+                                     " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto res = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  ASSERT_EQ(res["runs"].size(), 2u);
+  for (const auto& run : res["runs"]) {
+    EXPECT_NEAR(run["push"]["impulse_world"][1].get<double>(), 11.0, 0.02) << run["name"];  // to the left, heading ≈ +x
+    EXPECT_FALSE(run["push"]["start"].is_null()) << run["name"];
+  }
+  EXPECT_EQ(res["runs"][0]["name"], "LIP");
+  EXPECT_FALSE(res["runs"][0]["survived"].get<bool>()) << res["runs"][0].dump();
+  EXPECT_EQ(res["runs"][1]["name"], "optimal");
+  EXPECT_TRUE(res["runs"][1]["survived"].get<bool>()) << res["runs"][1].dump();
 }
