@@ -116,6 +116,38 @@ Eigen::VectorXd initial_pose(const robot::Robot& robot, double height, const ter
   return q;
 }
 
+/// The estimator's errors against the truth over the controller's ticks: base world velocity
+/// (RMS per axis, max of the norm), height (RMS, max) and horizontal position (max, last).
+struct EstimateErrors {
+  Eigen::Vector3d sum2 = Eigen::Vector3d::Zero();
+  double v_max = 0, h_sum2 = 0, h_max = 0, xy_max = 0, xy_last = 0;
+  long n = 0;
+  static Eigen::Vector3d world(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    return Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix() * v.head<3>();
+  }
+  void add(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_est, const Eigen::VectorXd& v_est) {
+    const Eigen::Vector3d e = world(q_est, v_est) - world(q, v);
+    sum2 += e.cwiseAbs2();
+    v_max = std::max(v_max, e.norm());
+    const double h = q_est[2] - q[2];
+    h_sum2 += h * h;
+    h_max = std::max(h_max, std::abs(h));
+    xy_last = (q_est.head<2>() - q.head<2>()).norm();
+    xy_max = std::max(xy_max, xy_last);
+    ++n;
+  }
+  nlohmann::json to_json() const {
+    const double k = 1.0 / static_cast<double>(std::max(n, 1L));
+    return {{"base_velocity_rms", {std::sqrt(sum2.x() * k), std::sqrt(sum2.y() * k), std::sqrt(sum2.z() * k)}},
+            {"base_velocity_max", v_max},
+            {"height_rms", std::sqrt(h_sum2 * k)},
+            {"height_max", h_max},
+            {"horizontal_position_max", xy_max},
+            {"horizontal_position_last", xy_last},
+            {"ticks", n}};
+  }
+};
+
 /// The plugins of a simulate experiment, created: the controller reads its ROM and gait files.
 struct SimulatePlugins {
   std::shared_ptr<const robot::Robot> robot;
@@ -278,8 +310,9 @@ StudySpec simulate_study() {
        "robot's leaf springs free; the controller gets its model's q, v), \"motor_limits\": bool (the plant clamps at "
        "motor limit × gear), \"motor_lag\": s (first-order lag of each actuator; 0: none), \"actuation_delay\": s "
        "(controller → plant, whole simulator steps), \"sensors\": {encoder_resolution, encoder_noise, joint_velocity_noise, "
-       "attitude_noise, gyro_noise, gyro_bias, base_velocity_noise, seed} (what the controller reads)} (empty: the plant is "
-       "the model)"},
+       "attitude_noise, gyro_noise, gyro_bias, base_velocity_noise, accelerometer_noise, seed} (what the controller reads), "
+       "\"estimator\": {process_noise, kinematic_velocity_noise, kinematic_position_noise} (the base state estimated from "
+       "the reads)} (empty: the plant is the model)"},
       {"pushes", OptionType::kArray, nlohmann::json::array(),
        "external forces during the run (docs/sims.md, \"Pushes\"): [{\"t\": s, \"duration\": s, \"force\": [N, N, N] | "
        "\"impulse\": [N·s, N·s, N·s], \"frame\": \"world\" | \"heading\", \"body\": name (the pelvis), "
@@ -327,6 +360,24 @@ StudySpec simulate_study() {
     const auto& plant_spec = plant->spec();
     std::vector<double> extra_min(proxy.map.plant_only_joints().size(), 1e300), extra_max(extra_min.size(), -1e300);
     controller->start({robot, terrain, q0, v0, 0.0});
+    // the estimator, when the proxy has one: from the known start; contacts by point name
+    std::unique_ptr<closed_loop::BaseEstimator> estimator;
+    std::vector<int> point_of_model;
+    std::vector<bool> contact_read;
+    EstimateErrors est_errors;
+    if (in.proxy.estimator.enabled) {
+      estimator = std::make_unique<closed_loop::BaseEstimator>(*robot, terrain, in.proxy.estimator);
+      estimator->reset(q0, v0);
+      const auto plant_points = plant->spec().contact_points();
+      for (const auto& c : spec.contact_points()) {
+        int k = -1;
+        for (size_t j = 0; j < plant_points.size(); ++j)
+          if (plant_points[j].name == c.name) k = static_cast<int>(j);
+        if (k < 0) throw StudyError("simulate: the plant has no contact point '" + c.name + "' for the estimator");
+        point_of_model.push_back(k);
+      }
+      contact_read.assign(point_of_model.size(), false);
+    }
     sim::PushSchedule pushes(in.pushes, plant->spec(), simulator->time_step());
     sim::FootstepDetector touchdowns;
     pushes.update(*simulator, simulator->state(), {});
@@ -428,8 +479,14 @@ StudySpec simulate_study() {
         Eigen::VectorXd q, v;
         const std::vector<sim::ContactPointState>& contacts;
       } s{plant_state.time, proxy.map.model_q(plant_state.q), proxy.map.model_v(plant_state.v), plant_state.contacts};
-      // what the controller and the path follower read (the proxy's sensors); the records keep the truth
-      proxy.sensors.measure(s.q, s.v, q_read, v_read);
+      // what the controller and the path follower read (the proxy's sensors, and the estimator's
+      // base state from them); the records keep the truth
+      proxy.sensors.measure(s.q, s.v, q_read, v_read, s.time);
+      if (estimator) {
+        for (size_t i = 0; i < point_of_model.size(); ++i) contact_read[i] = s.contacts[point_of_model[i]].in_contact;
+        estimator->update(s.time, q_read, v_read, proxy.sensors.specific_force(), contact_read, q_read, v_read);
+        est_errors.add(s.q, s.v, q_read, v_read);
+      }
       apply_due(s.time);
       if (follower && s.time >= next_follow - 1e-9) {
         next_follow = s.time + follower->options().period;
@@ -602,6 +659,7 @@ StudySpec simulate_study() {
                        p["plant_torque_limit"] = std::vector<double>(plant_spec.torque_limit.data(),
                                                                      plant_spec.torque_limit.data() + plant_spec.nu);
                        p["delay_steps"] = proxy.actuation.delay_steps();
+                       if (estimator) p["estimator_errors"] = est_errors.to_json();
                        if (in.proxy.sensors.enabled()) {
                          const Eigen::Vector3d& b = proxy.sensors.gyro_bias();
                          p["gyro_bias_drawn"] = {b.x(), b.y(), b.z()};

@@ -26,7 +26,8 @@ std::string num(double x) {
 ProxyOptions ProxyOptions::from_json(const json& j, const std::string& at) {
   ProxyOptions p;
   if (j.is_null()) return p;
-  if (!j.is_object()) throw InputError(at, "must be an object {springs, motor_limits, motor_lag, actuation_delay, sensors}");
+  if (!j.is_object())
+    throw InputError(at, "must be an object {springs, motor_limits, motor_lag, actuation_delay, sensors, estimator}");
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string k = it.key(), where = at + "/" + k;
     if (k == "springs" || k == "motor_limits") {
@@ -39,8 +40,10 @@ ProxyOptions ProxyOptions::from_json(const json& j, const std::string& at) {
       (k == "motor_lag" ? p.motor_lag : p.actuation_delay) = x;
     } else if (k == "sensors") {
       p.sensors = SensorOptions::from_json(it.value(), where);
+    } else if (k == "estimator") {
+      p.estimator = EstimatorOptions::from_json(it.value(), where);
     } else {
-      throw InputError(where, "unknown key (known: springs, motor_limits, motor_lag, actuation_delay, sensors)");
+      throw InputError(where, "unknown key (known: springs, motor_limits, motor_lag, actuation_delay, sensors, estimator)");
     }
   }
   return p;
@@ -51,7 +54,8 @@ json ProxyOptions::to_json() const {
           {"motor_limits", motor_limits},
           {"motor_lag", motor_lag},
           {"actuation_delay", actuation_delay},
-          {"sensors", sensors.enabled() ? sensors.to_json() : nullptr}};
+          {"sensors", sensors.enabled() ? sensors.to_json() : nullptr},
+          {"estimator", estimator.to_json()}};
 }
 
 json plant_robot_options(const json& robot_options, const ProxyOptions& proxy, const std::string& robot_plugin,

@@ -6,7 +6,8 @@
 //   - a first-order lag of each actuator and a transport delay from controller to plant
 //     (Actuation, one simulator step at a time),
 //   - sensors: the controller reads the state through encoders, an IMU and a base velocity
-//     estimate, each with its noise (Sensors, romopt/closed_loop/sensors.h).
+//     estimate, each with its noise (Sensors, romopt/closed_loop/sensors.h), or the base state
+//     from a state estimator on those reads (BaseEstimator, romopt/closed_loop/estimator.h).
 //
 //   auto p = ProxyOptions::from_json(settings["proxy"], "exp.json:/settings/proxy");
 //   auto plant = registry.create<robot::Robot>("cassie", plant_robot_options(options, p));
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "romopt/closed_loop/estimator.h"
 #include "romopt/closed_loop/sensors.h"
 #include "romopt/robot/robot_spec.h"
 
@@ -31,12 +33,14 @@ struct ProxyOptions {
   double motor_lag = 0.0;       ///< time constant of each actuator's first-order lag, s (0: none)
   double actuation_delay = 0.0; ///< controller → plant transport delay, s (whole simulator steps)
   SensorOptions sensors;        ///< what the controller reads of the state (empty: the truth)
+  EstimatorOptions estimator;   ///< the base position and velocity estimated from the reads (off: read)
 
   /// True when anything differs from the controller's model.
   bool enabled() const {
-    return springs || motor_limits || motor_lag > 0.0 || actuation_delay > 0.0 || sensors.enabled();
+    return springs || motor_limits || motor_lag > 0.0 || actuation_delay > 0.0 || sensors.enabled() || estimator.enabled;
   }
-  /// Reads {"springs", "motor_limits", "motor_lag", "actuation_delay", "sensors"} (each optional).
+  /// Reads {"springs", "motor_limits", "motor_lag", "actuation_delay", "sensors", "estimator"} (each
+  /// optional).
   /// InputError naming `at` + "/key": an unknown key, a wrong type, a lag or delay not in [0, 0.1] s,
   /// a sensor setting out of its range (SensorOptions::from_json).
   static ProxyOptions from_json(const nlohmann::json& j, const std::string& at);

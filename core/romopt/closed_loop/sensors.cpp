@@ -24,7 +24,8 @@ constexpr Key kKeys[] = {{"encoder_resolution", &SensorOptions::encoder_resoluti
                          {"attitude_noise", &SensorOptions::attitude_noise, 0.2, "rad"},
                          {"gyro_noise", &SensorOptions::gyro_noise, 10.0, "rad/s"},
                          {"gyro_bias", &SensorOptions::gyro_bias, 1.0, "rad/s"},
-                         {"base_velocity_noise", &SensorOptions::base_velocity_noise, 2.0, "m/s"}};
+                         {"base_velocity_noise", &SensorOptions::base_velocity_noise, 2.0, "m/s"},
+                         {"accelerometer_noise", &SensorOptions::accelerometer_noise, 50.0, "m/s²"}};
 
 std::string known() {
   std::string s;
@@ -90,14 +91,27 @@ double Sensors::gauss(double sigma) {
 void Sensors::reset() {
   rng_.seed(o_.seed);
   for (int k = 0; k < 3; ++k) bias_[k] = gauss(o_.gyro_bias);
+  has_last_ = false;
+  specific_force_.setZero();
 }
 
 void Sensors::measure(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& q_read,
-                      Eigen::VectorXd& v_read) {
+                      Eigen::VectorXd& v_read, double t) {
   q_read = q;
   v_read = v;
+  if (floating_) {  // the accelerometer, from the truth (before any noise is drawn)
+    const Eigen::Matrix3d R = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
+    const Eigen::Vector3d vw = R * v.head<3>();
+    const Eigen::Vector3d a = has_last_ && t > last_t_ ? Eigen::Vector3d((vw - last_velocity_) / (t - last_t_))
+                                                       : Eigen::Vector3d::Zero();
+    specific_force_ = R.transpose() * (a - Eigen::Vector3d(0, 0, -9.81));
+    last_velocity_ = vw;
+    last_t_ = t;
+    has_last_ = true;
+  }
   if (!o_.enabled()) return;
   if (floating_) {  // q = [p, qx qy qz qw, ...], v = [base-frame linear, base-frame angular, ...]
+    for (int k = 0; k < 3; ++k) specific_force_[k] += gauss(o_.accelerometer_noise);
     if (o_.attitude_noise > 0) {
       const Eigen::Vector3d e(gauss(o_.attitude_noise), gauss(o_.attitude_noise), gauss(o_.attitude_noise));
       const Eigen::Quaterniond truth(q[6], q[3], q[4], q[5]);

@@ -1,8 +1,9 @@
 #pragma once
 // The proxy plant's sensing: what the controller reads of the true state, as a robot's sensors
 // give it. Joint encoders quantize and add noise; the IMU's attitude and gyro add noise, the gyro
-// a bias drawn once per run; the base's linear velocity, which hardware gets from a state
-// estimator, gets the noise of such an estimate. The base position is passed exact (the
+// a bias drawn once per run, and its accelerometer reads the specific force with noise; the base's
+// linear velocity, which hardware gets from a state estimator (BaseEstimator, estimator.h), gets
+// the noise of such an estimate when no estimator runs. The base position is passed exact (the
 // controllers plan relative to it, and the estimator that would drift it is not built).
 //
 //   SensorOptions o = SensorOptions::from_json(proxy["sensors"], "exp.json:/settings/proxy/sensors");
@@ -25,6 +26,7 @@ struct SensorOptions {
   double gyro_noise = 0.0;           ///< σ of each base angular rate read, rad/s
   double gyro_bias = 0.0;            ///< σ of each gyro axis's bias, drawn once per run, rad/s
   double base_velocity_noise = 0.0;  ///< σ of each base linear velocity component read (base frame), m/s
+  double accelerometer_noise = 0.0;  ///< σ of each axis of the IMU's specific force read, m/s²
   unsigned long seed = 0;
 
   bool enabled() const;
@@ -38,8 +40,13 @@ class Sensors {
  public:
   /// `model`: the controller's robot, whose q, v are read.
   Sensors(const robot::RobotSpec& model, const SensorOptions& options);
-  /// The controller's reading of the true (q, v): `q_read`, `v_read` (resized).
-  void measure(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& q_read, Eigen::VectorXd& v_read);
+  /// The controller's reading of the true (q, v): `q_read`, `v_read` (resized). `t`: the time, for
+  /// the accelerometer (the truth's base acceleration between two reads).
+  void measure(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& q_read, Eigen::VectorXd& v_read,
+               double t = 0.0);
+  /// The IMU's specific force at the last read: Rᵀ (a − g) in the base frame (g = (0, 0, −9.81)
+  /// m/s², a the base's world acceleration since the read before; 0 at the first read) plus noise.
+  const Eigen::Vector3d& specific_force() const { return specific_force_; }
   /// Back to the run's start: the generator reseeded, the gyro bias drawn again (the same).
   void reset();
   const SensorOptions& options() const { return o_; }
@@ -52,6 +59,9 @@ class Sensors {
   int base_nq_ = 0, base_nv_ = 0;
   std::mt19937_64 rng_;
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d specific_force_ = Eigen::Vector3d::Zero(), last_velocity_ = Eigen::Vector3d::Zero();
+  double last_t_ = 0.0;
+  bool has_last_ = false;
   double gauss(double sigma);
 };
 

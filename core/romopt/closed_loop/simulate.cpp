@@ -27,12 +27,14 @@ sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controlle
   if (!(period > 0.0) || !std::isfinite(period))
     throw InputError("simulate", "the controller's period must be positive (got " + std::to_string(period) + ")");
   if (options.actuation) throw InputError("simulate", "a proxy run takes its actuation from the proxy: leave options.actuation empty");
+  if (proxy.options.estimator.enabled)
+    throw InputError("simulate", "a proxy with an estimator runs in the simulate study, which knows the terrain it needs");
   if (sim.nq() != proxy.map.plant_q(Eigen::VectorXd::Zero(proxy.map.model_nq())).size())
     throw InputError("simulate", "the simulator's robot is not the proxy's plant (" + std::to_string(sim.nq()) + " q entries)");
   Eigen::VectorXd u(proxy.map.model_nu()), q_read, v_read;
   sim::ControlFunction f = [&](const sim::SimState& s) {
     u.setZero();
-    proxy.sensors.measure(proxy.map.model_q(s.q), proxy.map.model_v(s.v), q_read, v_read);
+    proxy.sensors.measure(proxy.map.model_q(s.q), proxy.map.model_v(s.v), q_read, v_read, s.time);
     controller.compute(s.time, q_read, v_read, u);
     return u;
   };

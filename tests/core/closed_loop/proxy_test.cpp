@@ -255,7 +255,7 @@ TEST(ProxySimulate, TheControllerSeesTheModelAndThePlantGetsItsTorqueTheDelayLat
 
 TEST(ProxySimulate, TheMotorLimitsClampAtMotorTorqueTimesGear) {
   const auto plant = robot("cassie", romopt::closed_loop::plant_robot_options({{"springs", "fixed"}, {"torque_limits", "urdf"}},
-                                                                             ProxyOptions{true, true, 0.0, 0.0, {}}, "cassie", "at"));
+                                                                             ProxyOptions{true, true, 0.0, 0.0, {}, {}}, "cassie", "at"));
   const auto& ps = plant->spec();
   // hip roll, hip yaw 4.5 × 25; hip pitch, knee 12.2 × 16; toe 0.9 × 50 (N·m at the joint)
   const std::map<std::string, double> expected = {{"hip_roll", 112.5}, {"hip_yaw", 112.5}, {"hip_pitch", 195.2},

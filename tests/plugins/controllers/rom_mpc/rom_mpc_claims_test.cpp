@@ -270,3 +270,31 @@ TEST(RomMpcClaims, TheOptimalRomWalksThroughAPushTheLipFallsUnder) {
   EXPECT_EQ(res["runs"][1]["name"], "optimal");
   EXPECT_TRUE(res["runs"][1]["survived"].get<bool>()) << res["runs"][1].dump();
 }
+
+// The state estimator on a recorded walk: the Example 5 ROM walks 12 s of
+// experiments/simulate_cassie_walk_proxy_sensors_hybrid_mujoco.json (the proxy with its springs
+// fixed, sensors with noise, the base state from the estimator) and the estimate stays near the
+// truth (measured: base velocity RMS 0.015 / 0.011 / 0.007 m/s, height RMS 0.3 mm, 1.4 cm of
+// horizontal drift at most).
+TEST(RomMpcClaims, TheEstimatorTracksTheTruthOnAWalk) {
+  nlohmann::json e = nlohmann::json::parse(
+      std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/simulate_cassie_walk_proxy_sensors_hybrid_mujoco.json"));
+  e["settings"]["duration"] = 12.0;
+  e["settings"]["plot"] = false;
+  ASSERT_TRUE(e["settings"]["proxy"].contains("estimator"));
+  const fs::path d = romopt::test::temp_dir("romopt_rom_mpc_claims_estimator_");
+  const fs::path exp = d / "walk.json", out = d / "walk_out";
+  std::ofstream(exp) << e.dump(1);
+  const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " + exp.string() +
+                                     " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto res = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  EXPECT_FALSE(res["fell"].get<bool>());
+  EXPECT_GT(res["speed"]["forward_velocity"].get<double>(), 0.45);
+  const auto& err = res["proxy"]["estimator_errors"];
+  ASSERT_TRUE(err.is_object()) << res["proxy"].dump();
+  EXPECT_GT(err["ticks"].get<long>(), 10000);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(err["base_velocity_rms"][k].get<double>(), 0.04) << k;
+  EXPECT_LT(err["height_rms"].get<double>(), 0.003);
+  EXPECT_LT(err["horizontal_position_max"].get<double>(), 0.05);
+}
