@@ -20,7 +20,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 /// Bump when the struct below or the Registrar (registrar.h) changes incompatibly.
-#define ROMOPT_PLUGIN_API_VERSION 2
+#define ROMOPT_PLUGIN_API_VERSION 3
 #define ROMOPT_PLUGIN_ENTRY_SYMBOL "romopt_plugin_entry"
 
 extern "C" {

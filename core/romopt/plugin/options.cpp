@@ -1,7 +1,11 @@
 #include "romopt/plugin/options.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <set>
+#include <stdexcept>
 
 namespace romopt::plugin {
 
@@ -31,7 +35,126 @@ const char* article(OptionType t) {
   }
   return "?";
 }
+// A bound as a reader expects it: 0, 1, 0.05, 1e-12, not 0.000000 or 1.000000e+00.
+std::string format_number(double x) {
+  if (std::isnan(x)) return "NaN";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  if (x == std::floor(x) && std::abs(x) < 1e15) return std::to_string(static_cast<long long>(x));
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed);
+  const std::string fixed(buf, res.ptr);
+  res = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::scientific);
+  std::string sci(buf, res.ptr);  // 1e-04: drop the exponent's sign if "+" and its leading zeros
+  const size_t e = sci.find('e');
+  std::string mantissa = sci.substr(0, e), exponent = sci.substr(e + 1);
+  const bool negative = exponent[0] == '-';
+  exponent = exponent.substr(exponent[0] == '-' || exponent[0] == '+' ? 1 : 0);
+  exponent = exponent.substr(std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+  sci = mantissa + "e" + (negative ? "-" : "") + exponent;
+  return sci.size() < fixed.size() ? sci : fixed;
+}
+
+// A value as the user wrote it; JSON has no spelling for NaN or infinity.
+std::string format_value(const nlohmann::json& v) {
+  if (v.is_number_float() && !std::isfinite(v.get<double>())) return format_number(v.get<double>());
+  return v.dump();
+}
+
+// Integers beyond 64 bits (and integral floats such as 1e300) would wrap or be undefined when
+// read as the int they declare to be.
+bool fits_int64(const nlohmann::json& v) {
+  if (v.is_number_unsigned()) return v.get<unsigned long long>() <=
+                                     static_cast<unsigned long long>(std::numeric_limits<long long>::max());
+  if (v.is_number_integer()) return true;
+  const double x = v.get<double>();
+  return x >= -9223372036854775808.0 && x < 9223372036854775808.0;
+}
 }  // namespace
+
+Range Range::with_lower(double v, bool inclusive) const {
+  if (!std::isfinite(v)) throw std::logic_error("option range: a lower bound must be finite");
+  Range r = *this;
+  r.lower_ = Bound{v, inclusive};
+  if (r.upper_ && !(r.lower_->value < r.upper_->value ||
+                    (r.lower_->value == r.upper_->value && r.lower_->inclusive && r.upper_->inclusive)))
+    throw std::logic_error("option range: empty (" + r.str() + ")");
+  return r;
+}
+
+Range Range::with_upper(double v, bool inclusive) const {
+  if (!std::isfinite(v)) throw std::logic_error("option range: an upper bound must be finite");
+  Range r = *this;
+  r.upper_ = Bound{v, inclusive};
+  if (r.lower_ && !(r.lower_->value < r.upper_->value ||
+                    (r.lower_->value == r.upper_->value && r.lower_->inclusive && r.upper_->inclusive)))
+    throw std::logic_error("option range: empty (" + r.str() + ")");
+  return r;
+}
+
+bool Range::contains(double x) const {
+  if (!std::isfinite(x)) return false;
+  if (lower_ && !(lower_->inclusive ? x >= lower_->value : x > lower_->value)) return false;
+  if (upper_ && !(upper_->inclusive ? x <= upper_->value : x < upper_->value)) return false;
+  return true;
+}
+
+std::string Range::str() const {
+  if (lower_ && upper_)
+    return std::string("within ") + (lower_->inclusive ? "[" : "(") + format_number(lower_->value) + ", " +
+           format_number(upper_->value) + (upper_->inclusive ? "]" : ")");
+  if (lower_) return (lower_->inclusive ? ">= " : "> ") + format_number(lower_->value);
+  if (upper_) return (upper_->inclusive ? "<= " : "< ") + format_number(upper_->value);
+  return "any number";
+}
+
+Range at_least(double v) { return Range(Range::Unbounded{}).at_least(v); }
+Range above(double v) { return Range(Range::Unbounded{}).above(v); }
+Range at_most(double v) { return Range(Range::Unbounded{}).at_most(v); }
+Range below(double v) { return Range(Range::Unbounded{}).below(v); }
+
+std::string check_range(const Range& range, const nlohmann::json& v) {
+  if (!v.is_number()) return "expected a number, got " + v.dump();
+  if (range.empty()) return "";
+  const double x = v.get<double>();
+  if (range.contains(x)) return "";
+  std::string msg = std::isfinite(x) ? "must be " + range.str() : "must be finite and " + range.str();
+  msg += ", got " + format_value(v);
+  if (!range.note().empty()) msg += " (" + range.note() + ")";
+  return msg;
+}
+
+namespace {
+// The range problems of a value already of the declared type, each with its pointer.
+void check_range_at(const OptionSpec& s, const nlohmann::json& v, const std::string& at,
+                    std::vector<Issue>& issues) {
+  if (s.range.empty()) return;
+  if (s.type == OptionType::kArray) {
+    for (size_t i = 0; i < v.size(); ++i) {
+      std::string err = check_range(s.range, v[i]);
+      if (!err.empty()) issues.push_back({at + "/" + std::to_string(i), err});
+    }
+    return;
+  }
+  std::string err = check_range(s.range, v);
+  if (!err.empty()) issues.push_back({at, err});
+}
+}  // namespace
+
+OptionSpec::OptionSpec(std::string name_, OptionType type_, nlohmann::json default_value_,
+                       std::string help_, Range range_)
+    : name(std::move(name_)), type(type_), default_value(std::move(default_value_)),
+      help(std::move(help_)), range(std::move(range_)) {
+  if (type != OptionType::kInt && type != OptionType::kNumber && type != OptionType::kArray)
+    throw std::logic_error("option " + name + ": a range is declared on a " + to_string(type) +
+                           " option (only int, number and array of numbers take one)");
+  if (default_value.is_null()) return;
+  std::string err = check_type(type, default_value);
+  std::vector<Issue> issues;
+  if (err.empty()) check_range_at(*this, default_value, "", issues);
+  if (!issues.empty()) err = issues.front().str();
+  if (!err.empty())
+    throw std::logic_error("option " + name + ": the declared default is invalid: " + err);
+}
 
 std::string check_type(OptionType type, const nlohmann::json& v) {
   bool ok = false;
@@ -41,6 +164,7 @@ std::string check_type(OptionType type, const nlohmann::json& v) {
       ok = v.is_number_integer() ||
            (v.is_number_float() && std::isfinite(v.get<double>()) &&
             v.get<double>() == std::floor(v.get<double>()));
+      if (ok && !fits_int64(v)) return "expected a 64-bit integer, got " + v.dump();
       break;
     case OptionType::kNumber: ok = v.is_number(); break;
     case OptionType::kString: ok = v.is_string(); break;
@@ -83,6 +207,9 @@ nlohmann::json validate_options(const OptionSpecs& specs, const nlohmann::json& 
           continue;
         }
       }
+      const size_t before = issues.size();
+      check_range_at(s, v, at, issues);
+      if (issues.size() != before) continue;
       out[s.name] = (s.type == OptionType::kInt && v.is_number_float())
                         ? nlohmann::json(static_cast<long long>(v.get<double>()))
                         : v;

@@ -31,6 +31,8 @@ romopt_fixture_plugin(romopt_fixture_wrong_kind_file wrong_kind_file romopt_basi
   good_plugin.cpp)
 romopt_fixture_plugin(romopt_fixture_mislabelled mislabelled romopt_basis_fixture_mislabelled
   mislabelled_plugin.cpp)
+romopt_fixture_plugin(romopt_fixture_bad_default bad_default romopt_controller_fixture_bad_default
+  bad_default_plugin.cpp)
 
 romopt_add_test(NAME test_plugin_registry SOURCES registry_test.cpp options_test.cpp LABELS core)
 get_property(romopt_plugin_targets GLOBAL PROPERTY ROMOPT_PLUGIN_TARGETS)
@@ -39,4 +41,5 @@ add_dependencies(test_plugin_registry romopt_fixture_good romopt_fixture_dup_a r
   romopt_fixture_no_symbol romopt_fixture_wrong_api romopt_fixture_throwing
   romopt_fixture_wrong_interface romopt_fixture_unknown_kind romopt_fixture_wrong_abi
   romopt_fixture_renamed romopt_fixture_wrong_kind_file romopt_fixture_mislabelled
+  romopt_fixture_bad_default
   ${romopt_plugin_targets})

@@ -187,6 +187,25 @@ TEST(Registry, ThrowingFactoryReportsItsMessage) {
   EXPECT_THAT(msg, HasSubstr("exp.json:/controller"));
 }
 
+TEST(Registry, AnOptionOutOfItsDeclaredRangeIsBadInputNamingItsPointer) {
+  Registry reg;
+  reg.load_search_path({kFixtures + "/good"});
+  const std::string msg = error_of([&] {
+    reg.create<romopt::control::Controller>("fixture_good", {{"period", -0.001}}, "exp.json:/controller");
+  });
+  EXPECT_THAT(msg, HasSubstr("exp.json:/controller/options/period: must be > 0, got -0.001"));
+  EXPECT_EQ(reg.descriptor("controller", "fixture_good").options[1].range.str(), "> 0");
+}
+
+TEST(Registry, ADefaultOutsideItsDeclaredRangeStopsThePluginRegistering) {
+  Registry reg;
+  const std::string msg = error_of([&] { reg.load_search_path({kFixtures + "/bad_default"}); });
+  EXPECT_THAT(msg, HasSubstr("romopt_controller_fixture_bad_default.so"));
+  EXPECT_THAT(msg, HasSubstr("plugin 'fixture_bad_default' failed to register: option gain: the declared "
+                             "default is invalid: must be > 0, got -1.0"));
+  EXPECT_FALSE(reg.has("controller", "fixture_bad_default"));
+}
+
 TEST(Registry, DuplicateNameNamesBothFiles) {
   Registry reg;
   const std::string msg =
