@@ -13,6 +13,13 @@ nlohmann::json describe(const romopt::plugin::PluginDescriptor& d) {
     nlohmann::json j{{"name", o.name}, {"type", romopt::plugin::to_string(o.type)},
                      {"default", o.default_value}, {"help", o.help}};
     if (!o.choices.empty()) j["choices"] = o.choices;
+    if (!o.range.empty()) {
+      nlohmann::json r{{"text", o.range.str()}};
+      if (const auto& lo = o.range.lower()) r["min"] = {{"value", lo->value}, {"inclusive", lo->inclusive}};
+      if (const auto& hi = o.range.upper()) r["max"] = {{"value", hi->value}, {"inclusive", hi->inclusive}};
+      if (!o.range.note().empty()) r["note"] = o.range.note();
+      j["range"] = r;
+    }
     opts.push_back(j);
   }
   return {{"name", d.name},       {"kind", d.kind},         {"version", d.version},
@@ -61,6 +68,11 @@ int run_plugins(int argc, char** argv) {
         std::cout << " [";
         for (size_t i = 0; i < o.choices.size(); ++i) std::cout << (i ? "|" : "") << o.choices[i];
         std::cout << "]";
+      }
+      if (!o.range.empty()) {
+        std::cout << " (must be " << o.range.str();
+        if (!o.range.note().empty()) std::cout << "; " << o.range.note();
+        std::cout << ")";
       }
       std::cout << "\n";
     }

@@ -94,6 +94,32 @@ TEST(Cli, PluginsFromThePluginPathAreListed) {
   EXPECT_THAT(r.out, HasSubstr("value (number, default 1.0): the input on every joint"));
 }
 
+TEST(Cli, PluginsPrintsEachOptionsDeclaredRange) {
+  auto r = cli("plugins --kind controller", kFixtureEnv);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("period (number, default 0.001): control period [s] (must be > 0)\n"));
+  EXPECT_THAT(r.out, HasSubstr("value (number, default 1.0): the input on every joint\n"));
+  auto j = cli("plugins --kind controller --json", kFixtureEnv);
+  ASSERT_EQ(j.code, 0) << j.out;
+  bool seen = false;
+  const auto listed = nlohmann::json::parse(j.out);
+  for (const auto& p : listed["plugins"]) {
+    if (p["name"] != "fixture_good") continue;
+    for (const auto& o : p["options"]) {
+      if (o["name"] == "period") {
+        seen = true;
+        EXPECT_EQ(o["range"]["text"], "> 0");
+        EXPECT_EQ(o["range"]["min"]["value"], 0.0);
+        EXPECT_EQ(o["range"]["min"]["inclusive"], false);
+        EXPECT_FALSE(o["range"].contains("max"));
+      } else {
+        EXPECT_FALSE(o.contains("range")) << o;
+      }
+    }
+  }
+  EXPECT_TRUE(seen) << j.out;
+}
+
 TEST(Cli, ValidateNamesAnUnknownPlugin) {
   auto f = write_temp("unknown.json", R"({"study": "describe", "solver": {"plugin": "no_such_solver"}})");
   auto r = cli("validate " + f);
