@@ -8,6 +8,8 @@
 
 namespace {
 
+using romopt::plugin::above;
+using romopt::plugin::at_least;
 using romopt::plugin::OptionType;
 
 void register_active_set_qp(romopt::plugin::Registrar& r) {
@@ -16,23 +18,18 @@ void register_active_set_qp(romopt::plugin::Registrar& r) {
       {.description = "Dense Goldfarb-Idnani dual active-set QP solver (strictly convex H), "
                       "warm start from a previous active set, allocation-free repeated solves",
        .options = {{"max_iterations", OptionType::kInt, d.max_iterations,
-                    "most active-set changes per solve"},
+                    "most active-set changes per solve", at_least(1)},
                    {"tolerance", OptionType::kNumber, d.tolerance,
-                    "scaled primal feasibility tolerance of rows and bounds"},
+                    "scaled primal feasibility tolerance of rows and bounds", above(0).below(1)},
                    {"dependency_tolerance", OptionType::kNumber, d.dependency_tolerance,
-                    "relative null-space norm below which a constraint counts as dependent"},
+                    "relative null-space norm below which a constraint counts as dependent",
+                    above(0).below(1)},
                    {"min_pivot", OptionType::kNumber, d.min_pivot,
-                    "relative Cholesky pivot of H below which H is not positive definite"},
+                    "relative Cholesky pivot of H below which H is not positive definite",
+                    above(0).below(1)},
                    {"reuse_factorization", OptionType::kBool, d.reuse_factorization,
                     "reuse the Cholesky factor of H while H is unchanged"}},
-       .check_options =
-           [](const nlohmann::json& o, std::vector<romopt::Issue>& issues) {
-             if (o.at("max_iterations").get<int>() < 1)
-               issues.push_back({"/max_iterations", "must be at least 1"});
-             for (const char* k : {"tolerance", "dependency_tolerance", "min_pivot"})
-               if (!(o.at(k).get<double>() > 0.0 && o.at(k).get<double>() < 1.0))
-                 issues.push_back({std::string("/") + k, "must be in (0, 1)"});
-           },
+       .check_options = {},
        .create =
            [](const romopt::plugin::Options& o) {
              romopt::optim::GoldfarbIdnaniOptions opt;

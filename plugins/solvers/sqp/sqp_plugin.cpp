@@ -50,6 +50,8 @@ namespace romopt::plugins::sqp_solver {
 namespace {
 
 using namespace romopt::optim;
+using romopt::plugin::above;
+using romopt::plugin::at_least;
 using romopt::plugin::OptionType;
 using Clock = std::chrono::steady_clock;
 using Eigen::MatrixXd;
@@ -626,34 +628,23 @@ void register_sqp(romopt::plugin::Registrar& reg) {
                       "subproblems warm-started across iterations and solves, l1 merit + second-order "
                       "correction, elastic mode); not for large sparse problems",
        .options =
-           {{"tol", OptionType::kNumber, d.tol, "scaled dual infeasibility and complementarity tolerance", {}},
-            {"constr_viol_tol", OptionType::kNumber, d.constr_viol_tol, "absolute constraint violation tolerance", {}},
-            {"max_iter", OptionType::kInt, d.max_iter, "most SQP iterations", {}},
-            {"print_level", OptionType::kInt, d.print_level, "0 silent, 1 summary, 2 per iteration (stderr)", {}},
-            {"time_limit", OptionType::kNumber, d.time_limit, "wall-clock limit in seconds (0: none)", {}},
-            {"max_line_search", OptionType::kInt, d.max_line_search, "most step halvings per iteration", {}},
+           {{"tol", OptionType::kNumber, d.tol, "scaled dual infeasibility and complementarity tolerance", above(0)},
+            {"constr_viol_tol", OptionType::kNumber, d.constr_viol_tol, "absolute constraint violation tolerance",
+             above(0)},
+            {"max_iter", OptionType::kInt, d.max_iter, "most SQP iterations", at_least(0)},
+            {"print_level", OptionType::kInt, d.print_level, "0 silent, 1 summary, 2 per iteration (stderr)", at_least(0)},
+            {"time_limit", OptionType::kNumber, d.time_limit, "wall-clock limit in seconds (0: none)", at_least(0)},
+            {"max_line_search", OptionType::kInt, d.max_line_search, "most step halvings per iteration", at_least(0)},
             {"second_order_correction", OptionType::kBool, d.second_order_correction,
              "try one second-order correction when the full step is rejected", {}},
             {"eq_regularization", OptionType::kNumber, d.eq_regularization,
-             "rho / max(1, max |W_ii|) of the rho J_e^T J_e convexification (0: off)", {}},
+             "rho / max(1, max |W_ii|) of the rho J_e^T J_e convexification (0: off)", at_least(0)},
             {"max_step", OptionType::kNumber, d.max_step,
-             "QP steps longer than max_step * (1 + |x|_inf) get more Hessian regularization", {}},
-            {"qp_max_iterations", OptionType::kInt, d.qp_max_iterations, "most active-set changes per QP", {}}},
+             "QP steps longer than max_step * (1 + |x|_inf) get more Hessian regularization", above(0)},
+            {"qp_max_iterations", OptionType::kInt, d.qp_max_iterations, "most active-set changes per QP",
+             at_least(1)}},
        .open_options = false,
-       .check_options =
-           [](const nlohmann::json& o, std::vector<romopt::Issue>& issues) {
-             for (const char* k : {"tol", "constr_viol_tol"})
-               if (!(o.at(k).get<double>() > 0.0)) issues.push_back({std::string("/") + k, "must be positive"});
-             for (const char* k : {"max_iter", "max_line_search"})
-               if (o.at(k).get<int>() < 0) issues.push_back({std::string("/") + k, "must be >= 0"});
-             if (o.at("qp_max_iterations").get<int>() < 1)
-               issues.push_back({"/qp_max_iterations", "must be at least 1"});
-             if (o.at("print_level").get<int>() < 0) issues.push_back({"/print_level", "must be >= 0"});
-             if (!(o.at("time_limit").get<double>() >= 0.0)) issues.push_back({"/time_limit", "must be >= 0"});
-             if (!(o.at("max_step").get<double>() > 0.0)) issues.push_back({"/max_step", "must be positive"});
-             if (!(o.at("eq_regularization").get<double>() >= 0.0))
-               issues.push_back({"/eq_regularization", "must be >= 0"});
-           },
+       .check_options = {},
        .create =
            [](const romopt::plugin::Options& o) {
              SqpOptions s;
