@@ -22,7 +22,10 @@
 namespace {
 
 using namespace romopt;
+using plugin::above;
+using plugin::at_least;
 using plugin::OptionType;
+using plugin::within;
 
 struct BalanceOptions {
   double period = 1e-3;
@@ -145,24 +148,19 @@ void register_osc_balance(plugin::Registrar& r) {
   r.add<control::Controller>(
       {.description = "stands and squats (commanded pelvis height) with the operational-space QP controller: CoM "
                       "over the stance feet, pelvis level; refuses walking commands",
-       .options = {{"period", OptionType::kNumber, d.period, "control period, s"},
-                   {"com_weight", OptionType::kNumber, d.com_weight, "OSC weight of the CoM output"},
-                   {"com_kp", OptionType::kNumber, d.com_kp, "CoM stiffness, 1/s^2"},
-                   {"com_kd", OptionType::kNumber, d.com_kd, "CoM damping, 1/s"},
-                   {"pelvis_weight", OptionType::kNumber, d.pelvis_weight, "OSC weight of the pelvis orientation"},
-                   {"pelvis_kp", OptionType::kNumber, d.pelvis_kp, "pelvis orientation stiffness, 1/s^2"},
-                   {"pelvis_kd", OptionType::kNumber, d.pelvis_kd, "pelvis orientation damping, 1/s"},
-                   {"height_rate", OptionType::kNumber, d.height_rate, "speed of the pelvis height target, m/s"},
+       .options = {{"period", OptionType::kNumber, d.period, "control period, s", within(1e-4, 0.05).note("s")},
+                   {"com_weight", OptionType::kNumber, d.com_weight, "OSC weight of the CoM output", at_least(0)},
+                   {"com_kp", OptionType::kNumber, d.com_kp, "CoM stiffness, 1/s^2", at_least(0)},
+                   {"com_kd", OptionType::kNumber, d.com_kd, "CoM damping, 1/s", at_least(0)},
+                   {"pelvis_weight", OptionType::kNumber, d.pelvis_weight, "OSC weight of the pelvis orientation",
+                    at_least(0)},
+                   {"pelvis_kp", OptionType::kNumber, d.pelvis_kp, "pelvis orientation stiffness, 1/s^2", at_least(0)},
+                   {"pelvis_kd", OptionType::kNumber, d.pelvis_kd, "pelvis orientation damping, 1/s", at_least(0)},
+                   {"height_rate", OptionType::kNumber, d.height_rate, "speed of the pelvis height target, m/s",
+                    above(0)},
                    {"qp_solver", OptionType::kString, d.qp_solver, "qp_solver plugin"},
                    {"qp_options", OptionType::kObject, d.qp_options, "options of the qp_solver plugin"}},
-       .check_options =
-           [](const nlohmann::json& o, std::vector<Issue>& issues) {
-             const double p = o.at("period").get<double>();
-             if (!(p >= 1e-4 && p <= 0.05)) issues.push_back({"/period", "must be within [1e-4, 0.05] s"});
-             for (const char* k : {"com_weight", "com_kp", "com_kd", "pelvis_weight", "pelvis_kp", "pelvis_kd"})
-               if (!(o.at(k).get<double>() >= 0)) issues.push_back({std::string("/") + k, "must be >= 0"});
-             if (!(o.at("height_rate").get<double>() > 0)) issues.push_back({"/height_rate", "must be > 0"});
-           },
+       .check_options = {},
        .create =
            [](const plugin::Options& o) {
              BalanceOptions b;

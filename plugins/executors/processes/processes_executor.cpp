@@ -270,15 +270,14 @@ class ProcessesExecutor final : public romopt::exec::Executor {
 };
 
 void register_processes(romopt::plugin::Registrar& r) {
+  using romopt::plugin::at_least;
   using romopt::plugin::OptionType;
   r.add<romopt::exec::Executor>(
       {.description = "fork()ed worker processes on this machine, JSON jobs over socket pairs (the default)",
-       .options = {{"workers", OptionType::kInt, 0, "worker processes (0: one per core of this process's CPU set)"}},
+       .options = {{"workers", OptionType::kInt, 0, "worker processes (0: one per core of this process's CPU set)",
+                    at_least(0).note("0: one per core")}},
        .open_options = false,
-       .check_options =
-           [](const nlohmann::json& o, std::vector<romopt::Issue>& issues) {
-             if (o.at("workers").get<long long>() < 0) issues.push_back({"/workers", "must be >= 0 (0: one per core)"});
-           },
+       .check_options = {},
        .create = [](const romopt::plugin::Options& o) {
          return std::make_unique<ProcessesExecutor>(o.get<int>("workers"));
        }});

@@ -14,6 +14,7 @@
 namespace {
 
 using romopt::plugin::OptionType;
+using romopt::plugin::within;
 
 std::unique_ptr<romopt::robot::Robot> make_cassie(const romopt::plugin::Options& o) {
   const bool free_springs = o.get<std::string>("springs") == "free";
@@ -43,19 +44,14 @@ void register_cassie(romopt::plugin::Registrar& r) {
                     "springs 1500 N·m/rad, heel springs 1250 N·m/rad, rest angle 0: 4 more joints, a plant for "
                     "simulation; the multibody model's dynamics leave the springs to the simulator)",
                     {"fixed", "free"}},
-                   {"pelvis_height", OptionType::kNumber, 1.0,
-                    "pelvis height of the nominal standing pose (m), 0.75 to 1.05"},
+                   {"pelvis_height", OptionType::kNumber, 1.0, "pelvis height of the nominal standing pose (m)",
+                    within(0.75, 1.05).note("m; Cassie's legs reach about 1.05 m")},
                    {"symmetric", OptionType::kBool, false,
                     "make the model exactly left/right symmetric (romopt::robot::symmetrize): joint-origin angles "
                     "1.570796 become pi/2, each leg body's inertia is averaged with the other leg's mirror image "
                     "(CoMs move by up to 1.1 mm, tarsus), the pelvis CoM y and Ixy, Iyz become 0; total mass kept. "
                     "false: the reference numbers (mirror holds to ~5e-4 relative in M and h)"}},
-       .check_options =
-           [](const nlohmann::json& o, std::vector<romopt::Issue>& issues) {
-             const double h = o.at("pelvis_height").get<double>();
-             if (!(h >= 0.75 && h <= 1.05))
-               issues.push_back({"/pelvis_height", "must be within [0.75, 1.05] m (Cassie's legs reach about 1.05 m)"});
-           },
+       .check_options = {},
        .create = make_cassie});
 }
 

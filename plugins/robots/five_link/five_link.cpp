@@ -9,7 +9,9 @@
 
 namespace {
 
+using romopt::plugin::above;
 using romopt::plugin::OptionType;
+using romopt::plugin::within;
 
 std::unique_ptr<romopt::robot::Robot> make_five_link(const romopt::plugin::Options& o) {
   romopt::robot::RobotSpec spec = romopt::robot::parse_robot_spec_text(
@@ -25,14 +27,10 @@ std::unique_ptr<romopt::robot::Robot> make_five_link(const romopt::plugin::Optio
 void register_five_link(romopt::plugin::Registrar& r) {
   r.add<romopt::robot::Robot>(
       {.description = "Planar five-link walker with a torso: planar base, 4 actuators, point feet",
-       .options = {{"hip_height", OptionType::kNumber, 0.95, "hip height of the nominal standing pose (m), 0.6 to 0.99"},
-                   {"torque_limit", OptionType::kNumber, 100.0, "torque limit of every joint (N·m)"}},
-       .check_options =
-           [](const nlohmann::json& o, std::vector<romopt::Issue>& issues) {
-             const double h = o.at("hip_height").get<double>();
-             if (!(h >= 0.6 && h <= 0.99)) issues.push_back({"/hip_height", "must be within [0.6, 0.99] m (legs are 1 m)"});
-             if (!(o.at("torque_limit").get<double>() > 0)) issues.push_back({"/torque_limit", "must be > 0"});
-           },
+       .options = {{"hip_height", OptionType::kNumber, 0.95, "hip height of the nominal standing pose (m)",
+                    within(0.6, 0.99).note("m; the legs are 1 m")},
+                   {"torque_limit", OptionType::kNumber, 100.0, "torque limit of every joint (N·m)", above(0)}},
+       .check_options = {},
        .create = make_five_link});
 }
 
