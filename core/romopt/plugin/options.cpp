@@ -35,6 +35,7 @@ const char* article(OptionType t) {
   }
   return "?";
 }
+
 // A bound as a reader expects it: 0, 1, 0.05, 1e-12, not 0.000000 or 1.000000e+00.
 std::string format_number(double x) {
   if (std::isnan(x)) return "NaN";
@@ -71,13 +72,20 @@ bool fits_int64(const nlohmann::json& v) {
 }
 }  // namespace
 
+namespace {
+void require_nonempty(const Range& r) {
+  const auto& lo = r.lower();
+  const auto& hi = r.upper();
+  if (lo && hi && !(lo->value < hi->value || (lo->value == hi->value && lo->inclusive && hi->inclusive)))
+    throw std::logic_error("option range: empty (" + r.str() + ")");
+}
+}  // namespace
+
 Range Range::with_lower(double v, bool inclusive) const {
   if (!std::isfinite(v)) throw std::logic_error("option range: a lower bound must be finite");
   Range r = *this;
   r.lower_ = Bound{v, inclusive};
-  if (r.upper_ && !(r.lower_->value < r.upper_->value ||
-                    (r.lower_->value == r.upper_->value && r.lower_->inclusive && r.upper_->inclusive)))
-    throw std::logic_error("option range: empty (" + r.str() + ")");
+  require_nonempty(r);
   return r;
 }
 
@@ -85,9 +93,7 @@ Range Range::with_upper(double v, bool inclusive) const {
   if (!std::isfinite(v)) throw std::logic_error("option range: an upper bound must be finite");
   Range r = *this;
   r.upper_ = Bound{v, inclusive};
-  if (r.lower_ && !(r.lower_->value < r.upper_->value ||
-                    (r.lower_->value == r.upper_->value && r.lower_->inclusive && r.upper_->inclusive)))
-    throw std::logic_error("option range: empty (" + r.str() + ")");
+  require_nonempty(r);
   return r;
 }
 
