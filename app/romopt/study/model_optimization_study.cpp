@@ -450,15 +450,11 @@ ModelOptimizationInput read_model_optimization(const experiment::Experiment& exp
   const double gtol = exp.settings["gradient_tolerance"].get<double>();
   const int r1_warm_starts = exp.settings["r1_warm_starts"].get<int>();
   const int rom_every = exp.settings["rom_every"].get<int>();
-  if (rom_every < 0) throw InputError(at + "/rom_every", "must be >= 0");
   const bool shift = exp.settings["warm_start_shift"].get<bool>();
-  if (samples < 1) throw InputError(at + "/samples", "must be >= 1");
   if (samples % dist.strata() != 0)
     throw InputError(at + "/samples", "must be a multiple of the tasks' " + std::to_string(dist.strata()) +
                                           " strata (the product of the \"cells\" given), so that every iteration "
                                           "draws the same number of samples from each");
-  if (r1_warm_starts < 0) throw InputError(at + "/r1_warm_starts", "must be >= 0");
-  if (iterations < 0) throw InputError(at + "/iterations", "must be >= 0");
   const modelopt::StepRule rule = modelopt::StepRule::from_json(exp.settings["step"], at + "/step");
   std::optional<GaitGrid> gait_grid;  // read now: bad input is refused before any work
   if (const json& gl = exp.settings["gait_library"]; !gl.empty())
@@ -486,8 +482,10 @@ const plugin::OptionSpecs& model_optimization_settings() {
       {"tasks", OptionType::kObject, json::object(),
        "task distribution: per parameter (stride_length, pelvis_height, ground_incline, turning_rate, duration) "
        "a value, {\"uniform\": [lo, hi]}, {\"uniform\": [lo, hi], \"cells\": k} (stratified) or {\"grid\": [...]}"},
-      {"samples", OptionType::kInt, 8, "tasks sampled per iteration (N; with cells, a multiple of their product)"},
-      {"iterations", OptionType::kInt, 300, "iteration budget (counting the ones of a resumed run)"},
+      {"samples", OptionType::kInt, 8, "tasks sampled per iteration (N; with cells, a multiple of their product)",
+       plugin::at_least(1)},
+      {"iterations", OptionType::kInt, 300, "iteration budget (counting the ones of a resumed run)",
+       plugin::at_least(0)},
       {"seed", OptionType::kInt, 0, "seed of the task sampling"},
       {"gradient_tolerance", OptionType::kNumber, 0.0, "stop when the mean gradient's norm is below this (0: never)"},
       {"step", OptionType::kObject, json::object(),
@@ -499,9 +497,11 @@ const plugin::OptionSpecs& model_optimization_settings() {
       {"plot", OptionType::kBool, true, "draw the cost-vs-iteration figure"},
       {"r1_warm_starts", OptionType::kInt, 16,
        "full-model (R1) solutions kept to warm-start the R1 solve of a new task from the nearest one (0: always "
-       "from the nominal gait)"},
+       "from the nominal gait)",
+       plugin::at_least(0)},
       {"rom_every", OptionType::kInt, 0,
-       "also save the ROM every this many iterations, as roms/rom_<iterations done>.json (0: only rom.json)"},
+       "also save the ROM every this many iterations, as roms/rom_<iterations done>.json (0: only rom.json)",
+       plugin::at_least(0)},
       {"gait_library", OptionType::kObject, json::object(),
        "at the end, the trained ROM's gait library for the walking controller: {\"grid\": {axes}, \"task\": {...}} as "
        "in the gait_library study ({}: none); rom.json then carries it"},
