@@ -148,6 +148,93 @@ struct EstimateErrors {
   }
 };
 
+/// What the controller reads of the plant's state, in its model's coordinates: the proxy's sensors
+/// and, when the proxy has an estimator, the base state it estimates from them (started at the
+/// known start; the plant's contacts matched to the model's points by name), with its errors
+/// against the truth.
+class ControllerReads {
+ public:
+  ControllerReads(closed_loop::Proxy& proxy, const robot::Robot& robot, const robot::RobotSpec& plant,
+                  const terrain::Terrain& terrain, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0)
+      : proxy_(proxy) {
+    if (!proxy.options.estimator.enabled) return;
+    estimator_ = std::make_unique<closed_loop::BaseEstimator>(robot, terrain, proxy.options.estimator);
+    estimator_->reset(q0, v0);
+    const auto plant_points = plant.contact_points();
+    for (const auto& c : robot.spec().contact_points()) {
+      int k = -1;
+      for (size_t j = 0; j < plant_points.size(); ++j)
+        if (plant_points[j].name == c.name) k = static_cast<int>(j);
+      if (k < 0) throw StudyError("simulate: the plant has no contact point '" + c.name + "' for the estimator");
+      point_of_model_.push_back(k);
+    }
+    contact_.assign(point_of_model_.size(), false);
+  }
+  /// Reads the truth (q, v: the model's coordinates of the plant's state) at time t.
+  void read(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const std::vector<sim::ContactPointState>& contacts) {
+    proxy_.sensors.measure(q, v, q_, v_, t);
+    if (!estimator_) return;
+    for (size_t i = 0; i < point_of_model_.size(); ++i) contact_[i] = contacts[point_of_model_[i]].in_contact;
+    estimator_->update(t, q_, v_, proxy_.sensors.specific_force(), contact_, q_, v_);
+    errors_.add(q, v, q_, v_);
+  }
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& v() const { return v_; }
+  /// The estimate's errors (null without an estimator).
+  nlohmann::json estimator_errors() const { return estimator_ ? errors_.to_json() : nlohmann::json(nullptr); }
+
+ private:
+  closed_loop::Proxy& proxy_;
+  std::unique_ptr<closed_loop::BaseEstimator> estimator_;
+  std::vector<int> point_of_model_;
+  std::vector<bool> contact_;
+  EstimateErrors errors_;
+  Eigen::VectorXd q_, v_;
+};
+
+/// result.json's `proxy`: null when the plant is the model; the options, the plant, its limits,
+/// the delay in steps, the range of each plant-only joint over the run, the sensors' gyro bias and
+/// the estimator's errors.
+nlohmann::json proxy_report(const closed_loop::ProxyOptions& options, const closed_loop::Proxy& proxy,
+                            const robot::RobotSpec& plant, const std::vector<double>& extra_min,
+                            const std::vector<double>& extra_max, const ControllerReads& reads) {
+  if (!options.enabled()) return nullptr;
+  nlohmann::json p = options.to_json();
+  p["plant"] = plant.name;
+  p["plant_torque_limit"] = std::vector<double>(plant.torque_limit.data(), plant.torque_limit.data() + plant.nu);
+  p["delay_steps"] = proxy.actuation.delay_steps();
+  if (options.estimator.enabled) p["estimator_errors"] = reads.estimator_errors();
+  if (options.sensors.enabled()) {
+    const Eigen::Vector3d& b = proxy.sensors.gyro_bias();
+    p["gyro_bias_drawn"] = {b.x(), b.y(), b.z()};
+  }
+  nlohmann::json d = nlohmann::json::object();
+  for (size_t i = 0; i < extra_min.size(); ++i)
+    d[plant.joints[proxy.map.plant_only_joints()[i]].name] = {{"min", extra_min[i]}, {"max", extra_max[i]}};
+  p["plant_joint_range"] = d;
+  return p;
+}
+
+/// The mean speed over the last `window` s of the recorded base path, along the pelvis heading,
+/// and the turning rate, beside the last command (null with too few samples).
+nlohmann::json window_speed_json(const std::vector<double>& t_rec, const std::vector<Eigen::VectorXd>& q_rec,
+                                 double window, const control::WalkingCommand& current) {
+  std::vector<Eigen::Vector3d> p_rec;
+  std::vector<double> yaw_rec;
+  for (const auto& q : q_rec) {
+    p_rec.push_back(q.head<3>());
+    yaw_rec.push_back(yaw_of(q));
+  }
+  const auto w = sim::window_speed(t_rec, p_rec, yaw_rec, window);
+  if (!w) return nullptr;
+  return {{"window_s", w->window_s},
+          {"forward_velocity", w->forward_velocity},
+          {"lateral_velocity", w->lateral_velocity},
+          {"turning_rate", w->turning_rate},
+          {"command_forward_velocity", current.forward_velocity},
+          {"command_turning_rate", current.turning_rate}};
+}
+
 /// The plugins of a simulate experiment, created: the controller reads its ROM and gait files.
 struct SimulatePlugins {
   std::shared_ptr<const robot::Robot> robot;
@@ -360,24 +447,7 @@ StudySpec simulate_study() {
     const auto& plant_spec = plant->spec();
     std::vector<double> extra_min(proxy.map.plant_only_joints().size(), 1e300), extra_max(extra_min.size(), -1e300);
     controller->start({robot, terrain, q0, v0, 0.0});
-    // the estimator, when the proxy has one: from the known start; contacts by point name
-    std::unique_ptr<closed_loop::BaseEstimator> estimator;
-    std::vector<int> point_of_model;
-    std::vector<bool> contact_read;
-    EstimateErrors est_errors;
-    if (in.proxy.estimator.enabled) {
-      estimator = std::make_unique<closed_loop::BaseEstimator>(*robot, terrain, in.proxy.estimator);
-      estimator->reset(q0, v0);
-      const auto plant_points = plant->spec().contact_points();
-      for (const auto& c : spec.contact_points()) {
-        int k = -1;
-        for (size_t j = 0; j < plant_points.size(); ++j)
-          if (plant_points[j].name == c.name) k = static_cast<int>(j);
-        if (k < 0) throw StudyError("simulate: the plant has no contact point '" + c.name + "' for the estimator");
-        point_of_model.push_back(k);
-      }
-      contact_read.assign(point_of_model.size(), false);
-    }
+    ControllerReads reads(proxy, *robot, plant->spec(), terrain, q0, v0);
     sim::PushSchedule pushes(in.pushes, plant->spec(), simulator->time_step());
     sim::FootstepDetector touchdowns;
     pushes.update(*simulator, simulator->state(), {});
@@ -422,7 +492,7 @@ StudySpec simulate_study() {
     double last_record = -1e300;
     long last_progress = 0;
     io::Progress progress("simulate " + spec.name, static_cast<long>(std::ceil(duration * 10)), ctx.quiet);
-    Eigen::VectorXd u(robot->nu()), q_read, v_read;
+    Eigen::VectorXd u(robot->nu());
     const double rate = 1.0 / controller->period();
     const auto wall0 = std::chrono::steady_clock::now();
     const double cpu0 = cpu_seconds();
@@ -481,12 +551,8 @@ StudySpec simulate_study() {
       } s{plant_state.time, proxy.map.model_q(plant_state.q), proxy.map.model_v(plant_state.v), plant_state.contacts};
       // what the controller and the path follower read (the proxy's sensors, and the estimator's
       // base state from them); the records keep the truth
-      proxy.sensors.measure(s.q, s.v, q_read, v_read, s.time);
-      if (estimator) {
-        for (size_t i = 0; i < point_of_model.size(); ++i) contact_read[i] = s.contacts[point_of_model[i]].in_contact;
-        estimator->update(s.time, q_read, v_read, proxy.sensors.specific_force(), contact_read, q_read, v_read);
-        est_errors.add(s.q, s.v, q_read, v_read);
-      }
+      reads.read(s.time, s.q, s.v, s.contacts);
+      const Eigen::VectorXd &q_read = reads.q(), &v_read = reads.v();
       apply_due(s.time);
       if (follower && s.time >= next_follow - 1e-9) {
         next_follow = s.time + follower->options().period;
@@ -538,21 +604,7 @@ StudySpec simulate_study() {
                     : off_track_time >= 0 ? "off the path at t = " + std::to_string(off_track_time) + " s"
                                           : "done");
 
-    // speed over the last window, along the pelvis heading; turning rate
-    nlohmann::json speed = nullptr;
-    {
-      std::vector<Eigen::Vector3d> p_rec;
-      std::vector<double> yaw_rec;
-      for (const auto& q : q_rec) {
-        p_rec.push_back(q.head<3>());
-        yaw_rec.push_back(yaw_of(q));
-      }
-      if (const auto w = sim::window_speed(t_rec, p_rec, yaw_rec, speed_window))
-        speed = {{"window_s", w->window_s}, {"forward_velocity", w->forward_velocity},
-                 {"lateral_velocity", w->lateral_velocity}, {"turning_rate", w->turning_rate},
-                 {"command_forward_velocity", current.forward_velocity},
-                 {"command_turning_rate", current.turning_rate}};
-    }
+    const nlohmann::json speed = window_speed_json(t_rec, q_rec, speed_window, current);
 
     const auto steps = sim::detect_footsteps(gait);
     const auto window = sim::find_periodic_window(steps, criteria);
@@ -652,25 +704,7 @@ StudySpec simulate_study() {
                     {"periodic_gait", periodic},
                     {"initial_perturbation", perturbation},
                     {"pushes", pushes.report()},
-                    {"proxy", [&]() -> nlohmann::json {
-                       if (!in.proxy.enabled()) return nullptr;
-                       nlohmann::json p = in.proxy.to_json();
-                       p["plant"] = plant_spec.name;
-                       p["plant_torque_limit"] = std::vector<double>(plant_spec.torque_limit.data(),
-                                                                     plant_spec.torque_limit.data() + plant_spec.nu);
-                       p["delay_steps"] = proxy.actuation.delay_steps();
-                       if (estimator) p["estimator_errors"] = est_errors.to_json();
-                       if (in.proxy.sensors.enabled()) {
-                         const Eigen::Vector3d& b = proxy.sensors.gyro_bias();
-                         p["gyro_bias_drawn"] = {b.x(), b.y(), b.z()};
-                       }
-                       nlohmann::json d = nlohmann::json::object();
-                       for (size_t i = 0; i < extra_min.size(); ++i)
-                         d[plant_spec.joints[proxy.map.plant_only_joints()[i]].name] = {{"min", extra_min[i]},
-                                                                                       {"max", extra_max[i]}};
-                       p["plant_joint_range"] = d;
-                       return p;
-                     }()},
+                    {"proxy", proxy_report(in.proxy, proxy, plant_spec, extra_min, extra_max, reads)},
                     {"q_names", spec.q_names},
                     {"actuators", [&] {
                        nlohmann::json a = nlohmann::json::array();
