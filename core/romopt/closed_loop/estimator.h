@@ -52,7 +52,8 @@ class BaseEstimator {
   /// One read: `q_read`, `v_read` (the joints, the attitude and the angular rate are used; the
   /// base position and linear velocity in them are ignored), the specific force (base frame),
   /// and per contact point of the robot's spec whether it is in contact. Writes the estimate:
-  /// q_est, v_est are the reads with the base position and (base-frame) linear velocity replaced.
+  /// q_est, v_est are the reads with the base position and (base-frame) linear velocity replaced
+  /// (they may be q_read, v_read themselves).
   void update(double t, const Eigen::VectorXd& q_read, const Eigen::VectorXd& v_read,
               const Eigen::Vector3d& specific_force, const std::vector<bool>& in_contact, Eigen::VectorXd& q_est,
               Eigen::VectorXd& v_est);
