@@ -18,7 +18,10 @@ of core/romopt/ or app/romopt/ that is not an area of that layer, an include of 
 not exist, a ROMOPT_CORE_AREAS (core/CMakeLists.txt) or ROMOPT_APP_AREAS (app/CMakeLists.txt)
 list that does not name every area of its layer after the areas it uses, and a
 docs/ARCHITECTURE.md whose drawing of the layers, graph, layers of areas or tables of areas differ
-from LAYERS and AREAS. Exit status: 0 clean, 1 violations, 2 usage or unreadable tree.
+from LAYERS and AREAS. Plugins are each on their own: a file of one plugin (plugins/<kind>/<name>/,
+and its tests under tests/plugins/<kind>/<name>/) that includes, by a quoted name, a header of
+another plugin fails too (what two plugins share belongs in core). Exit status: 0 clean, 1
+violations, 2 usage or unreadable tree.
 """
 import os
 import re
@@ -164,6 +167,44 @@ def check_file(path, rel, layer, area, areas, layer_of, allowed, layers):
     return problems
 
 
+QUOTED_INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
+
+
+def plugin_of(rel):
+    """The plugin folder (plugins/<kind>/<name>) of a path under plugins/, else None."""
+    parts = rel.split("/")
+    return "/".join(parts[:3]) if len(parts) >= 4 and parts[0] == "plugins" else None
+
+
+def check_plugin_includes(root):
+    """Each quoted include, in a plugin or a plugin's tests, of a header that is another plugin's:
+    by its path, or by a name that only other plugins' folders hold."""
+    owners = {}  # header name -> the plugins that have a header of that name
+    for _, rel in source_files(root, "plugins"):
+        if rel.endswith((".h", ".hpp", ".inc")):
+            owners.setdefault(os.path.basename(rel), set()).add(plugin_of(rel))
+    problems = []
+    for folder in ("plugins", os.path.join("tests", "plugins")):
+        for path, rel in source_files(root, folder):
+            own = plugin_of(rel[len("tests/"):] if rel.startswith("tests/") else rel)
+            if own is None:
+                continue
+            for number, line in enumerate(read_lines(path), 1):
+                m = QUOTED_INCLUDE.match(line)
+                if not m or m.group(1).startswith("romopt/"):
+                    continue
+                name = m.group(1)
+                beside = os.path.normpath(os.path.join(os.path.dirname(rel), name))
+                if os.path.exists(os.path.join(root, beside)):
+                    others = {plugin_of(beside)} - {None, own}
+                else:
+                    others = set() if own in owners.get(os.path.basename(name), {own}) else owners[os.path.basename(name)]
+                if others:
+                    problems.append(f'{rel}:{number}: {own} includes "{name}", a header of {", ".join(sorted(others))}: '
+                                    "a plugin may use core and its own files only (share it through core)")
+    return problems
+
+
 def check(root, areas=AREAS, layer_of=LAYER_OF, layers=LAYERS):
     """The violations in the tree at `root`, as 'file:line: message' strings (paths relative to root)."""
     allowed = closure(areas, layer_of, layers)
@@ -193,6 +234,7 @@ def check(root, areas=AREAS, layer_of=LAYER_OF, layers=LAYERS):
             for path, rel in source_files(root, os.path.join(layer, "romopt", area)):
                 problems += check_file(path, rel, layer, area, areas, layer_of, allowed, layers)
         problems += check_area_list(root, layer, [a for a in areas if layer_of[a] == layer], allowed)
+    problems += check_plugin_includes(root)
     problems += check_docs(root, areas, layer_of, allowed)
     return problems
 
@@ -474,7 +516,15 @@ def small_tree(here, small):
           '#include "romopt/experiment/experiment.h"\n'   # line 2: plugins -> app
           "namespace romopt::study {\n"                   # line 3: a forward declaration into app
           "namespace romopt::plugins {\n"                 # not an area: no edge
-          '#include "romopt/nosuch/y.h"\n')               # line 5
+          '#include "romopt/nosuch/y.h"\n'                # line 5
+          '#include "x_own.h"\n'                          # its own header: allowed
+          '#include "y_solver.h"\n'                       # line 7: another plugin's, by name
+          '#include "../y/y_solver.h"\n')                 # line 8: another plugin's, by path
+    write(small, "plugins/solvers/x/x_own.h", "#pragma once\n")
+    write(small, "plugins/solvers/y/y_solver.h", "#pragma once\n")
+    write(small, "tests/plugins/solvers/y/y_test.cpp",
+          '#include "y_solver.h"\n'                       # its own plugin's: allowed
+          '#include "x_own.h"\n')                         # line 2: another plugin's
     write(small, "tests/core/sim/sim_test.cpp",
           '#include "romopt/control/controller.h"\n'     # allowed: a test of core may use all of core
           '#include "romopt/study/study.h"\n')           # line 2: core -> app
@@ -514,6 +564,10 @@ SMALL_TREE_REPORT = [
     "plugins/solvers/x/x.cpp:3: plugins -> app is against the layers: it declares into namespace romopt::study "
     "(study is in app); plugins may use core only",
     "plugins/solvers/x/x.cpp:5: it includes \"romopt/nosuch/y.h\": 'nosuch' is not an area of core or app",
+    'plugins/solvers/x/x.cpp:7: plugins/solvers/x includes "y_solver.h", a header of plugins/solvers/y: a plugin '
+    "may use core and its own files only (share it through core)",
+    'plugins/solvers/x/x.cpp:8: plugins/solvers/x includes "../y/y_solver.h", a header of plugins/solvers/y',
+    'tests/plugins/solvers/y/y_test.cpp:2: plugins/solvers/y includes "x_own.h", a header of plugins/solvers/x',
     'tests/core/sim/sim_test.cpp:2: core -> app is against the layers: it includes "romopt/study/study.h" '
     "(study is in app); core may use no other layer",
     "cli/cmd_x.cpp:3: it includes \"romopt/nosuch/z.h\": 'nosuch' is not an area of core or app",
@@ -580,8 +634,8 @@ def self_test():
         return 1
     print("check_layers self-test: an upward include, an include against the layers (core, a plugin or a test "
           "of core into app), a forward declaration, an unknown area, an unlisted or misplaced folder, a "
-          "misordered area list, a page that draws other layers or another graph and a cyclic or "
-          "layer-crossing graph are all caught")
+          "misordered area list, a plugin's include of another plugin's header, a page that draws other layers or "
+          "another graph and a cyclic or layer-crossing graph are all caught")
     return 0
 
 
