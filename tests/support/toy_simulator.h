@@ -1,9 +1,11 @@
 #pragma once
 // A toy simulator for the engine-independent tests of romopt::sim::Simulator and the closed loop:
-// q̈ = B u by explicit Euler at 1 ms, no contact; counts its loads.
+// v̇ = B u by explicit Euler at 1 ms, q advanced by v on the model's configuration space (a floating
+// base's quaternion included), no contact; counts its loads.
 #include <Eigen/Core>
 #include <string>
 
+#include "romopt/multibody/multibody.h"
 #include "romopt/sim/simulator.h"
 
 namespace romopt::test {
@@ -23,7 +25,7 @@ class ToySimulator : public sim::Simulator {
   void do_step(const Eigen::VectorXd& u) override {
     sim::SimState& s = mutable_state();
     s.v += time_step() * (spec().B * u);
-    s.q += time_step() * s.v;
+    s.q = multibody::integrate<double>(model(), s.q, s.v, time_step());  // nq ≠ nv on a floating base
   }
 };
 
