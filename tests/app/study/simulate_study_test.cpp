@@ -37,6 +37,16 @@ fs::path write_experiment(const std::string& name, const nlohmann::json& setting
 
 nlohmann::json read(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
 
+/// Runs `settings` as the experiment `name` into <name>_out, expecting exit 0: the out folder.
+fs::path run_ok(const std::string& name, const nlohmann::json& settings) {
+  const auto exp = write_experiment(name, settings);
+  const fs::path out = exp.parent_path() / (name + "_out");
+  fs::remove_all(out);
+  const auto r = run_cli("run " + exp.string() + " --out " + out.string() + " --quiet");
+  EXPECT_EQ(r.code, 0) << r.out;
+  return out;
+}
+
 }  // namespace
 
 TEST(SimulateStudy, SquatsAndRefusesToWalk) {
@@ -168,11 +178,8 @@ TEST(SimulateStudy, BadInputNamesTheJsonPointer) {
 // are the plant's truth, not the reads, and the result gives the sensors and the bias drawn.
 TEST(SimulateStudy, WithSensorsTheControllerReadsThemAndTheRecordsKeepTheTruth) {
   const nlohmann::json proxy = {{"sensors", {{"encoder_resolution", 0.05}, {"gyro_bias", 0.01}, {"seed", 4}}}};
-  const auto exp = write_experiment("sensors", {{"duration", 0.3}, {"plot", false}, {"proxy", proxy}});
-  const fs::path out = exp.parent_path() / "sensors_out";
-  fs::remove_all(out);
-  const auto r = run_cli("run " + exp.string() + " --out " + out.string() + " --quiet");
-  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path out = run_ok("sensors", {{"duration", 0.3}, {"plot", false}, {"proxy", proxy}});
+  ASSERT_TRUE(fs::exists(out / "result.json"));
   const auto res = read(out / "result.json");
   EXPECT_FALSE(res["fell"].get<bool>());
   const auto& p = res["proxy"];
@@ -199,24 +206,20 @@ TEST(SimulateStudy, WithSensorsTheControllerReadsThemAndTheRecordsKeepTheTruth) 
   EXPECT_GT(n, 100);
   EXPECT_GT(off_count, n / 2);
   // and the controller acted on the reads: the same run without the sensors applies other torques
-  const auto exact = write_experiment("sensors_off", {{"duration", 0.3}, {"plot", false}});
-  ASSERT_EQ(run_cli("run " + exact.string() + " --out " + (exact.parent_path() / "sensors_off_out").string() + " --quiet").code, 0);
+  const fs::path exact = run_ok("sensors_off", {{"duration", 0.3}, {"plot", false}});
   auto last_line = [](const fs::path& csv) {
     std::ifstream f(csv);
     std::string l, last;
     while (std::getline(f, l)) last = l;
     return last;
   };
-  EXPECT_NE(last_line(out / "trajectory.csv"), last_line(exact.parent_path() / "sensors_off_out" / "trajectory.csv"));
+  EXPECT_NE(last_line(out / "trajectory.csv"), last_line(exact / "trajectory.csv"));
 }
 
 TEST(SimulateStudy, AProxyRunReportsItsPlantAndBadProxySettingsAreRefused) {
   const nlohmann::json proxy = {{"springs", true}, {"motor_limits", true}, {"actuation_delay", 0.002}};
-  const auto exp = write_experiment("proxy", {{"duration", 0.3}, {"plot", false}, {"proxy", proxy}});
-  const fs::path out = exp.parent_path() / "proxy_out";
-  fs::remove_all(out);
-  const auto r = run_cli("run " + exp.string() + " --out " + out.string() + " --quiet");
-  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path out = run_ok("proxy", {{"duration", 0.3}, {"plot", false}, {"proxy", proxy}});
+  ASSERT_TRUE(fs::exists(out / "result.json"));
   const auto res = read(out / "result.json");
   EXPECT_FALSE(res["fell"].get<bool>());
   const auto& p = res["proxy"];

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -67,15 +68,30 @@ TEST(RomMpcClaims, TheOptimalRomClimbsAPointTwoRadianSlopeFasterAndCheaperThanTh
 
 namespace {
 
-/// `falls`: the run is expected to fall, which `simulate` reports with exit code 1.
-nlohmann::json run_simulate(const std::string& name, bool falls = false) {
+/// Runs `exp` from the source folder (its relative paths as a user's) into a fresh folder named
+/// `name`, expecting exit code `code`; its result.json.
+nlohmann::json run_file(const std::string& exp, const std::string& name, int code) {
   const fs::path out = romopt::test::temp_dir("romopt_rom_mpc_claims_") / name;
   fs::remove_all(out);
-  const std::string exp = std::string(ROMOPT_SOURCE_DIR) + "/experiments/" + name + ".json";
   const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " + exp +
                                      " --out " + out.string() + " --quiet");
-  EXPECT_EQ(r.code, falls ? 1 : 0) << r.out;
+  EXPECT_EQ(r.code, code) << r.out;
   return nlohmann::json::parse(std::ifstream(out / "result.json"));
+}
+
+/// `falls`: the run is expected to fall, which `simulate` reports with exit code 1.
+nlohmann::json run_simulate(const std::string& name, bool falls = false) {
+  return run_file(std::string(ROMOPT_SOURCE_DIR) + "/experiments/" + name + ".json", name, falls ? 1 : 0);
+}
+
+/// The shipped experiment `name` with `edit` applied (and no plot), run as run_file does.
+nlohmann::json run_edited(const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json e = nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/" + name + ".json"));
+  edit(e);
+  e["settings"]["plot"] = false;
+  const fs::path exp = romopt::test::temp_dir("romopt_rom_mpc_claims_") / (name + "_edited.json");
+  std::ofstream(exp) << e.dump(1);
+  return run_file(exp.string(), name + "_edited", 0);
 }
 
 }  // namespace
@@ -249,17 +265,7 @@ TEST(RomMpcClaims, TheExample5RomOfTheClaimsIsFarFromTheLip) {
 // mid-stance, which the LIP falls under (it survives 10), and the Example 5 ROM walks on (it
 // survives 12; docs/results.md, "Push recovery").
 TEST(RomMpcClaims, TheOptimalRomWalksThroughAPushTheLipFallsUnder) {
-  nlohmann::json e =
-      nlohmann::json::parse(std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/push_recovery_cassie_mujoco.json"));
-  e["settings"]["impulses"] = {11};
-  e["settings"]["plot"] = false;
-  const fs::path d = romopt::test::temp_dir("romopt_rom_mpc_claims_push_");
-  const fs::path exp = d / "push.json", out = d / "push_out";
-  std::ofstream(exp) << e.dump(1);
-  const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " + exp.string() +
-                                     " --out " + out.string() + " --quiet");
-  ASSERT_EQ(r.code, 0) << r.out;
-  const auto res = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  const auto res = run_edited("push_recovery_cassie_mujoco", [](nlohmann::json& e) { e["settings"]["impulses"] = {11}; });
   ASSERT_EQ(res["runs"].size(), 2u);
   for (const auto& run : res["runs"]) {
     EXPECT_NEAR(run["push"]["impulse_world"][1].get<double>(), 11.0, 0.02) << run["name"];  // to the left, heading ≈ +x
@@ -277,18 +283,10 @@ TEST(RomMpcClaims, TheOptimalRomWalksThroughAPushTheLipFallsUnder) {
 // truth (measured: base velocity RMS 0.015 / 0.011 / 0.007 m/s, height RMS 0.3 mm, 1.4 cm of
 // horizontal drift at most).
 TEST(RomMpcClaims, TheEstimatorTracksTheTruthOnAWalk) {
-  nlohmann::json e = nlohmann::json::parse(
-      std::ifstream(std::string(ROMOPT_SOURCE_DIR) + "/experiments/simulate_cassie_walk_proxy_sensors_hybrid_mujoco.json"));
-  e["settings"]["duration"] = 12.0;
-  e["settings"]["plot"] = false;
-  ASSERT_TRUE(e["settings"]["proxy"].contains("estimator"));
-  const fs::path d = romopt::test::temp_dir("romopt_rom_mpc_claims_estimator_");
-  const fs::path exp = d / "walk.json", out = d / "walk_out";
-  std::ofstream(exp) << e.dump(1);
-  const auto r = romopt::test::shell("cd " + std::string(ROMOPT_SOURCE_DIR) + " && " + ROMOPT_CLI + " run " + exp.string() +
-                                     " --out " + out.string() + " --quiet");
-  ASSERT_EQ(r.code, 0) << r.out;
-  const auto res = nlohmann::json::parse(std::ifstream(out / "result.json"));
+  const auto res = run_edited("simulate_cassie_walk_proxy_sensors_hybrid_mujoco", [](nlohmann::json& e) {
+    e["settings"]["duration"] = 12.0;
+    EXPECT_TRUE(e["settings"]["proxy"].contains("estimator"));
+  });
   EXPECT_FALSE(res["fell"].get<bool>());
   EXPECT_GT(res["speed"]["forward_velocity"].get<double>(), 0.45);
   const auto& err = res["proxy"]["estimator_errors"];
