@@ -20,8 +20,6 @@ LIMIT = 150
 
 # (file, function name) -> (ceiling in lines, why it stays long)
 LONG = {
-    ("core/romopt/robot/robot_spec.cpp", "parse_robot_spec"):
-        (422, "one section of the spec after another; to be split by section"),
     ("app/romopt/study/simulate_study.cpp", "simulate_study"):
         (400, "the simulate study's run; to be split as the evaluate and track studies were"),
     ("app/romopt/study/model_optimization_study.cpp", "run_model_optimization"):

@@ -222,23 +222,19 @@ std::string join_names(const std::vector<std::string>& names) {
   return s;
 }
 
-}  // namespace
+std::vector<std::string> base_q_names(BaseType t) {
+  return t == BaseType::kFloating ? std::vector<std::string>{"x", "y", "z", "qx", "qy", "qz", "qw"}
+         : t == BaseType::kPlanar ? std::vector<std::string>{"x", "z", "pitch"}
+                                  : std::vector<std::string>{};
+}
 
-RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const std::string& urdf_text,
-                           const std::string& urdf_file) {
-  Reader r{spec_file, {}};
-  RobotSpec s;
-  s.spec_file = spec_file;
-  s.urdf_file = urdf_file;
-  s.urdf_text = urdf_text;
-  s.source = j;
-  if (!j.is_object()) throw InputError(spec_file, "a robot spec must be a JSON object");
+std::vector<std::string> base_v_names(BaseType t) {
+  return t == BaseType::kFloating ? std::vector<std::string>{"vx", "vy", "vz", "wx", "wy", "wz"}
+         : t == BaseType::kPlanar ? std::vector<std::string>{"vx", "vz", "wy"}
+                                  : std::vector<std::string>{};
+}
 
-  s.name = r.str(j, "name", "", true).value_or("");
-  s.description = r.str(j, "description", "", false).value_or("");
-  r.str(j, "urdf", "", true);
-
-  // ---- base
+void read_base(Reader& r, const json& j, RobotSpec& s) {
   if (const json* b = r.member(j, "base", "", true)) {
     auto type = r.str(*b, "type", "/base", true);
     if (type) {
@@ -252,29 +248,23 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
       s.base_link = *link;
     }
   }
-  // The URDF, read by the multibody library (which checks it: parse errors, limits, inertias).
-  multibody::ModelOptions mopt;
-  mopt.base = s.base_type;
-  mopt.read_damping = true;
-  const multibody::Model model = multibody::Model::fromUrdfString(urdf_text, mopt, urdf_file);
+}
+
+void read_model_base(Reader& r, RobotSpec& s, const multibody::Model& model) {
   for (const auto& f : model.frames) s.links_.push_back(f.name);
   s.total_mass_ = model.totalMass() + model.world_mass;
   if (!s.base_link.empty() && s.base_link != model.root_link)
     r.error("/base/link", "the base link must be the URDF's root link '" + model.root_link + "', got '" + s.base_link + "'");
-  const std::vector<std::string> base_q_short =
-      s.base_type == BaseType::kFloating ? std::vector<std::string>{"x", "y", "z", "qx", "qy", "qz", "qw"}
-      : s.base_type == BaseType::kPlanar ? std::vector<std::string>{"x", "z", "pitch"}
-                                         : std::vector<std::string>{};
-  const std::vector<std::string> base_v_short =
-      s.base_type == BaseType::kFloating ? std::vector<std::string>{"vx", "vy", "vz", "wx", "wy", "wz"}
-      : s.base_type == BaseType::kPlanar ? std::vector<std::string>{"vx", "vz", "wy"}
-                                         : std::vector<std::string>{};
+  const std::vector<std::string> base_q_short = base_q_names(s.base_type);
+  const std::vector<std::string> base_v_short = base_v_names(s.base_type);
   s.base_nq = static_cast<int>(base_q_short.size());
   s.base_nv = static_cast<int>(base_v_short.size());
   for (const auto& n : base_q_short) s.q_names.push_back("base_" + n);
   for (const auto& n : base_v_short) s.v_names.push_back("base_" + n);
+}
 
-  // ---- joints (from the model, in coordinate order)
+// The moving joints in the model's coordinate order, which the indices base_nq + i rely on.
+void read_model_joints(Reader& r, RobotSpec& s, const multibody::Model& model) {
   for (const auto& mj : model.joints) {
     if (mj.urdf_type != "revolute" && mj.urdf_type != "continuous" && mj.urdf_type != "prismatic") continue;
     JointSpec js;
@@ -289,18 +279,20 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
     js.damping = mj.damping;
     if (js.q_index != s.base_nq + static_cast<int>(s.joints.size()) ||
         js.v_index != s.base_nv + static_cast<int>(s.joints.size()))
-      r.issues.push_back({urdf_file, "unexpected coordinate layout of joint '" + mj.name + "'"});
+      r.issues.push_back({s.urdf_file, "unexpected coordinate layout of joint '" + mj.name + "'"});
     s.joints.push_back(js);
     s.q_names.push_back(mj.name);
     s.v_names.push_back(mj.name);
   }
   if (model.nq != s.base_nq + static_cast<int>(s.joints.size()) || model.nv != s.base_nv + static_cast<int>(s.joints.size()))
-    r.issues.push_back({urdf_file, "the model's coordinates do not match the base type and joints"});
+    r.issues.push_back({s.urdf_file, "the model's coordinates do not match the base type and joints"});
   s.nq = s.base_nq + static_cast<int>(s.joints.size());
   s.nv = s.base_nv + static_cast<int>(s.joints.size());
+}
 
-  // optional overrides: "joints": {"name": {"lower", "upper", "damping", "velocity_limit", "stiffness",
-  // "spring_reference"}}
+// optional overrides: "joints": {"name": {"lower", "upper", "damping", "velocity_limit", "stiffness",
+// "spring_reference"}}
+void read_joint_overrides(Reader& r, const json& j, RobotSpec& s) {
   if (const json* jo = r.member(j, "joints", "", false)) {
     if (!jo->is_object()) {
       r.error("/joints", "expected an object mapping joint names to overrides");
@@ -311,7 +303,7 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
         if (ji < 0) {
           std::vector<std::string> names;
           for (const auto& jt : s.joints) names.push_back(jt.name);
-          r.error(ptr, "no moving joint '" + it.key() + "' in " + urdf_file + " (joints: " + join_names(names) + ")");
+          r.error(ptr, "no moving joint '" + it.key() + "' in " + s.urdf_file + " (joints: " + join_names(names) + ")");
           continue;
         }
         auto& jt = s.joints[ji];
@@ -338,8 +330,9 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
       }
     }
   }
+}
 
-  // ---- actuators
+void read_actuators(Reader& r, const json& j, RobotSpec& s) {
   if (const json* acts = r.array(j, "actuators", "", true)) {
     std::set<std::string> used_joints, used_names;
     for (size_t i = 0; i < acts->size(); ++i) {
@@ -355,7 +348,7 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
       if (!as.name.empty() && !used_names.insert(as.name).second) r.error(ptr + "/name", "duplicate actuator name '" + as.name + "'");
       as.joint_index = s.joint_index(as.joint);
       if (as.joint_index < 0) {
-        if (!as.joint.empty()) r.error(ptr + "/joint", "no moving joint '" + as.joint + "' in " + urdf_file);
+        if (!as.joint.empty()) r.error(ptr + "/joint", "no moving joint '" + as.joint + "' in " + s.urdf_file);
         continue;
       }
       if (!used_joints.insert(as.joint).second) r.error(ptr + "/joint", "joint '" + as.joint + "' is actuated twice");
@@ -379,6 +372,9 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
       s.actuators.push_back(as);
     }
   }
+}
+
+void fill_coordinate_arrays(RobotSpec& s) {
   s.nu = static_cast<int>(s.actuators.size());
   s.B = Eigen::MatrixXd::Zero(s.nv, s.nu);
   s.torque_limit.resize(s.nu);
@@ -402,13 +398,14 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
     s.damping[jt.v_index] = jt.damping;
     s.armature[jt.v_index] = jt.armature;
   }
+}
 
-  auto check_frame = [&](const std::string& frame, const std::string& ptr) {
-    if (frame.empty()) return;
-    if (!s.has_link(frame)) r.error(ptr, "frame '" + frame + "' is not a link of " + urdf_file);
-  };
+void check_frame(Reader& r, const RobotSpec& s, const std::string& frame, const std::string& ptr) {
+  if (frame.empty()) return;
+  if (!s.has_link(frame)) r.error(ptr, "frame '" + frame + "' is not a link of " + s.urdf_file);
+}
 
-  // ---- feet
+void read_feet(Reader& r, const json& j, RobotSpec& s) {
   if (const json* feet = r.array(j, "feet", "", true)) {
     std::set<std::string> names, point_names;
     for (size_t i = 0; i < feet->size(); ++i) {
@@ -418,7 +415,7 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
       fs.name = r.str(f, "name", ptr, true).value_or("");
       if (!fs.name.empty() && !names.insert(fs.name).second) r.error(ptr + "/name", "duplicate foot name '" + fs.name + "'");
       fs.frame = r.str(f, "frame", ptr, true).value_or("");
-      check_frame(fs.frame, ptr + "/frame");
+      check_frame(r, s, fs.frame, ptr + "/frame");
       if (const json* pts = r.array(f, "points", ptr, true)) {
         if (pts->empty()) r.error(ptr + "/points", "a foot needs at least one contact point");
         for (size_t k = 0; k < pts->size(); ++k) {
@@ -442,8 +439,9 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
       s.feet.push_back(fs);
     }
   }
+}
 
-  // ---- loop closures
+void read_loop_closures(Reader& r, const json& j, RobotSpec& s) {
   if (const json* lcs = r.array(j, "loop_closures", "", false)) {
     for (size_t i = 0; i < lcs->size(); ++i) {
       const json& l = (*lcs)[i];
@@ -452,8 +450,8 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
       lc.name = r.str(l, "name", ptr, true).value_or("");
       lc.frame_a = r.str(l, "frame_a", ptr, true).value_or("");
       lc.frame_b = r.str(l, "frame_b", ptr, true).value_or("");
-      check_frame(lc.frame_a, ptr + "/frame_a");
-      check_frame(lc.frame_b, ptr + "/frame_b");
+      check_frame(r, s, lc.frame_a, ptr + "/frame_a");
+      check_frame(r, s, lc.frame_b, ptr + "/frame_b");
       lc.point_a = r.vec3(l, "point_a", ptr).value_or(Eigen::Vector3d::Zero());
       lc.point_b = r.vec3(l, "point_b", ptr).value_or(Eigen::Vector3d::Zero());
       lc.distance = r.num(l, "distance", ptr, true).value_or(1.0);
@@ -461,11 +459,86 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
       s.loop_closures.push_back(lc);
     }
   }
+}
 
-  s.friction_coefficient = r.num(j, "friction_coefficient", "", false).value_or(1.0);
-  if (!(s.friction_coefficient > 0)) r.error("/friction_coefficient", "must be > 0");
+void read_mirror_joints(Reader& r, const json& m, RobotSpec& s) {
+  if (const json* sw = r.array(m, "swap", "/mirror", false)) {
+    std::set<std::string> seen;
+    for (size_t i = 0; i < sw->size(); ++i) {
+      const std::string ptr = "/mirror/swap/" + std::to_string(i);
+      const json& pr = (*sw)[i];
+      if (!pr.is_array() || pr.size() != 2 || !pr[0].is_string() || !pr[1].is_string()) {
+        r.error(ptr, "expected a pair of joint names, got " + pr.dump());
+        continue;
+      }
+      int a = s.joint_index(pr[0]), b = s.joint_index(pr[1]);
+      for (int k = 0; k < 2; ++k) {
+        const std::string n = pr[k];
+        if ((k ? b : a) < 0) r.error(ptr + "/" + std::to_string(k), "no moving joint '" + n + "' in " + s.urdf_file);
+        else if (!seen.insert(n).second) r.error(ptr + "/" + std::to_string(k), "joint '" + n + "' is swapped twice");
+      }
+      if (a < 0 || b < 0) continue;
+      const auto& ja = s.joints[a];
+      const auto& jb = s.joints[b];
+      s.mirror_q.index[ja.q_index] = jb.q_index;
+      s.mirror_q.index[jb.q_index] = ja.q_index;
+      s.mirror_v.index[ja.v_index] = jb.v_index;
+      s.mirror_v.index[jb.v_index] = ja.v_index;
+    }
+  }
+  if (const json* ng = r.array(m, "negate_joints", "/mirror", false)) {
+    for (size_t i = 0; i < ng->size(); ++i) {
+      const std::string ptr = "/mirror/negate_joints/" + std::to_string(i);
+      int a = (*ng)[i].is_string() ? s.joint_index((*ng)[i]) : -1;
+      if (a < 0) {
+        r.error(ptr, "no moving joint " + (*ng)[i].dump() + " in " + s.urdf_file);
+        continue;
+      }
+      s.mirror_q.sign[s.joints[a].q_index] = -1.0;
+      s.mirror_v.sign[s.joints[a].v_index] = -1.0;
+    }
+  }
+}
 
-  // ---- mirror
+void read_mirror_base(Reader& r, const json& m, const char* key, const std::vector<std::string>& names, BaseType base,
+                      SignedPermutation& p) {
+  const json* ng = r.array(m, key, "/mirror", false);
+  if (!ng) return;
+  for (size_t i = 0; i < ng->size(); ++i) {
+    const std::string ptr = std::string("/mirror/") + key + "/" + std::to_string(i);
+    int found = -1;
+    for (size_t k = 0; k < names.size(); ++k)
+      if ((*ng)[i].is_string() && (*ng)[i].get<std::string>() == names[k]) found = static_cast<int>(k);
+    if (found < 0) {
+      r.error(ptr, "not a base coordinate of a " + std::string(to_string(base)) + " base: " + (*ng)[i].dump() +
+                       " (one of: " + join_names(names) + ")");
+      continue;
+    }
+    p.sign[found] = -1.0;
+  }
+}
+
+void read_mirror_feet(Reader& r, const json& m, RobotSpec& s) {
+  if (const json* sf = r.array(m, "swap_feet", "/mirror", false)) {
+    for (size_t i = 0; i < sf->size(); ++i) {
+      const std::string ptr = "/mirror/swap_feet/" + std::to_string(i);
+      const json& pr = (*sf)[i];
+      int a = -1, b = -1;
+      if (pr.is_array() && pr.size() == 2 && pr[0].is_string() && pr[1].is_string()) {
+        a = s.foot_index(pr[0]);
+        b = s.foot_index(pr[1]);
+      }
+      if (a < 0 || b < 0) {
+        r.error(ptr, "expected a pair of foot names, got " + pr.dump());
+        continue;
+      }
+      s.mirror_feet[a] = b;
+      s.mirror_feet[b] = a;
+    }
+  }
+}
+
+void read_mirror(Reader& r, const json& j, RobotSpec& s) {
   s.mirror_q.index.resize(s.nq);
   s.mirror_q.sign.assign(s.nq, 1.0);
   s.mirror_v.index.resize(s.nv);
@@ -475,77 +548,10 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
   s.mirror_feet.resize(s.feet.size());
   for (size_t i = 0; i < s.feet.size(); ++i) s.mirror_feet[i] = static_cast<int>(i);
   if (const json* m = r.member(j, "mirror", "", true)) {
-    if (const json* sw = r.array(*m, "swap", "/mirror", false)) {
-      std::set<std::string> seen;
-      for (size_t i = 0; i < sw->size(); ++i) {
-        const std::string ptr = "/mirror/swap/" + std::to_string(i);
-        const json& pr = (*sw)[i];
-        if (!pr.is_array() || pr.size() != 2 || !pr[0].is_string() || !pr[1].is_string()) {
-          r.error(ptr, "expected a pair of joint names, got " + pr.dump());
-          continue;
-        }
-        int a = s.joint_index(pr[0]), b = s.joint_index(pr[1]);
-        for (int k = 0; k < 2; ++k) {
-          const std::string n = pr[k];
-          if ((k ? b : a) < 0) r.error(ptr + "/" + std::to_string(k), "no moving joint '" + n + "' in " + urdf_file);
-          else if (!seen.insert(n).second) r.error(ptr + "/" + std::to_string(k), "joint '" + n + "' is swapped twice");
-        }
-        if (a < 0 || b < 0) continue;
-        const auto& ja = s.joints[a];
-        const auto& jb = s.joints[b];
-        s.mirror_q.index[ja.q_index] = jb.q_index;
-        s.mirror_q.index[jb.q_index] = ja.q_index;
-        s.mirror_v.index[ja.v_index] = jb.v_index;
-        s.mirror_v.index[jb.v_index] = ja.v_index;
-      }
-    }
-    if (const json* ng = r.array(*m, "negate_joints", "/mirror", false)) {
-      for (size_t i = 0; i < ng->size(); ++i) {
-        const std::string ptr = "/mirror/negate_joints/" + std::to_string(i);
-        int a = (*ng)[i].is_string() ? s.joint_index((*ng)[i]) : -1;
-        if (a < 0) {
-          r.error(ptr, "no moving joint " + (*ng)[i].dump() + " in " + urdf_file);
-          continue;
-        }
-        s.mirror_q.sign[s.joints[a].q_index] = -1.0;
-        s.mirror_v.sign[s.joints[a].v_index] = -1.0;
-      }
-    }
-    auto base_negate = [&](const char* key, const std::vector<std::string>& names, SignedPermutation& p) {
-      const json* ng = r.array(*m, key, "/mirror", false);
-      if (!ng) return;
-      for (size_t i = 0; i < ng->size(); ++i) {
-        const std::string ptr = std::string("/mirror/") + key + "/" + std::to_string(i);
-        int found = -1;
-        for (size_t k = 0; k < names.size(); ++k)
-          if ((*ng)[i].is_string() && (*ng)[i].get<std::string>() == names[k]) found = static_cast<int>(k);
-        if (found < 0) {
-          r.error(ptr, "not a base coordinate of a " + std::string(to_string(s.base_type)) + " base: " + (*ng)[i].dump() +
-                           " (one of: " + join_names(names) + ")");
-          continue;
-        }
-        p.sign[found] = -1.0;
-      }
-    };
-    base_negate("negate_base_q", base_q_short, s.mirror_q);
-    base_negate("negate_base_v", base_v_short, s.mirror_v);
-    if (const json* sf = r.array(*m, "swap_feet", "/mirror", false)) {
-      for (size_t i = 0; i < sf->size(); ++i) {
-        const std::string ptr = "/mirror/swap_feet/" + std::to_string(i);
-        const json& pr = (*sf)[i];
-        int a = -1, b = -1;
-        if (pr.is_array() && pr.size() == 2 && pr[0].is_string() && pr[1].is_string()) {
-          a = s.foot_index(pr[0]);
-          b = s.foot_index(pr[1]);
-        }
-        if (a < 0 || b < 0) {
-          r.error(ptr, "expected a pair of foot names, got " + pr.dump());
-          continue;
-        }
-        s.mirror_feet[a] = b;
-        s.mirror_feet[b] = a;
-      }
-    }
+    read_mirror_joints(r, *m, s);
+    read_mirror_base(r, *m, "negate_base_q", base_q_names(s.base_type), s.base_type, s.mirror_q);
+    read_mirror_base(r, *m, "negate_base_v", base_v_names(s.base_type), s.base_type, s.mirror_v);
+    read_mirror_feet(r, *m, s);
     if (!s.mirror_q.is_involution() || !s.mirror_v.is_involution())
       r.error("/mirror", "the mirror map must be its own inverse");
     // The mirror must map each joint's range onto its image's range.
@@ -559,7 +565,10 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
                                "' has (check the swap pairs, negate_joints and the joint limits)");
     }
   }
-  // mirror of u: through the actuated joints.
+}
+
+// mirror of u: through the actuated joints.
+void mirror_inputs(Reader& r, RobotSpec& s) {
   s.mirror_u.index.resize(s.nu);
   s.mirror_u.sign.assign(s.nu, 1.0);
   for (int i = 0; i < s.nu; ++i) {
@@ -576,51 +585,55 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
     s.mirror_u.index[i] = k;
     s.mirror_u.sign[i] = s.mirror_v.sign[vi];
   }
+}
 
-  // ---- poses
+Eigen::VectorXd read_pose(Reader& r, const json& p, const std::string& ptr, const RobotSpec& s) {
+  Eigen::VectorXd q = s.neutral_q();
+  if (const json* base = r.array(p, "base", ptr, s.base_nq > 0)) {
+    if (static_cast<int>(base->size()) != s.base_nq) {
+      r.error(ptr + "/base",
+              "expected " + std::to_string(s.base_nq) + " numbers (" + join_names(base_q_names(s.base_type)) + ")");
+    } else {
+      for (int k = 0; k < s.base_nq; ++k) {
+        if (!(*base)[k].is_number()) r.error(ptr + "/base/" + std::to_string(k), "expected a number");
+        else q[k] = (*base)[k].get<double>();
+      }
+      if (s.base_type == BaseType::kFloating && std::abs(q.segment(3, 4).norm() - 1.0) > 1e-9)
+        r.error(ptr + "/base", "the quaternion (qx qy qz qw) must have unit norm");
+    }
+  }
+  if (const json* jv = r.member(p, "joints", ptr, false)) {
+    if (!jv->is_object()) r.error(ptr + "/joints", "expected an object mapping joint names to positions");
+    else
+      for (auto jt = jv->begin(); jt != jv->end(); ++jt) {
+        int ji = s.joint_index(jt.key());
+        if (ji < 0) r.error(ptr + "/joints/" + jt.key(), "no moving joint '" + jt.key() + "' in " + s.urdf_file);
+        else if (!jt.value().is_number()) r.error(ptr + "/joints/" + jt.key(), "expected a number");
+        else q[s.joints[ji].q_index] = jt.value().get<double>();
+      }
+  }
+  for (const auto& jt : s.joints) {
+    const double x = q[jt.q_index];
+    if (x < jt.lower || x > jt.upper) {
+      std::ostringstream os;
+      os << "joint '" << jt.name << "' = " << x << " is outside its limits [" << jt.lower << ", " << jt.upper
+         << "] (unlisted joints are 0)";
+      r.error(ptr + "/joints/" + jt.name, os.str());
+    }
+  }
+  return q;
+}
+
+void read_poses(Reader& r, const json& j, RobotSpec& s) {
   if (const json* ps = r.member(j, "poses", "", false)) {
     if (!ps->is_object()) r.error("/poses", "expected an object mapping pose names to poses");
     else
-      for (auto it = ps->begin(); it != ps->end(); ++it) {
-        const std::string ptr = "/poses/" + it.key();
-        Eigen::VectorXd q = s.neutral_q();
-        const json& p = it.value();
-        if (const json* base = r.array(p, "base", ptr, s.base_nq > 0)) {
-          if (static_cast<int>(base->size()) != s.base_nq) {
-            r.error(ptr + "/base", "expected " + std::to_string(s.base_nq) + " numbers (" + join_names(base_q_short) + ")");
-          } else {
-            for (int k = 0; k < s.base_nq; ++k) {
-              if (!(*base)[k].is_number()) r.error(ptr + "/base/" + std::to_string(k), "expected a number");
-              else q[k] = (*base)[k].get<double>();
-            }
-            if (s.base_type == BaseType::kFloating && std::abs(q.segment(3, 4).norm() - 1.0) > 1e-9)
-              r.error(ptr + "/base", "the quaternion (qx qy qz qw) must have unit norm");
-          }
-        }
-        if (const json* jv = r.member(p, "joints", ptr, false)) {
-          if (!jv->is_object()) r.error(ptr + "/joints", "expected an object mapping joint names to positions");
-          else
-            for (auto jt = jv->begin(); jt != jv->end(); ++jt) {
-              int ji = s.joint_index(jt.key());
-              if (ji < 0) r.error(ptr + "/joints/" + jt.key(), "no moving joint '" + jt.key() + "' in " + urdf_file);
-              else if (!jt.value().is_number()) r.error(ptr + "/joints/" + jt.key(), "expected a number");
-              else q[s.joints[ji].q_index] = jt.value().get<double>();
-            }
-        }
-        for (const auto& jt : s.joints) {
-          const double x = q[jt.q_index];
-          if (x < jt.lower || x > jt.upper) {
-            std::ostringstream os;
-            os << "joint '" << jt.name << "' = " << x << " is outside its limits [" << jt.lower << ", " << jt.upper
-               << "] (unlisted joints are 0)";
-            r.error(ptr + "/joints/" + jt.name, os.str());
-          }
-        }
-        s.poses[it.key()] = q;
-      }
+      for (auto it = ps->begin(); it != ps->end(); ++it)
+        s.poses[it.key()] = read_pose(r, it.value(), "/poses/" + it.key(), s);
   }
+}
 
-  // ---- standing pose options
+void read_standing(Reader& r, const json& j, RobotSpec& s) {
   if (const json* st = r.member(j, "standing", "", false)) {
     s.standing.pelvis_height = r.num(*st, "pelvis_height", "/standing", false).value_or(1.0);
     if (!(s.standing.pelvis_height > 0)) r.error("/standing/pelvis_height", "must be > 0");
@@ -636,12 +649,56 @@ RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const st
   }
   if (s.standing.stance_feet.empty())
     for (size_t i = 0; i < s.feet.size(); ++i) s.standing.stance_feet.push_back(static_cast<int>(i));
+}
 
-  // unknown top-level keys are mistakes
+// unknown top-level keys are mistakes
+void check_known_keys(Reader& r, const json& j) {
   static const std::set<std::string> known = {"name", "description", "urdf", "base", "joints", "actuators", "feet",
                                               "loop_closures", "friction_coefficient", "mirror", "poses", "standing"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.count(it.key())) r.error("/" + it.key(), "unknown key (known: " + join_names({known.begin(), known.end()}) + ")");
+}
+
+}  // namespace
+
+// Section by section in a fixed order: later sections use what earlier ones filled, and the order
+// of the issues (the first one reported) follows it.
+RobotSpec parse_robot_spec(const json& j, const std::string& spec_file, const std::string& urdf_text,
+                           const std::string& urdf_file) {
+  Reader r{spec_file, {}};
+  RobotSpec s;
+  s.spec_file = spec_file;
+  s.urdf_file = urdf_file;
+  s.urdf_text = urdf_text;
+  s.source = j;
+  if (!j.is_object()) throw InputError(spec_file, "a robot spec must be a JSON object");
+
+  s.name = r.str(j, "name", "", true).value_or("");
+  s.description = r.str(j, "description", "", false).value_or("");
+  r.str(j, "urdf", "", true);
+
+  read_base(r, j, s);
+  // The URDF, read by the multibody library (which checks it: parse errors, limits, inertias).
+  multibody::ModelOptions mopt;
+  mopt.base = s.base_type;
+  mopt.read_damping = true;
+  const multibody::Model model = multibody::Model::fromUrdfString(urdf_text, mopt, urdf_file);
+  read_model_base(r, s, model);
+  read_model_joints(r, s, model);
+  read_joint_overrides(r, j, s);
+  read_actuators(r, j, s);
+  fill_coordinate_arrays(s);
+  read_feet(r, j, s);
+  read_loop_closures(r, j, s);
+
+  s.friction_coefficient = r.num(j, "friction_coefficient", "", false).value_or(1.0);
+  if (!(s.friction_coefficient > 0)) r.error("/friction_coefficient", "must be > 0");
+
+  read_mirror(r, j, s);
+  mirror_inputs(r, s);
+  read_poses(r, j, s);
+  read_standing(r, j, s);
+  check_known_keys(r, j);
 
   if (!r.issues.empty()) throw InputError(r.issues);
   return s;
