@@ -336,7 +336,7 @@ SimulateInput read_simulate(const experiment::Experiment& exp, SimulatePlugins p
   }
   in.pushes = sim::parse_pushes(st["pushes"], in.plant->spec(), in.plant->model(), at + "/pushes");
   // the map between plant and model, and the delay against the simulator's step: checked now
-  (void)closed_loop::Proxy(spec, in.plant->spec(), in.proxy, in.plugins.simulator->time_step(), at + "/proxy");
+  (void)closed_loop::Proxy(spec, *in.plant, in.proxy, in.plugins.simulator->time_step(), at + "/proxy");
   in.height = spec.standing.pelvis_height;
   if (st["pelvis_height"].get<double>() != 0.0) {
     in.height = st["pelvis_height"].get<double>();
@@ -440,7 +440,7 @@ StudySpec simulate_study() {
     }
     // the plant: the controller's robot, or the proxy's (docs/sims.md, "The proxy plant")
     const std::shared_ptr<const robot::Robot> plant = in.plant;
-    closed_loop::Proxy proxy(spec, plant->spec(), in.proxy, simulator->time_step(), exp.file + ":/settings/proxy");
+    closed_loop::Proxy proxy(spec, *plant, in.proxy, simulator->time_step(), exp.file + ":/settings/proxy");
     simulator->load(*plant, terrain);
     simulator->set_state(proxy.map.plant_q(q0), proxy.map.plant_v(v0));
     // the plant's own joints (the springs): their range over the run
@@ -477,7 +477,7 @@ StudySpec simulate_study() {
     const int nfeet = static_cast<int>(spec.feet.size());
     std::vector<double> planner_s, qp_s, t_rec;
     std::map<std::string, ErrorStats> tracking;  // per output name
-    std::vector<Eigen::VectorXd> q_rec, v_rec, u_rec;
+    std::vector<Eigen::VectorXd> q_rec, v_rec, u_rec, plant_rec;  // plant_rec: the plant-only joints' q
     std::vector<double> cmd_rec;
     std::vector<std::vector<viewer::Motion::Force>> force_rec;  // contact forces per recorded sample
     std::vector<Eigen::Vector3d> rom_y_rec, target_rec;  // the tick's ROM y and swing target (NaN: none)
@@ -543,12 +543,14 @@ StudySpec simulate_study() {
       return false;
     };
     auto control_fn = [&](const sim::SimState& plant_state) -> Eigen::VectorXd {
-      // the controller sees its model's coordinates of the plant's state (the springs dropped)
+      // the controller sees its model's coordinates of the plant's state (the springs dropped, or
+      // read on the link's side)
       struct {
         double time;
         Eigen::VectorXd q, v;
         const std::vector<sim::ContactPointState>& contacts;
-      } s{plant_state.time, proxy.map.model_q(plant_state.q), proxy.map.model_v(plant_state.v), plant_state.contacts};
+      } s{plant_state.time, {}, {}, plant_state.contacts};
+      proxy.model_state(plant_state.q, plant_state.v, s.q, s.v);
       // what the controller and the path follower read (the proxy's sensors, and the estimator's
       // base state from them); the records keep the truth
       reads.read(s.time, s.q, s.v, s.contacts);
@@ -561,6 +563,7 @@ StudySpec simulate_study() {
         max_cross = std::max(max_cross, std::abs(follower->cross_track()));
       }
       controller->compute(s.time, q_read, v_read, u);
+      proxy.compensation.command(plant_state.q, plant_state.v, u);
       const auto tick = controller->last_tick();
       planner_s.push_back(tick.planner_seconds);
       qp_s.push_back(tick.qp_seconds);
@@ -575,6 +578,9 @@ StudySpec simulate_study() {
         q_rec.push_back(s.q);
         v_rec.push_back(s.v);
         u_rec.push_back(u);
+        plant_rec.emplace_back(proxy.map.plant_only_joints().size());
+        for (size_t i = 0; i < proxy.map.plant_only_joints().size(); ++i)
+          plant_rec.back()[i] = plant_state.q[plant_spec.joints[proxy.map.plant_only_joints()[i]].q_index];
         cmd_rec.push_back(current.forward_velocity);
         std::vector<viewer::Motion::Force> f;
         for (const auto& c : s.contacts)
@@ -632,6 +638,7 @@ StudySpec simulate_study() {
     for (const auto& n : spec.v_names) csv << ",v_" << n;
     for (const auto& a : spec.actuators) csv << ",u_" << a.name;
     if (follower) csv << ",path_s,cross_track,command_lateral_velocity,command_turning_rate";
+    for (int j : proxy.map.plant_only_joints()) csv << ",plant_q_" << plant_spec.joints[j].name;
     csv << "\n";
     for (size_t i = 0; i < t_rec.size(); ++i) {
       csv << t_rec[i] << "," << cmd_rec[i];
@@ -639,6 +646,7 @@ StudySpec simulate_study() {
       for (int k = 0; k < v_rec[i].size(); ++k) csv << "," << v_rec[i][k];
       for (int k = 0; k < u_rec[i].size(); ++k) csv << "," << u_rec[i][k];
       if (follower) csv << "," << path_s_rec[i] << "," << cross_rec[i] << "," << lat_rec[i] << "," << turn_rec[i];
+      for (int k = 0; k < plant_rec[i].size(); ++k) csv << "," << plant_rec[i][k];
       csv << "\n";
     }
     out.write_text("trajectory.csv", csv.str());

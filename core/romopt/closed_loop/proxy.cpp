@@ -27,7 +27,8 @@ ProxyOptions ProxyOptions::from_json(const json& j, const std::string& at) {
   ProxyOptions p;
   if (j.is_null()) return p;
   if (!j.is_object())
-    throw InputError(at, "must be an object {springs, motor_limits, motor_lag, actuation_delay, sensors, estimator}");
+    throw InputError(at, "must be an object {springs, motor_limits, motor_lag, actuation_delay, sensors, estimator, "
+                         "spring_compensation}");
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string k = it.key(), where = at + "/" + k;
     if (k == "springs" || k == "motor_limits") {
@@ -42,10 +43,15 @@ ProxyOptions ProxyOptions::from_json(const json& j, const std::string& at) {
       p.sensors = SensorOptions::from_json(it.value(), where);
     } else if (k == "estimator") {
       p.estimator = EstimatorOptions::from_json(it.value(), where);
+    } else if (k == "spring_compensation") {
+      p.spring_compensation = SpringCompensationOptions::from_json(it.value(), where);
     } else {
-      throw InputError(where, "unknown key (known: springs, motor_limits, motor_lag, actuation_delay, sensors, estimator)");
+      throw InputError(where, "unknown key (known: springs, motor_limits, motor_lag, actuation_delay, sensors, estimator, "
+                              "spring_compensation)");
     }
   }
+  if (p.spring_compensation.enabled && !p.springs)
+    throw InputError(at + "/spring_compensation", "compensates free springs: set springs to true, or remove it");
   return p;
 }
 
@@ -55,7 +61,8 @@ json ProxyOptions::to_json() const {
           {"motor_lag", motor_lag},
           {"actuation_delay", actuation_delay},
           {"sensors", sensors.enabled() ? sensors.to_json() : nullptr},
-          {"estimator", estimator.to_json()}};
+          {"estimator", estimator.to_json()},
+          {"spring_compensation", spring_compensation.to_json()}};
 }
 
 json plant_robot_options(const json& robot_options, const ProxyOptions& proxy, const std::string& robot_plugin,

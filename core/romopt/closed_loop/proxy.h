@@ -11,7 +11,7 @@
 //
 //   auto p = ProxyOptions::from_json(settings["proxy"], "exp.json:/settings/proxy");
 //   auto plant = registry.create<robot::Robot>("cassie", plant_robot_options(options, p));
-//   Proxy proxy(robot->spec(), plant->spec(), p, sim->time_step());
+//   Proxy proxy(robot->spec(), *plant, p, sim->time_step());
 //   sim->load(*plant, terrain);
 //   sim->set_state(proxy.map.plant_q(q0), proxy.map.plant_v(v0));
 //   auto traj = closed_loop::simulate(*sim, *controller, duration, proxy);   // traj in the plant's coordinates
@@ -22,6 +22,8 @@
 
 #include "romopt/closed_loop/estimator.h"
 #include "romopt/closed_loop/sensors.h"
+#include "romopt/closed_loop/spring_compensation.h"
+#include "romopt/robot/robot.h"
 #include "romopt/robot/robot_spec.h"
 
 namespace romopt::closed_loop {
@@ -34,15 +36,17 @@ struct ProxyOptions {
   double actuation_delay = 0.0; ///< controller → plant transport delay, s (whole simulator steps)
   SensorOptions sensors;        ///< what the controller reads of the state (empty: the truth)
   EstimatorOptions estimator;   ///< the base position and velocity estimated from the reads (off: read)
+  SpringCompensationOptions spring_compensation;  ///< the controller's side of the free springs (off: none)
 
   /// True when anything differs from the controller's model.
   bool enabled() const {
     return springs || motor_limits || motor_lag > 0.0 || actuation_delay > 0.0 || sensors.enabled() || estimator.enabled;
   }
-  /// Reads {"springs", "motor_limits", "motor_lag", "actuation_delay", "sensors", "estimator"} (each
-  /// optional).
+  /// Reads {"springs", "motor_limits", "motor_lag", "actuation_delay", "sensors", "estimator",
+  /// "spring_compensation"} (each optional).
   /// InputError naming `at` + "/key": an unknown key, a wrong type, a lag or delay not in [0, 0.1] s,
-  /// a sensor setting out of its range (SensorOptions::from_json).
+  /// a sensor setting out of its range (SensorOptions::from_json), spring_compensation without
+  /// springs.
   static ProxyOptions from_json(const nlohmann::json& j, const std::string& at);
   nlohmann::json to_json() const;
 };
@@ -112,17 +116,29 @@ class Actuation {
 
 /// Both halves, as closed_loop::simulate takes them.
 struct Proxy {
-  /// `at`: where the options came from (for the messages).
-  Proxy(const robot::RobotSpec& model, const robot::RobotSpec& plant, const ProxyOptions& options, double time_step,
+  /// `at`: where the options came from (for the messages). The plant robot's model finds the
+  /// springs to compensate (options.spring_compensation).
+  Proxy(const robot::RobotSpec& model, const robot::Robot& plant, const ProxyOptions& options, double time_step,
         const std::string& at = "proxy")
       : options(options),
-        map(model, plant),
+        map(model, plant.spec()),
         actuation(map.model_nu(), time_step, options.actuation_delay, options.motor_lag, at),
-        sensors(model, options.sensors) {}
+        sensors(model, options.sensors),
+        compensation(model, plant.spec(), plant.model(), options.spring_compensation, at + "/spring_compensation") {}
   ProxyOptions options;
   PlantMap map;
   Actuation actuation;  ///< on the model's inputs (mapped to the plant's after it)
   Sensors sensors;      ///< on the model's q, v (mapped from the plant's before it)
+  SpringCompensation compensation;  ///< between the plant's state and the model's reads, and on the output
+
+  /// The model's coordinates of the plant's state, as the controller's robot reads them (the
+  /// springs dropped, or read on the link's side: compensation), before the sensors.
+  void model_state(const Eigen::VectorXd& plant_q, const Eigen::VectorXd& plant_v, Eigen::VectorXd& q,
+                   Eigen::VectorXd& v) const {
+    q = map.model_q(plant_q);
+    v = map.model_v(plant_v);
+    compensation.read(plant_q, plant_v, q, v);
+  }
 };
 
 }  // namespace romopt::closed_loop

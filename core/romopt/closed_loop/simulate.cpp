@@ -31,11 +31,13 @@ sim::SimulateResult simulate(sim::Simulator& sim, control::Controller& controlle
     throw InputError("simulate", "a proxy with an estimator runs in the simulate study, which knows the terrain it needs");
   if (sim.nq() != proxy.map.plant_q(Eigen::VectorXd::Zero(proxy.map.model_nq())).size())
     throw InputError("simulate", "the simulator's robot is not the proxy's plant (" + std::to_string(sim.nq()) + " q entries)");
-  Eigen::VectorXd u(proxy.map.model_nu()), q_read, v_read;
+  Eigen::VectorXd u(proxy.map.model_nu()), q_model, v_model, q_read, v_read;
   sim::ControlFunction f = [&](const sim::SimState& s) {
     u.setZero();
-    proxy.sensors.measure(proxy.map.model_q(s.q), proxy.map.model_v(s.v), q_read, v_read, s.time);
+    proxy.model_state(s.q, s.v, q_model, v_model);
+    proxy.sensors.measure(q_model, v_model, q_read, v_read, s.time);
     controller.compute(s.time, q_read, v_read, u);
+    proxy.compensation.command(s.q, s.v, u);
     return u;
   };
   proxy.actuation.reset();

@@ -216,6 +216,43 @@ TEST(SimulateStudy, WithSensorsTheControllerReadsThemAndTheRecordsKeepTheTruth) 
   EXPECT_NE(last_line(out / "trajectory.csv"), last_line(exact / "trajectory.csv"));
 }
 
+// The springy plant under osc_balance, whose model has the springs fixed: it falls within about
+// 1.2 s (the knee's lightly damped spring mode driven by the OSC); with the spring compensation
+// (link-side reads, the torque loop, damping) it stands, the springs settled at their standing
+// deflections (knee about −0.045 rad), and trajectory.csv gives each spring's deflection.
+TEST(SimulateStudy, TheSpringyPlantStandsWithSpringCompensationAndFallsWithout) {
+  const nlohmann::json springs = {{"springs", true}};
+  nlohmann::json compensated = springs;
+  compensated["spring_compensation"] = nlohmann::json::object();
+  const auto e = write_experiment("springs", {{"duration", 2.0}, {"plot", false}, {"proxy", springs}});
+  const fs::path fell_out = e.parent_path() / "springs_out";
+  EXPECT_EQ(run_cli("run " + e.string() + " --out " + fell_out.string() + " --quiet").code, 1);  // a fall
+  const auto fell = read(fell_out / "result.json");
+  EXPECT_TRUE(fell["fell"].get<bool>());
+  EXPECT_LT(fell["fall_time"].get<double>(), 1.5);
+  const fs::path out = run_ok("springs_compensated", {{"duration", 2.0}, {"plot", false}, {"proxy", compensated}});
+  const auto stood = read(out / "result.json");
+  EXPECT_FALSE(stood["fell"].get<bool>());
+  EXPECT_GT(stood["min_pelvis_height"].get<double>(), 0.95);
+  EXPECT_TRUE(stood["proxy"]["spring_compensation"]["link_side"].get<bool>()) << stood["proxy"].dump();
+  std::ifstream in(out / "trajectory.csv");
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line)) last = line;
+  const auto column = [&](const std::string& name) {
+    std::stringstream hs(header), ls(last);
+    std::string h, c;
+    while (std::getline(hs, h, ',') && std::getline(ls, c, ','))
+      if (h == name) return std::stod(c);
+    ADD_FAILURE() << "no column " << name;
+    return 0.0;
+  };
+  for (const std::string side : {"left", "right"}) {
+    EXPECT_NEAR(column("plant_q_knee_joint_" + side), -0.045, 0.01);
+    EXPECT_LT(column("plant_q_ankle_spring_joint_" + side), -0.01);
+  }
+}
+
 TEST(SimulateStudy, AProxyRunReportsItsPlantAndBadProxySettingsAreRefused) {
   const nlohmann::json proxy = {{"springs", true}, {"motor_limits", true}, {"actuation_delay", 0.002}};
   const fs::path out = run_ok("proxy", {{"duration", 0.3}, {"plot", false}, {"proxy", proxy}});
@@ -247,7 +284,8 @@ TEST(SimulateStudy, AProxyRunReportsItsPlantAndBadProxySettingsAreRefused) {
         std::pair{nlohmann::json{{"springs", "free"}}, "/settings/proxy/springs"},
         std::pair{nlohmann::json{{"delay", 0.002}}, "/settings/proxy/delay"},
         std::pair{nlohmann::json{{"sensors", {{"gyro_noise", -1}}}}, "/settings/proxy/sensors/gyro_noise"},
-        std::pair{nlohmann::json{{"sensors", {{"lidar", 1}}}}, "/settings/proxy/sensors/lidar"}}) {
+        std::pair{nlohmann::json{{"sensors", {{"lidar", 1}}}}, "/settings/proxy/sensors/lidar"},
+        std::pair{nlohmann::json{{"spring_compensation", nlohmann::json::object()}}, "/settings/proxy/spring_compensation"}}) {
     const auto e = write_experiment("bad_proxy", {{"duration", 0.5}, {"proxy", bad}});
     for (const std::string& verb : {std::string("validate "), std::string("run ")}) {
       const fs::path o = e.parent_path() / "bad_proxy_out";

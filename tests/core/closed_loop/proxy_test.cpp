@@ -52,6 +52,77 @@ TEST(ProxyOptions, ReadsEveryKeyAndDefaultsToNothing) {
   EXPECT_TRUE(p.enabled());
   EXPECT_EQ(ProxyOptions::from_json(p.to_json(), "x").to_json(), p.to_json());
   EXPECT_TRUE(ProxyOptions::from_json({{"actuation_delay", 0.001}}, "x").enabled());
+  // spring compensation: off unless given; {} is its defaults; it round-trips
+  EXPECT_FALSE(p.spring_compensation.enabled);
+  EXPECT_TRUE(p.to_json()["spring_compensation"].is_null());
+  const auto c = ProxyOptions::from_json({{"springs", true}, {"spring_compensation", json::object()}}, "x");
+  EXPECT_TRUE(c.spring_compensation.enabled);
+  EXPECT_TRUE(c.spring_compensation.link_side);
+  EXPECT_EQ(c.spring_compensation.damping, 30.0);
+  EXPECT_EQ(c.spring_compensation.torque_feedback, 0.5);
+  const auto c2 = ProxyOptions::from_json(
+      {{"springs", true}, {"spring_compensation", {{"link_side", false}, {"damping", 12.5}, {"torque_feedback", 0.0}}}}, "x");
+  EXPECT_FALSE(c2.spring_compensation.link_side);
+  EXPECT_EQ(c2.spring_compensation.damping, 12.5);
+  EXPECT_EQ(ProxyOptions::from_json(c2.to_json(), "x").to_json(), c2.to_json());
+}
+
+// Cassie's knee spring sits between the knee (the knee motor's joint) and the shin: a series
+// spring. The heel spring hangs on the tarsus, whose ankle joint no motor drives: not one.
+TEST(SpringCompensation, FindsCassiesKneeSpringsReadsTheLinkSideAndClosesTheTorqueLoop) {
+  const auto model = robot("cassie"), plant = robot("cassie", {{"springs", "free"}});
+  const auto &ms = model->spec(), &ps = plant->spec();
+  romopt::closed_loop::SpringCompensationOptions o;
+  o.enabled = true;
+  o.damping = 20.0;
+  o.torque_feedback = 0.5;
+  const romopt::closed_loop::SpringCompensation c(ms, ps, plant->model(), o, "at");
+  ASSERT_EQ(c.series().size(), 2u);
+  for (const auto& s : c.series()) {
+    const std::string side = s.spring.find("left") != std::string::npos ? "left" : "right";
+    EXPECT_EQ(s.spring, "knee_joint_" + side);
+    EXPECT_EQ(s.joint, "knee_" + side);
+    EXPECT_EQ(s.actuator, "knee_" + side + "_motor");
+    EXPECT_EQ(s.sign, 1.0);  // the shin turns about the knee's axis (both z, parallel)
+    EXPECT_EQ(s.stiffness, 1500.0);
+  }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> d(-0.1, 0.1);
+  Eigen::VectorXd pq = ps.neutral_q(), pv = Eigen::VectorXd::Zero(ps.nv);
+  for (int i = 7; i < pq.size(); ++i) pq[i] = d(rng);
+  for (int i = 0; i < pv.size(); ++i) pv[i] = d(rng);
+  const PlantMap map(ms, ps);
+  Eigen::VectorXd q = map.model_q(pq), v = map.model_v(pv);
+  const Eigen::VectorXd q0 = q, v0 = v;
+  c.read(pq, pv, q, v);
+  Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(10, -40.0, 50.0);
+  const Eigen::VectorXd u0 = u;
+  c.command(pq, pv, u);
+  std::vector<bool> changed_q(q.size(), false), changed_u(u.size(), false);
+  for (const auto& s : c.series()) {
+    const double delta = pq[s.spring_q], rate = pv[s.spring_v];
+    EXPECT_DOUBLE_EQ(q[s.model_q], q0[s.model_q] + delta);
+    EXPECT_DOUBLE_EQ(v[s.model_v], v0[s.model_v] + rate);
+    // u + 0.5 (u − τ_spring) + 20 δ̇ with τ_spring = −1500 δ
+    EXPECT_NEAR(u[s.model_u], u0[s.model_u] + 0.5 * (u0[s.model_u] + 1500.0 * delta) + 20.0 * rate, 1e-12);
+    changed_q[s.model_q] = changed_u[s.model_u] = true;
+  }
+  for (int i = 0; i < q.size(); ++i)
+    if (!changed_q[i]) EXPECT_EQ(q[i], q0[i]) << i;
+  for (int i = 0; i < u.size(); ++i)
+    if (!changed_u[i]) EXPECT_EQ(u[i], u0[i]) << i;
+  // link_side off: the reads are the motor's
+  o.link_side = false;
+  const romopt::closed_loop::SpringCompensation motor_side(ms, ps, plant->model(), o, "at");
+  Eigen::VectorXd q2 = q0, v2 = v0;
+  motor_side.read(pq, pv, q2, v2);
+  EXPECT_EQ(q2, q0);
+  EXPECT_EQ(v2, v0);
+  // a plant without series springs (the fixed model as its own plant): an InputError at its pointer
+  EXPECT_EQ(input_error([&] {
+              romopt::closed_loop::SpringCompensation(ms, ms, model->model(), o, "exp.json:/settings/proxy/spring_compensation");
+            }).rfind("exp.json:/settings/proxy/spring_compensation: the plant 'cassie' has no spring in series", 0),
+            0u);
 }
 
 TEST(ProxyOptions, BadInputNamesItsPointer) {
@@ -64,6 +135,12 @@ TEST(ProxyOptions, BadInputNamesItsPointer) {
       {{{"motor_lag", -0.001}}, at + "/motor_lag: must be a time in [0, 0.1] s"},
       {{{"actuation_delay", 2.0}}, at + "/actuation_delay: must be a time in [0, 0.1] s"},
       {{{"actuation_delay", "2 ms"}}, at + "/actuation_delay: must be a time"},
+      {{{"spring_compensation", json::object()}}, at + "/spring_compensation: compensates free springs"},
+      {{{"springs", true}, {"spring_compensation", 30}}, at + "/spring_compensation: must be an object"},
+      {{{"springs", true}, {"spring_compensation", {{"damping", -1}}}}, at + "/spring_compensation/damping: must be a damping"},
+      {{{"springs", true}, {"spring_compensation", {{"torque_feedback", 11}}}}, at + "/spring_compensation/torque_feedback: must be a gain"},
+      {{{"springs", true}, {"spring_compensation", {{"link_side", 1}}}}, at + "/spring_compensation/link_side: must be true"},
+      {{{"springs", true}, {"spring_compensation", {{"gain", 1}}}}, at + "/spring_compensation/gain: unknown key"},
   };
   for (const auto& [j, message] : cases) {
     const std::string m = input_error([&] { ProxyOptions::from_json(j, at); });
@@ -226,7 +303,7 @@ TEST(ProxySimulate, TheControllerSeesTheModelAndThePlantGetsItsTorqueTheDelayLat
   ProxyOptions po;
   po.springs = true;
   po.actuation_delay = 0.003;  // 3 steps
-  romopt::closed_loop::Proxy proxy(model->spec(), plant->spec(), po, sim.time_step());
+  romopt::closed_loop::Proxy proxy(model->spec(), *plant, po, sim.time_step());
   const Eigen::VectorXd level = Eigen::VectorXd::LinSpaced(10, 1.0, 10.0);
   StepController c(0.002, 0.010, level);
   std::vector<double> first_nonzero;
@@ -244,7 +321,7 @@ TEST(ProxySimulate, TheControllerSeesTheModelAndThePlantGetsItsTorqueTheDelayLat
   EXPECT_NEAR(first_nonzero[0], 0.014, 1e-12);
   EXPECT_EQ(sim.state().u, level);
   // without the delay: the step from 10 to 11 ms
-  romopt::closed_loop::Proxy prompt(model->spec(), plant->spec(), ProxyOptions{}, sim.time_step());
+  romopt::closed_loop::Proxy prompt(model->spec(), *plant, ProxyOptions{}, sim.time_step());
   sim.set_state(plant->spec().neutral_q(), Eigen::VectorXd::Zero(plant->nv()));
   first_nonzero.clear();
   StepController c2(0.002, 0.010, level);
