@@ -150,32 +150,29 @@ struct EstimateErrors {
 
 /// What the controller reads of the plant's state, in its model's coordinates: the proxy's sensors
 /// and, when the proxy has an estimator, the base state it estimates from them (started at the
-/// known start; the plant's contacts matched to the model's points by name), with its errors
-/// against the truth.
+/// known start), with its errors against the truth. The estimator runs on the plant's kinematics:
+/// a plant with joints the model lacks (the springs) gives it their encoders, as a robot's
+/// estimator knows its own legs, while the controller keeps its model.
 class ControllerReads {
  public:
-  ControllerReads(closed_loop::Proxy& proxy, const robot::Robot& robot, const robot::RobotSpec& plant,
-                  const terrain::Terrain& terrain, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0)
+  ControllerReads(closed_loop::Proxy& proxy, const robot::Robot& plant, const terrain::Terrain& terrain,
+                  const Eigen::VectorXd& q0, const Eigen::VectorXd& v0)
       : proxy_(proxy) {
     if (!proxy.options.estimator.enabled) return;
-    estimator_ = std::make_unique<closed_loop::BaseEstimator>(robot, terrain, proxy.options.estimator);
-    estimator_->reset(q0, v0);
-    const auto plant_points = plant.contact_points();
-    for (const auto& c : robot.spec().contact_points()) {
-      int k = -1;
-      for (size_t j = 0; j < plant_points.size(); ++j)
-        if (plant_points[j].name == c.name) k = static_cast<int>(j);
-      if (k < 0) throw StudyError("simulate: the plant has no contact point '" + c.name + "' for the estimator");
-      point_of_model_.push_back(k);
-    }
-    contact_.assign(point_of_model_.size(), false);
+    estimator_ = std::make_unique<closed_loop::BaseEstimator>(plant, terrain, proxy.options.estimator);
+    estimator_->reset(proxy.map.plant_q(q0), proxy.map.plant_v(v0));
+    contact_.assign(plant.spec().contact_points().size(), false);
   }
-  /// Reads the truth (q, v: the model's coordinates of the plant's state) at time t.
-  void read(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const std::vector<sim::ContactPointState>& contacts) {
+  /// Reads the truth (q, v: the model's coordinates of the plant's state plant_q, plant_v) at time t.
+  void read(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& plant_q,
+            const Eigen::VectorXd& plant_v, const std::vector<sim::ContactPointState>& contacts) {
     proxy_.sensors.measure(q, v, q_, v_, t);
     if (!estimator_) return;
-    for (size_t i = 0; i < point_of_model_.size(); ++i) contact_[i] = contacts[point_of_model_[i]].in_contact;
-    estimator_->update(t, q_, v_, proxy_.sensors.specific_force(), contact_, q_, v_);
+    for (size_t i = 0; i < contact_.size(); ++i) contact_[i] = contacts[i].in_contact;
+    proxy_.plant_reads(q_, v_, plant_q, plant_v, pq_, pv_);
+    estimator_->update(t, pq_, pv_, proxy_.sensors.specific_force(), contact_, pq_, pv_);
+    q_.head<3>() = pq_.head<3>();  // the base position and linear velocity: the same entries in both
+    v_.head<3>() = pv_.head<3>();
     errors_.add(q, v, q_, v_);
   }
   const Eigen::VectorXd& q() const { return q_; }
@@ -186,10 +183,9 @@ class ControllerReads {
  private:
   closed_loop::Proxy& proxy_;
   std::unique_ptr<closed_loop::BaseEstimator> estimator_;
-  std::vector<int> point_of_model_;
   std::vector<bool> contact_;
   EstimateErrors errors_;
-  Eigen::VectorXd q_, v_;
+  Eigen::VectorXd q_, v_, pq_, pv_;
 };
 
 /// result.json's `proxy`: null when the plant is the model; the options, the plant, its limits,
@@ -447,7 +443,7 @@ StudySpec simulate_study() {
     const auto& plant_spec = plant->spec();
     std::vector<double> extra_min(proxy.map.plant_only_joints().size(), 1e300), extra_max(extra_min.size(), -1e300);
     controller->start({robot, terrain, q0, v0, 0.0});
-    ControllerReads reads(proxy, *robot, plant->spec(), terrain, q0, v0);
+    ControllerReads reads(proxy, *plant, terrain, q0, v0);
     sim::PushSchedule pushes(in.pushes, plant->spec(), simulator->time_step());
     sim::FootstepDetector touchdowns;
     pushes.update(*simulator, simulator->state(), {});
@@ -553,7 +549,7 @@ StudySpec simulate_study() {
       proxy.model_state(plant_state.q, plant_state.v, s.q, s.v);
       // what the controller and the path follower read (the proxy's sensors, and the estimator's
       // base state from them); the records keep the truth
-      reads.read(s.time, s.q, s.v, s.contacts);
+      reads.read(s.time, s.q, s.v, plant_state.q, plant_state.v, s.contacts);
       const Eigen::VectorXd &q_read = reads.q(), &v_read = reads.v();
       apply_due(s.time);
       if (follower && s.time >= next_follow - 1e-9) {

@@ -113,6 +113,8 @@ PlantMap::PlantMap(const robot::RobotSpec& model, const robot::RobotSpec& plant)
   for (size_t i = 0; i < plant.joints.size(); ++i)
     if (!used[i]) {
       plant_only_.push_back(static_cast<int>(i));
+      plant_only_q_.push_back(plant.joints[i].q_index);
+      plant_only_v_.push_back(plant.joints[i].v_index);
       plant_q_rest_[plant.joints[i].q_index] = plant.joints[i].stiffness > 0 ? plant.joints[i].spring_reference : 0.0;
     }
   plant_nv_ = plant.nv;
@@ -152,6 +154,16 @@ Eigen::VectorXd PlantMap::plant_u(const Eigen::VectorXd& model_u) const {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(plant_nu_);
   for (size_t i = 0; i < u_of_model_.size(); ++i) u[u_of_model_[i]] = model_u[static_cast<Eigen::Index>(i)];
   return u;
+}
+
+void Proxy::plant_reads(const Eigen::VectorXd& q_read, const Eigen::VectorXd& v_read, const Eigen::VectorXd& plant_q,
+                        const Eigen::VectorXd& plant_v, Eigen::VectorXd& pq, Eigen::VectorXd& pv) const {
+  Eigen::VectorXd q = q_read, v = v_read;
+  compensation.unread(plant_q, plant_v, q, v);
+  pq = map.plant_q(q);
+  pv = map.plant_v(v);
+  for (int i : map.plant_only_q()) pq[i] = plant_q[i];
+  for (int i : map.plant_only_v()) pv[i] = plant_v[i];
 }
 
 Actuation::Actuation(int nu, double time_step, double delay, double lag, const std::string& at) : nu_(nu) {

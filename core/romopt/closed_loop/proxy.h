@@ -77,6 +77,9 @@ class PlantMap {
 
   /// Indices into the plant spec's `joints` of the joints the model lacks.
   const std::vector<int>& plant_only_joints() const { return plant_only_; }
+  /// Their indices in the plant's q and v.
+  const std::vector<int>& plant_only_q() const { return plant_only_q_; }
+  const std::vector<int>& plant_only_v() const { return plant_only_v_; }
   int model_nq() const { return static_cast<int>(q_of_model_.size()); }
   int model_nv() const { return static_cast<int>(v_of_model_.size()); }
   int model_nu() const { return static_cast<int>(u_of_model_.size()); }
@@ -85,7 +88,7 @@ class PlantMap {
   std::vector<int> q_of_model_, v_of_model_, u_of_model_;  ///< plant index of each model entry
   Eigen::VectorXd plant_q_rest_;                           ///< plant q with every plant-only joint at rest
   int plant_nv_ = 0, plant_nu_ = 0;
-  std::vector<int> plant_only_;
+  std::vector<int> plant_only_, plant_only_q_, plant_only_v_;
 };
 
 /// The path of the actuator inputs to the plant, advanced once per simulator step: the command
@@ -139,6 +142,12 @@ struct Proxy {
     v = map.model_v(plant_v);
     compensation.read(plant_q, plant_v, q, v);
   }
+  /// The plant's coordinates of what the controller read (q_read, v_read: the model's, after the
+  /// sensors), for an estimator on the plant's kinematics: the model's joints as read (a series
+  /// spring's link-side deflection taken back out of its motor joint), the plant's own joints
+  /// (the springs) from their encoders, here exact (plant_q, plant_v).
+  void plant_reads(const Eigen::VectorXd& q_read, const Eigen::VectorXd& v_read, const Eigen::VectorXd& plant_q,
+                   const Eigen::VectorXd& plant_v, Eigen::VectorXd& pq, Eigen::VectorXd& pv) const;
 };
 
 }  // namespace romopt::closed_loop

@@ -102,6 +102,15 @@ void SpringCompensation::read(const Eigen::VectorXd& plant_q, const Eigen::Vecto
   }
 }
 
+void SpringCompensation::unread(const Eigen::VectorXd& plant_q, const Eigen::VectorXd& plant_v, Eigen::VectorXd& q,
+                                Eigen::VectorXd& v) const {
+  if (!options_.link_side) return;
+  for (const auto& s : series_) {
+    q[s.model_q] -= s.sign * (plant_q[s.spring_q] - s.reference);
+    v[s.model_v] -= s.sign * plant_v[s.spring_v];
+  }
+}
+
 void SpringCompensation::command(const Eigen::VectorXd& plant_q, const Eigen::VectorXd& plant_v, Eigen::VectorXd& u) const {
   for (const auto& s : series_) {
     const double deflection = s.sign * (plant_q[s.spring_q] - s.reference), rate = s.sign * plant_v[s.spring_v];

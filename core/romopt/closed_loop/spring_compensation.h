@@ -58,6 +58,8 @@ class SpringCompensation {
   /// With link_side: each motor joint of `q`, `v` (the model's coordinates of the plant's state)
   /// gets its spring's deflection and rate added.
   void read(const Eigen::VectorXd& plant_q, const Eigen::VectorXd& plant_v, Eigen::VectorXd& q, Eigen::VectorXd& v) const;
+  /// The inverse of read: the springs' deflection and rate taken back out of the motor joints.
+  void unread(const Eigen::VectorXd& plant_q, const Eigen::VectorXd& plant_v, Eigen::VectorXd& q, Eigen::VectorXd& v) const;
   /// u (the model's inputs, as the controller computed them) at each series spring's actuator:
   /// u + torque_feedback · (u − τ_spring) + damping · δ̇, τ_spring = −stiffness · (δ − reference).
   void command(const Eigen::VectorXd& plant_q, const Eigen::VectorXd& plant_v, Eigen::VectorXd& u) const;

@@ -251,6 +251,16 @@ TEST(SimulateStudy, TheSpringyPlantStandsWithSpringCompensationAndFallsWithout) 
     EXPECT_NEAR(column("plant_q_knee_joint_" + side), -0.045, 0.01);
     EXPECT_LT(column("plant_q_ankle_spring_joint_" + side), -0.01);
   }
+  // with sensors and the estimator, which runs on the plant's kinematics with the springs'
+  // encoders: standing, its base estimate stays within millimetres and centimetres per second
+  compensated["sensors"] = {{"joint_velocity_noise", 0.05}, {"accelerometer_noise", 0.05}, {"seed", 2}};
+  compensated["estimator"] = nlohmann::json::object();
+  const auto est = read(run_ok("springs_estimated", {{"duration", 2.0}, {"plot", false}, {"proxy", compensated}}) / "result.json");
+  EXPECT_FALSE(est["fell"].get<bool>());
+  const auto& err = est["proxy"]["estimator_errors"];
+  ASSERT_TRUE(err.is_object()) << est["proxy"].dump();
+  EXPECT_LT(err["height_rms"].get<double>(), 0.001) << err.dump();
+  for (int k = 0; k < 3; ++k) EXPECT_LT(err["base_velocity_rms"][k].get<double>(), 0.02) << err.dump();
 }
 
 TEST(SimulateStudy, AProxyRunReportsItsPlantAndBadProxySettingsAreRefused) {

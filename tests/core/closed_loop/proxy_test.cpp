@@ -229,6 +229,31 @@ TEST(PlantMap, APlantWithoutTheModelsJointsIsAnInputError) {
   EXPECT_NE(input_error([&] { PlantMap(cassie->spec(), five->spec()); }).find("base types differ"), std::string::npos);
 }
 
+// An estimator on the plant's kinematics gets the plant's coordinates back from what the
+// controller read: the model's joints (the link-side knee's deflection taken back out) and the
+// springs' own encoders. From exact reads that is the plant's state itself.
+TEST(Proxy, ThePlantReadsOfTheControllersReadsAreThePlantsState) {
+  const auto model = robot("cassie"), plant = robot("cassie", {{"springs", "free"}});
+  for (const bool link_side : {true, false}) {
+    ProxyOptions po;
+    po.springs = true;
+    po.spring_compensation.enabled = true;
+    po.spring_compensation.link_side = link_side;
+    romopt::closed_loop::Proxy proxy(model->spec(), *plant, po, 5e-4);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> d(-0.1, 0.1);
+    Eigen::VectorXd pq = plant->spec().neutral_q(), pv(plant->nv());
+    for (int i = 7; i < pq.size(); ++i) pq[i] = d(rng);
+    for (int i = 0; i < pv.size(); ++i) pv[i] = d(rng);
+    Eigen::VectorXd q, v, back_q, back_v;
+    proxy.model_state(pq, pv, q, v);
+    if (link_side) EXPECT_NE(q, proxy.map.model_q(pq));
+    proxy.plant_reads(q, v, pq, pv, back_q, back_v);
+    EXPECT_LT((back_q - pq).norm(), 1e-15) << link_side;
+    EXPECT_LT((back_v - pv).norm(), 1e-15) << link_side;
+  }
+}
+
 TEST(Actuation, TheDelayShiftsTheCommandByExactlyItsSteps) {
   const double dt = 5e-4;
   for (int d : {0, 1, 4, 7}) {
