@@ -395,7 +395,8 @@ StudySpec simulate_study() {
        "(controller → plant, whole simulator steps), \"sensors\": {encoder_resolution, encoder_noise, joint_velocity_noise, "
        "attitude_noise, gyro_noise, gyro_bias, base_velocity_noise, accelerometer_noise, seed} (what the controller reads), "
        "\"estimator\": {process_noise, kinematic_velocity_noise, kinematic_position_noise} (the base state estimated from "
-       "the reads)} (empty: the plant is the model)"},
+       "the reads), \"spring_compensation\": {link_side, torque_feedback, damping} (the controller's side of the "
+       "free springs)} (empty: the plant is the model)"},
       {"pushes", OptionType::kArray, nlohmann::json::array(),
        "external forces during the run (docs/sims.md, \"Pushes\"): [{\"t\": s, \"duration\": s, \"force\": [N, N, N] | "
        "\"impulse\": [N·s, N·s, N·s], \"frame\": \"world\" | \"heading\", \"body\": name (the pelvis), "
