@@ -61,12 +61,23 @@ struct NlpStart {
   Eigen::VectorXd x0;        ///< size n (required)
   Eigen::VectorXd lambda_g;  ///< size m or empty
   Eigen::VectorXd lambda_x;  ///< size n or empty (signed, z_U − z_L)
+  /// This solve's wall-clock limit, s (0: none beyond the solver's own `time_limit` option; both
+  /// set: the smaller). A caller with a real-time budget that spans several solves (a retry
+  /// after a failed one) gives each the time left; the status is then kTimeLimit.
+  double time_limit = 0.0;
   NlpStart() = default;
   explicit NlpStart(Eigen::VectorXd x) : x0(std::move(x)) {}
   bool has_duals() const { return lambda_g.size() > 0 || lambda_x.size() > 0; }
   /// Primal and dual warm start from a previous result.
   static NlpStart from(const NlpResult& r);
 };
+
+/// The wall-clock limit a solve runs under: the smaller of a solver's option and the start's that
+/// are positive (0: none).
+inline double effective_time_limit(double option, const NlpStart& start) {
+  if (option > 0 && start.time_limit > 0) return option < start.time_limit ? option : start.time_limit;
+  return option > 0 ? option : (start.time_limit > 0 ? start.time_limit : 0.0);
+}
 
 struct NlpResult {
   NlpStatus status = NlpStatus::kFailed;

@@ -58,7 +58,7 @@ namespace romopt::plugin {
 constexpr romopt_plugin_interface kInterfaces[] = {
     {"robot", 2},       // romopt::robot::Robot (romopt/robot/robot.h)
     {"basis", 1},       // romopt::rom::Basis (romopt/rom/basis.h)
-    {"nlp_solver", 1},  // romopt::optim::NlpSolver (romopt/optim/nlp_solver.h)
+    {"nlp_solver", 2},  // romopt::optim::NlpSolver (romopt/optim/nlp_solver.h)
     {"qp_solver", 1},   // romopt::optim::QpSolver (romopt/optim/qp_solver.h)
     {"simulator", 2},   // romopt::sim::Simulator (romopt/sim/simulator.h)
     {"controller", 2},  // romopt::control::Controller (romopt/control/controller.h)

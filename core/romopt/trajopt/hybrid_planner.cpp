@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -342,17 +343,26 @@ optim::NlpResult HybridPlanner::plan(const HybridPlannerInput& in, HybridPlan& o
   }
   start.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = problem_->first_knot();  // the measurement
   bool converged = false;
+  const auto t0 = std::chrono::steady_clock::now();
   optim::NlpResult r = solve_accepting(start, converged);
   bool retried = false;
   if (!r.ok() && warm && opt_.retry == "cold") {
-    optim::NlpStart cold(cold_start(p));
-    cold.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = problem_->first_knot();
-    const std::string warm_status = optim::to_string(r.status);
-    const int warm_iterations = r.iterations;
-    r = solve_accepting(cold, converged);
-    r.iterations += warm_iterations;
-    retried = true;
-    if (!r.ok()) r.message += " (from the cold start, after the warm start's " + warm_status + ")";
+    // solver_options time_limit is the plan's real-time budget: the retry gets what is left of it
+    const double budget = opt_.solver_options.value("time_limit", 0.0);
+    const double left = budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (budget > 0 && left <= 0) {
+      r.message += " (no time left of the " + std::to_string(budget) + " s budget for the cold retry)";
+    } else {
+      optim::NlpStart cold(cold_start(p));
+      cold.x0.segment(problem_->knot(0, 0), 2 * rom_->n_y()) = problem_->first_knot();
+      if (budget > 0) cold.time_limit = left;
+      const std::string warm_status = optim::to_string(r.status);
+      const int warm_iterations = r.iterations;
+      r = solve_accepting(cold, converged);
+      r.iterations += warm_iterations;
+      retried = true;
+      if (!r.ok()) r.message += " (from the cold start, after the warm start's " + warm_status + ")";
+    }
   }
   if (!r.ok()) {
     if (r.x.size() == problem_->num_variables()) {

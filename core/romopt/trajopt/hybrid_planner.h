@@ -81,7 +81,8 @@ struct HybridPlannerOptions {
   /// (one more solve from the cold start, the gait's regularization targets with the measured
   /// first knot; its result, success or failure, is the plan's). A warm start carries the last
   /// plan's active set and duals across a jolt in the measured state, and the iterations from it
-  /// can cycle where the gait's own point is feasible.
+  /// can cycle where the gait's own point is feasible. With solver_options `time_limit` both
+  /// solves share it: the retry gets the time the first left, and none when it used it all.
   std::string retry = "none";
   /// HybridPlannerParameters::first_velocity_weight (0: the measured ROM velocity fixed).
   double first_velocity_weight = 0.0;

@@ -394,9 +394,10 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
     }
     session_->tnlp = new Tnlp;
   }
-  const bool has_deadline = time_limit_ > 0;
+  const double time_limit = optim::effective_time_limit(time_limit_, start);
+  const bool has_deadline = time_limit > 0;
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(time_limit_));
+                                 std::chrono::duration<double>(time_limit));
   Ipopt::SmartPtr<Tnlp> tnlp = session_->tnlp;
   tnlp->bind(problem, bounds, start, r, deadline, has_deadline);
   try {
@@ -416,7 +417,7 @@ NlpResult IpoptNlpSolver::solve(const NlpProblem& problem, const NlpStart& start
   if (r.message.empty()) r.message = status_name(st);
   if (st == Ipopt::User_Requested_Stop && tnlp->timed_out) {
     r.status = NlpStatus::kTimeLimit;
-    r.message = "wall-clock time limit of " + std::to_string(time_limit_) + " s reached";
+    r.message = "wall-clock time limit of " + std::to_string(time_limit) + " s reached";
   }
   NlpEvaluator& ev = tnlp->evaluator();
   r.details["evaluation_failures"] = ev.failures();

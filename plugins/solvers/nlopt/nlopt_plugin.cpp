@@ -248,7 +248,7 @@ class NloptSolver : public NlpSolver {
     nlopt_set_xtol_rel(opt, o_.at("xtol_rel").get<double>());
     nlopt_set_ftol_rel(opt, o_.at("ftol_rel").get<double>());
     nlopt_set_maxeval(opt, o_.at("maxeval").get<int>());
-    const double tl = o_.at("time_limit").get<double>();
+    const double tl = optim::effective_time_limit(o_.at("time_limit").get<double>(), start);
     if (tl > 0) {
       nlopt_set_maxtime(opt, tl);
       run.has_deadline = true;

@@ -490,6 +490,7 @@ void SqpSolver::bfgs_update(int k) {
 
 NlpResult SqpSolver::solve(const NlpProblem& problem, const NlpStart& start) {
   const auto t0 = Clock::now();
+  const double time_limit = effective_time_limit(o_.time_limit, start);
   NlpResult r;
   r.details["solver"] = "sqp";
   const int n = problem.num_variables(), m = problem.num_constraints();
@@ -563,7 +564,7 @@ NlpResult SqpSolver::solve(const NlpProblem& problem, const NlpStart& start) {
         return finish(NlpStatus::kInfeasible, "no feasible point found within max_iter (elastic mode)");
       return finish(NlpStatus::kIterationLimit, "max_iter reached");
     }
-    if (o_.time_limit > 0 && std::chrono::duration<double>(Clock::now() - t0).count() > o_.time_limit) {
+    if (time_limit > 0 && std::chrono::duration<double>(Clock::now() - t0).count() > time_limit) {
       fill(r, ms);
       return finish(NlpStatus::kTimeLimit, "time_limit reached");
     }

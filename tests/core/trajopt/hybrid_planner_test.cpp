@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -143,7 +144,9 @@ namespace {
 // are checked against that.
 struct ReplayOutcome {
   int plans = 0, failures = 0, at_limit = 0;  ///< at_limit: plans that used every iteration
-  double longest = 0.0;                          ///< the longest plan's wall time, s
+  double longest = 0.0;                          ///< the longest plan's last solve's wall time, s
+  double longest_plan = 0.0;                     ///< the longest plan() call, every solve in it, s
+  int retries_without_time = 0;                  ///< failures whose cold retry had no budget left
   int most_iterations_after_first = 0;
   double worst_accepted_violation = 0.0;
 };
@@ -177,7 +180,11 @@ ReplayOutcome replay_recorded_walk(const nlohmann::json& options) {
     hi.pelvis_height = 1.0;
     hi.ground_offset = planner.problem().foot_centre(planner.problem().foot(st.stance), hi.q).z();
     HybridPlan plan;
+    const auto t0 = std::chrono::steady_clock::now();
     const optim::NlpResult r = planner.plan(hi, plan);
+    out.longest_plan =
+        std::max(out.longest_plan, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    out.retries_without_time += r.message.find("no time left") != std::string::npos;
     out.failures += !r.ok();
     out.at_limit += r.iterations >= max_iter;
     out.longest = std::max(out.longest, r.wall_time);
@@ -256,5 +263,21 @@ TEST(HybridPlanner, ASolveStoppedByItsTimeLimitYieldsAFeasiblePlan) {
   EXPECT_LE(r.worst_accepted_violation, 1e-3);
   o["accept_violation"] = 0.0;  // nothing accepted short of convergence
   EXPECT_GE(replay_recorded_walk(o).failures, 1);
+}
+// With a time limit the cold retry shares the plan's budget: it gets what the warm solve left,
+// and none when the warm solve used it all, so a plan takes the budget, not twice it. The cycling
+// solves of the undamped replay (as in the test above, 20 000 iterations allowed) run into it.
+TEST(HybridPlanner, TheColdRetrySharesThePlansTimeBudget) {
+  nlohmann::json o = kTrackSettings;
+  o["retry"] = "cold";
+  o["accept_violation"] = 0.0;
+  o["solver_options"] = HybridPlannerOptions::default_solver_options("ipopt");
+  o["solver_options"]["max_iter"] = 20000;
+  o["solver_options"]["time_limit"] = 0.2;
+  const ReplayOutcome r = replay_recorded_walk(o);
+  EXPECT_GE(r.failures, 1);
+  EXPECT_GE(r.retries_without_time, 1);
+  EXPECT_GE(r.longest_plan, 0.2);
+  EXPECT_LT(r.longest_plan, 0.3);
 }
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -251,6 +252,39 @@ TEST_P(NlpConformanceSolver, CallbackCanStop) {
   const NlpResult r = solver->solve(nlp, NlpStart(tp.x0));
   EXPECT_EQ(r.status, NlpStatus::kUserStop) << to_string(r.status) << ": " << r.message;
   EXPECT_EQ(nlp.callbacks(), 3);
+}
+
+// A budget given with the start (NlpStart::time_limit: a real-time caller's time left) stops a
+// slow solve as the solver's own time_limit option does; with both, the smaller holds.
+TEST_P(NlpConformanceSolver, TheStartsTimeLimitStopsASlowSolve) {
+  const TestProblem& tp = problem("hs071");
+  struct Slow : TestNlp {
+    using TestNlp::TestNlp;
+    bool on_iteration(const NlpIteration& it) const override {
+      const auto t = std::chrono::steady_clock::now();
+      while (std::chrono::steady_clock::now() - t < std::chrono::milliseconds(20)) {
+      }
+      return TestNlp::on_iteration(it);
+    }
+  };
+  SolverConfig c = GetParam();
+  for (const double option : {0.0, 10.0}) {
+    SCOPED_TRACE(option);
+    c.options["time_limit"] = option;
+    auto solver = make(c);
+    if (!solver->supports_all(tp.classes)) GTEST_SKIP();
+    Slow nlp(tp);
+    NlpStart start(tp.x0);
+    start.time_limit = 0.05;
+    const NlpResult r = solver->solve(nlp, start);
+    EXPECT_EQ(r.status, NlpStatus::kTimeLimit) << to_string(r.status) << ": " << r.message;
+    EXPECT_LT(r.wall_time, 1.0);
+    EXPECT_GE(nlp.callbacks(), 1);
+  }
+  // and without one the same solve runs to its end
+  c.options["time_limit"] = 0.0;
+  Slow nlp(tp);
+  EXPECT_TRUE(make(c)->solve(nlp, NlpStart(tp.x0)).ok());
 }
 
 TEST_P(NlpConformanceSolver, MalformedProblemIsInvalid) {
