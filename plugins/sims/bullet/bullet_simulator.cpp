@@ -59,9 +59,22 @@ void BulletSimulator::clear_world() {
 
 void BulletSimulator::do_load() {
   clear_world();
-  const multibody::Model& model = this->model();
-  const robot::RobotSpec& spec = this->spec();
+  create_world();
+  add_terrain();
+  robot_.reset(build_multibody(model(), map_));
+  world_->addMultiBody(robot_.get());
+  add_contact_colliders();
+  add_silent_colliders();
+  add_loop_closures();
+  if (options_.joint_limits) add_joint_limits();
+  add_flywheels();
+  // allocate every constraint's impulse/Jacobian storage now (Bullet does it lazily on the first
+  // solve; do_set_state resets the stored impulses)
+  for (auto& c : constraints_) c->finalizeMultiDof();
+  tau_ = Eigen::VectorXd::Zero(model().nv);
+}
 
+void BulletSimulator::create_world() {
   config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
@@ -72,11 +85,11 @@ void BulletSimulator::do_load() {
     solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   }
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get());
-  world_->setGravity(to_bt(model.gravity));
+  world_->setGravity(to_bt(model().gravity));
   // Islands stay split (Bullet's default): with setSplitIslands(false) Bullet 3.24's island
   // callback passes the count of rigid-body constraints (0) as the count of multibody constraints,
   // i.e. it silently drops every loop closure, joint limit and gear. Instead every link gets a
-  // collider (below), so that every multibody constraint finds its island.
+  // collider (add_silent_colliders), so that every multibody constraint finds its island.
 
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = options_.solver_iterations;
@@ -95,22 +108,25 @@ void BulletSimulator::do_load() {
   info.m_solverMode = SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION |
                       SOLVER_CACHE_FRIENDLY;
   if (options_.warm_start) info.m_solverMode |= SOLVER_USE_WARMSTARTING | SOLVER_USE_ARTICULATED_WARMSTARTING;
+}
 
-  // ground: one plane without a region is a static plane; a course is one static convex prism per
-  // tile (its top face the tile's polygon on its plane, 1 m thick below). Either is lowered by the
-  // contact-sphere radius so that a sphere touches it when its centre (the contact point) is on the
-  // terrain.
-  auto add_ground = [&](std::unique_ptr<btCollisionShape> shape) {
-    auto obj = std::make_unique<btCollisionObject>();
-    obj->setCollisionShape(shape.get());
-    obj->setFriction(1.0);  // Bullet multiplies the two frictions: the robot's carries μ
-    obj->setRestitution(0.0);
-    if (options_.contact_stiffness > 0) obj->setContactStiffnessAndDamping(2 * options_.contact_stiffness, 0.5 * options_.contact_damping);
-    world_->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
-                               btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-    ground_shapes_.push_back(std::move(shape));
-    grounds_.push_back(std::move(obj));
-  };
+void BulletSimulator::add_ground(std::unique_ptr<btCollisionShape> shape) {
+  auto obj = std::make_unique<btCollisionObject>();
+  obj->setCollisionShape(shape.get());
+  obj->setFriction(1.0);  // Bullet multiplies the two frictions: the robot's carries μ
+  obj->setRestitution(0.0);
+  if (options_.contact_stiffness > 0) obj->setContactStiffnessAndDamping(2 * options_.contact_stiffness, 0.5 * options_.contact_damping);
+  world_->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
+                             btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  ground_shapes_.push_back(std::move(shape));
+  grounds_.push_back(std::move(obj));
+}
+
+// One plane without a region is a static plane; a course is one static convex prism per tile (its
+// top face the tile's polygon on its plane, 1 m thick below). Either is lowered by the
+// contact-sphere radius so that a sphere touches it when its centre (the contact point) is on the
+// terrain.
+void BulletSimulator::add_terrain() {
   const auto& planes = terrain().planes;
   if (planes.size() == 1 && planes.front().region.empty()) {
     const terrain::TerrainPlane& plane = planes.front();
@@ -130,11 +146,12 @@ void BulletSimulator::do_load() {
       add_ground(std::move(hull));
     }
   }
+}
 
-  robot_.reset(build_multibody(model, map_));
-  world_->addMultiBody(robot_.get());
-
-  // contact points: a compound of small spheres per body carrying contact points
+// a compound of small spheres per body carrying contact points
+void BulletSimulator::add_contact_colliders() {
+  const multibody::Model& model = this->model();
+  const robot::RobotSpec& spec = this->spec();
   const auto points = spec.contact_points();
   std::map<int, std::vector<int>> by_body;
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
@@ -180,27 +197,34 @@ void BulletSimulator::do_load() {
       robot_->getLink(link).m_collider = c.object.get();
     colliders_.push_back(std::move(c));
   }
+}
 
-  // every other link (and a floating base) gets a collider that collides with nothing: Bullet
-  // assigns multibody constraints (limits, gears) to islands through the colliders of their links
+void BulletSimulator::add_silent_collider(btMultiBody* body, int link) {
+  Collider c;
+  c.object = std::make_unique<btMultiBodyLinkCollider>(body, link);
+  c.object->setCollisionShape(empty_shape_.get());
+  c.object->setActivationState(DISABLE_DEACTIVATION);
+  world_->addCollisionObject(c.object.get(), 0, 0);
+  if (link < 0)
+    body->setBaseCollider(c.object.get());
+  else
+    body->getLink(link).m_collider = c.object.get();
+  colliders_.push_back(std::move(c));
+}
+
+// Every other link (and a floating base) gets a collider that collides with nothing: Bullet
+// assigns multibody constraints (limits, gears) to islands through the colliders of their links.
+void BulletSimulator::add_silent_colliders() {
   empty_shape_ = std::make_unique<btEmptyShape>();
-  auto add_silent_collider = [&](btMultiBody* body, int link) {
-    Collider c;
-    c.object = std::make_unique<btMultiBodyLinkCollider>(body, link);
-    c.object->setCollisionShape(empty_shape_.get());
-    c.object->setActivationState(DISABLE_DEACTIVATION);
-    world_->addCollisionObject(c.object.get(), 0, 0);
-    if (link < 0)
-      body->setBaseCollider(c.object.get());
-    else
-      body->getLink(link).m_collider = c.object.get();
-    colliders_.push_back(std::move(c));
-  };
   if (map_.floating && !robot_->getBaseCollider()) add_silent_collider(robot_.get(), -1);
   for (int l = 0; l < robot_->getNumLinks(); ++l)
     if (!robot_->getLink(l).m_collider) add_silent_collider(robot_.get(), l);
+}
 
-  // loop closures: rods of fixed length
+// rods of fixed length
+void BulletSimulator::add_loop_closures() {
+  const multibody::Model& model = this->model();
+  const robot::RobotSpec& spec = this->spec();
   for (const auto& l : spec.loop_closures) {
     const auto& fa = model.frames[model.frameId(l.frame_a, spec.spec_file)];
     const auto& fb = model.frames[model.frameId(l.frame_b, spec.spec_file)];
@@ -214,58 +238,55 @@ void BulletSimulator::do_load() {
     world_->addMultiBodyConstraint(c.get());
     constraints_.push_back(std::move(c));
   }
+}
 
-  // joint limits
-  if (options_.joint_limits) {
-    for (const auto& j : model.joints) {
-      if (j.nv != 1 || j.urdf_type.rfind("planar", 0) == 0) continue;
-      if (!std::isfinite(j.lower) && !std::isfinite(j.upper)) continue;
-      const double lo = std::isfinite(j.lower) ? j.lower : -1e9, hi = std::isfinite(j.upper) ? j.upper : 1e9;
-      auto c = std::make_unique<btMultiBodyJointLimitConstraint>(robot_.get(), map_.link_of_v[j.idx_v], lo, hi);
-      c->setMaxAppliedImpulse(kMaxImpulse);
-      world_->addMultiBodyConstraint(c.get());
-      constraints_.push_back(std::move(c));
-    }
+void BulletSimulator::add_joint_limits() {
+  for (const auto& j : model().joints) {
+    if (j.nv != 1 || j.urdf_type.rfind("planar", 0) == 0) continue;
+    if (!std::isfinite(j.lower) && !std::isfinite(j.upper)) continue;
+    const double lo = std::isfinite(j.lower) ? j.lower : -1e9, hi = std::isfinite(j.upper) ? j.upper : 1e9;
+    auto c = std::make_unique<btMultiBodyJointLimitConstraint>(robot_.get(), map_.link_of_v[j.idx_v], lo, hi);
+    c->setMaxAppliedImpulse(kMaxImpulse);
+    world_->addMultiBodyConstraint(c.get());
+    constraints_.push_back(std::move(c));
   }
+}
 
-  // armature: a flywheel of inertia `armature` pinned to the world, geared 1:1 to the joint, so
-  // the joint sees M + diag(armature) exactly (the flywheel's angular velocity equals q̇ and
-  // nothing else moves it). All flywheels are links of one fixed-base multibody.
+// Armature: a flywheel of inertia `armature` pinned to the world, geared 1:1 to the joint, so the
+// joint sees M + diag(armature) exactly (the flywheel's angular velocity equals q̇ and nothing else
+// moves it). All flywheels are links of one fixed-base multibody.
+void BulletSimulator::add_flywheels() {
+  const multibody::Model& model = this->model();
   flywheel_v_.clear();
   if (options_.armature)
     for (int k = 0; k < model.nv; ++k)
       if (model.v_armature[k] > 0.0 && map_.link_of_v[k] >= 0) flywheel_v_.push_back(k);
-  if (!flywheel_v_.empty()) {
-    const int n = static_cast<int>(flywheel_v_.size());
-    flywheels_ = std::make_unique<btMultiBody>(n, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true, /*canSleep=*/false);
-    for (int i = 0; i < n; ++i) {
-      const double a = model.v_armature[flywheel_v_[i]];
-      flywheels_->setupRevolute(i, 0.0, btVector3(a, a, a), -1, btQuaternion::getIdentity(), btVector3(1, 0, 0),
-                                btVector3(0, 0, 0), btVector3(0, 0, 0), true);
-    }
-    flywheels_->setLinearDamping(0.0);
-    flywheels_->setAngularDamping(0.0);
-    flywheels_->setMaxCoordinateVelocity(1e6);
-    flywheels_->setCanSleep(false);
-    flywheels_->finalizeMultiDof();
-    world_->addMultiBody(flywheels_.get());
-    for (int i = 0; i < n; ++i) {
-      add_silent_collider(flywheels_.get(), i);
-      auto g = std::make_unique<btMultiBodyGearConstraint>(robot_.get(), map_.link_of_v[flywheel_v_[i]],
-                                                           flywheels_.get(), i, btVector3(0, 0, 0),
-                                                           btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
-                                                           btMatrix3x3::getIdentity());
-      g->setGearRatio(-1.0);  // q̇_joint − q̇_flywheel = 0
-      g->setErp(0.0);         // velocities only: the flywheel's angle does not matter
-      g->setMaxAppliedImpulse(kMaxImpulse);
-      world_->addMultiBodyConstraint(g.get());
-      constraints_.push_back(std::move(g));
-    }
+  if (flywheel_v_.empty()) return;
+  const int n = static_cast<int>(flywheel_v_.size());
+  flywheels_ = std::make_unique<btMultiBody>(n, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true, /*canSleep=*/false);
+  for (int i = 0; i < n; ++i) {
+    const double a = model.v_armature[flywheel_v_[i]];
+    flywheels_->setupRevolute(i, 0.0, btVector3(a, a, a), -1, btQuaternion::getIdentity(), btVector3(1, 0, 0),
+                              btVector3(0, 0, 0), btVector3(0, 0, 0), true);
   }
-  // allocate every constraint's impulse/Jacobian storage now (Bullet does it lazily on the first
-  // solve; do_set_state resets the stored impulses)
-  for (auto& c : constraints_) c->finalizeMultiDof();
-  tau_ = Eigen::VectorXd::Zero(model.nv);
+  flywheels_->setLinearDamping(0.0);
+  flywheels_->setAngularDamping(0.0);
+  flywheels_->setMaxCoordinateVelocity(1e6);
+  flywheels_->setCanSleep(false);
+  flywheels_->finalizeMultiDof();
+  world_->addMultiBody(flywheels_.get());
+  for (int i = 0; i < n; ++i) {
+    add_silent_collider(flywheels_.get(), i);
+    auto g = std::make_unique<btMultiBodyGearConstraint>(robot_.get(), map_.link_of_v[flywheel_v_[i]],
+                                                         flywheels_.get(), i, btVector3(0, 0, 0),
+                                                         btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
+                                                         btMatrix3x3::getIdentity());
+    g->setGearRatio(-1.0);  // q̇_joint − q̇_flywheel = 0
+    g->setErp(0.0);         // velocities only: the flywheel's angle does not matter
+    g->setMaxAppliedImpulse(kMaxImpulse);
+    world_->addMultiBodyConstraint(g.get());
+    constraints_.push_back(std::move(g));
+  }
 }
 
 void BulletSimulator::do_set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {

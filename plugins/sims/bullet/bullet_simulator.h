@@ -66,6 +66,16 @@ class BulletSimulator : public Simulator {
     std::vector<int> contact_indices;  ///< per compound child
   };
   void clear_world();
+  // do_load's steps; their order is Bullet's order of objects and constraints
+  void create_world();
+  void add_terrain();
+  void add_ground(std::unique_ptr<btCollisionShape> shape);
+  void add_contact_colliders();
+  void add_silent_colliders();
+  void add_silent_collider(btMultiBody* body, int link);
+  void add_loop_closures();
+  void add_joint_limits();
+  void add_flywheels();
   void read_state();
   void read_contacts();
 
