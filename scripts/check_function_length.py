@@ -29,8 +29,6 @@ LONG = {
     ("plugins/solvers/ipopt/kkt/block_ldl.cpp", "analyze"):
         (217, "one symbolic analysis (pairing, ordering, elimination tree, supernodes, slots) "
               "whose phases share their arrays"),
-    ("plugins/sims/mujoco/mujoco_mjcf.cpp", "make_mjcf"):
-        (158, "writes the MJCF document element by element; to be split with the Bullet loader"),
 }
 
 SIGNATURE = re.compile(r"^[A-Za-z_][\w:<>,\s\*&]*[\s\*&]([~\w:]+)\s*\(")

@@ -84,41 +84,46 @@ void add_ground(std::ostream& x, const Terrain& terrain, const MujocoOptions& o)
     << "\" quat=\"" << quat(R) << "\" " << contact << "/>\n";
 }
 
-}  // namespace
+/// What the writers below read, and where their errors point.
+struct Source {
+  const robot::RobotSpec& spec;
+  const multibody::Model& model;
+  const MujocoOptions& o;
+  const std::string w;
+  const bool planar;
+  const int first;  ///< the first body written: a planar base's virtual sliders become its joints
+};
 
-std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& model, const Terrain& terrain,
-                      const MujocoOptions& o, const std::string& where, MjcfNames& names) {
-  const std::string w = where + ": load";
-  const int nb = model.nbodies();
-  // planar base: bodies 0 (x) and 1 (z) are romopt's massless virtual sliders; they become
-  // joints of the base body (2)
-  const bool planar = model.base == BaseType::kPlanar;
-  const int first = planar ? 2 : 0;
-  if (planar) {
-    if (nb < 3 || model.bodies[0].mass != 0.0 || model.bodies[1].mass != 0.0)
-      throw InputError(w, "robot '" + spec.name + "': unexpected planar base layout");
-    for (int b = 0; b < 3; ++b)
-      if (model.bodies[b].p_parent.norm() != 0.0 || !model.bodies[b].R_parent.isIdentity(0.0))
-        throw InputError(w, "robot '" + spec.name + "': the planar base's virtual bodies must have identity placements");
-  }
-  std::vector<std::vector<int>> children(nb);
-  for (int b = first + 1; b < nb; ++b)
-    if (model.bodies[b].parent >= first) children[model.bodies[b].parent].push_back(b);
+// planar base: bodies 0 (x) and 1 (z) are romopt's massless virtual sliders; they become joints of
+// the base body (2)
+void check_planar_base(const Source& src) {
+  const multibody::Model& model = src.model;
+  if (model.nbodies() < 3 || model.bodies[0].mass != 0.0 || model.bodies[1].mass != 0.0)
+    throw InputError(src.w, "robot '" + src.spec.name + "': unexpected planar base layout");
+  for (int b = 0; b < 3; ++b)
+    if (model.bodies[b].p_parent.norm() != 0.0 || !model.bodies[b].R_parent.isIdentity(0.0))
+      throw InputError(src.w, "robot '" + src.spec.name + "': the planar base's virtual bodies must have identity placements");
+}
 
-  // per body: contact geoms and loop-closure sites
-  std::vector<std::string> extras(nb);
-  auto body_point = [&](const std::string& frame, const Eigen::Vector3d& p, const std::string& what, int& body) {
-    const auto& f = model.frames[model.frameId(frame, spec.spec_file)];
-    body = f.body;
-    if (body < 0) throw InputError(w, what + " is on a link welded to the world (not supported)");
-    if (body < first) throw InputError(w, what + " is on a virtual planar-base body");
-    return Eigen::Vector3d(f.p + f.R * p);
-  };
+Eigen::Vector3d body_point(const Source& src, const std::string& frame, const Eigen::Vector3d& p,
+                           const std::string& what, int& body) {
+  const auto& f = src.model.frames[src.model.frameId(frame, src.spec.spec_file)];
+  body = f.body;
+  if (body < 0) throw InputError(src.w, what + " is on a link welded to the world (not supported)");
+  if (body < src.first) throw InputError(src.w, what + " is on a virtual planar-base body");
+  return Eigen::Vector3d(f.p + f.R * p);
+}
+
+/// Per body: its contact geoms and loop-closure sites; names starts over with theirs.
+std::vector<std::string> body_extras(const Source& src, MjcfNames& names) {
+  const robot::RobotSpec& spec = src.spec;
+  const MujocoOptions& o = src.o;
+  std::vector<std::string> extras(src.model.nbodies());
   const auto points = spec.contact_points();
   names = {};
   for (size_t i = 0; i < points.size(); ++i) {
     int body = -1;
-    const Eigen::Vector3d p = body_point(points[i].frame, points[i].point, "contact point '" + points[i].name + "'", body);
+    const Eigen::Vector3d p = body_point(src, points[i].frame, points[i].point, "contact point '" + points[i].name + "'", body);
     const std::string name = "contact" + std::to_string(i);
     names.contact_geoms.push_back(name);
     std::ostringstream g;
@@ -130,49 +135,88 @@ std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& mode
   for (size_t i = 0; i < spec.loop_closures.size(); ++i) {
     const auto& l = spec.loop_closures[i];
     int ba = -1, bb = -1;
-    const Eigen::Vector3d pa = body_point(l.frame_a, l.point_a, "loop closure '" + l.name + "'", ba);
-    const Eigen::Vector3d pb = body_point(l.frame_b, l.point_b, "loop closure '" + l.name + "'", bb);
+    const Eigen::Vector3d pa = body_point(src, l.frame_a, l.point_a, "loop closure '" + l.name + "'", ba);
+    const Eigen::Vector3d pb = body_point(src, l.frame_b, l.point_b, "loop closure '" + l.name + "'", bb);
     const std::string name = "loop" + std::to_string(i);
     names.loop_tendons.push_back(name);
     names.loop_lengths.push_back(l.distance);
     extras[ba] += "<site name=\"" + name + "_a\" pos=\"" + vec(pa) + "\" size=\"0.005\"/>";
     extras[bb] += "<site name=\"" + name + "_b\" pos=\"" + vec(pb) + "\" size=\"0.005\"/>";
   }
+  return extras;
+}
 
-  Xml x;
-  x.s << "<mujoco model=\"" << spec.name << "\">\n"
-      << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\" boundinertia=\"0\"/>\n"
-      << "  <option timestep=\"" << o.time_step << "\" gravity=\"" << vec(model.gravity) << "\" integrator=\""
-      << (o.integrator == "euler" ? "Euler" : o.integrator == "rk4" ? "RK4" : "implicit") << "\" solver=\""
-      << (o.solver == "newton" ? "Newton" : o.solver == "cg" ? "CG" : "PGS") << "\" iterations=\""
-      << o.solver_iterations << "\" tolerance=\"" << o.tolerance << "\" cone=\"" << o.cone << "\" impratio=\""
-      << o.impratio << "\" noslip_iterations=\"" << o.noslip_iterations << "\">\n"
-      << "    <flag warmstart=\"" << (o.warm_start ? "enable" : "disable") << "\"/>\n"
-      << "  </option>\n"
-      << "  <size njmax=\"600\" nconmax=\"100\"/>\n";
-  add_ground_assets(x.s, terrain, o);
-  x.s << "  <worldbody>\n";
-  add_ground(x.s, terrain, o);
+/// <mujoco>, its compiler, option and size elements.
+void add_header(std::ostream& x, const Source& src) {
+  const MujocoOptions& o = src.o;
+  x << "<mujoco model=\"" << src.spec.name << "\">\n"
+    << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\" boundinertia=\"0\"/>\n"
+    << "  <option timestep=\"" << o.time_step << "\" gravity=\"" << vec(src.model.gravity) << "\" integrator=\""
+    << (o.integrator == "euler" ? "Euler" : o.integrator == "rk4" ? "RK4" : "implicit") << "\" solver=\""
+    << (o.solver == "newton" ? "Newton" : o.solver == "cg" ? "CG" : "PGS") << "\" iterations=\""
+    << o.solver_iterations << "\" tolerance=\"" << o.tolerance << "\" cone=\"" << o.cone << "\" impratio=\""
+    << o.impratio << "\" noslip_iterations=\"" << o.noslip_iterations << "\">\n"
+    << "    <flag warmstart=\"" << (o.warm_start ? "enable" : "disable") << "\"/>\n"
+    << "  </option>\n"
+    << "  <size njmax=\"600\" nconmax=\"100\"/>\n";
+}
 
-  auto joint_xml = [&](int jidx, const std::string& type, const Eigen::Vector3d& axis, std::ostream& out) {
-    const multibody::Joint& j = model.joints[jidx];
-    out << "<joint name=\"" << j.name << "\" type=\"" << type << "\" axis=\"" << vec(axis) << "\"";
-    const int k = j.idx_v;
-    if (o.damping && model.v_damping[k] > 0) out << " damping=\"" << model.v_damping[k] << "\"";
-    if (o.armature && model.v_armature[k] > 0) out << " armature=\"" << model.v_armature[k] << "\"";
-    // joint springs are the spec's (the multibody model has none); MuJoCo applies them natively
-    if (const int js = spec.joint_index(j.name); js >= 0 && spec.joints[js].stiffness > 0)
-      out << " stiffness=\"" << spec.joints[js].stiffness << "\" springref=\"" << spec.joints[js].spring_reference << "\"";
-    const bool base_joint = j.urdf_type.rfind("planar", 0) == 0;
-    if (o.joint_limits && !base_joint && (std::isfinite(j.lower) || std::isfinite(j.upper)))
-      out << " limited=\"true\" range=\"" << (std::isfinite(j.lower) ? j.lower : -1e10) << ' '
-          << (std::isfinite(j.upper) ? j.upper : 1e10) << "\"";
-    else
-      out << " limited=\"false\"";
-    out << "/>";
-  };
+void add_joint(std::ostream& out, const Source& src, int jidx, const std::string& type, const Eigen::Vector3d& axis) {
+  const robot::RobotSpec& spec = src.spec;
+  const multibody::Model& model = src.model;
+  const MujocoOptions& o = src.o;
+  const multibody::Joint& j = model.joints[jidx];
+  out << "<joint name=\"" << j.name << "\" type=\"" << type << "\" axis=\"" << vec(axis) << "\"";
+  const int k = j.idx_v;
+  if (o.damping && model.v_damping[k] > 0) out << " damping=\"" << model.v_damping[k] << "\"";
+  if (o.armature && model.v_armature[k] > 0) out << " armature=\"" << model.v_armature[k] << "\"";
+  // joint springs are the spec's (the multibody model has none); MuJoCo applies them natively
+  if (const int js = spec.joint_index(j.name); js >= 0 && spec.joints[js].stiffness > 0)
+    out << " stiffness=\"" << spec.joints[js].stiffness << "\" springref=\"" << spec.joints[js].spring_reference << "\"";
+  const bool base_joint = j.urdf_type.rfind("planar", 0) == 0;
+  if (o.joint_limits && !base_joint && (std::isfinite(j.lower) || std::isfinite(j.upper)))
+    out << " limited=\"true\" range=\"" << (std::isfinite(j.lower) ? j.lower : -1e10) << ' '
+        << (std::isfinite(j.upper) ? j.upper : 1e10) << "\"";
+  else
+    out << " limited=\"false\"";
+  out << "/>";
+}
 
-  // depth-first, children in model order (keeps MuJoCo's body order = romopt's)
+/// Body b's opening tag with its inertial, joints and extras (its children and </body> follow).
+void add_body_open(std::ostream& x, const Source& src, int b, const std::string& extra) {
+  const multibody::Model& model = src.model;
+  const multibody::Body& body = model.bodies[b];
+  if (!(body.mass > 0.0))
+    throw InputError(src.w, "body '" + body.name + "' of robot '" + src.spec.name +
+                                "' has no mass: MuJoCo needs a positive mass for every moving body");
+  x << "<body name=\"" << body.name << "\" pos=\"" << vec(body.p_parent) << "\" quat=\"" << quat(body.R_parent)
+    << "\">";
+  Eigen::Matrix3d I = 0.5 * (body.inertia_com + body.inertia_com.transpose());
+  // MuJoCo needs a positive definite inertia: point masses and thin rods (the five-link's
+  // links) get kMinInertia added on the diagonal (1e-9 kg·m², vs. m·l² ≈ 1 of a link)
+  if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues()[0] < kMinInertia)
+    I += kMinInertia * Eigen::Matrix3d::Identity();
+  x << "<inertial pos=\"" << vec(body.com) << "\" mass=\"" << body.mass << "\" fullinertia=\"" << I(0, 0) << ' '
+    << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' ' << I(1, 2) << "\"/>";
+  if (body.type == JointType::kFreeFlyer) {
+    x << "<freejoint name=\"" << model.joints[body.joint].name << "\"/>";
+  } else if (src.planar && b == src.first) {
+    add_joint(x, src, model.bodies[0].joint, "slide", model.bodies[0].axis);
+    add_joint(x, src, model.bodies[1].joint, "slide", model.bodies[1].axis);
+    add_joint(x, src, body.joint, "hinge", body.axis);
+  } else {
+    add_joint(x, src, body.joint, body.type == JointType::kRevolute ? "hinge" : "slide", body.axis);
+  }
+  x << extra << "\n";
+}
+
+// depth-first, children in model order (keeps MuJoCo's body order = romopt's)
+void add_bodies(std::ostream& x, const Source& src, const std::vector<std::string>& extras) {
+  const multibody::Model& model = src.model;
+  const int nb = model.nbodies(), first = src.first;
+  std::vector<std::vector<int>> children(nb);
+  for (int b = first + 1; b < nb; ++b)
+    if (model.bodies[b].parent >= first) children[model.bodies[b].parent].push_back(b);
   std::vector<std::pair<int, int>> stack;  // (body, 0 = open / 1 = close)
   for (int b = nb - 1; b >= first; --b)
     if (b == first || model.bodies[b].parent < first) stack.push_back({b, 0});
@@ -180,68 +224,71 @@ std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& mode
     auto [b, close] = stack.back();
     stack.pop_back();
     if (close) {
-      x.s << "</body>\n";
+      x << "</body>\n";
       continue;
     }
-    const multibody::Body& body = model.bodies[b];
-    if (!(body.mass > 0.0))
-      throw InputError(w, "body '" + body.name + "' of robot '" + spec.name +
-                              "' has no mass: MuJoCo needs a positive mass for every moving body");
-    x.s << "<body name=\"" << body.name << "\" pos=\"" << vec(body.p_parent) << "\" quat=\"" << quat(body.R_parent)
-        << "\">";
-    Eigen::Matrix3d I = 0.5 * (body.inertia_com + body.inertia_com.transpose());
-    // MuJoCo needs a positive definite inertia: point masses and thin rods (the five-link's
-    // links) get kMinInertia added on the diagonal (1e-9 kg·m², vs. m·l² ≈ 1 of a link)
-    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues()[0] < kMinInertia)
-      I += kMinInertia * Eigen::Matrix3d::Identity();
-    x.s << "<inertial pos=\"" << vec(body.com) << "\" mass=\"" << body.mass << "\" fullinertia=\"" << I(0, 0) << ' '
-        << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' ' << I(1, 2) << "\"/>";
-    if (body.type == JointType::kFreeFlyer) {
-      x.s << "<freejoint name=\"" << model.joints[body.joint].name << "\"/>";
-    } else if (planar && b == first) {
-      joint_xml(model.bodies[0].joint, "slide", model.bodies[0].axis, x.s);
-      joint_xml(model.bodies[1].joint, "slide", model.bodies[1].axis, x.s);
-      joint_xml(body.joint, "hinge", body.axis, x.s);
-    } else {
-      joint_xml(body.joint, body.type == JointType::kRevolute ? "hinge" : "slide", body.axis, x.s);
-    }
-    x.s << extras[b] << "\n";
+    add_body_open(x, src, b, extras[b]);
     stack.push_back({b, 1});
     for (auto it = children[b].rbegin(); it != children[b].rend(); ++it) stack.push_back({*it, 0});
   }
-  x.s << "  </worldbody>\n";
+}
 
-  if (!names.loop_tendons.empty()) {
-    x.s << "  <tendon>\n";
-    for (const auto& n : names.loop_tendons)
-      x.s << "    <spatial name=\"" << n << "\" limited=\"false\"><site site=\"" << n << "_a\"/><site site=\"" << n
-          << "_b\"/></spatial>\n";
-    x.s << "  </tendon>\n  <equality>\n";
-    for (const auto& n : names.loop_tendons)
-      x.s << "    <tendon name=\"" << n << "\" tendon1=\"" << n << "\" polycoef=\"0 0 0 0 0\" solref=\""
-          << list(o.equality_solref) << "\" solimp=\"" << list(o.equality_solimp) << "\"/>\n";
-    x.s << "  </equality>\n";
-  }
+/// The loop closures' tendons and their equality constraints.
+void add_loop_closures(std::ostream& x, const MujocoOptions& o, const MjcfNames& names) {
+  if (names.loop_tendons.empty()) return;
+  x << "  <tendon>\n";
+  for (const auto& n : names.loop_tendons)
+    x << "    <spatial name=\"" << n << "\" limited=\"false\"><site site=\"" << n << "_a\"/><site site=\"" << n
+      << "_b\"/></spatial>\n";
+  x << "  </tendon>\n  <equality>\n";
+  for (const auto& n : names.loop_tendons)
+    x << "    <tendon name=\"" << n << "\" tendon1=\"" << n << "\" polycoef=\"0 0 0 0 0\" solref=\""
+      << list(o.equality_solref) << "\" solimp=\"" << list(o.equality_solimp) << "\"/>\n";
+  x << "  </equality>\n";
+}
 
-  x.s << "  <actuator>\n";
+void add_actuators(std::ostream& x, const Source& src, MjcfNames& names) {
+  const robot::RobotSpec& spec = src.spec;
+  x << "  <actuator>\n";
   for (int i = 0; i < spec.nu; ++i) {
     const auto& a = spec.actuators[i];
     int nnz = 0;
     for (int k = 0; k < spec.nv; ++k) nnz += spec.B(k, i) != 0.0;
     if (nnz != 1 || spec.B(a.v_index, i) == 0.0)
-      throw InputError(w, "actuator '" + a.name + "' acts on " + std::to_string(nnz) +
-                              " velocity coordinates; the mujoco simulator supports one joint per actuator");
+      throw InputError(src.w, "actuator '" + a.name + "' acts on " + std::to_string(nnz) +
+                                  " velocity coordinates; the mujoco simulator supports one joint per actuator");
     const std::string name = "act_" + a.name;
     names.actuators.push_back(name);
-    x.s << "    <motor name=\"" << name << "\" joint=\"" << spec.joints[a.joint_index].name << "\" gear=\""
-        << spec.B(a.v_index, i) << "\"";
+    x << "    <motor name=\"" << name << "\" joint=\"" << spec.joints[a.joint_index].name << "\" gear=\""
+      << spec.B(a.v_index, i) << "\"";
     if (std::isfinite(spec.torque_limit[i]))
-      x.s << " ctrllimited=\"true\" ctrlrange=\"" << -spec.torque_limit[i] << ' ' << spec.torque_limit[i] << "\"";
+      x << " ctrllimited=\"true\" ctrlrange=\"" << -spec.torque_limit[i] << ' ' << spec.torque_limit[i] << "\"";
     else
-      x.s << " ctrllimited=\"false\"";
-    x.s << "/>\n";
+      x << " ctrllimited=\"false\"";
+    x << "/>\n";
   }
-  x.s << "  </actuator>\n</mujoco>\n";
+  x << "  </actuator>\n";
+}
+
+}  // namespace
+
+std::string make_mjcf(const robot::RobotSpec& spec, const multibody::Model& model, const Terrain& terrain,
+                      const MujocoOptions& o, const std::string& where, MjcfNames& names) {
+  const bool planar = model.base == BaseType::kPlanar;
+  const Source src{spec, model, o, where + ": load", planar, planar ? 2 : 0};
+  if (planar) check_planar_base(src);
+  const std::vector<std::string> extras = body_extras(src, names);
+
+  Xml x;
+  add_header(x.s, src);
+  add_ground_assets(x.s, terrain, o);
+  x.s << "  <worldbody>\n";
+  add_ground(x.s, terrain, o);
+  add_bodies(x.s, src, extras);
+  x.s << "  </worldbody>\n";
+  add_loop_closures(x.s, o, names);
+  add_actuators(x.s, src, names);
+  x.s << "</mujoco>\n";
   return x.s.str();
 }
 
