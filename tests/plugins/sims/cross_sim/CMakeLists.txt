@@ -9,5 +9,5 @@ if(TARGET romopt_plugin_bullet AND TARGET romopt_plugin_mujoco)
   romopt_add_test(NAME test_sim_cross_walking SOURCES cross_sim_walking_test.cpp LABELS sims slow)
   add_dependencies(test_sim_cross_walking romopt romopt_plugin_bullet romopt_plugin_mujoco romopt_plugin_cassie
     romopt_plugin_rom_mpc romopt_plugin_ipopt romopt_plugin_active_set_qp romopt_plugin_monomial
-    romopt_plugin_lip_dynamics romopt_plugin_composite)
+    romopt_plugin_lip_dynamics romopt_plugin_composite romopt_plugin_sqp)
 endif()
