@@ -243,17 +243,24 @@ TEST(HybridPlanner, TheBestFeasiblePointStandsInForACyclingSolvesLastIterate) {
   EXPECT_GE(r.at_limit, 2);  // still cycling: damping, not this, removes that
   EXPECT_LE(r.worst_accepted_violation, 1e-3);  // every accepted plan within accept_violation
 }
+
+/// The track's settings with Ipopt stopped by a 0.2 s wall-clock budget, not by its iterations.
+nlohmann::json with_time_budget() {
+  nlohmann::json o = kTrackSettings;
+  o["solver_options"] = HybridPlannerOptions::default_solver_options("ipopt");
+  o["solver_options"]["max_iter"] = 20000;
+  o["solver_options"]["time_limit"] = 0.2;
+  return o;
+}
+
 // A real-time budget: the solver's time limit (Ipopt's time_limit) stops the cycling solves
 // instead of the iteration limit, and such a solve yields a plan as the iteration limit's do (its
 // feasible last iterate or, with accept_point "best", the cheapest feasible point evaluated).
 // The budget, 0.2 s, is far above a converging plan's few milliseconds and far below the cycling
 // solves' 20 000 iterations, so which solves it stops does not depend on the machine's speed.
 TEST(HybridPlanner, ASolveStoppedByItsTimeLimitYieldsAFeasiblePlan) {
-  nlohmann::json o = kTrackSettings;
+  nlohmann::json o = with_time_budget();
   o["accept_point"] = "best";
-  o["solver_options"] = HybridPlannerOptions::default_solver_options("ipopt");
-  o["solver_options"]["max_iter"] = 20000;
-  o["solver_options"]["time_limit"] = 0.2;
   const ReplayOutcome r = replay_recorded_walk(o);
   EXPECT_EQ(r.plans, 41);
   EXPECT_EQ(r.at_limit, 0);
@@ -264,16 +271,14 @@ TEST(HybridPlanner, ASolveStoppedByItsTimeLimitYieldsAFeasiblePlan) {
   o["accept_violation"] = 0.0;  // nothing accepted short of convergence
   EXPECT_GE(replay_recorded_walk(o).failures, 1);
 }
+
 // With a time limit the cold retry shares the plan's budget: it gets what the warm solve left,
 // and none when the warm solve used it all, so a plan takes the budget, not twice it. The cycling
-// solves of the undamped replay (as in the test above, 20 000 iterations allowed) run into it.
+// solves of the undamped replay (as in the test above) run into it.
 TEST(HybridPlanner, TheColdRetrySharesThePlansTimeBudget) {
-  nlohmann::json o = kTrackSettings;
+  nlohmann::json o = with_time_budget();
   o["retry"] = "cold";
   o["accept_violation"] = 0.0;
-  o["solver_options"] = HybridPlannerOptions::default_solver_options("ipopt");
-  o["solver_options"]["max_iter"] = 20000;
-  o["solver_options"]["time_limit"] = 0.2;
   const ReplayOutcome r = replay_recorded_walk(o);
   EXPECT_GE(r.failures, 1);
   EXPECT_GE(r.retries_without_time, 1);
