@@ -499,7 +499,7 @@ StudySpec simulate_study() {
       so.actuation = [&](const Eigen::VectorXd& held) { return proxy.map.plant_u(proxy.actuation.step(held)); };
     so.stop = [&](const sim::SimState& s) {
       for (size_t i = 0; i < extra_min.size(); ++i) {
-        const double x = s.q[plant_spec.joints[proxy.map.plant_only_joints()[i]].q_index];
+        const double x = s.q[proxy.map.plant_only_q()[i]];
         extra_min[i] = std::min(extra_min[i], x);
         extra_max[i] = std::max(extra_max[i], x);
       }
@@ -575,9 +575,7 @@ StudySpec simulate_study() {
         q_rec.push_back(s.q);
         v_rec.push_back(s.v);
         u_rec.push_back(u);
-        plant_rec.emplace_back(proxy.map.plant_only_joints().size());
-        for (size_t i = 0; i < proxy.map.plant_only_joints().size(); ++i)
-          plant_rec.back()[i] = plant_state.q[plant_spec.joints[proxy.map.plant_only_joints()[i]].q_index];
+        plant_rec.emplace_back(plant_state.q(proxy.map.plant_only_q()));
         cmd_rec.push_back(current.forward_velocity);
         std::vector<viewer::Motion::Force> f;
         for (const auto& c : s.contacts)
